@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.25)
+project(pba VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Results must not depend on the build machine: no -march=native, no -ffast-math.
+option(PBA_NATIVE "Tune for the build machine (results may differ across machines)" OFF)
+option(PBA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PBA_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PNG REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(glm REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+
+add_library(pba_flags INTERFACE)
+target_compile_options(pba_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+                                           -ffp-contract=off
+                                           -Wno-restrict) # GCC 12 false positives in <string>
+if(PBA_NATIVE)
+  target_compile_options(pba_flags INTERFACE -march=native)
+endif()
+target_include_directories(pba_flags INTERFACE ${CMAKE_SOURCE_DIR}/src)
+
+# pba_module(NAME DEPS ...): one static library per folder of src/.
+# A folder may add module-specific rules in src/NAME/module.cmake (target pba_NAME exists then).
+function(pba_module name)
+  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(srcs)
+    add_library(pba_${name} STATIC ${srcs})
+    target_link_libraries(pba_${name} PUBLIC pba_flags ${M_DEPS})
+  else()
+    add_library(pba_${name} INTERFACE)
+    target_link_libraries(pba_${name} INTERFACE pba_flags ${M_DEPS})
+  endif()
+  if(EXISTS ${CMAKE_SOURCE_DIR}/src/${name}/module.cmake)
+    include(${CMAKE_SOURCE_DIR}/src/${name}/module.cmake)
+  endif()
+endfunction()
+
+# Leaves first; see docs/architecture.md for who may include whom.
+pba_module(util)
+pba_module(job DEPS pba_util tomlplusplus::tomlplusplus)
+pba_module(geometry DEPS pba_util Eigen3::Eigen tinyobjloader::tinyobjloader)
+pba_module(render DEPS pba_util glm::glm PkgConfig::OSMESA)
+pba_module(video DEPS pba_util PNG::PNG PkgConfig::FFMPEG)
+pba_module(sim DEPS pba_util Eigen3::Eigen OpenMP::OpenMP_CXX)
+pba_module(surface DEPS pba_sim)
+pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba_video
+           Threads::Threads)
+
+add_executable(pba src/app/main.cpp)
+target_link_libraries(pba PRIVATE pba_pipeline CLI11::CLI11)
+
+if(PBA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PBA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

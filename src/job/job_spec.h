@@ -1,0 +1,129 @@
+// The parsed, validated job file as plain structs. The defaults written here are the one place
+// defaults live; docs/job-format.md documents each key (unit, default, range).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "util/error.h"
+#include "util/vec.h"
+
+namespace pba {
+
+struct SimulationSpec {
+  double duration = 2.0;  // s of simulated time
+  double time_step = 0.0;  // s; 0 = automatic from the CFL condition
+  double cfl = 0.5;        // fraction of the CFL limit, (0, 1]
+  Vec3d gravity = {0.0, -9.81, 0.0};
+  std::uint64_t seed = 7;
+  double air_temperature = 293.15;  // K (used once heat lands)
+};
+
+struct MaterialSpec {
+  double density = 1000.0;        // kg/m^3, > 0
+  double young = 1.0e7;           // Pa, > 0
+  double poisson = 0.3;           // [0, 0.5)
+  double volume_stiffness = 0.0;  // Pa (k_v), >= 0; 0 = off
+  double damping = 0.02;          // s, strain-rate damping, >= 0
+  double hourglass = 0.0;         // >= 0; 0 = off
+};
+
+enum class ShapeKind { Box, Sphere, Cylinder, Torus, Capsule, Mesh };
+
+// Phyxels whose rest position lies in [min, max] stay fixed.
+struct PinSpec {
+  Vec3d min = {0, 0, 0};
+  Vec3d max = {0, 0, 0};
+};
+
+struct ObjectSpec {
+  FileLoc loc;  // where the [[object]] table starts
+  std::string name;
+  ShapeKind shape = ShapeKind::Box;
+  // box: full extents x,y,z; sphere: radius; cylinder: radius, height (along y);
+  // torus: major radius, minor radius (in the xz plane); capsule: radius, height of the
+  // cylindrical part (along y).
+  std::vector<double> size = {0.1, 0.1, 0.1};
+  std::string mesh;  // shape = mesh: path resolved relative to the job file (absolute here)
+  double scale = 1.0;
+  Vec3d position = {0, 0, 0};          // m, centre
+  Vec3d rotation = {0, 0, 0};          // degrees about x, then y, then z
+  Vec3d velocity = {0, 0, 0};          // m/s
+  Vec3d angular_velocity = {0, 0, 0};  // rad/s about the centre
+  double phyxel_spacing = 0.02;        // m, > 0
+  int neighbors = 16;                  // target neighbour count, [6, 64]
+  double surfel_spacing = 0.0;         // m; 0 = automatic (phyxel_spacing / 3)
+  Vec3d color = {0.85, 0.55, 0.30};    // linear RGB in [0, 1]
+  MaterialSpec material;
+  std::vector<PinSpec> pins;
+};
+
+enum class ColliderKind { Plane, Box, Sphere };
+
+struct ColliderSpec {
+  FileLoc loc;
+  ColliderKind type = ColliderKind::Plane;
+  Vec3d point = {0, 0, 0};   // plane: a point on it
+  Vec3d normal = {0, 1, 0};  // plane: outward normal (normalised by the parser)
+  Vec3d min = {0, 0, 0};     // box: corners (solid obstacle)
+  Vec3d max = {0, 0, 0};
+  Vec3d center = {0, 0, 0};  // sphere
+  double radius = 0.0;       // sphere, > 0
+  double friction = 0.5;     // Coulomb coefficient, >= 0
+  double restitution = 0.0;  // [0, 1]
+  std::optional<double> temperature;  // K; absent = no heat exchange (heat issue)
+};
+
+struct CameraSpec {
+  Vec3d position = {0.0, 0.6, 2.5};
+  Vec3d target = {0.0, 0.3, 0.0};
+  Vec3d up = {0.0, 1.0, 0.0};
+  double fov = 40.0;  // vertical, degrees, (0, 180)
+};
+
+struct LightSpec {
+  Vec3d direction = {-0.4, -1.0, -0.6};  // direction the light travels (normalised by parser)
+  Vec3d color = {1.0, 1.0, 1.0};
+  double intensity = 1.0;  // >= 0
+};
+
+enum class RenderView { Surfels, Phyxels };
+
+struct RenderSpec {
+  int width = 1280;  // px, [16, 8192]
+  int height = 720;  // px, [16, 8192]
+  int fps = 30;      // [1, 240]
+  Vec3d background = {1.0, 1.0, 1.0};  // linear RGB
+  bool ground = true;   // draw the first upward plane collider (or y = 0) as a ground
+  bool shadows = true;  // shadow map from the first light
+  RenderView view = RenderView::Surfels;
+  std::string phyxel_color = "object";  // phyxel view: object | strain | detJ | speed
+};
+
+struct OutputSpec {
+  std::string video;           // path (resolved relative to the job file); empty = no video
+  std::string frames;          // PNG frame directory; empty = none
+  std::string codec = "h264";  // h264 (libx264, MP4) | ffv1 (lossless, MKV)
+  int crf = 18;                // [0, 51]
+  std::string preset = "medium";
+};
+
+struct JobSpec {
+  std::string path;  // the job file as given
+  SimulationSpec simulation;
+  std::vector<ObjectSpec> objects;  // at least one
+  std::vector<ColliderSpec> colliders;
+  CameraSpec camera;
+  std::vector<LightSpec> lights;  // empty in the file = one default light
+  RenderSpec render;
+  OutputSpec output;
+
+  // Number of output frames: round(duration * fps) + 1 (frame 0 is the initial state).
+  int frame_count() const {
+    return static_cast<int>(simulation.duration * render.fps + 0.5) + 1;
+  }
+};
+
+}  // namespace pba
