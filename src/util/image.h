@@ -2,6 +2,7 @@
 // image comparison.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

@@ -1,0 +1,73 @@
+#include "sim/implicit_damping.h"
+
+#include <cmath>
+
+#include "sim/deterministic_sum.h"
+
+namespace pba {
+
+namespace {
+using Index = std::ptrdiff_t;
+double dot(const Phyxels& p, std::span<const Vec3> a, std::span<const Vec3> b) {
+  return deterministic_sum<double>(p.size(), [&](std::size_t i) { return a[i].dot(b[i]); });
+}
+}  // namespace
+
+ImplicitDamping::ImplicitDamping(std::size_t n, double tolerance, int max_iterations)
+    : tolerance_(tolerance),
+      max_iterations_(max_iterations),
+      r_(n),
+      z_(n),
+      d_(n),
+      ad_(n),
+      tmp_(n) {}
+
+// out = (M + dt K_v) x, zero at pinned phyxels (their velocity is prescribed).
+void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, double dt,
+                                     std::span<const Vec3> x, std::span<Vec3> out) {
+  forces.viscous(p, x, tmp_);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    out[i] = p.pinned[i] ? Vec3::Zero() : Vec3(p.mass[i] * x[i] - dt * tmp_[i]);
+}
+
+DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, double dt,
+                                    std::span<Vec3> v) {
+  const Index n = static_cast<Index>(p.size());
+  // r = b - A v* = dt f_visc(v*)
+  forces.viscous(p, v, tmp_);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i]);
+    z_[i] = r_[i] / p.mass[i];
+    d_[i] = z_[i];
+  }
+  double rz = dot(p, r_, z_);
+  // Scale of the right-hand side: M v*, measured in the M^-1 norm like the residual.
+  const double b_norm = std::sqrt(deterministic_sum<double>(
+      p.size(), [&](std::size_t i) { return p.mass[i] * v[i].squaredNorm(); }));
+  DampingSolve out;
+  const double goal = tolerance_ * std::max(b_norm, 1e-300);
+  while (std::sqrt(std::max(rz, 0.0)) > goal && out.iterations < max_iterations_) {
+    apply_operator(forces, p, dt, d_, ad_);
+    const double dad = dot(p, d_, ad_);
+    if (!(dad > 0)) break;
+    const double alpha = rz / dad;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      v[i] += alpha * d_[i];
+      r_[i] -= alpha * ad_[i];
+      z_[i] = r_[i] / p.mass[i];
+    }
+    const double rz_new = dot(p, r_, z_);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) d_[i] = z_[i] + beta * d_[i];
+    ++out.iterations;
+  }
+  out.relative_residual = std::sqrt(std::max(rz, 0.0)) / std::max(b_norm, 1e-300);
+  return out;
+}
+
+}  // namespace pba

@@ -1,0 +1,56 @@
+// Elastic forces of all phyxels (PAPER.md): MLS deformation gradient F_i, Green strain, Hooke
+// stress, the optional volume-conservation term and hourglass control, all derived from one
+// energy U = sum_i v_i (Psi_elastic + Psi_volume + Psi_hourglass) so forces are -dU/dx exactly.
+//
+// Forces are gathered, not scattered (DESIGN.md rule 2): pass 1 computes each phyxel's
+// first-Piola-like matrix Pv_i = dU_i/dF_i and its own force; pass 2 lets every phyxel j sum the
+// contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "sim/phyxels.h"
+
+namespace pba {
+
+struct EnergyParts {
+  double elastic = 0, volume = 0, hourglass = 0;
+  double total() const { return elastic + volume + hourglass; }
+  EnergyParts& operator+=(const EnergyParts& o) {
+    elastic += o.elastic, volume += o.volume, hourglass += o.hourglass;
+    return *this;
+  }
+};
+
+class InternalForces {
+ public:
+  InternalForces(const Phyxels& p, const Neighborhoods& nb, std::vector<MaterialParams> materials);
+
+  // Overwrites `force` with the internal elastic forces for the current positions.
+  void compute(const Phyxels& p, std::span<Vec3> force);
+  // Viscous (Kelvin-Voigt) forces for the velocity field `v` at the deformation of the last
+  // compute(): linear in v, used by the damping stage.
+  void viscous(const Phyxels& p, std::span<const Vec3> v, std::span<Vec3> force);
+  EnergyParts energy(const Phyxels& p) const;
+  // F_i for the current positions (computed on demand; frames and diagnostics).
+  std::vector<Mat3> deformation_gradients(const Phyxels& p) const;
+
+  bool has_volume_term() const { return has_volume_; }
+  bool has_hourglass() const { return has_hourglass_; }
+  bool has_damping() const { return has_damping_; }
+
+ private:
+  Mat3 gradient(const Phyxels& p, std::size_t i) const;
+  Mat3 rate(const Phyxels& p, std::span<const Vec3> v, std::size_t i) const;
+  void gather(const Phyxels& p, std::span<Vec3> force, bool with_hourglass) const;
+
+  const Neighborhoods& nb_;
+  std::vector<MaterialParams> materials_;
+  bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
+  std::vector<Mat3> f_;     // F_i of the last compute()
+  std::vector<Mat3> pv_;    // v_i dPsi/dF_i, the matrix gathered through d_ij
+  std::vector<Vec3> self_;  // force of phyxel i's own energy on i
+};
+
+}  // namespace pba

@@ -1,0 +1,107 @@
+#include "sim/rest_state.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "sim/kernel.h"
+#include "sim/mls.h"
+#include "sim/point_index.h"
+
+namespace pba {
+
+namespace {
+struct Row {
+  std::vector<std::uint32_t> j;  // global indices
+  MomentInverse inv;
+  bool grown = false;
+};
+}  // namespace
+
+RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
+                                 const std::vector<std::size_t>& body_begin,
+                                 const std::vector<int>& body_k, const RestStateSettings& s) {
+  const std::size_t n = p.size();
+  p.support.assign(n, 0.0);
+  p.mean_spacing.assign(n, 0.0);
+  std::vector<Row> rows(n);
+
+  for (std::size_t b = 0; b + 1 < body_begin.size(); ++b) {
+    const std::size_t first = body_begin[b], last = body_begin[b + 1];
+    std::span<const Vec3> pts(p.rest.data() + first, last - first);
+    PointIndex index(pts);
+    const int k = body_k[b];
+#pragma omp parallel for schedule(dynamic, 64)
+    for (std::ptrdiff_t li = 0; li < static_cast<std::ptrdiff_t>(pts.size()); ++li) {
+      const std::size_t i = first + li;
+      const std::vector<double> dist = index.nearest_distances(pts[li], k, li);
+      const double rbar =
+          dist.empty() ? 0.0 : std::accumulate(dist.begin(), dist.end(), 0.0) / dist.size();
+      double h = s.support_factor * rbar;
+      Row& row = rows[i];
+      for (int attempt = 0;; ++attempt) {
+        index.within(pts[li], h, li, row.j);
+        for (auto& j : row.j) j += first;
+        row.inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
+        if (!row.inv.regularized || attempt == s.max_growth || h <= 0) break;
+        h *= s.growth;
+        row.grown = true;
+      }
+      p.mean_spacing[i] = rbar;
+      p.support[i] = h;
+    }
+  }
+
+  RestStateReport report;
+  nb.offset.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) nb.offset[i + 1] = nb.offset[i] + rows[i].j.size();
+  const std::size_t edges = nb.offset[n];
+  nb.index.resize(edges);
+  nb.source.resize(edges);
+  nb.d.resize(edges);
+  nb.weight.resize(edges);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+    const Row& row = rows[i];
+    double wsum = 0;
+    for (std::size_t k = 0; k < row.j.size(); ++k) {
+      const std::size_t e = nb.offset[i] + k;
+      const Vec3 x = p.rest[row.j[k]] - p.rest[i];
+      const double w = poly6_kernel(x.squaredNorm(), p.support[i]);
+      nb.index[e] = row.j[k];
+      nb.source[e] = static_cast<std::uint32_t>(i);
+      nb.d[e] = row.inv.a_inv * x * w;
+      nb.weight[e] = w;
+      wsum += w;
+    }
+    for (std::size_t k = 0; k < row.j.size(); ++k)
+      nb.weight[nb.offset[i] + k] = wsum > 0 ? nb.weight[nb.offset[i] + k] / wsum : 0.0;
+  }
+
+  // Reverse adjacency, grouped by target j and ordered by source i (counting sort).
+  nb.reverse_offset.assign(n + 1, 0);
+  for (std::size_t e = 0; e < edges; ++e) ++nb.reverse_offset[nb.index[e] + 1];
+  for (std::size_t j = 0; j < n; ++j) nb.reverse_offset[j + 1] += nb.reverse_offset[j];
+  nb.reverse_edge.resize(edges);
+  std::vector<std::uint32_t> fill(nb.reverse_offset.begin(), nb.reverse_offset.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e)
+      nb.reverse_edge[fill[nb.index[e]]++] = e;
+
+  std::size_t total = 0;
+  report.neighbors_min = n ? SIZE_MAX : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c = rows[i].j.size();
+    total += c;
+    report.neighbors_min = std::min(report.neighbors_min, c);
+    report.neighbors_max = std::max(report.neighbors_max, c);
+    if (rows[i].grown) ++report.grown;
+    if (rows[i].inv.regularized) {
+      ++report.regularized;
+      if (report.regularized_ids.size() < 8) report.regularized_ids.push_back(i);
+    }
+  }
+  report.neighbors_mean = n ? static_cast<double>(total) / n : 0.0;
+  return report;
+}
+
+}  // namespace pba

@@ -1,0 +1,33 @@
+// What the simulator is built from: sampled bodies, materials, colliders, settings. The
+// pipeline fills it from a job; tests fill it directly.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/colliders.h"
+#include "sim/phyxels.h"
+#include "sim/rest_state.h"
+
+namespace pba {
+
+struct BodySetup {
+  std::string name;
+  std::vector<Vec3> rest;            // phyxel rest positions (world space)
+  std::vector<Vec3> velocity;        // initial velocities (empty = zero)
+  std::vector<std::uint8_t> pinned;  // empty = none
+  double solid_volume = 0;           // m^3 of the sampled solid: masses sum to density * volume
+  MaterialParams material;
+  int neighbors = 16;
+};
+
+struct SimulationSetup {
+  std::vector<BodySetup> bodies;
+  std::vector<Collider> colliders;
+  Vec3 gravity = Vec3(0, -9.81, 0);
+  double time_step = 0;  // s; 0 = automatic; larger than the stable step = subdivided
+  double cfl = 0.5;
+  RestStateSettings rest;
+};
+
+}  // namespace pba

@@ -1,0 +1,146 @@
+#include "sim/simulator.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "sim/deterministic_sum.h"
+#include "util/error.h"
+
+namespace pba {
+
+namespace {
+using Index = std::ptrdiff_t;
+using Clock = std::chrono::steady_clock;
+}  // namespace
+
+double MaterialParams::wave_speed() const {
+  return std::sqrt((lambda() + 2 * mu() + volume_stiffness) / density);
+}
+
+Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
+  std::vector<int> body_k;
+  std::vector<MaterialParams> materials;
+  body_begin_.push_back(0);
+  for (std::size_t b = 0; b < setup_.bodies.size(); ++b) {
+    const BodySetup& body = setup_.bodies[b];
+    const std::size_t n = body.rest.size();
+    if (n == 0) throw InputError("object '" + body.name + "' has no phyxels");
+    // Lattice samples represent equal volumes: masses sum to density * solid volume exactly.
+    const double vol = body.solid_volume / static_cast<double>(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      p_.rest.push_back(body.rest[k]);
+      p_.position.push_back(body.rest[k]);
+      p_.velocity.push_back(body.velocity.empty() ? Vec3::Zero() : body.velocity[k]);
+      p_.mass.push_back(body.material.density * vol);
+      p_.volume.push_back(vol);
+      p_.body.push_back(static_cast<std::uint16_t>(b));
+      const bool pin = !body.pinned.empty() && body.pinned[k];
+      p_.pinned.push_back(pin);
+      has_pins_ |= pin;
+    }
+    body_begin_.push_back(p_.rest.size());
+    body_k.push_back(body.neighbors);
+    materials.push_back(body.material);
+  }
+  p_.force.assign(p_.size(), Vec3::Zero());
+  rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
+  forces_ = std::make_unique<InternalForces>(p_, nb_, materials);
+  if (forces_->has_damping()) damping_.emplace(p_.size());
+
+  // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
+  dt_cfl_ = INFINITY;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double c = materials[p_.body[i]].wave_speed();
+    dt_cfl_ = std::min(dt_cfl_, setup_.cfl * p_.mean_spacing[i] / c);
+  }
+  if (!std::isfinite(dt_cfl_) || dt_cfl_ <= 0)
+    throw InputError("cannot choose a time step: phyxels have no neighbours");
+  dt_ = setup_.time_step > 0 ? std::min(setup_.time_step, dt_cfl_) : dt_cfl_;
+  for (const std::string& s : stage_names()) stage_seconds_[s] = 0.0;
+}
+
+std::vector<std::string> Simulator::stage_names() const {
+  std::vector<std::string> s = {"elastic"};
+  if (damping_) s.push_back("damping");
+  if (!setup_.colliders.empty()) s.push_back("colliders");
+  s.push_back("integrate");
+  return s;
+}
+
+template <typename F>
+void Simulator::timed(const char* stage, F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  stage_seconds_[stage] += std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void Simulator::advance_to(double t) {
+  const double span = t - time_;
+  if (span <= 0) return;
+  const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ - 1e-9)));
+  const double h = span / steps;
+  for (long k = 0; k < steps; ++k) step(h);
+  time_ = t;  // no drift from summing steps
+}
+
+void Simulator::step(double dt) {
+  const Index n = static_cast<Index>(p_.size());
+  timed("elastic", [&] { forces_->compute(p_, p_.force); });
+  timed("integrate", [&] {
+    const Vec3 g = setup_.gravity;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      if (p_.pinned[i]) continue;
+      p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
+    }
+  });
+  if (damping_)
+    timed("damping", [&] {
+      damping_iterations_ += damping_->apply(*forces_, p_, dt, p_.velocity).iterations;
+    });
+  timed("integrate", [&] {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      if (p_.pinned[i]) {
+        p_.velocity[i].setZero();
+        p_.position[i] = p_.rest[i];
+        continue;
+      }
+      p_.position[i] += dt * p_.velocity[i];
+    }
+  });
+  if (!setup_.colliders.empty())
+    timed("colliders", [&] { resolve_collisions(setup_.colliders, p_.position, p_.velocity); });
+  time_ += dt;
+  ++substeps_;
+  check_finite();
+}
+
+// Watchdog, per substep: a NaN or inf stops the run naming the phyxel and the quantity.
+void Simulator::check_finite() const {
+  const Index n = static_cast<Index>(p_.size());
+  Index first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (Index i = 0; i < n; ++i)
+    if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite())
+      first_bad = std::min(first_bad, i);
+  if (first_bad == n) return;
+  const bool pos = !p_.position[first_bad].allFinite();
+  std::ostringstream s;
+  s << "simulation became unstable at t = " << time_ << " s (substep " << substeps_ << "): phyxel "
+    << first_bad << " of object '" << setup_.bodies[p_.body[first_bad]].name
+    << "' has a non-finite " << (pos ? "position" : "velocity");
+  throw SimulationError(s.str());
+}
+
+EnergyReport Simulator::energy() const {
+  EnergyReport e;
+  e.kinetic = deterministic_sum<double>(
+      p_.size(), [&](std::size_t i) { return 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm(); });
+  e.gravity = deterministic_sum<double>(
+      p_.size(), [&](std::size_t i) { return -p_.mass[i] * setup_.gravity.dot(p_.position[i]); });
+  e.internal = forces_->energy(p_);
+  return e;
+}
+
+}  // namespace pba

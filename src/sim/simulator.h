@@ -1,0 +1,68 @@
+// The simulator: a list of stages built from the setup (DESIGN.md rule 1), advanced with
+// symplectic Euler (v += dt a; x += dt v) at a step no larger than the CFL limit.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sim/implicit_damping.h"
+#include "sim/internal_forces.h"
+#include "sim/simulation_setup.h"
+
+namespace pba {
+
+struct EnergyReport {
+  double kinetic = 0, gravity = 0;
+  EnergyParts internal;
+  double total() const { return kinetic + gravity + internal.total(); }
+};
+
+class Simulator {
+ public:
+  explicit Simulator(SimulationSetup setup);
+
+  // Advances to simulated time t in equal substeps no larger than time_step().
+  void advance_to(double t);
+  void step(double dt);
+
+  double time() const { return time_; }
+  double time_step() const { return dt_; }  // the step used (after CFL limiting)
+  double cfl_time_step() const { return dt_cfl_; }
+  std::size_t substeps() const { return substeps_; }
+  const Phyxels& phyxels() const { return p_; }
+  Phyxels& mutable_phyxels() { return p_; }  // tests and test hooks (NaN injection)
+  const Neighborhoods& neighborhoods() const { return nb_; }
+  const RestStateReport& rest_report() const { return rest_report_; }
+  const std::vector<std::size_t>& body_begin() const { return body_begin_; }
+  const SimulationSetup& setup() const { return setup_; }
+
+  std::vector<Mat3> deformation_gradients() const { return forces_->deformation_gradients(p_); }
+  EnergyReport energy() const;
+  // Stage name -> seconds spent; only stages that exist appear.
+  const std::map<std::string, double>& stage_seconds() const { return stage_seconds_; }
+  std::vector<std::string> stage_names() const;
+  // Damping solver statistics (iterations summed over substeps).
+  std::size_t damping_iterations() const { return damping_iterations_; }
+
+ private:
+  void check_finite() const;
+  template <typename F>
+  void timed(const char* stage, F&& f);
+
+  SimulationSetup setup_;
+  Phyxels p_;
+  Neighborhoods nb_;
+  std::vector<std::size_t> body_begin_;
+  RestStateReport rest_report_;
+  std::unique_ptr<InternalForces> forces_;
+  std::optional<ImplicitDamping> damping_;
+  bool has_pins_ = false;
+  double time_ = 0, dt_ = 0, dt_cfl_ = 0;
+  std::size_t substeps_ = 0, damping_iterations_ = 0;
+  std::map<std::string, double> stage_seconds_;
+};
+
+}  // namespace pba

@@ -1,0 +1,115 @@
+// Patch test, forces against finite differences of the energy, momentum conservation and
+// rotation invariance of the MLS elasticity (PAPER.md).
+#include "sim/internal_forces.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "sim/simulator.h"
+#include "test_bodies.h"
+
+namespace pba {
+namespace {
+
+Simulator make_sim(double kv = 0, double hourglass = 0, double jitter = 0.2) {
+  BodySetup b = test::lattice_box(6, 5, 4, 0.1, jitter);
+  b.material.volume_stiffness = kv;
+  b.material.hourglass = hourglass;
+  return Simulator(test::single_body(b));
+}
+
+void deform(Phyxels& p, const std::function<Vec3(const Vec3&)>& map) {
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] = map(p.rest[i]);
+}
+
+TEST(MlsPatchTest, AffineFieldGivesExactGradient) {
+  Simulator sim = make_sim();
+  ASSERT_EQ(sim.rest_report().regularized, 0u);
+  Mat3 a;
+  a << 0.3, -0.1, 0.05, 0.2, -0.25, 0.1, -0.07, 0.15, 0.4;
+  const Vec3 b(0.1, -0.2, 0.3);
+  deform(sim.mutable_phyxels(), [&](const Vec3& x) { return Vec3(x + a * x + b); });
+  const std::vector<Mat3> f = sim.deformation_gradients();
+  const Mat3 expect = Mat3::Identity() + a;
+  double worst = 0;
+  for (const Mat3& fi : f) worst = std::max(worst, (fi - expect).norm() / expect.norm());
+  EXPECT_LE(worst, 1e-10);  // every phyxel, boundary ones included: MLS is linearly consistent
+}
+
+TEST(InternalForces, RigidMotionHasNoStrainAndNoForce) {
+  Simulator sim = make_sim(1e5, 0.5);
+  const Mat3 r = Eigen::AngleAxisd(1.1, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
+  deform(sim.mutable_phyxels(), [&](const Vec3& x) { return Vec3(r * x + Vec3(3, -1, 2)); });
+  Phyxels& p = sim.mutable_phyxels();
+  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  std::vector<Vec3> f(p.size());
+  forces.compute(p, f);
+  double fmax = 0;
+  for (const Vec3& v : f) fmax = std::max(fmax, v.norm());
+  EXPECT_LT(fmax, 1e-9);
+  EXPECT_LT(forces.energy(p).total(), 1e-12);
+}
+
+class ForceEnergyConsistency : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(ForceEnergyConsistency, ForcesAreMinusEnergyGradient) {
+  const auto [kv, hg] = GetParam();
+  Simulator sim = make_sim(kv, hg);
+  Phyxels& p = sim.mutable_phyxels();
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.02);  // 20% of the spacing: large deformation
+  const Mat3 r = Eigen::AngleAxisd(0.7, Vec3(0, 1, 1).normalized()).toRotationMatrix();
+  deform(p, [&](const Vec3& x) {
+    return Vec3(r * Vec3(x.x() * 1.3, x.y() * 0.8 + 0.3 * x.x() * x.x(), x.z()) +
+                Vec3(noise(rng), noise(rng), noise(rng)));
+  });
+  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  std::vector<Vec3> f(p.size());
+  forces.compute(p, f);
+  double fscale = 0;
+  for (const Vec3& v : f) fscale = std::max(fscale, v.norm());
+  const double eps = 1e-6;
+  double worst = 0;
+  for (std::size_t i = 0; i < p.size(); i += 7) {
+    for (int c = 0; c < 3; ++c) {
+      const double x0 = p.position[i][c];
+      p.position[i][c] = x0 + eps;
+      const double up = forces.energy(p).total();
+      p.position[i][c] = x0 - eps;
+      const double down = forces.energy(p).total();
+      p.position[i][c] = x0;
+      const double fd = -(up - down) / (2 * eps);
+      worst = std::max(worst, std::abs(fd - f[i][c]) / fscale);
+    }
+  }
+  EXPECT_LE(worst, 1e-6) << "k_v " << kv << ", hourglass " << hg;
+}
+
+INSTANTIATE_TEST_SUITE_P(Terms, ForceEnergyConsistency,
+                         ::testing::Values(std::make_tuple(0.0, 0.0), std::make_tuple(2e5, 0.0),
+                                           std::make_tuple(0.0, 0.3), std::make_tuple(2e5, 0.3)));
+
+TEST(InternalForces, ConserveLinearAndAngularMomentum) {
+  Simulator sim = make_sim(2e5, 0.3);
+  Phyxels& p = sim.mutable_phyxels();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 0.03);
+  deform(p, [&](const Vec3& x) { return Vec3(x + Vec3(noise(rng), noise(rng), noise(rng))); });
+  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  std::vector<Vec3> f(p.size());
+  forces.compute(p, f);
+  Vec3 sum = Vec3::Zero(), torque = Vec3::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sum += f[i];
+    torque += p.position[i].cross(f[i]);
+    scale += f[i].norm();
+  }
+  EXPECT_LT(sum.norm(), 1e-12 * scale);
+  EXPECT_LT(torque.norm(), 1e-11 * scale);
+}
+
+}  // namespace
+}  // namespace pba
