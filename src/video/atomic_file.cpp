@@ -29,6 +29,8 @@ void check_output_directory(const std::string& path) {
   if (ec || !fs::is_directory(st))
     throw InputError("cannot write '" + path + "': directory '" + dir.string() +
                      "' does not exist or is not a directory");
+  if (fs::is_directory(p, ec))
+    throw InputError("cannot write '" + path + "': a directory of that name exists");
 }
 
 void commit_temporary(const std::string& from, const std::string& to) {

@@ -9,7 +9,8 @@ namespace pba {
 // "<dir>/.<name>.partial-<pid>" for "<dir>/<name>".
 std::string temporary_path_for(const std::string& path);
 
-// Throws InputError naming `path` if its directory does not exist or is not a directory.
+// Throws InputError naming `path` if its directory does not exist or is not a directory, or if
+// `path` itself is a directory.
 void check_output_directory(const std::string& path);
 
 // rename(from, to), atomic on POSIX; InternalError naming both on failure.

@@ -90,7 +90,7 @@ struct VideoEncoder::Impl {
   bool finished = false;
   int frames = 0;
 
-  // Declared in release order reversed: the codec goes before the muxer, the muxer before the file.
+  // release() frees these codec first, muxer (and with it the file) last.
   ff::OutputFormatPtr muxer;
   AVStream* stream = nullptr;  // owned by muxer
   ff::CodecContextPtr codec;
@@ -268,6 +268,7 @@ VideoEncoder::VideoEncoder(VideoEncoder&&) noexcept = default;
 VideoEncoder& VideoEncoder::operator=(VideoEncoder&&) noexcept = default;
 
 void VideoEncoder::write(const Image& img) {
+  if (!impl_) throw InternalError("VideoEncoder::write on a moved-from encoder");
   Impl& m = *impl_;
   if (m.finished || !m.codec) throw InternalError("VideoEncoder::write after finish()");
   if (img.width != m.settings.width || img.height != m.settings.height ||
@@ -284,6 +285,7 @@ void VideoEncoder::write(const Image& img) {
 }
 
 void VideoEncoder::finish() {
+  if (!impl_) throw InternalError("VideoEncoder::finish on a moved-from encoder");
   Impl& m = *impl_;
   if (m.finished || !m.codec) throw InternalError("VideoEncoder::finish called twice");
   m.send(nullptr);

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "util/error.h"
@@ -166,6 +168,8 @@ TEST_F(VideoEncoderTest, Ffv1IsBitExact) {
   encode(s, 10, false);
   const VideoInfo info = probe_video(s.path);
   EXPECT_EQ(info.codec, "ffv1");
+  EXPECT_EQ(info.pixel_format, "bgr0");
+  EXPECT_EQ(info.color_space, "gbr");
   EXPECT_EQ(info.frames, 10);
   EXPECT_EQ(info.width, 65);
   EXPECT_EQ(info.height, 47);
@@ -234,6 +238,10 @@ TEST_F(VideoEncoderTest, UnwritableDirectoryIsInputError) {
 
   s.path = dir_.file("missing/clip.mp4");
   EXPECT_THROW(VideoEncoder{s}, InputError);
+
+  fs::create_directory(dir_.file("taken.mp4"));
+  s.path = dir_.file("taken.mp4");  // renaming onto a directory would fail at finish()
+  EXPECT_THROW(VideoEncoder{s}, InputError);
 }
 
 TEST_F(VideoEncoderTest, DestroyedWithoutFinishLeavesNothing) {
@@ -264,6 +272,28 @@ TEST_F(VideoEncoderTest, FinishRenamesTemporary) {
   EXPECT_EQ(probe_video(s.path).frames, 3);
   EXPECT_THROW(enc.write(test::smooth_frame(64, 48, 0)), InternalError);
   EXPECT_THROW(enc.finish(), InternalError);
+}
+
+TEST_F(VideoEncoderTest, MovedEncoderKeepsItsFile) {
+  const VideoSettings s = settings("moved.mp4");
+  VideoEncoder a(s);
+  a.write(test::smooth_frame(64, 48, 0));
+  VideoEncoder b(std::move(a));
+  b.write(test::smooth_frame(64, 48, 1));
+  b.finish();
+  EXPECT_EQ(probe_video(s.path).frames, 2);
+}
+
+TEST_F(VideoEncoderTest, ExistingFileIsReplacedOnlyOnFinish) {
+  const VideoSettings s = settings("replace.mp4");
+  encode(s, 3);
+  {
+    VideoEncoder enc(s);
+    enc.write(test::smooth_frame(64, 48, 0));
+  }  // abandoned: the old video must survive
+  EXPECT_EQ(probe_video(s.path).frames, 3);
+  encode(s, 4);
+  EXPECT_EQ(probe_video(s.path).frames, 4);
 }
 
 TEST_F(VideoEncoderTest, WrongFrameSizeIsInputError) {
