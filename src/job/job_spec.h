@@ -103,8 +103,8 @@ struct RenderSpec {
 };
 
 struct OutputSpec {
-  std::string video;           // path (resolved relative to the job file); empty = no video
-  std::string frames;          // PNG frame directory; empty = none
+  std::string video;           // path as written (relative to the working dir); empty = none
+  std::string frames;          // PNG frame directory, as written; empty = none
   std::string codec = "h264";  // h264 (libx264, MP4) | ffv1 (lossless, MKV)
   int crf = 18;                // [0, 51]
   std::string preset = "medium";

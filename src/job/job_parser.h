@@ -1,0 +1,19 @@
+// Reads a job file (TOML) into a validated JobSpec. Format: docs/job-format.md.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "job/job_spec.h"
+
+namespace pba {
+
+// Reads and parses the job file at `path`. Throws InputError (with file:line:column and key
+// path) for an unreadable file, a TOML syntax error or any value the format does not allow.
+JobSpec load_job(const std::string& path);
+
+// Parses job text; `path` names the file in messages and anchors relative mesh paths (which
+// are resolved against its directory and stored absolute). Output paths stay as written.
+JobSpec parse_job(std::string_view toml_text, const std::string& path);
+
+}  // namespace pba
