@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -133,8 +135,8 @@ ObjectSpec read_object(TableReader& r, std::size_t index, const fs::path& job_di
   o.name = r.string("name", "object" + std::to_string(index));
   o.shape = r.choice("shape", o.shape, kShapes);
   if (o.shape == ShapeKind::Mesh) {
-    if (r.has("size"))
-      r.fail("size", "expected no size for shape \"mesh\" (use scale), got a size");
+    if (const toml::node* size = r.peek("size"))
+      r.fail("size", "expected no size for shape \"mesh\" (use scale), got " + describe(*size));
     o.size.clear();
     o.mesh = read_mesh_path(r, job_dir);
     o.scale = r.number("scale", o.scale, greater(0));
@@ -365,8 +367,11 @@ JobSpec load_job(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw InputError(FileLoc{path}, "cannot read job file: it is a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path}, "cannot read job file: no such file or not readable");
+  if (!in)
+    throw InputError(FileLoc{path}, std::string("cannot read job file: ") +
+                                        (errno ? std::strerror(errno) : "cannot open"));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(FileLoc{path}, "cannot read job file: read error");

@@ -179,10 +179,6 @@ void TableReader::fail(std::string_view key, const std::string& what) const {
   throw InputError(loc_of_key(key), path_of(key) + ": " + what);
 }
 
-void TableReader::fail_table(const std::string& what) const {
-  throw InputError(table_loc(), (path_.empty() ? std::string("(root)") : path_) + ": " + what);
-}
-
 double TableReader::number(std::string_view key, double fallback, const Range& range) {
   const toml::node* node = peek(key);
   return node ? node_number(*node, file_, path_of(key), range) : fallback;

@@ -90,8 +90,8 @@ class TableReader {
   // An array of tables ([[key]]); empty when absent.
   std::vector<const toml::table*> tables(std::string_view key);
 
+  // Throws at the key's value (or this table when the key is absent).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
-  [[noreturn]] void fail_table(const std::string& what) const;
 
   // Reports the first (in file order) key that no call asked for. `context` is added to the
   // message, e.g. "for a plane collider".
