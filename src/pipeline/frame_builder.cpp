@@ -1,0 +1,71 @@
+#include "pipeline/frame_builder.h"
+
+#include <algorithm>
+
+#include "sim/continuum.h"
+
+namespace pba {
+
+namespace {
+glm::vec3 g(const Vec3& v) {
+  return glm::vec3(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+}
+glm::vec3 g(const Color& c) { return glm::vec3(c.x(), c.y(), c.z()); }
+}  // namespace
+
+Color diverging_color(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  const Color blue(0.10f, 0.25f, 0.85f), white(0.92f, 0.92f, 0.92f), red(0.85f, 0.12f, 0.10f);
+  return t < 0.5 ? Color(blue + (white - blue) * static_cast<float>(2 * t))
+                 : Color(white + (red - white) * static_cast<float>(2 * t - 1));
+}
+
+FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels, const RenderSpec& render,
+                           const std::vector<Vec3d>& object_colors)
+    : surfels_(surfels), render_(render) {
+  for (const Vec3d& c : object_colors)
+    object_colors_.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]),
+                                static_cast<float>(c[2]));
+  if (render_.view == RenderView::Surfels)
+    deformer_ = std::make_unique<SurfelDeformer>(sim.phyxels(), sim.body_begin(), surfels_);
+}
+
+SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gradients) {
+  SplatFrame frame;
+  const Phyxels& p = sim.phyxels();
+  if (deformer_) {
+    deformer_->deform(p, gradients, surfels_, deformed_);
+    const std::size_t n = surfels_.size();
+    frame.centers.resize(n);
+    frame.axis_u.resize(n);
+    frame.axis_v.resize(n);
+    frame.colors.resize(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      frame.centers[s] = g(deformed_.center[s]);
+      frame.axis_u[s] = g(deformed_.axis_u[s]);
+      frame.axis_v[s] = g(deformed_.axis_v[s]);
+      frame.colors[s] = g(surfels_.color[s]);
+    }
+    return frame;
+  }
+  // Phyxel view: spheres of half the local spacing, coloured by the chosen scalar.
+  const std::size_t n = p.size();
+  frame.sphere_centers.resize(n);
+  frame.sphere_radii.resize(n);
+  frame.sphere_colors.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    frame.sphere_centers[i] = g(p.position[i]);
+    frame.sphere_radii[i] = static_cast<float>(0.4 * p.mean_spacing[i]);
+    Color c = object_colors_[p.body[i]];
+    if (render_.phyxel_color == "strain")
+      c = diverging_color(0.5 + 5.0 * green_strain(gradients[i]).norm());
+    else if (render_.phyxel_color == "detJ")
+      c = diverging_color(0.5 + 2.5 * (gradients[i].determinant() - 1.0));
+    else if (render_.phyxel_color == "speed")
+      c = diverging_color(0.5 + 0.25 * p.velocity[i].norm());
+    frame.sphere_colors[i] = g(c);
+  }
+  return frame;
+}
+
+}  // namespace pba

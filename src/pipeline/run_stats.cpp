@@ -1,0 +1,48 @@
+#include "pipeline/run_stats.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace pba {
+
+double RunStats::overlap_ratio() const {
+  double sum = 0;
+  for (const auto& [name, s] : pipeline) sum += s;
+  return sum > 0 ? wall_seconds / sum : 0.0;
+}
+
+std::string RunStats::to_json() const {
+  std::ostringstream o;
+  o.precision(9);
+  auto object = [&](const std::map<std::string, double>& m) {
+    o << "{";
+    bool first = true;
+    for (const auto& [k, v] : m) {
+      o << (first ? "" : ", ") << '"' << k << "\": " << v;
+      first = false;
+    }
+    o << "}";
+  };
+  o << "{\n  \"phyxels\": " << phyxels << ",\n  \"surfels\": " << surfels
+    << ",\n  \"neighbors_mean\": " << neighbors_mean << ",\n  \"frames\": " << frames
+    << ",\n  \"time_step\": " << time_step << ",\n  \"substeps\": " << substeps
+    << ",\n  \"phyxel_steps\": " << phyxel_steps() << ",\n  \"wall_seconds\": " << wall_seconds
+    << ",\n  \"phyxel_steps_per_second\": "
+    << (wall_seconds > 0 ? phyxel_steps() / wall_seconds : 0.0) << ",\n  \"stages\": ";
+  object(stages);
+  o << ",\n  \"pipeline\": ";
+  object(pipeline);
+  o << ",\n  \"overlap_ratio\": " << overlap_ratio() << "\n}\n";
+  return o.str();
+}
+
+void write_stats(const std::string& path, const RunStats& stats) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot write stats file");
+  out << stats.to_json();
+  if (!out) throw InternalError(path + ": write failed");
+}
+
+}  // namespace pba

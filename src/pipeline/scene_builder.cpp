@@ -1,0 +1,191 @@
+#include "pipeline/scene_builder.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "geometry/mesh_loader.h"
+#include "geometry/solid.h"
+#include "geometry/volume_sampler.h"
+#include "util/error.h"
+
+namespace pba {
+
+namespace {
+
+// Phyxel lattice jitter (fraction of the spacing): breaks exact lattice symmetry without
+// spoiling the sampling's uniformity.
+constexpr double kPhyxelJitter = 0.1;
+
+Vec3 vec(const Vec3d& a) { return Vec3(a[0], a[1], a[2]); }
+glm::vec3 gvec(const Vec3d& a) {
+  return glm::vec3(static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]));
+}
+
+std::unique_ptr<Solid> make_solid(const ObjectSpec& o) {
+  const auto& s = o.size;
+  switch (o.shape) {
+    case ShapeKind::Box: return make_box(Vec3(s[0], s[1], s[2]));
+    case ShapeKind::Sphere: return make_sphere(s[0]);
+    case ShapeKind::Cylinder: return make_cylinder(s[0], s[1]);
+    case ShapeKind::Torus: return make_torus(s[0], s[1]);
+    case ShapeKind::Capsule: return make_capsule(s[0], s[1]);
+    case ShapeKind::Mesh: return make_mesh_solid(load_mesh(o.mesh), o.scale, o.mesh);
+  }
+  throw InternalError("unknown shape");
+}
+
+// Rotation by the job's angles: about x, then y, then z (degrees).
+Mat3 rotation(const Vec3d& deg) {
+  const double k = std::numbers::pi / 180.0;
+  return (Eigen::AngleAxisd(deg[2] * k, Vec3::UnitZ()) *
+          Eigen::AngleAxisd(deg[1] * k, Vec3::UnitY()) *
+          Eigen::AngleAxisd(deg[0] * k, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+std::uint64_t object_seed(std::uint64_t job_seed, std::size_t index, std::uint64_t salt) {
+  std::uint64_t x = job_seed * 0x9E3779B97F4A7C15ull + index * 0xBF58476D1CE4E5B9ull + salt;
+  x ^= x >> 31;
+  return x * 0x94D049BB133111EBull;
+}
+
+MaterialParams material(const MaterialSpec& m) {
+  MaterialParams p;
+  p.density = m.density;
+  p.young = m.young;
+  p.poisson = m.poisson;
+  p.volume_stiffness = m.volume_stiffness;
+  p.damping = m.damping;
+  p.hourglass = m.hourglass;
+  return p;
+}
+
+Collider collider(const ColliderSpec& c) {
+  Collider out;
+  out.shape = c.type == ColliderKind::Plane  ? Collider::Shape::Plane
+              : c.type == ColliderKind::Box  ? Collider::Shape::Box
+                                             : Collider::Shape::Sphere;
+  out.point = vec(c.point);
+  out.normal = vec(c.normal).normalized();
+  out.min = vec(c.min);
+  out.max = vec(c.max);
+  out.center = vec(c.center);
+  out.radius = c.radius;
+  out.friction = c.friction;
+  out.restitution = c.restitution;
+  return out;
+}
+
+void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
+  const ObjectSpec& o = job.objects[index];
+  const std::unique_ptr<Solid> solid = make_solid(o);
+  const Mat3 r = rotation(o.rotation);
+  const Vec3 t = vec(o.position), v0 = vec(o.velocity), w0 = vec(o.angular_velocity);
+
+  BodySetup body;
+  body.name = o.name;
+  body.material = material(o.material);
+  body.neighbors = o.neighbors;
+  body.solid_volume = solid->volume();
+  const std::vector<Vec3> local =
+      sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter, object_seed(job.simulation.seed, index, 1));
+  if (local.size() < 5) {
+    std::ostringstream m;
+    m << "object '" << o.name << "': only " << local.size() << " phyxels at phyxel_spacing "
+      << o.phyxel_spacing << " m; the object needs a smaller spacing";
+    throw InputError(o.loc, m.str());
+  }
+  ObjectSummary summary{o.name, local.size(), 0, 0, body.solid_volume,
+                        o.material.density * body.solid_volume};
+  for (const Vec3& x : local) {
+    const Vec3 rel = r * x;
+    body.rest.push_back(rel + t);
+    body.velocity.push_back(v0 + w0.cross(rel));
+  }
+  body.pinned.assign(body.rest.size(), 0);
+  for (std::size_t k = 0; k < o.pins.size(); ++k) {
+    const Vec3 lo = vec(o.pins[k].min), hi = vec(o.pins[k].max);
+    std::size_t held = 0;
+    for (std::size_t i = 0; i < body.rest.size(); ++i) {
+      const Vec3& x = body.rest[i];
+      if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all()) {
+        body.pinned[i] = 1;
+        body.velocity[i].setZero();
+        ++held;
+      }
+    }
+    if (held == 0)
+      throw InputError(o.loc, "object '" + o.name + "': pin[" + std::to_string(k) +
+                                  "] box holds no phyxels of the object");
+    summary.pinned += held;
+  }
+
+  const double spacing = o.surfel_spacing > 0 ? o.surfel_spacing : o.phyxel_spacing / 3.0;
+  const std::vector<SurfacePoint> samples =
+      solid->sample_surface(spacing, object_seed(job.simulation.seed, index, 2));
+  std::vector<Vec3> centers;
+  for (const SurfacePoint& s : samples) centers.push_back(r * s.position + t);
+  const std::vector<double> radii = coverage_radii(centers);
+  const Color base(o.color[0], o.color[1], o.color[2]);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    Vec3 u, v;
+    tangent_axes(r * samples[k].normal, radii[k], &u, &v);
+    scene.surfels.center.push_back(centers[k]);
+    scene.surfels.axis_u.push_back(u);
+    scene.surfels.axis_v.push_back(v);
+    scene.surfels.color.push_back(samples[k].has_color ? samples[k].color : base);
+    scene.surfels.body.push_back(static_cast<std::uint16_t>(index));
+  }
+  summary.surfels = samples.size();
+  scene.objects.push_back(summary);
+  scene.sim.bodies.push_back(std::move(body));
+}
+
+void set_render(const JobSpec& job, Scene& scene) {
+  RenderSettings& rs = scene.render;
+  rs.width = job.render.width;
+  rs.height = job.render.height;
+  rs.background = gvec(job.render.background);
+  rs.shadows = job.render.shadows;
+  rs.ground = job.render.ground;
+  // The ground is drawn at the first upward-facing plane collider, else under the lowest phyxel.
+  bool found = false;
+  for (const ColliderSpec& c : job.colliders) {
+    if (c.type == ColliderKind::Plane && vec(c.normal).normalized().y() > 0.7) {
+      rs.ground_point = gvec(c.point);
+      rs.ground_normal = glm::normalize(gvec(c.normal));
+      found = true;
+      break;
+    }
+  }
+  if (!found) {
+    double lowest = INFINITY;
+    for (const BodySetup& b : scene.sim.bodies)
+      for (const Vec3& x : b.rest) lowest = std::min(lowest, x.y());
+    rs.ground_point = glm::vec3(0, static_cast<float>(lowest), 0);
+    rs.ground_normal = glm::vec3(0, 1, 0);
+  }
+  for (const LightSpec& l : job.lights)
+    rs.lights.push_back({gvec(l.direction), gvec(l.color), static_cast<float>(l.intensity)});
+  scene.camera.position = gvec(job.camera.position);
+  scene.camera.target = gvec(job.camera.target);
+  scene.camera.up = gvec(job.camera.up);
+  scene.camera.fov_y_degrees = static_cast<float>(job.camera.fov);
+}
+
+}  // namespace
+
+Scene build_scene(const JobSpec& job) {
+  Scene scene;
+  scene.sim.gravity = vec(job.simulation.gravity);
+  scene.sim.time_step = job.simulation.time_step;
+  scene.sim.cfl = job.simulation.cfl;
+  for (std::size_t i = 0; i < job.objects.size(); ++i) add_object(job, i, scene);
+  for (const ColliderSpec& c : job.colliders) scene.sim.colliders.push_back(collider(c));
+  set_render(job, scene);
+  return scene;
+}
+
+}  // namespace pba

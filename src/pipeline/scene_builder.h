@@ -1,0 +1,34 @@
+// Turns a validated job into what the stages need: the simulator setup (sampled phyxels,
+// materials, pins, colliders), the surfels, and the renderer's settings and camera.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "job/job_spec.h"
+#include "render/camera.h"
+#include "render/render_settings.h"
+#include "sim/simulation_setup.h"
+#include "surface/surfels.h"
+
+namespace pba {
+
+struct ObjectSummary {
+  std::string name;
+  std::size_t phyxels = 0, surfels = 0, pinned = 0;
+  double volume = 0, mass = 0;  // m^3 of the solid, kg = density * volume
+};
+
+struct Scene {
+  SimulationSetup sim;
+  Surfels surfels;
+  std::vector<ObjectSummary> objects;
+  RenderSettings render;
+  Camera camera;
+};
+
+// Samples every object (phyxels inside the solid, surfels on its surface). Bad meshes and
+// objects too small for their spacing are InputErrors naming the object.
+Scene build_scene(const JobSpec& job);
+
+}  // namespace pba

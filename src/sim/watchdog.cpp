@@ -1,0 +1,61 @@
+#include "sim/watchdog.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace pba {
+
+Watchdog::Watchdog(const Simulator& sim, WatchdogSettings s) : s_(s) {
+  const Phyxels& p = sim.phyxels();
+  const EnergyReport e = sim.energy();
+  e0_ = e.total();
+  // Scale: the energies a passive scene can trade between them (motion, strain, falling
+  // across its own extent and down to the colliders), so a small scene is not judged by noise.
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  double mass = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+    mass += p.mass[i];
+  }
+  const double extent = p.size() ? (hi - lo).norm() + std::abs(lo.y()) : 0.0;
+  scale_ = e.kinetic + e.internal.total() + mass * sim.setup().gravity.norm() * extent + 1e-9;
+  inverted_since_.assign(p.size(), -1.0);
+}
+
+void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& gradients) {
+  const double t = sim.time();
+  const EnergyReport e = sim.energy();
+  if (!std::isfinite(e.total()) || e.total() - e0_ > s_.energy_growth * scale_) {
+    std::ostringstream m;
+    m << "simulation became unstable at frame " << frame << " (t = " << t
+      << " s): total energy grew from " << e0_ << " J to " << e.total()
+      << " J with no source (kinetic " << e.kinetic << ", elastic " << e.internal.total()
+      << "); try a smaller cfl or time_step";
+    throw SimulationError(m.str());
+  }
+  inverted_now_ = 0;
+  for (std::size_t i = 0; i < gradients.size(); ++i) {
+    const double det = gradients[i].determinant();
+    if (det > 0) {
+      inverted_since_[i] = -1;
+      continue;
+    }
+    ++inverted_now_;
+    if (inverted_since_[i] < 0) inverted_since_[i] = t;
+    if (t - inverted_since_[i] >= s_.inversion_seconds) {
+      const Phyxels& p = sim.phyxels();
+      std::ostringstream m;
+      m << "simulation failed at frame " << frame << " (t = " << t << " s): phyxel " << i
+        << " of object '" << sim.setup().bodies[p.body[i]].name
+        << "' has stayed inverted (det F = " << det << ") for " << t - inverted_since_[i]
+        << " s; enable volume_stiffness to push inverted phyxels back";
+      throw SimulationError(m.str());
+    }
+  }
+  last_time_ = t;
+}
+
+}  // namespace pba

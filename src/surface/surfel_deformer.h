@@ -1,0 +1,34 @@
+// Displacement approach (PAPER.md "Surfels"): each surfel follows the first-order MLS field of
+// its nearby phyxels, u_s = sum_j w_sj (u_j + grad u_j (m_s - x_j)) / sum_j w_sj, with weights
+// fixed in the rest state; its tangent axes are mapped by the interpolated deformation
+// gradient, so circular splats become ellipses. Runs once per output frame, never per substep.
+#pragma once
+
+#include <vector>
+
+#include "surface/surfels.h"
+
+namespace pba {
+
+struct DeformedSurfels {
+  std::vector<Vec3> center, axis_u, axis_v;
+};
+
+class SurfelDeformer {
+ public:
+  // `body_begin` delimits each body's phyxels (as in Simulator::body_begin()).
+  SurfelDeformer(const Phyxels& p, const std::vector<std::size_t>& body_begin,
+                 const Surfels& surfels, int neighbors = 12);
+
+  // `gradients` are the phyxels' deformation gradients F_j for the current positions.
+  void deform(const Phyxels& p, const std::vector<Mat3>& gradients, const Surfels& surfels,
+              DeformedSurfels& out) const;
+
+  double mean_phyxels_per_surfel() const;
+
+ private:
+  std::vector<std::uint32_t> offset_, phyxel_;
+  std::vector<double> weight_;  // normalised: sum over a surfel's phyxels is 1
+};
+
+}  // namespace pba

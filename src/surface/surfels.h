@@ -1,0 +1,32 @@
+// Surfels: dense surface samples that carry the look of an object (PAPER.md "Surfels").
+// Rest-state data only; the deformed copy is made per output frame by SurfelDeformer.
+#pragma once
+
+#include <vector>
+
+#include "sim/phyxels.h"
+
+namespace pba {
+
+using Color = Eigen::Vector3f;
+
+struct Surfels {
+  std::vector<Vec3> center;  // m_s, world space
+  std::vector<Vec3> axis_u;  // tangent axes scaled by the splat radii
+  std::vector<Vec3> axis_v;  // (cross(u, v) points out of the surface)
+  std::vector<Color> color;  // linear RGB
+  std::vector<std::uint16_t> body;
+
+  std::size_t size() const { return center.size(); }
+};
+
+// Tangent axes for a surfel with outward normal n and radius r: an orthonormal pair with
+// cross(u, v) = n, scaled by r.
+void tangent_axes(const Vec3& n, double r, Vec3* u, Vec3* v);
+
+// Splat radius per surfel for hole-free coverage: `factor` times the distance to the
+// `rank`-th nearest surfel of the same set.
+std::vector<double> coverage_radii(const std::vector<Vec3>& centers, int rank = 4,
+                                   double factor = 1.15);
+
+}  // namespace pba
