@@ -1,0 +1,101 @@
+// A solid bounded by a closed triangle mesh: inside test by the generalized winding number
+// (winding_number.h), volume = signed volume, surface samples by area-weighted candidates and
+// Poisson-disk elimination with face normals and interpolated vertex colours.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "geometry/mesh_check.h"
+#include "geometry/poisson_disk.h"
+#include "geometry/solid.h"
+#include "geometry/winding_number.h"
+#include "util/error.h"
+
+namespace pba {
+namespace {
+
+class MeshSolid final : public Solid {
+ public:
+  explicit MeshSolid(TriangleMesh mesh)
+      : mesh_(std::move(mesh)), winding_(mesh_), volume_(signed_volume(mesh_)) {
+    bounds_ = {Eigen::Vector3d::Constant(INFINITY), Eigen::Vector3d::Constant(-INFINITY)};
+    for (const Eigen::Vector3d& v : mesh_.vertices) {
+      bounds_.min = bounds_.min.cwiseMin(v);
+      bounds_.max = bounds_.max.cwiseMax(v);
+    }
+    double area = 0.0;
+    cumulative_area_.reserve(mesh_.triangles.size());
+    for (const Eigen::Vector3i& t : mesh_.triangles) {
+      const Eigen::Vector3d n = (mesh_.vertices[t[1]] - mesh_.vertices[t[0]])
+                                    .cross(mesh_.vertices[t[2]] - mesh_.vertices[t[0]]);
+      area += 0.5 * n.norm();
+      cumulative_area_.push_back(area);
+      normals_.push_back(n.normalized());
+    }
+  }
+
+  bool contains(const Eigen::Vector3d& p) const override {
+    if ((p.array() < bounds_.min.array()).any() || (p.array() > bounds_.max.array()).any())
+      return false;
+    return winding_(p) > 0.5;
+  }
+  Aabb bounds() const override { return bounds_; }
+  double volume() const override { return volume_; }
+
+  std::vector<SurfacePoint> sample_surface(double spacing, std::uint64_t seed) const override {
+    const double area = cumulative_area_.back();
+    const bool has_color = mesh_.colors.size() == mesh_.vertices.size();
+    return poisson_disk_sample(area, spacing, seed, [&](Random& rng) {
+      const double u = rng.uniform() * area;
+      const std::size_t f = std::min<std::size_t>(
+          std::upper_bound(cumulative_area_.begin(), cumulative_area_.end(), u) -
+              cumulative_area_.begin(),
+          cumulative_area_.size() - 1);
+      // Area-uniform barycentric coordinates.
+      const double s = std::sqrt(rng.uniform()), r = rng.uniform();
+      const double w0 = 1.0 - s, w1 = s * (1.0 - r), w2 = s * r;
+      const Eigen::Vector3i& t = mesh_.triangles[f];
+      SurfacePoint p;
+      p.position =
+          w0 * mesh_.vertices[t[0]] + w1 * mesh_.vertices[t[1]] + w2 * mesh_.vertices[t[2]];
+      p.normal = normals_[f];
+      if (has_color) {
+        p.color = static_cast<float>(w0) * mesh_.colors[t[0]] +
+                  static_cast<float>(w1) * mesh_.colors[t[1]] +
+                  static_cast<float>(w2) * mesh_.colors[t[2]];
+        p.has_color = true;
+      }
+      return p;
+    });
+  }
+
+ private:
+  TriangleMesh mesh_;
+  WindingNumber winding_;
+  double volume_;
+  Aabb bounds_;
+  std::vector<double> cumulative_area_;
+  std::vector<Eigen::Vector3d> normals_;
+};
+
+}  // namespace
+
+std::unique_ptr<Solid> make_mesh_solid(TriangleMesh mesh, double scale, const std::string& name) {
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    throw InputError(name + ": mesh scale must be positive and finite, got " +
+                     std::to_string(scale));
+  if (mesh.triangles.empty()) throw InputError(name + ": mesh has no triangles");
+  orient_outward(mesh);
+  validate_solid_mesh(mesh, name);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  for (Eigen::Vector3d& v : mesh.vertices) v = scale * (v - centre);
+  return std::make_unique<MeshSolid>(std::move(mesh));
+}
+
+}  // namespace pba

@@ -1,0 +1,288 @@
+#include "geometry/ply_reader.h"
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace pba {
+namespace {
+
+enum class Type { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, kFloat64 };
+
+int type_size(Type t) {
+  static constexpr int kSizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
+  return kSizes[static_cast<int>(t)];
+}
+bool is_integer(Type t) {
+  return t != Type::kFloat32 && t != Type::kFloat64;
+}
+
+bool parse_type(const std::string& name, Type* type) {
+  static const std::pair<const char*, Type> kNames[] = {
+      {"char", Type::kInt8},      {"int8", Type::kInt8},       {"uchar", Type::kUint8},
+      {"uint8", Type::kUint8},    {"short", Type::kInt16},     {"int16", Type::kInt16},
+      {"ushort", Type::kUint16},  {"uint16", Type::kUint16},   {"int", Type::kInt32},
+      {"int32", Type::kInt32},    {"uint", Type::kUint32},     {"uint32", Type::kUint32},
+      {"float", Type::kFloat32},  {"float32", Type::kFloat32}, {"double", Type::kFloat64},
+      {"float64", Type::kFloat64}};
+  for (const auto& [n, t] : kNames)
+    if (name == n) {
+      *type = t;
+      return true;
+    }
+  return false;
+}
+
+struct Property {
+  std::string name;
+  Type type = Type::kFloat32;
+  bool is_list = false;
+  Type count_type = Type::kUint8;
+};
+
+struct Element {
+  std::string name;
+  long count = 0;
+  std::vector<Property> properties;
+};
+
+// Reads values from the body: ASCII tokens or little-endian binary words.
+class BodyReader {
+ public:
+  BodyReader(const std::string& path, const std::string& data, std::size_t pos, bool ascii,
+             int line)
+      : path_(path), data_(data), pos_(pos), ascii_(ascii), line_(line) {}
+
+  double read(Type type, const char* what) {
+    return ascii_ ? read_ascii(what) : read_binary(type, what);
+  }
+
+ private:
+  double read_ascii(const char* what) {
+    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) {
+      if (data_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+    if (pos_ >= data_.size())
+      throw InputError(FileLoc{path_, line_, 1},
+                       std::string("unexpected end of file reading ") + what);
+    const std::size_t start = pos_;
+    while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+    const std::string token = data_.substr(start, pos_ - start);
+    char* end = nullptr;
+    const double value = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0')
+      throw InputError(FileLoc{path_, line_, 1},
+                       "'" + token + "' is not a number (reading " + what + ")");
+    return value;
+  }
+
+  template <typename T>
+  T load() {
+    T value;
+    std::memcpy(&value, data_.data() + pos_, sizeof(T));
+    if constexpr (std::endian::native == std::endian::big && sizeof(T) > 1) {
+      unsigned char bytes[sizeof(T)];
+      std::memcpy(bytes, &value, sizeof(T));
+      for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(bytes[i], bytes[sizeof(T) - 1 - i]);
+      std::memcpy(&value, bytes, sizeof(T));
+    }
+    pos_ += sizeof(T);
+    return value;
+  }
+
+  double read_binary(Type type, const char* what) {
+    if (pos_ + type_size(type) > data_.size())
+      throw InputError(path_ + ": unexpected end of file reading " + what);
+    switch (type) {
+      case Type::kInt8:
+        return load<std::int8_t>();
+      case Type::kUint8:
+        return load<std::uint8_t>();
+      case Type::kInt16:
+        return load<std::int16_t>();
+      case Type::kUint16:
+        return load<std::uint16_t>();
+      case Type::kInt32:
+        return load<std::int32_t>();
+      case Type::kUint32:
+        return load<std::uint32_t>();
+      case Type::kFloat32:
+        return load<float>();
+      case Type::kFloat64:
+        return load<double>();
+    }
+    return 0.0;
+  }
+
+  const std::string& path_;
+  const std::string& data_;
+  std::size_t pos_;
+  bool ascii_;
+  int line_;
+};
+
+}  // namespace
+
+TriangleMesh read_ply(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open mesh file for reading");
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  // === Header
+  std::size_t pos = 0;
+  int line = 0;
+  auto next_line = [&](std::string* out) {
+    if (pos >= data.size()) return false;
+    std::size_t end = data.find('\n', pos);
+    if (end == std::string::npos) end = data.size();
+    *out = data.substr(pos, end - pos);
+    if (!out->empty() && out->back() == '\r') out->pop_back();
+    pos = std::min(end + 1, data.size());
+    ++line;
+    return true;
+  };
+  std::string text;
+  if (!next_line(&text) || text != "ply")
+    throw InputError(FileLoc{path, 1, 1}, "not a PLY file (first line is not 'ply')");
+  bool ascii = false, have_format = false, ended = false;
+  std::vector<Element> elements;
+  while (next_line(&text)) {
+    std::istringstream words(text);
+    std::string keyword;
+    if (!(words >> keyword) || keyword == "comment" || keyword == "obj_info") continue;
+    const FileLoc loc{path, line, 1};
+    if (keyword == "end_header") {
+      ended = true;
+      break;
+    } else if (keyword == "format") {
+      std::string format;
+      words >> format;
+      if (format == "ascii") {
+        ascii = true;
+      } else if (format == "binary_little_endian") {
+        ascii = false;
+      } else {
+        throw InputError(loc, "unsupported PLY format '" + format +
+                                  "' (expected ascii or binary_little_endian)");
+      }
+      have_format = true;
+    } else if (keyword == "element") {
+      Element e;
+      if (!(words >> e.name >> e.count) || e.count < 0)
+        throw InputError(loc, "malformed element line '" + text + "'");
+      elements.push_back(e);
+    } else if (keyword == "property") {
+      if (elements.empty()) throw InputError(loc, "property before any element");
+      Property p;
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type >> p.name;
+        p.is_list = true;
+        if (!parse_type(count_type, &p.count_type) || !is_integer(p.count_type) ||
+            !parse_type(item_type, &p.type))
+          throw InputError(loc, "malformed list property '" + text + "'");
+      } else {
+        words >> p.name;
+        if (!parse_type(type, &p.type))
+          throw InputError(loc, "unknown property type '" + type + "'");
+      }
+      if (p.name.empty()) throw InputError(loc, "property without a name");
+      elements.back().properties.push_back(p);
+    } else {
+      throw InputError(loc, "unknown PLY header keyword '" + keyword + "'");
+    }
+  }
+  if (!ended) throw InputError(path + ": PLY header has no end_header");
+  if (!have_format) throw InputError(path + ": PLY header has no format line");
+
+  // === Body
+  TriangleMesh mesh;
+  BodyReader body(path, data, pos, ascii, line + 1);
+  for (const Element& e : elements) {
+    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    static const char* const kXyz[] = {"x", "y", "z"};
+    static const char* const kRgb[] = {"red", "green", "blue"};
+    int xyz[3] = {-1, -1, -1}, rgb[3] = {-1, -1, -1}, indices = -1;
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const std::string& n = e.properties[k].name;
+      const bool list = e.properties[k].is_list;
+      for (int c = 0; c < 3; ++c) {
+        if (!list && n == kXyz[c]) xyz[c] = k;
+        if (!list && n == kRgb[c]) rgb[c] = k;
+      }
+      if (list && (n == "vertex_indices" || n == "vertex_index")) indices = k;
+    }
+    if (is_vertex && (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0))
+      throw InputError(path + ": PLY vertex element lacks x, y or z");
+    if (is_face && indices < 0)
+      throw InputError(path + ": PLY face element has no vertex_indices list");
+    const bool has_color = is_vertex && rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0;
+    const std::string what = "element '" + e.name + "'";
+    std::vector<double> scalars(e.properties.size());
+    std::vector<long> polygon;
+    for (long r = 0; r < e.count; ++r) {
+      for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const Property& p = e.properties[k];
+        if (!p.is_list) {
+          scalars[k] = body.read(p.type, what.c_str());
+          continue;
+        }
+        const double count = body.read(p.count_type, what.c_str());
+        if (!(count >= 0.0) || count != std::floor(count))
+          throw InputError(path + ": invalid list length in " + what + " record " +
+                           std::to_string(r));
+        polygon.clear();
+        for (long i = 0; i < static_cast<long>(count); ++i) {
+          const double v = body.read(p.type, what.c_str());
+          polygon.push_back(static_cast<long>(v));
+          if (v != std::floor(v) || !std::isfinite(v))
+            throw InputError(path + ": non-integer vertex index in " + what + " record " +
+                             std::to_string(r));
+        }
+        if (is_face && static_cast<int>(k) == indices) {
+          if (polygon.size() < 3)
+            throw InputError(path + ": face " + std::to_string(r) + " has fewer than 3 vertices");
+          for (std::size_t i = 1; i + 1 < polygon.size(); ++i) {
+            for (long idx : {polygon[0], polygon[i], polygon[i + 1]})
+              if (idx < 0 || idx >= static_cast<long>(mesh.vertices.size()) || idx > INT_MAX)
+                throw InputError(path + ": face " + std::to_string(r) + " has vertex index " +
+                                 std::to_string(idx) + " out of range [0, " +
+                                 std::to_string(mesh.vertices.size()) + ")");
+            mesh.triangles.emplace_back(static_cast<int>(polygon[0]), static_cast<int>(polygon[i]),
+                                        static_cast<int>(polygon[i + 1]));
+          }
+        }
+      }
+      if (is_vertex) {
+        const Eigen::Vector3d v(scalars[xyz[0]], scalars[xyz[1]], scalars[xyz[2]]);
+        if (!v.allFinite())
+          throw InputError(path + ": vertex " + std::to_string(r) + " has a non-finite coordinate");
+        mesh.vertices.push_back(v);
+        if (has_color) {
+          Eigen::Vector3f c;
+          for (int i = 0; i < 3; ++i) {
+            const double s = is_integer(e.properties[rgb[i]].type) ? 1.0 / 255.0 : 1.0;
+            c[i] = static_cast<float>(scalars[rgb[i]] * s);
+          }
+          mesh.colors.push_back(c);
+        }
+      }
+    }
+  }
+  return mesh;
+}
+
+}  // namespace pba

@@ -1,0 +1,55 @@
+// Solids centred at the origin: inside test, bounds, exact volume and blue-noise surface
+// samples. Primitives are analytic; a mesh solid uses the generalized winding number
+// (Jacobson et al. 2013) for its inside test.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/triangle_mesh.h"
+
+namespace pba {
+
+struct Aabb {
+  Eigen::Vector3d min, max;
+};
+
+struct SurfacePoint {
+  Eigen::Vector3d position;
+  Eigen::Vector3d normal;  // unit, outward
+  Eigen::Vector3f color = Eigen::Vector3f::Ones();
+  bool has_color = false;
+};
+
+class Solid {
+ public:
+  virtual ~Solid() = default;
+  // Whether p lies inside (points on the surface may go either way). Thread-safe.
+  virtual bool contains(const Eigen::Vector3d& p) const = 0;
+  virtual Aabb bounds() const = 0;
+  // Exact volume (analytic, or the mesh's signed volume).
+  virtual double volume() const = 0;
+  // Blue-noise (Poisson-disk) samples on the surface, no two closer than `spacing`, every
+  // surface point within about `spacing` of a sample (density about 0.7 / spacing^2),
+  // area-uniform; deterministic for a seed.
+  virtual std::vector<SurfacePoint> sample_surface(double spacing, std::uint64_t seed) const = 0;
+};
+
+// === Primitives (all dimensions in metres, centred at the origin)
+std::unique_ptr<Solid> make_box(const Eigen::Vector3d& extents);  // full extents
+std::unique_ptr<Solid> make_sphere(double radius);
+std::unique_ptr<Solid> make_cylinder(double radius, double height);  // axis y
+std::unique_ptr<Solid> make_torus(double major, double minor);       // in the xz plane
+std::unique_ptr<Solid> make_capsule(double radius, double height);   // cylinder part height, axis y
+
+// === Mesh
+// Validates the mesh (closed, consistently oriented; an inverted mesh is flipped), recentres
+// it so its bounding-box centre is the origin, then scales it by `scale`. `name` only
+// appears in error messages. Throws InputError.
+std::unique_ptr<Solid> make_mesh_solid(TriangleMesh mesh, double scale,
+                                       const std::string& name = "mesh");
+
+}  // namespace pba

@@ -1,0 +1,46 @@
+#include <gtest/gtest.h>
+
+#include "geometry/mesh_check.h"
+#include "geometry/mesh_loader.h"
+#include "geometry/solid.h"
+#include "geometry_test_util.h"
+
+namespace pba {
+namespace {
+
+TEST(GeomMeshSolid, RecentresScalesAndKeepsVolume) {
+  TriangleMesh cube = load_mesh(test::geometry_data("cube.obj"));
+  for (Eigen::Vector3d& v : cube.vertices) v += Eigen::Vector3d(5.0, 6.0, 7.0);
+  const auto solid = make_mesh_solid(cube, 2.0, "cube.obj");
+  EXPECT_NEAR(solid->volume(), 8.0, 1e-12);
+  EXPECT_TRUE(solid->bounds().min.isApprox(Eigen::Vector3d::Constant(-1.0)));
+  EXPECT_TRUE(solid->bounds().max.isApprox(Eigen::Vector3d::Constant(1.0)));
+  EXPECT_TRUE(solid->contains({0.9, -0.9, 0.9}));
+  EXPECT_FALSE(solid->contains({1.1, 0.0, 0.0}));
+}
+
+TEST(GeomMeshSolid, FlipsInvertedMesh) {
+  const auto solid = make_mesh_solid(load_mesh(test::geometry_data("cube_inverted.obj")), 1.0);
+  EXPECT_NEAR(solid->volume(), 1.0, 1e-12);
+  EXPECT_TRUE(solid->contains({0.0, 0.0, 0.0}));
+}
+
+TEST(GeomMeshSolid, RejectsOpenMeshAndBadScale) {
+  test::expect_input_error(
+      [] { make_mesh_solid(load_mesh(test::geometry_data("cube_open.obj")), 1.0, "open.obj"); },
+      {"open.obj", "not closed"});
+  test::expect_input_error(
+      [] { make_mesh_solid(load_mesh(test::geometry_data("cube.obj")), 0.0, "cube.obj"); },
+      {"cube.obj", "scale"});
+}
+
+TEST(GeomMeshSolid, BunnyVolumeAndBounds) {
+  const auto bunny = make_mesh_solid(load_mesh(test::bunny_path()), 1.0, "bunny.obj");
+  const Eigen::Vector3d extent = bunny->bounds().max - bunny->bounds().min;
+  EXPECT_NEAR(extent.maxCoeff(), 1.0, 1e-6);
+  EXPECT_NEAR((bunny->bounds().max + bunny->bounds().min).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(bunny->volume(), 0.199792, 1e-6);
+}
+
+}  // namespace
+}  // namespace pba
