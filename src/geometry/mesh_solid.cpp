@@ -1,11 +1,13 @@
 // A solid bounded by a closed triangle mesh: inside test by the generalized winding number
-// (winding_number.h), volume = signed volume, surface samples by area-weighted candidates and
+// (winding_number.h), answered in O(1) away from the surface by a cell grid (inside_grid.h)
+// and exactly near it; volume = signed volume, surface samples by area-weighted candidates and
 // Poisson-disk elimination with face normals and interpolated vertex colours.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "geometry/inside_grid.h"
 #include "geometry/mesh_check.h"
 #include "geometry/poisson_disk.h"
 #include "geometry/solid.h"
@@ -18,7 +20,10 @@ namespace {
 class MeshSolid final : public Solid {
  public:
   explicit MeshSolid(TriangleMesh mesh)
-      : mesh_(std::move(mesh)), winding_(mesh_), volume_(signed_volume(mesh_)) {
+      : mesh_(std::move(mesh)),
+        winding_(mesh_),
+        grid_(mesh_, winding_),
+        volume_(signed_volume(mesh_)) {
     bounds_ = {Eigen::Vector3d::Constant(INFINITY), Eigen::Vector3d::Constant(-INFINITY)};
     for (const Eigen::Vector3d& v : mesh_.vertices) {
       bounds_.min = bounds_.min.cwiseMin(v);
@@ -38,6 +43,8 @@ class MeshSolid final : public Solid {
   bool contains(const Eigen::Vector3d& p) const override {
     if ((p.array() < bounds_.min.array()).any() || (p.array() > bounds_.max.array()).any())
       return false;
+    const InsideGrid::State state = grid_.classify(p);
+    if (state != InsideGrid::kSurface) return state == InsideGrid::kInside;
     return winding_(p) > 0.5;
   }
   Aabb bounds() const override { return bounds_; }
@@ -73,6 +80,7 @@ class MeshSolid final : public Solid {
  private:
   TriangleMesh mesh_;
   WindingNumber winding_;
+  InsideGrid grid_;
   double volume_;
   Aabb bounds_;
   std::vector<double> cumulative_area_;

@@ -55,8 +55,9 @@ TEST(GeomVolumeSampler, SphereCountMatchesVolume) {
 
 TEST(GeomVolumeSampler, BunnyVolumeMatchesLatticeCount) {
   const auto bunny = make_mesh_solid(load_mesh(test::bunny_path()), 1.0, "bunny.obj");
-  const double spacing = 0.01;
-  const auto points = sample_volume(*bunny, spacing, 0.0, 0);
+  // Observed: -0.05 % (0.0125, jitter 0.25), +0.05 % (0.01, no jitter).
+  const double spacing = 0.0125;
+  const auto points = sample_volume(*bunny, spacing, 0.25, 1);
   EXPECT_NEAR(points.size() * std::pow(spacing, 3), bunny->volume(), 0.002 * bunny->volume());
 }
 

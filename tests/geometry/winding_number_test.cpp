@@ -5,8 +5,10 @@
 
 #include <random>
 
+#include "geometry/inside_grid.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_loader.h"
+#include "geometry/solid.h"
 #include "geometry_test_util.h"
 
 namespace pba {
@@ -53,6 +55,36 @@ TEST(GeomWinding, HierarchyMatchesBruteForceNearTheSurface) {
     const Eigen::Vector3d p = bunny.vertices[pick(rng)] + Eigen::Vector3d(n(rng), n(rng), n(rng));
     EXPECT_NEAR(winding(p), brute_force_winding(bunny, p), 1e-9) << p.transpose();
   }
+}
+
+// The grid shortcut must never change an answer: compare against the bare winding number on
+// random points of the bounds and on points close to the surface.
+TEST(GeomWinding, GridAcceleratedContainsMatchesWindingNumber) {
+  const TriangleMesh bunny = load_mesh(test::bunny_path());  // already centred, scale 1
+  const WindingNumber winding(bunny);
+  const InsideGrid grid(bunny, winding);
+  EXPECT_GT(grid.surface_fraction(), 0.0);
+  EXPECT_LT(grid.surface_fraction(), 0.2);
+  const auto solid = make_mesh_solid(bunny, 1.0, "bunny.obj");
+  const Aabb b = solid->bounds();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(bunny.vertices.size()) - 1);
+  std::normal_distribution<double> n(0.0, 0.005);
+  int inside = 0, classified = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d p =
+        i % 2 == 0
+            ? Eigen::Vector3d(b.min +
+                              (b.max - b.min).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))))
+            : Eigen::Vector3d(bunny.vertices[pick(rng)] + Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    const bool expected = winding(p) > 0.5;
+    ASSERT_EQ(solid->contains(p), expected) << p.transpose();
+    inside += expected;
+    classified += grid.classify(p) != InsideGrid::kSurface;
+  }
+  EXPECT_GT(inside, 2000);
+  EXPECT_GT(classified, 5000);  // the grid answers most of the uniform points
 }
 
 }  // namespace
