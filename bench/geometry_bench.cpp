@@ -9,6 +9,7 @@
 #include "geometry/mesh_loader.h"
 #include "geometry/solid.h"
 #include "geometry/volume_sampler.h"
+#include "geometry/winding_number.h"
 
 namespace {
 
@@ -37,6 +38,40 @@ void BM_BunnyContains(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(points.size()));
 }
 BENCHMARK(BM_BunnyContains)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same points through the bare hierarchical winding number (no grid shortcut), and points
+// within about 5 mm of the surface, where the grid cannot answer.
+void BM_BunnyWindingNumber(benchmark::State& state) {
+  const pba::TriangleMesh mesh = pba::load_mesh(kBunny);
+  const pba::WindingNumber winding(mesh);
+  const auto bunny = pba::make_mesh_solid(mesh, 1.0);
+  std::vector<Eigen::Vector3d> points = random_points(bunny->bounds(), 100000);
+  if (state.range(1) == 1) {
+    std::mt19937_64 rng(2);
+    std::normal_distribution<double> n(0.0, 0.005);
+    for (std::size_t i = 0; i < points.size(); ++i)
+      points[i] = mesh.vertices[i % mesh.vertices.size()] + Eigen::Vector3d(n(rng), n(rng), n(rng));
+  }
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    long inside = 0;
+#pragma omp parallel for reduction(+ : inside) schedule(dynamic, 256)
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+      inside += state.range(2) == 1 ? bunny->contains(points[i]) : winding(points[i]) > 0.5;
+    }
+    benchmark::DoNotOptimize(inside);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(points.size()));
+}
+// Args: threads, near-surface points?, through MeshSolid::contains (grid + winding)?
+BENCHMARK(BM_BunnyWindingNumber)
+    ->Args({1, 0, 0})
+    ->Args({2, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_BunnyBuild(benchmark::State& state) {
   const pba::TriangleMesh mesh = pba::load_mesh(kBunny);
