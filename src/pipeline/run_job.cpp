@@ -1,0 +1,284 @@
+#include "pipeline/run_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "pipeline/bounded_queue.h"
+#include "pipeline/frame_builder.h"
+#include "pipeline/interrupt.h"
+#include "pipeline/phyxel_export.h"
+#include "pipeline/progress.h"
+#include "pipeline/scene_builder.h"
+#include "render/splat_renderer.h"
+#include "sim/watchdog.h"
+#include "util/error.h"
+#include "video/png_io.h"
+#include "video/video_encoder.h"
+
+namespace pba {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void make_parent_dirs(const std::string& file) {
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(file + ": cannot create output directory '" + dir.string() + "': " + ec.message());
+}
+
+void make_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
+}
+
+std::vector<Vec3d> object_colors(const JobSpec& job) {
+  std::vector<Vec3d> c;
+  for (const ObjectSpec& o : job.objects) c.push_back(o.color);
+  return c;
+}
+
+void fill_sim_stats(const Simulator& sim, const Scene& scene, RunStats& s) {
+  s.phyxels = sim.phyxels().size();
+  s.surfels = scene.surfels.size();
+  s.neighbors_mean = sim.rest_report().neighbors_mean;
+  s.substeps = sim.substeps();
+  s.time_step = sim.time_step();
+  for (const auto& [k, v] : sim.stage_seconds()) s.stages[k] = v;
+}
+
+// The first error of any stage, kept with the stage's name; the others stop.
+class FirstError {
+ public:
+  void set(const char* stage, std::exception_ptr e) {
+    std::lock_guard lock(mutex_);
+    if (!error_) error_ = e, stage_ = stage;
+  }
+  // Rethrows the error with the stage named, keeping its category (exit code).
+  void rethrow() const {
+    if (!error_) return;
+    try {
+      std::rethrow_exception(error_);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const InputError& e) {
+      throw InputError(stage_ + " stage: " + e.what());
+    } catch (const SimulationError& e) {
+      throw SimulationError(stage_ + " stage: " + e.what());
+    } catch (const std::exception& e) {
+      throw InternalError(stage_ + " stage: " + e.what());
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::exception_ptr error_;
+  std::string stage_;
+};
+
+void check_interrupt() {
+  if (int sig = interrupt_signal()) throw Interrupted(sig);
+}
+
+struct FramePacket {
+  int frame = 0;
+  double time = 0;
+  SplatFrame splats;
+};
+struct ImagePacket {
+  int frame = 0;
+  double time = 0;
+  Image image;
+};
+
+}  // namespace
+
+std::string describe_job(const JobSpec& job) {
+  const Scene scene = build_scene(job);
+  Simulator sim(scene.sim);
+  std::ostringstream o;
+  o << job.path << ": valid\n";
+  for (std::size_t b = 0; b < scene.objects.size(); ++b) {
+    const ObjectSummary& s = scene.objects[b];
+    o << "  object '" << s.name << "': " << s.phyxels << " phyxels (" << s.pinned
+      << " pinned), " << s.surfels << " surfels, volume " << s.volume << " m^3, mass " << s.mass
+      << " kg\n";
+  }
+  const RestStateReport& r = sim.rest_report();
+  o << "  neighbours per phyxel: mean " << r.neighbors_mean << ", min " << r.neighbors_min
+    << ", max " << r.neighbors_max << "\n";
+  if (r.grown) o << "  " << r.grown << " phyxels needed a larger support for a well-posed fit\n";
+  if (r.regularized)
+    o << "  " << r.regularized
+      << " phyxels have coplanar or collinear neighbours (thin parts): regularised MLS fit\n";
+  const double frame_dt = 1.0 / job.render.fps;
+  o << "  time step " << sim.time_step() << " s (CFL limit " << sim.cfl_time_step() << " s), "
+    << static_cast<long>(std::ceil(frame_dt / sim.time_step() - 1e-9)) << " substeps per frame, "
+    << job.frame_count() << " frames\n";
+  o << "  stages:";
+  for (const std::string& s : sim.stage_names()) o << " " << s;
+  o << "\n";
+  return o.str();
+}
+
+RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
+  const auto t0 = Clock::now();
+  const Scene scene = build_scene(job);
+  Simulator sim(scene.sim);
+  if (!opt.export_dir.empty()) make_dir(opt.export_dir);
+  Watchdog watchdog(sim);
+  const int frames = job.frame_count();
+  Progress progress("simulate", frames, !opt.quiet);
+  double export_seconds = 0;
+  for (int k = 0; k < frames; ++k) {
+    check_interrupt();
+    sim.advance_to(static_cast<double>(k) / job.render.fps);
+    const std::vector<Mat3> f = sim.deformation_gradients();
+    watchdog.check(sim, k, f);
+    if (!opt.export_dir.empty()) {
+      const auto te = Clock::now();
+      write_phyxel_ply(phyxel_frame_path(opt.export_dir, k), sim.phyxels(), f);
+      export_seconds += since(te);
+    }
+    progress.update(k + 1, sim.time());
+  }
+  progress.finish();
+  RunStats s;
+  fill_sim_stats(sim, scene, s);
+  s.frames = frames;
+  if (!opt.export_dir.empty()) s.stages["export"] = export_seconds;
+  s.wall_seconds = since(t0);
+  if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
+  return s;
+}
+
+RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
+  const auto t0 = Clock::now();
+  const std::string video = !opt.video.empty() ? opt.video : job.output.video;
+  const std::string png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
+  if (video.empty() && png_dir.empty())
+    throw InputError(job.path + ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
+  const int total = job.frame_count();
+  const int first = std::clamp(opt.first_frame, 0, total);
+  const int last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
+  if (first >= last) throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
+  if (!video.empty()) make_parent_dirs(video);
+  if (!png_dir.empty()) make_dir(png_dir);
+
+  const Scene scene = build_scene(job);
+  Simulator sim(scene.sim);
+  FrameBuilder builder(sim, scene.surfels, job.render, object_colors(job));
+  Watchdog watchdog(sim);
+
+  BoundedQueue<FramePacket> frames(opt.queue_capacity);
+  BoundedQueue<ImagePacket> images(opt.queue_capacity);
+  FirstError error;
+  auto fail = [&](const char* stage) {
+    error.set(stage, std::current_exception());
+    frames.abort();
+    images.abort();
+  };
+  double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
+
+  std::thread simulate([&] {
+    try {
+      for (int k = 0; k < last; ++k) {
+        check_interrupt();
+        const auto ts = Clock::now();
+        sim.advance_to(static_cast<double>(k) / job.render.fps);
+        const std::vector<Mat3> f = sim.deformation_gradients();
+        watchdog.check(sim, k, f);
+        sim_busy += since(ts);
+        if (k < first) continue;
+        const auto tf = Clock::now();
+        FramePacket packet{k, sim.time(), builder.build(sim, f)};
+        surfel_busy += since(tf);
+        if (!frames.push(std::move(packet))) return;
+      }
+      frames.close();
+    } catch (...) {
+      fail("simulation");
+    }
+  });
+
+  std::thread render([&] {
+    try {
+      SplatRenderer renderer(scene.render);
+      while (std::optional<FramePacket> f = frames.pop()) {
+        check_interrupt();
+        const auto tr = Clock::now();
+        ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene.camera)};
+        render_busy += since(tr);
+        if (!images.push(std::move(packet))) return;
+      }
+      images.close();
+    } catch (...) {
+      fail("render");
+    }
+  });
+
+  std::thread encode([&] {
+    try {
+      std::optional<VideoEncoder> encoder;
+      if (!video.empty()) {
+        VideoSettings vs;
+        vs.path = video;
+        vs.width = job.render.width;
+        vs.height = job.render.height;
+        vs.fps = job.render.fps;
+        vs.codec = job.output.codec;
+        vs.crf = job.output.crf;
+        vs.preset = job.output.preset;
+        encoder.emplace(vs);
+      }
+      Progress progress("render", last - first, !opt.quiet);
+      int done = 0;
+      while (std::optional<ImagePacket> img = images.pop()) {
+        check_interrupt();
+        const auto te = Clock::now();
+        if (encoder) encoder->write(img->image);
+        if (!png_dir.empty()) {
+          char name[32];
+          std::snprintf(name, sizeof name, "frame_%05d.png", img->frame);
+          write_png((std::filesystem::path(png_dir) / name).string(), img->image);
+        }
+        encode_busy += since(te);
+        progress.update(++done, img->time);
+      }
+      progress.finish();
+      // Only a complete run renames the video into place; otherwise ~VideoEncoder deletes it.
+      if (done == last - first && encoder) encoder->finish();
+    } catch (...) {
+      fail("encode");
+    }
+  });
+
+  simulate.join();
+  render.join();
+  encode.join();
+  error.rethrow();
+
+  RunStats s;
+  fill_sim_stats(sim, scene, s);
+  s.frames = last - first;
+  s.stages["surfels"] = surfel_busy;
+  s.pipeline["simulate"] = sim_busy + surfel_busy;
+  s.pipeline["render"] = render_busy;
+  s.pipeline["encode"] = encode_busy;
+  s.wall_seconds = since(t0);
+  if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
+  return s;
+}
+
+}  // namespace pba

@@ -1,0 +1,34 @@
+// Running a job: `simulate` (phyxels only, optional PLY export) and `render` (the three-thread
+// pipeline: simulation -> splat renderer -> video encoder / PNG writer).
+#pragma once
+
+#include <string>
+
+#include "job/job_spec.h"
+#include "pipeline/run_stats.h"
+
+namespace pba {
+
+struct SimulateOptions {
+  std::string export_dir;  // empty = no export
+  std::string stats_path;  // empty = none
+  bool quiet = false;
+};
+
+struct RenderOptions {
+  std::string video;    // overrides [output] video when set
+  std::string png_dir;  // overrides [output] frames when set
+  int first_frame = 0;  // render frames [first_frame, last_frame)
+  int last_frame = -1;  // -1 = to the end
+  std::string stats_path;
+  bool quiet = false;
+  std::size_t queue_capacity = 3;
+};
+
+RunStats simulate_job(const JobSpec& job, const SimulateOptions& options);
+RunStats render_job(const JobSpec& job, const RenderOptions& options);
+
+// Everything validate reports: builds the scene without simulating.
+std::string describe_job(const JobSpec& job);
+
+}  // namespace pba
