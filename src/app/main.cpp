@@ -92,8 +92,8 @@ int main(int argc, char** argv) {
 
   auto* cmp = app.add_subcommand("compare", "Compare two PNG images (golden-image tests)");
   std::string img_a, img_b, diff_path;
-  int max_diff = 255, threshold = 2;
-  double min_psnr = 0, max_fraction = 1.0;
+  int max_diff = 16, threshold = 2;  // defaults: the golden-image tolerance (docs/testing.md)
+  double min_psnr = 40, max_fraction = 0.001;
   cmp->add_option("a", img_a, "First image")->required();
   cmp->add_option("b", img_b, "Second image")->required();
   cmp->add_option("--diff", diff_path, "Write a diff image");
