@@ -1,0 +1,7 @@
+#version 450 core
+// One full-screen triangle for the normalization and shading pass.
+
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}

@@ -1,0 +1,16 @@
+# cmake -P script: writes OUTPUT, a C++ file holding every shader in SHADERS (|-separated
+# paths) as a raw string literal. Run at build time by module.cmake.
+set(body "// Generated from shaders/*.glsl by src/render/embed_shaders.cmake; do not edit.\n")
+string(APPEND body "#include \"render/shader_source.h\"\n\nnamespace pba {\n")
+string(APPEND body "const EmbeddedShader kEmbeddedShaders[] = {\n")
+set(count 0)
+string(REPLACE "|" ";" shader_list "${SHADERS}")
+foreach(path ${shader_list})
+  get_filename_component(name ${path} NAME)
+  file(READ ${path} text)
+  string(APPEND body "    {\"${name}\", R\"pba_glsl(${text})pba_glsl\"},\n")
+  math(EXPR count "${count} + 1")
+endforeach()
+string(APPEND body "};\nconst std::size_t kEmbeddedShaderCount = ${count};\n}  // namespace pba\n")
+file(WRITE ${OUTPUT}.tmp "${body}")
+file(COPY_FILE ${OUTPUT}.tmp ${OUTPUT} ONLY_IF_DIFFERENT)

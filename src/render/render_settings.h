@@ -1,0 +1,39 @@
+// What the splat renderer draws besides the splats: image size, background, lights, ground,
+// shadows. Every rendering default lives here.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+namespace pba {
+
+struct DirectionalLight {
+  glm::vec3 direction{-0.4f, -1.0f, -0.6f};  // travel direction of the light, world space
+  glm::vec3 color{1};                        // linear RGB
+  float intensity = 1;
+};
+
+struct RenderSettings {
+  int width = 1280, height = 720;
+  glm::vec3 background{1, 1, 1};  // linear RGB
+
+  // A finite ground plane around the scene that fades softly into the background.
+  bool ground = true;
+  glm::vec3 ground_point{0, 0, 0}, ground_normal{0, 1, 0};
+  glm::vec3 ground_color{0.8f};  // linear RGB albedo
+
+  bool shadows = true;         // shadow map from lights[0] onto the ground and the splats
+  int shadow_map_size = 1024;  // texels per side
+
+  std::vector<DirectionalLight> lights;  // empty = one default key light
+  float ambient = 0.2f;                  // ambient radiance, times the albedo
+  float specular = 0.15f;                // Blinn–Phong specular strength (0 = Lambert only)
+  float shininess = 40;
+
+  // Empty: shaders embedded at build time. Otherwise *.glsl files are loaded from this folder
+  // (a missing file is an InputError naming it).
+  std::string shader_dir;
+};
+
+}  // namespace pba

@@ -1,0 +1,19 @@
+// One frame of point data for the splat renderer, all in world space. The renderer knows
+// nothing else about where the points come from (surfels, phyxels, scans).
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace pba {
+
+struct SplatFrame {
+  // Per splat: centre, tangent axes already scaled by the radii (the ellipse is
+  // c + s·u + t·v with s² + t² ≤ 1), linear RGB colour. normal = normalize(cross(u, v)).
+  std::vector<glm::vec3> centers, axis_u, axis_v, colors;
+  // Optional small shaded spheres (phyxel debug view).
+  std::vector<glm::vec3> sphere_centers, sphere_colors;
+  std::vector<float> sphere_radii;
+};
+
+}  // namespace pba

@@ -1,0 +1,447 @@
+#include "render/splat_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_access.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/gl_util.h"
+#include "util/error.h"
+
+namespace pba {
+namespace {
+
+// Visibility-pass push-back ε, in splat radii (GlSplat uses 2, Twinklebear 0.5).
+constexpr float kDepthOffset = 1.0f;
+// Screen-space prefilter radius R_f in pixels (Lipponer's ewa_radius).
+constexpr float kPrefilterPx = 1.0f;
+constexpr int kMaxLights = 8;
+// The ground disc fades out between 0.5 and 1 times this many scene radii.
+constexpr float kGroundRadiusScale = 4.0f;
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point& start) {
+  const auto now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+  start = now;
+  return ms;
+}
+
+struct Bounds {
+  glm::vec3 center{0};
+  float radius = 0;
+  bool empty = true;
+};
+
+// Bounding sphere (of the bounding box) of everything that writes depth.
+Bounds frame_bounds(const SplatFrame& f) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (size_t i = 0; i < f.centers.size(); ++i) {
+    const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
+    lo = glm::min(lo, f.centers[i] - r);
+    hi = glm::max(hi, f.centers[i] + r);
+  }
+  for (size_t i = 0; i < f.sphere_centers.size(); ++i) {
+    lo = glm::min(lo, f.sphere_centers[i] - f.sphere_radii[i]);
+    hi = glm::max(hi, f.sphere_centers[i] + f.sphere_radii[i]);
+  }
+  Bounds b;
+  if (f.centers.empty() && f.sphere_centers.empty()) return b;
+  b.empty = false;
+  b.center = 0.5f * (lo + hi);
+  b.radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
+  return b;
+}
+
+// Eye-space frustum planes of projection p, normals inside and of unit length.
+std::array<glm::vec4, 6> frustum_planes(const glm::mat4& p) {
+  const glm::vec4 r0 = glm::row(p, 0), r1 = glm::row(p, 1), r2 = glm::row(p, 2),
+                  r3 = glm::row(p, 3);
+  std::array<glm::vec4, 6> planes = {r3 + r0, r3 - r0, r3 + r1, r3 - r1, r3 + r2, r3 - r2};
+  for (auto& q : planes) q /= glm::length(glm::vec3(q));
+  return planes;
+}
+
+glm::vec3 any_perpendicular_up(const glm::vec3& dir) {
+  return std::abs(dir.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+}
+
+// Uniform setters by name; a location of -1 (optimized out) is ignored by GL.
+GLint loc(GLuint p, const char* name) {
+  return glGetUniformLocation(p, name);
+}
+void set(GLuint p, const char* n, float v) {
+  glProgramUniform1f(p, loc(p, n), v);
+}
+void set(GLuint p, const char* n, int v) {
+  glProgramUniform1i(p, loc(p, n), v);
+}
+void set(GLuint p, const char* n, bool v) {
+  glProgramUniform1i(p, loc(p, n), v ? 1 : 0);
+}
+void set(GLuint p, const char* n, const glm::vec2& v) {
+  glProgramUniform2fv(p, loc(p, n), 1, glm::value_ptr(v));
+}
+void set(GLuint p, const char* n, const glm::vec3& v) {
+  glProgramUniform3fv(p, loc(p, n), 1, glm::value_ptr(v));
+}
+void set(GLuint p, const char* n, const glm::mat4& m) {
+  glProgramUniformMatrix4fv(p, loc(p, n), 1, GL_FALSE, glm::value_ptr(m));
+}
+void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
+  glProgramUniform4fv(p, loc(p, "u_frustum"), 6, glm::value_ptr(planes[0]));
+}
+
+// The view a pass is drawn from.
+struct View {
+  glm::mat4 view, proj;
+  bool ortho;
+  glm::vec2 viewport;
+};
+
+}  // namespace
+
+struct SplatRenderer::Gl {
+  GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, shade = 0;
+  GLuint splat_vao = 0, sphere_vao = 0, shade_vao = 0;
+  std::array<GLuint, 4> splat_vbo{};   // centers, axis_u, axis_v, colors
+  std::array<GLuint, 3> sphere_vbo{};  // centers, radii, colors
+  GLuint color_sum = 0, normal_sum = 0, depth = 0, accum_fbo = 0;
+  GLuint output = 0, output_fbo = 0;
+  GLuint shadow_map = 0, shadow_fbo = 0;
+  std::vector<std::uint8_t> pixels;
+};
+
+SplatRenderer::SplatRenderer(const RenderSettings& settings)
+    : settings_(settings), context_(make_osmesa_context()), gl_(std::make_unique<Gl>()) {
+  const RenderSettings& s = settings_;
+  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
+    throw InputError("render size must be 1..16384 pixels per side, got " +
+                     std::to_string(s.width) + "x" + std::to_string(s.height));
+  if (s.shadow_map_size <= 0 || s.shadow_map_size > 16384)
+    throw InputError("shadow map size must be 1..16384, got " + std::to_string(s.shadow_map_size));
+  if (static_cast<int>(s.lights.size()) > kMaxLights)
+    throw InputError("at most " + std::to_string(kMaxLights) + " lights, got " +
+                     std::to_string(s.lights.size()));
+  if (settings_.lights.empty()) settings_.lights.push_back(DirectionalLight{});
+  for (const auto& l : settings_.lights)
+    if (!(glm::length(l.direction) > 0)) throw InputError("light direction must not be zero");
+  if (!(glm::length(s.ground_normal) > 0)) throw InputError("ground normal must not be zero");
+
+  Gl& g = *gl_;
+  const std::string& dir = s.shader_dir;
+  g.splat_visibility = gl::make_program(dir, {{GL_VERTEX_SHADER, "splat.vert.glsl"},
+                                              {GL_FRAGMENT_SHADER, "splat_visibility.frag.glsl"}});
+  g.splat_attribute = gl::make_program(dir, {{GL_VERTEX_SHADER, "splat.vert.glsl"},
+                                             {GL_FRAGMENT_SHADER, "splat_attribute.frag.glsl"}});
+  g.sphere = gl::make_program(
+      dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
+  g.shade = gl::make_program(
+      dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}});
+
+  // Per-instance attributes; the quad corner comes from gl_VertexID.
+  glGenVertexArrays(1, &g.splat_vao);
+  glBindVertexArray(g.splat_vao);
+  glGenBuffers(4, g.splat_vbo.data());
+  for (GLuint i = 0; i < 4; ++i) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.splat_vbo[i]);
+    glVertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(i);
+    glVertexAttribDivisor(i, 1);
+  }
+  glGenVertexArrays(1, &g.sphere_vao);
+  glBindVertexArray(g.sphere_vao);
+  glGenBuffers(3, g.sphere_vbo.data());
+  const GLint sphere_components[3] = {3, 1, 3};
+  for (GLuint i = 0; i < 3; ++i) {
+    glBindBuffer(GL_ARRAY_BUFFER, g.sphere_vbo[i]);
+    glVertexAttribPointer(i, sphere_components[i], GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(i);
+    glVertexAttribDivisor(i, 1);
+  }
+  glGenVertexArrays(1, &g.shade_vao);
+  glBindVertexArray(0);
+  gl::check("vertex arrays");
+
+  // Pass 1–2 targets: two RGBA32F MRTs and a float depth texture.
+  g.color_sum = gl::make_texture(GL_RGBA32F, s.width, s.height);
+  g.normal_sum = gl::make_texture(GL_RGBA32F, s.width, s.height);
+  g.depth = gl::make_texture(GL_DEPTH_COMPONENT32F, s.width, s.height);
+  glGenFramebuffers(1, &g.accum_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.accum_fbo);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.color_sum, 0);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, g.normal_sum, 0);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.depth, 0);
+  const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, buffers);
+  gl::check_framebuffer("accumulation");
+
+  // Pass 3 target: the shaded sRGB image.
+  g.output = gl::make_texture(GL_RGBA8, s.width, s.height);
+  glGenFramebuffers(1, &g.output_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.output, 0);
+  gl::check_framebuffer("output");
+
+  // Shadow map: depth compare with linear filtering gives 2×2 PCF per tap; lit outside.
+  const int shadow_size = s.shadows ? s.shadow_map_size : 1;
+  g.shadow_map = gl::make_texture(GL_DEPTH_COMPONENT32F, shadow_size, shadow_size);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+  const float border[4] = {1, 1, 1, 1};
+  glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, border);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  glGenFramebuffers(1, &g.shadow_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.shadow_map, 0);
+  glDrawBuffer(GL_NONE);
+  glReadBuffer(GL_NONE);
+  gl::check_framebuffer("shadow");
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  // Constant uniforms.
+  for (GLuint p : {g.splat_visibility, g.splat_attribute}) set(p, "u_prefilter_px", kPrefilterPx);
+  set(g.shade, "u_color_sum", 0);
+  set(g.shade, "u_normal_sum", 1);
+  set(g.shade, "u_shadow_map", 2);
+  set(g.shade, "u_viewport", glm::vec2(s.width, s.height));
+  set(g.shade, "u_ambient", s.ambient);
+  set(g.shade, "u_specular", s.specular);
+  set(g.shade, "u_shininess", s.shininess);
+  set(g.shade, "u_background", s.background);
+  set(g.shade, "u_ground_color", s.ground_color);
+  set(g.shade, "u_light_count", static_cast<int>(settings_.lights.size()));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  g.pixels.resize(static_cast<size_t>(s.width) * s.height * 4);
+  gl::check("SplatRenderer setup");
+}
+
+SplatRenderer::~SplatRenderer() {
+  try {
+    context_->make_current();
+  } catch (...) {
+    return;  // nothing can be freed without the context; it goes with it
+  }
+  Gl& g = *gl_;
+  for (GLuint p : {g.splat_visibility, g.splat_attribute, g.sphere, g.shade}) glDeleteProgram(p);
+  const GLuint vaos[3] = {g.splat_vao, g.sphere_vao, g.shade_vao};
+  glDeleteVertexArrays(3, vaos);
+  glDeleteBuffers(4, g.splat_vbo.data());
+  glDeleteBuffers(3, g.sphere_vbo.data());
+  const GLuint fbos[3] = {g.accum_fbo, g.output_fbo, g.shadow_fbo};
+  glDeleteFramebuffers(3, fbos);
+  const GLuint textures[5] = {g.color_sum, g.normal_sum, g.depth, g.output, g.shadow_map};
+  glDeleteTextures(5, textures);
+}
+
+std::string SplatRenderer::gl_description() const {
+  context_->make_current();
+  auto str = [](GLenum e) {
+    const auto* s = reinterpret_cast<const char*>(glGetString(e));
+    return std::string(s ? s : "?");
+  };
+  return str(GL_RENDERER) + "; OpenGL " + str(GL_VERSION) + "; GLSL " +
+         str(GL_SHADING_LANGUAGE_VERSION);
+}
+
+namespace {
+
+template <typename T>
+void upload(GLuint vbo, const std::vector<T>& data) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  // Orphan and refill: the previous frame's contents are not needed.
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(T)),
+               data.empty() ? nullptr : data.data(), GL_STREAM_DRAW);
+}
+
+void set_view(GLuint program, const View& v) {
+  set(program, "u_view", v.view);
+  set(program, "u_proj", v.proj);
+  set(program, "u_ortho", v.ortho);
+  set(program, "u_viewport", v.viewport);
+  set_planes(program, frustum_planes(v.proj));
+}
+
+}  // namespace
+
+Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
+  const size_t n = frame.centers.size();
+  PBA_CHECK_EQ(frame.axis_u.size(), n);
+  PBA_CHECK_EQ(frame.axis_v.size(), n);
+  PBA_CHECK_EQ(frame.colors.size(), n);
+  const size_t n_spheres = frame.sphere_centers.size();
+  PBA_CHECK_EQ(frame.sphere_radii.size(), n_spheres);
+  PBA_CHECK_EQ(frame.sphere_colors.size(), n_spheres);
+  if (!(glm::length(camera.target - camera.position) > 0))
+    throw InputError("camera position and target coincide");
+
+  context_->make_current();
+  Gl& g = *gl_;
+  const RenderSettings& s = settings_;
+  times_ = PassTimes{};
+  const auto frame_start = Clock::now();
+  auto t = frame_start;
+
+  upload(g.splat_vbo[0], frame.centers);
+  upload(g.splat_vbo[1], frame.axis_u);
+  upload(g.splat_vbo[2], frame.axis_v);
+  upload(g.splat_vbo[3], frame.colors);
+  upload(g.sphere_vbo[0], frame.sphere_centers);
+  upload(g.sphere_vbo[1], frame.sphere_radii);
+  upload(g.sphere_vbo[2], frame.sphere_colors);
+
+  // Camera: near/far enclose the frame's bounding sphere.
+  const Bounds bounds = frame_bounds(frame);
+  float near = 0.1f, far = 100.0f;
+  if (!bounds.empty) {
+    const float d = glm::length(bounds.center - camera.position);
+    far = (d + bounds.radius) * 1.01f;
+    near = std::max((d - bounds.radius) * 0.99f, far * 1e-4f);
+  }
+  View cam;
+  cam.view = glm::lookAt(camera.position, camera.target, camera.up);
+  cam.proj =
+      glm::perspective(glm::radians(camera.fov_y_degrees),
+                       static_cast<float>(s.width) / static_cast<float>(s.height), near, far);
+  cam.ortho = false;
+  cam.viewport = glm::vec2(s.width, s.height);
+  const glm::mat3 to_eye(cam.view);
+  glFinish();
+  times_.upload = ms_since(t);
+
+  auto draw_splats = [&](GLuint program, const View& v, float depth_offset, bool cull) {
+    if (n > 0) {
+      set_view(program, v);
+      set(program, "u_depth_offset", depth_offset);
+      set(program, "u_cull_backfaces", cull);
+      glUseProgram(program);
+      glBindVertexArray(g.splat_vao);
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(n));
+    }
+    if (n_spheres > 0) {
+      set_view(g.sphere, v);
+      glUseProgram(g.sphere);
+      glBindVertexArray(g.sphere_vao);
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(n_spheres));
+    }
+  };
+
+  // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, both
+  // sides (no culling, no ε).
+  const bool shadows = s.shadows && !bounds.empty;
+  set(g.shade, "u_shadows", shadows);
+  if (shadows) {
+    const glm::vec3 dir = glm::normalize(s.lights[0].direction);
+    const float r = bounds.radius;
+    View light;
+    light.view =
+        glm::lookAt(bounds.center - dir * (2 * r), bounds.center, any_perpendicular_up(dir));
+    light.proj = glm::ortho(-r, r, -r, r, r, 3 * r);
+    light.ortho = true;
+    light.viewport = glm::vec2(static_cast<float>(s.shadow_map_size));
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+    glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    draw_splats(g.splat_visibility, light, 0.0f, false);
+
+    const glm::mat4 to_texture =
+        glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
+    const float texel_world = 2 * r / static_cast<float>(s.shadow_map_size);
+    set(g.shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
+    set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
+    set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
+    set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
+    glFinish();
+    times_.shadow = ms_since(t);
+  }
+
+  // Pass 1: visibility.
+  glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+  glViewport(0, 0, s.width, s.height);
+  const float zero[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 0, zero);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  glDepthMask(GL_TRUE);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  draw_splats(g.splat_visibility, cam, kDepthOffset, true);
+  glFinish();
+  times_.visibility = ms_since(t);
+
+  // Pass 2: attributes, blended within ε of the front surface.
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_BLEND);
+  glBlendEquation(GL_FUNC_ADD);
+  glBlendFunc(GL_ONE, GL_ONE);
+  draw_splats(g.splat_attribute, cam, 0.0f, true);
+  glFinish();
+  times_.attribute = ms_since(t);
+
+  // Pass 3: normalization and deferred shading.
+  glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  set(g.shade, "u_inv_proj", glm::inverse(cam.proj));
+  std::array<glm::vec3, kMaxLights> light_to{}, radiance{};
+  for (size_t i = 0; i < s.lights.size(); ++i) {
+    light_to[i] = glm::normalize(to_eye * -s.lights[i].direction);
+    radiance[i] = s.lights[i].color * s.lights[i].intensity;
+  }
+  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), kMaxLights, glm::value_ptr(light_to[0]));
+  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), kMaxLights,
+                      glm::value_ptr(radiance[0]));
+  set(g.shade, "u_ground", s.ground);
+  if (s.ground) {
+    const glm::vec3 gn = glm::normalize(s.ground_normal);
+    const glm::vec3 center =
+        bounds.empty ? s.ground_point
+                     : bounds.center - gn * glm::dot(bounds.center - s.ground_point, gn);
+    const float radius = kGroundRadiusScale * (bounds.empty ? 1.0f : bounds.radius);
+    set(g.shade, "u_ground_point", glm::vec3(cam.view * glm::vec4(s.ground_point, 1)));
+    set(g.shade, "u_ground_normal", glm::normalize(to_eye * gn));
+    set(g.shade, "u_ground_center", glm::vec3(cam.view * glm::vec4(center, 1)));
+    set(g.shade, "u_ground_radius", radius);
+  }
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, g.color_sum);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, g.normal_sum);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, g.shadow_map);
+  glUseProgram(g.shade);
+  glBindVertexArray(g.shade_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glFinish();
+  times_.shade = ms_since(t);
+
+  // Read back; GL rows run bottom-up, Image rows top-down.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.output_fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, g.pixels.data());
+  gl::check("SplatRenderer::render");
+  Image image(s.width, s.height);
+  const size_t row = static_cast<size_t>(s.width) * 4;
+  for (int y = 0; y < s.height; ++y)
+    std::copy_n(&g.pixels[static_cast<size_t>(s.height - 1 - y) * row], row, image.pixel(0, y));
+  times_.readback = ms_since(t);
+  times_.total = std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
+  return image;
+}
+
+}  // namespace pba

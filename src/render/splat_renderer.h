@@ -1,0 +1,49 @@
+// Off-screen EWA surface splatting (Botsch, Hornung, Zwicker, Kobbelt, SPBG 2005):
+// (1) visibility pass, depth of splats pushed back by ε ∝ radius; (2) attribute pass,
+// additive Gaussian-weighted colour/normal/depth into float targets; (3) normalization and
+// deferred Blinn–Phong, with a shadow map from lights[0], an analytic ground plane and
+// sRGB output. See docs in shaders/*.glsl and /work/shared/reference/rendering.md.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "render/camera.h"
+#include "render/gl_context.h"
+#include "render/render_settings.h"
+#include "render/splat_frame.h"
+#include "util/image.h"
+
+namespace pba {
+
+// Wall time of each pass of the last render() (glFinish after each), milliseconds.
+struct PassTimes {
+  double upload = 0, shadow = 0, visibility = 0, attribute = 0, shade = 0, readback = 0;
+  double total = 0;
+};
+
+class SplatRenderer {
+ public:
+  // Creates its own GL context and FBOs; only the creating thread may use the renderer.
+  explicit SplatRenderer(const RenderSettings& settings);
+  ~SplatRenderer();
+  SplatRenderer(const SplatRenderer&) = delete;
+  SplatRenderer& operator=(const SplatRenderer&) = delete;
+
+  // sRGB RGBA8, row 0 = top. Deterministic: the same frame gives the same bytes.
+  Image render(const SplatFrame& frame, const Camera& camera);
+
+  // GL_RENDERER, GL_VERSION and the GLSL version.
+  std::string gl_description() const;
+
+  const PassTimes& last_pass_ms() const { return times_; }
+
+ private:
+  struct Gl;  // GL object names; keeps GL headers out of this one
+  RenderSettings settings_;
+  std::unique_ptr<GlContext> context_;  // declared first: destroyed last
+  std::unique_ptr<Gl> gl_;
+  PassTimes times_;
+};
+
+}  // namespace pba
