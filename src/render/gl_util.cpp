@@ -36,12 +36,17 @@ std::string program_log(GLuint program) {
 
 }  // namespace
 
-GLuint make_program(const std::string& shader_dir, const std::vector<StageSource>& stages) {
+GLuint make_program(const std::string& shader_dir, const std::vector<StageSource>& stages,
+                    const std::string& defines) {
   const GLuint program = glCreateProgram();
   std::vector<GLuint> shaders;
   std::string names;
   for (const auto& s : stages) {
-    const std::string source = shader_source(shader_dir, s.name);
+    std::string source = shader_source(shader_dir, s.name);
+    if (!defines.empty()) {
+      const size_t eol = source.find('\n');
+      source.insert(eol == std::string::npos ? source.size() : eol + 1, defines);
+    }
     const char* text = source.c_str();
     const GLuint shader = glCreateShader(s.stage);
     glShaderSource(shader, 1, &text, nullptr);

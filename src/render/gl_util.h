@@ -14,11 +14,13 @@ namespace pba::gl {
 void check(const char* where);
 
 // A linked program from (stage, source name) pairs; sources come from shader_source(dir, name).
+// `defines` (lines of "#define NAME VALUE") go right after each source's #version line.
 struct StageSource {
   GLenum stage;
   std::string name;
 };
-GLuint make_program(const std::string& shader_dir, const std::vector<StageSource>& stages);
+GLuint make_program(const std::string& shader_dir, const std::vector<StageSource>& stages,
+                    const std::string& defines = "");
 
 // The 2D texture the renderer uses for render targets (nearest filtering, clamped).
 GLuint make_texture(GLenum internal_format, int width, int height);

@@ -140,8 +140,13 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
                                              {GL_FRAGMENT_SHADER, "splat_attribute.frag.glsl"}});
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
+  const std::string shade_defines = "#define PBA_LIGHT_COUNT " +
+                                    std::to_string(settings_.lights.size()) +
+                                    "\n#define PBA_SHADOWS " + (s.shadows ? "1" : "0") +
+                                    "\n#define PBA_GROUND " + (s.ground ? "1" : "0") + "\n";
   g.shade = gl::make_program(
-      dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}});
+      dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
+      shade_defines);
 
   // Per-instance attributes; the quad corner comes from gl_VertexID.
   glGenVertexArrays(1, &g.splat_vao);
@@ -217,7 +222,6 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   set(g.shade, "u_shininess", s.shininess);
   set(g.shade, "u_background", s.background);
   set(g.shade, "u_ground_color", s.ground_color);
-  set(g.shade, "u_light_count", static_cast<int>(settings_.lights.size()));
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   g.pixels.resize(static_cast<size_t>(s.width) * s.height * 4);
   gl::check("SplatRenderer setup");
@@ -334,10 +338,13 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   };
 
   // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, both
-  // sides (no culling, no ε).
-  const bool shadows = s.shadows && !bounds.empty;
-  set(g.shade, "u_shadows", shadows);
-  if (shadows) {
+  // sides (no culling, no ε). An empty frame leaves it cleared: nothing is shadowed.
+  if (s.shadows) {
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+    glDepthMask(GL_TRUE);
+    glClear(GL_DEPTH_BUFFER_BIT);
+  }
+  if (s.shadows && !bounds.empty) {
     const glm::vec3 dir = glm::normalize(s.lights[0].direction);
     const float r = bounds.radius;
     View light;
@@ -346,13 +353,10 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     light.proj = glm::ortho(-r, r, -r, r, r, 3 * r);
     light.ortho = true;
     light.viewport = glm::vec2(static_cast<float>(s.shadow_map_size));
-    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
-    glClear(GL_DEPTH_BUFFER_BIT);
     draw_splats(g.splat_visibility, light, 0.0f, false);
 
     const glm::mat4 to_texture =
@@ -398,7 +402,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
   set(g.shade, "u_inv_proj", glm::inverse(cam.proj));
-  std::array<glm::vec3, kMaxLights> light_to{}, radiance{};
+  std::vector<glm::vec3> light_to(s.lights.size()), radiance(s.lights.size());
   for (size_t i = 0; i < s.lights.size(); ++i) {
     light_to[i] = glm::normalize(to_eye * -s.lights[i].direction);
     radiance[i] = s.lights[i].color * s.lights[i].intensity;
@@ -406,7 +410,6 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), kMaxLights, glm::value_ptr(light_to[0]));
   glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), kMaxLights,
                       glm::value_ptr(radiance[0]));
-  set(g.shade, "u_ground", s.ground);
   if (s.ground) {
     const glm::vec3 gn = glm::normalize(s.ground_normal);
     const glm::vec3 center =

@@ -1,0 +1,86 @@
+// Three-pass EWA frame at 1280×720 for 100k/200k/500k splats on a bumpy sphere (about 2×
+// overlap), with ground and shadow map. Reports ms per frame and per pass (glFinish after
+// each pass). llvmpipe's thread count is LP_NUM_THREADS from the environment.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <glm/glm.hpp>
+#include <string>
+
+#include "render/splat_renderer.h"
+
+namespace {
+
+pba::SplatFrame bumpy_sphere(int n) {
+  pba::SplatFrame f;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  const float radius = 1.0f;
+  const float r = std::sqrt(2.0f * 4.0f * radius * radius / static_cast<float>(n));
+  for (int i = 0; i < n; ++i) {
+    const double y = 1.0 - 2.0 * (i + 0.5) / n;
+    const double ring = std::sqrt(1.0 - y * y);
+    const double phi = golden * i;
+    const glm::vec3 nrm(static_cast<float>(std::cos(phi) * ring), static_cast<float>(y),
+                        static_cast<float>(std::sin(phi) * ring));
+    const float bump = 1.0f + 0.05f * std::sin(7 * nrm.x) * std::sin(5 * nrm.y + 3 * nrm.z);
+    const glm::vec3 helper = std::abs(nrm.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::vec3 t = glm::normalize(glm::cross(helper, nrm));
+    f.centers.push_back(glm::vec3(0, 1.1f, 0) + radius * bump * nrm);
+    f.axis_u.push_back(t * r);
+    f.axis_v.push_back(glm::cross(nrm, t) * r);
+    f.colors.push_back(glm::vec3(0.5f + 0.4f * nrm.x, 0.5f + 0.4f * nrm.y, 0.6f));
+  }
+  return f;
+}
+
+void BM_SplatFrame(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  pba::RenderSettings settings;  // 1280×720, ground, shadows, default key light
+  settings.shadows = state.range(1) != 0;
+  pba::SplatRenderer renderer(settings);
+  const pba::SplatFrame frame = bumpy_sphere(n);
+  pba::Camera camera;
+  camera.position = {0, 1.6f, 3.6f};
+  camera.target = {0, 1.0f, 0};
+  renderer.render(frame, camera);  // warm-up: shader JIT, buffer allocation
+
+  pba::PassTimes sum;
+  for (auto _ : state) {
+    const pba::Image image = renderer.render(frame, camera);
+    benchmark::DoNotOptimize(image.rgba.data());
+    const pba::PassTimes& t = renderer.last_pass_ms();
+    state.SetIterationTime(t.total / 1000.0);
+    sum.upload += t.upload;
+    sum.shadow += t.shadow;
+    sum.visibility += t.visibility;
+    sum.attribute += t.attribute;
+    sum.shade += t.shade;
+    sum.readback += t.readback;
+    sum.total += t.total;
+  }
+  const double k = 1.0 / static_cast<double>(state.iterations());
+  state.counters["frame_ms"] = sum.total * k;
+  state.counters["upload_ms"] = sum.upload * k;
+  state.counters["shadow_ms"] = sum.shadow * k;
+  state.counters["visibility_ms"] = sum.visibility * k;
+  state.counters["attribute_ms"] = sum.attribute * k;
+  state.counters["shade_ms"] = sum.shade * k;
+  state.counters["readback_ms"] = sum.readback * k;
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  state.SetLabel(std::string("LP_NUM_THREADS=") + (threads ? threads : "(unset)"));
+}
+
+BENCHMARK(BM_SplatFrame)
+    ->ArgNames({"splats", "shadows"})
+    ->Args({100000, 1})
+    ->Args({200000, 1})
+    ->Args({200000, 0})
+    ->Args({500000, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
