@@ -1,10 +1,10 @@
 #version 450 core
 // Ray-cast sphere impostors (phyxel view): a quad facing the eye that just covers the
-// sphere's silhouette, one instance per sphere.
+// sphere's silhouette; vertex 4i + k is corner k of sphere i (data pulled as for splats).
 
-layout(location = 0) in vec3 a_center;
-layout(location = 1) in float a_radius;
-layout(location = 2) in vec3 a_color;
+layout(std430, binding = 4) readonly buffer SphereCenters { float sphere_centers[]; };
+layout(std430, binding = 5) readonly buffer SphereRadii { float sphere_radii[]; };
+layout(std430, binding = 6) readonly buffer SphereColors { float sphere_colors[]; };
 
 uniform mat4 u_view;
 uniform mat4 u_proj;
@@ -17,13 +17,16 @@ flat out float v_radius;
 flat out vec3 v_color;
 
 void main() {
-  vec2 k = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
-  vec3 c = (u_view * vec4(a_center, 1.0)).xyz;
-  float r = a_radius;
+  int index = gl_VertexID >> 2;
+  int i = 3 * index;
+  int corner = gl_VertexID & 3;
+  vec2 k = vec2(float(corner & 1), float(corner >> 1)) * 2.0 - 1.0;
+  vec3 c = (u_view * vec4(sphere_centers[i], sphere_centers[i + 1], sphere_centers[i + 2], 1.0)).xyz;
+  float r = sphere_radii[index];
   bool culled = r <= 0.0 || (!u_ortho && length(c) <= 1.001 * r);
   for (int i = 0; i < 6; ++i) culled = culled || dot(u_frustum[i].xyz, c) + u_frustum[i].w < -r;
   if (culled) {
-    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // dropped by clipping, see splat.vert.glsl
     v_quad_eye = vec3(0.0);
     v_center = vec3(0.0);
     v_radius = 0.0;
@@ -47,5 +50,5 @@ void main() {
   v_quad_eye = p;
   v_center = c;
   v_radius = r;
-  v_color = a_color;
+  v_color = vec3(sphere_colors[i], sphere_colors[i + 1], sphere_colors[i + 2]);
 }

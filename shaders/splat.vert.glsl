@@ -1,12 +1,13 @@
 #version 450 core
-// Splats as instanced quads lying in the splat plane (BHZK05 object-space quads): corner
-// c + s·u + t·v with (s, t) ∈ {±1}², one instance per splat. Used by the visibility,
-// attribute and shadow passes.
+// Splats as quads lying in the splat plane (BHZK05 object-space quads): corner
+// c + s·u + t·v with (s, t) ∈ {±1}². Vertex 4i + k is corner k of splat i; the splat's data
+// is pulled from storage buffers (an indexed draw of 2 triangles per splat). Used by the
+// visibility, attribute and shadow passes.
 
-layout(location = 0) in vec3 a_center;
-layout(location = 1) in vec3 a_axis_u;
-layout(location = 2) in vec3 a_axis_v;
-layout(location = 3) in vec3 a_color;
+layout(std430, binding = 0) readonly buffer Centers { float centers[]; };
+layout(std430, binding = 1) readonly buffer AxesU { float axes_u[]; };
+layout(std430, binding = 2) readonly buffer AxesV { float axes_v[]; };
+layout(std430, binding = 3) readonly buffer Colors { float colors[]; };
 
 uniform mat4 u_view;
 uniform mat4 u_proj;
@@ -28,7 +29,9 @@ const float kMaxInflate = 16.0;  // grazing splats are not stretched without bou
 vec2 to_pixels(vec4 clip) { return (clip.xy / max(clip.w, 1e-20) * 0.5 + 0.5) * u_viewport; }
 
 void cull() {
-  gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // all four corners coincide outside the volume
+  // All corners coincide outside the volume: clipping drops the quad. (Zero-area quads
+  // inside it were measured slower: llvmpipe bins them all into one tile.)
+  gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
   v_st = vec2(0.0);
   v_z_eye = 0.0;
   v_color = vec3(0.0);
@@ -37,11 +40,14 @@ void cull() {
 }
 
 void main() {
-  vec2 k = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
-  vec3 c = (u_view * vec4(a_center, 1.0)).xyz;
+  int i = 3 * (gl_VertexID >> 2);
+  int corner = gl_VertexID & 3;
+  vec2 k = vec2(float(corner & 1), float(corner >> 1)) * 2.0 - 1.0;
+  vec3 center_world = vec3(centers[i], centers[i + 1], centers[i + 2]);
+  vec3 c = (u_view * vec4(center_world, 1.0)).xyz;
   mat3 linear = mat3(u_view);
-  vec3 u = linear * a_axis_u;
-  vec3 v = linear * a_axis_v;
+  vec3 u = linear * vec3(axes_u[i], axes_u[i + 1], axes_u[i + 2]);
+  vec3 v = linear * vec3(axes_v[i], axes_v[i + 1], axes_v[i + 2]);
   vec3 n = cross(u, v);
   float n_len = length(n);
   vec3 to_eye = u_ortho ? vec3(0.0, 0.0, 1.0) : -c;
@@ -83,7 +89,7 @@ void main() {
   gl_Position = u_proj * vec4(p, 1.0);
   v_st = k * scale;
   v_z_eye = p.z;
-  v_color = a_color;
+  v_color = vec3(colors[i], colors[i + 1], colors[i + 2]);
   v_normal = n / n_len;
   v_center_px = center_px;
 }

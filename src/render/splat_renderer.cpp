@@ -107,9 +107,11 @@ struct View {
 
 struct SplatRenderer::Gl {
   GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, shade = 0;
-  GLuint splat_vao = 0, sphere_vao = 0, shade_vao = 0;
-  std::array<GLuint, 4> splat_vbo{};   // centers, axis_u, axis_v, colors
-  std::array<GLuint, 3> sphere_vbo{};  // centers, radii, colors
+  GLuint splat_vao = 0, shade_vao = 0;
+  std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
+  std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
+  GLuint quad_indices = 0;             // 6 indices (2 triangles) per quad
+  size_t quad_capacity = 0;
   GLuint color_sum = 0, normal_sum = 0, depth = 0, accum_fbo = 0;
   GLuint output = 0, output_fbo = 0;
   GLuint shadow_map = 0, shadow_fbo = 0;
@@ -148,26 +150,15 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
       dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
       shade_defines);
 
-  // Per-instance attributes; the quad corner comes from gl_VertexID.
+  // No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
+  // (Instanced draws cost ~0.5 µs per instance in llvmpipe's draw module, which loops over
+  // instances; one indexed draw of 2 triangles per splat does not.)
+  glGenBuffers(4, g.splat_vbo.data());
+  glGenBuffers(3, g.sphere_vbo.data());
+  glGenBuffers(1, &g.quad_indices);
   glGenVertexArrays(1, &g.splat_vao);
   glBindVertexArray(g.splat_vao);
-  glGenBuffers(4, g.splat_vbo.data());
-  for (GLuint i = 0; i < 4; ++i) {
-    glBindBuffer(GL_ARRAY_BUFFER, g.splat_vbo[i]);
-    glVertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(i);
-    glVertexAttribDivisor(i, 1);
-  }
-  glGenVertexArrays(1, &g.sphere_vao);
-  glBindVertexArray(g.sphere_vao);
-  glGenBuffers(3, g.sphere_vbo.data());
-  const GLint sphere_components[3] = {3, 1, 3};
-  for (GLuint i = 0; i < 3; ++i) {
-    glBindBuffer(GL_ARRAY_BUFFER, g.sphere_vbo[i]);
-    glVertexAttribPointer(i, sphere_components[i], GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(i);
-    glVertexAttribDivisor(i, 1);
-  }
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.quad_indices);
   glGenVertexArrays(1, &g.shade_vao);
   glBindVertexArray(0);
   gl::check("vertex arrays");
@@ -235,10 +226,11 @@ SplatRenderer::~SplatRenderer() {
   }
   Gl& g = *gl_;
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.sphere, g.shade}) glDeleteProgram(p);
-  const GLuint vaos[3] = {g.splat_vao, g.sphere_vao, g.shade_vao};
-  glDeleteVertexArrays(3, vaos);
+  const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
+  glDeleteVertexArrays(2, vaos);
   glDeleteBuffers(4, g.splat_vbo.data());
   glDeleteBuffers(3, g.sphere_vbo.data());
+  glDeleteBuffers(1, &g.quad_indices);
   const GLuint fbos[3] = {g.accum_fbo, g.output_fbo, g.shadow_fbo};
   glDeleteFramebuffers(3, fbos);
   const GLuint textures[5] = {g.color_sum, g.normal_sum, g.depth, g.output, g.shadow_map};
@@ -257,12 +249,17 @@ std::string SplatRenderer::gl_description() const {
 
 namespace {
 
+// Uploads one array into storage buffer `binding` (never empty: GL wants storage behind it).
 template <typename T>
-void upload(GLuint vbo, const std::vector<T>& data) {
-  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+void upload(GLuint buffer, GLuint binding, const std::vector<T>& data) {
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffer);
   // Orphan and refill: the previous frame's contents are not needed.
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(T)),
-               data.empty() ? nullptr : data.data(), GL_STREAM_DRAW);
+  const size_t bytes = data.size() * sizeof(T);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(std::max<size_t>(bytes, 16)),
+               nullptr, GL_STREAM_DRAW);
+  if (bytes > 0)
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data.data());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, buffer);
 }
 
 void set_view(GLuint program, const View& v) {
@@ -293,13 +290,28 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const auto frame_start = Clock::now();
   auto t = frame_start;
 
-  upload(g.splat_vbo[0], frame.centers);
-  upload(g.splat_vbo[1], frame.axis_u);
-  upload(g.splat_vbo[2], frame.axis_v);
-  upload(g.splat_vbo[3], frame.colors);
-  upload(g.sphere_vbo[0], frame.sphere_centers);
-  upload(g.sphere_vbo[1], frame.sphere_radii);
-  upload(g.sphere_vbo[2], frame.sphere_colors);
+  for (GLuint i = 0; i < 4; ++i) {
+    const std::vector<glm::vec3>* arrays[4] = {&frame.centers, &frame.axis_u, &frame.axis_v,
+                                               &frame.colors};
+    upload(g.splat_vbo[i], i, *arrays[i]);
+  }
+  upload(g.sphere_vbo[0], 4, frame.sphere_centers);
+  upload(g.sphere_vbo[1], 5, frame.sphere_radii);
+  upload(g.sphere_vbo[2], 6, frame.sphere_colors);
+  const size_t quads = std::max(n, n_spheres);
+  if (quads > g.quad_capacity) {
+    // Quad q is the strip corners 4q..4q+3 as two triangles, same winding as a strip.
+    g.quad_capacity = std::max(quads, 2 * g.quad_capacity);
+    std::vector<GLuint> indices(6 * g.quad_capacity);
+    for (size_t q = 0; q < g.quad_capacity; ++q) {
+      const auto b = static_cast<GLuint>(4 * q);
+      const GLuint quad[6] = {b, b + 1, b + 2, b + 2, b + 1, b + 3};
+      std::copy_n(quad, 6, &indices[6 * q]);
+    }
+    glBindVertexArray(g.splat_vao);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * 4),
+                 indices.data(), GL_STATIC_DRAW);
+  }
 
   // Camera: near/far enclose the frame's bounding sphere.
   const Bounds bounds = frame_bounds(frame);
@@ -327,18 +339,19 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
       set(program, "u_cull_backfaces", cull);
       glUseProgram(program);
       glBindVertexArray(g.splat_vao);
-      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(n));
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n), GL_UNSIGNED_INT, nullptr);
     }
     if (n_spheres > 0) {
       set_view(g.sphere, v);
       glUseProgram(g.sphere);
-      glBindVertexArray(g.sphere_vao);
-      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(n_spheres));
+      glBindVertexArray(g.splat_vao);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_spheres), GL_UNSIGNED_INT, nullptr);
     }
   };
 
-  // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, both
-  // sides (no culling, no ε). An empty frame leaves it cleared: nothing is shadowed.
+  // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, no ε.
+  // Splats facing away from the light are culled (half the work): on closed surfaces the
+  // lit side casts the same shadow. An empty frame leaves the map cleared: no shadows.
   if (s.shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glDepthMask(GL_TRUE);
@@ -357,7 +370,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
-    draw_splats(g.splat_visibility, light, 0.0f, false);
+    draw_splats(g.splat_visibility, light, 0.0f, true);
 
     const glm::mat4 to_texture =
         glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
