@@ -9,4 +9,4 @@ target_compile_definitions(pba_tests PRIVATE
   PBA_BINARY="$<TARGET_FILE:pba>")
 add_dependencies(pba_tests pba)
 gtest_discover_tests(pba_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+                     PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")

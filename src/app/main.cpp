@@ -37,13 +37,14 @@ void parse_frame_range(const std::string& s, int* first, int* last) {
     throw pba::InputError("--frames: expected 0 <= A < B, got '" + s + "'");
 }
 
-int compare(const std::string& a, const std::string& b, const std::string& diff_path,
-            int max_diff, double min_psnr, int threshold, double max_fraction) {
+int compare(const std::string& a, const std::string& b, const std::string& diff_path, int max_diff,
+            double min_psnr, int threshold, double max_fraction) {
   const pba::ImageDiff d = pba::compare_images(pba::read_png(a), pba::read_png(b), threshold);
   std::printf("max_abs_diff %d\npsnr_db %.3f\nfraction_over_%d %.6f\n", d.max_abs_diff, d.psnr_db,
               threshold, d.fraction_over);
   if (!diff_path.empty()) pba::write_png(diff_path, d.diff);
-  const bool ok = d.max_abs_diff <= max_diff && d.psnr_db >= min_psnr && d.fraction_over <= max_fraction;
+  const bool ok =
+      d.max_abs_diff <= max_diff && d.psnr_db >= min_psnr && d.fraction_over <= max_fraction;
   std::printf("%s\n", ok ? "within tolerance" : "OUTSIDE tolerance");
   return ok ? 0 : 1;
 }
@@ -76,7 +77,8 @@ int main(int argc, char** argv) {
   sim->add_option("--threads", threads, "OpenMP threads (0 = all cores)");
   sim->add_flag("--quiet", quiet, "No progress output");
 
-  auto* render = app.add_subcommand("render", "Simulate and render a job to video and/or PNG frames");
+  auto* render =
+      app.add_subcommand("render", "Simulate and render a job to video and/or PNG frames");
   pba::RenderOptions ropt;
   std::string frames;
   render->add_option("job", job_path, "Job file (TOML)")->required();
@@ -87,7 +89,8 @@ int main(int argc, char** argv) {
   render->add_option("--threads", threads, "OpenMP threads for the simulator (0 = all cores)");
   render->add_flag("--quiet", quiet, "No progress output");
 
-  auto* validate = app.add_subcommand("validate", "Check a job file and its meshes without running it");
+  auto* validate =
+      app.add_subcommand("validate", "Check a job file and its meshes without running it");
   validate->add_option("job", job_path, "Job file (TOML)")->required();
 
   auto* cmp = app.add_subcommand("compare", "Compare two PNG images (golden-image tests)");

@@ -13,7 +13,7 @@
 namespace pba {
 
 struct SimulationSpec {
-  double duration = 2.0;  // s of simulated time
+  double duration = 2.0;   // s of simulated time
   double time_step = 0.0;  // s; 0 = automatic from the CFL condition
   double cfl = 0.5;        // fraction of the CFL limit, (0, 1]
   Vec3d gravity = {0.0, -9.81, 0.0};
@@ -69,10 +69,10 @@ struct ColliderSpec {
   Vec3d normal = {0, 1, 0};  // plane: outward normal (normalised by the parser)
   Vec3d min = {0, 0, 0};     // box: corners (solid obstacle)
   Vec3d max = {0, 0, 0};
-  Vec3d center = {0, 0, 0};  // sphere
-  double radius = 0.0;       // sphere, > 0
-  double friction = 0.5;     // Coulomb coefficient, >= 0
-  double restitution = 0.0;  // [0, 1]
+  Vec3d center = {0, 0, 0};           // sphere
+  double radius = 0.0;                // sphere, > 0
+  double friction = 0.5;              // Coulomb coefficient, >= 0
+  double restitution = 0.0;           // [0, 1]
   std::optional<double> temperature;  // K; absent = no heat exchange (heat issue)
 };
 
@@ -92,9 +92,9 @@ struct LightSpec {
 enum class RenderView { Surfels, Phyxels };
 
 struct RenderSpec {
-  int width = 1280;  // px, [16, 8192]
-  int height = 720;  // px, [16, 8192]
-  int fps = 30;      // [1, 240]
+  int width = 1280;                    // px, [16, 8192]
+  int height = 720;                    // px, [16, 8192]
+  int fps = 30;                        // [1, 240]
   Vec3d background = {1.0, 1.0, 1.0};  // linear RGB
   bool ground = true;   // draw the first upward plane collider (or y = 0) as a ground
   bool shadows = true;  // shadow map from the first light
@@ -121,9 +121,7 @@ struct JobSpec {
   OutputSpec output;
 
   // Number of output frames: round(duration * fps) + 1 (frame 0 is the initial state).
-  int frame_count() const {
-    return static_cast<int>(simulation.duration * render.fps + 0.5) + 1;
-  }
+  int frame_count() const { return static_cast<int>(simulation.duration * render.fps + 0.5) + 1; }
 };
 
 }  // namespace pba

@@ -10,7 +10,9 @@ namespace {
 glm::vec3 g(const Vec3& v) {
   return glm::vec3(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
 }
-glm::vec3 g(const Color& c) { return glm::vec3(c.x(), c.y(), c.z()); }
+glm::vec3 g(const Color& c) {
+  return glm::vec3(c.x(), c.y(), c.z());
+}
 }  // namespace
 
 Color diverging_color(double t) {

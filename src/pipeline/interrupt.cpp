@@ -7,7 +7,9 @@ namespace pba {
 
 namespace {
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+}
 }  // namespace
 
 void install_interrupt_handlers() {
@@ -18,7 +20,11 @@ void install_interrupt_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-int interrupt_signal() { return g_signal.load(); }
-void reset_interrupt() { g_signal.store(0); }
+int interrupt_signal() {
+  return g_signal.load();
+}
+void reset_interrupt() {
+  g_signal.store(0);
+}
 
 }  // namespace pba

@@ -10,7 +10,8 @@
 namespace pba {
 
 // `gradients` are the deformation gradients F_i; strain is |E|_F of the Green strain.
-void write_phyxel_ply(const std::string& path, const Phyxels& p, const std::vector<Mat3>& gradients);
+void write_phyxel_ply(const std::string& path, const Phyxels& p,
+                      const std::vector<Mat3>& gradients);
 
 // "DIR/phyxels_00042.ply"
 std::string phyxel_frame_path(const std::string& dir, int frame);

@@ -6,7 +6,9 @@
 
 namespace pba {
 
-bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+bool stderr_is_terminal() {
+  return isatty(STDERR_FILENO) == 1;
+}
 
 Progress::Progress(std::string label, int total_frames, bool enabled)
     : label_(std::move(label)),
@@ -15,7 +17,9 @@ Progress::Progress(std::string label, int total_frames, bool enabled)
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::update(int done, double sim_time) {
   if (!enabled_) return;
@@ -25,8 +29,8 @@ void Progress::update(int done, double sim_time) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double fps = elapsed > 0 ? done / elapsed : 0.0;
   const double eta = fps > 0 ? (total_ - done) / fps : 0.0;
-  std::fprintf(stderr, "\r%s frame %d/%d  t = %.3f s  %.1f frames/s  ETA %.0f s   ",
-               label_.c_str(), done, total_, sim_time, fps, eta);
+  std::fprintf(stderr, "\r%s frame %d/%d  t = %.3f s  %.1f frames/s  ETA %.0f s   ", label_.c_str(),
+               done, total_, sim_time, fps, eta);
   std::fflush(stderr);
   printed_ = true;
 }

@@ -33,7 +33,9 @@ void make_parent_dirs(const std::string& file) {
   if (dir.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(file + ": cannot create output directory '" + dir.string() + "': " + ec.message());
+  if (ec)
+    throw InputError(file + ": cannot create output directory '" + dir.string() +
+                     "': " + ec.message());
 }
 
 void make_dir(const std::string& dir) {
@@ -111,9 +113,8 @@ std::string describe_job(const JobSpec& job) {
   o << job.path << ": valid\n";
   for (std::size_t b = 0; b < scene.objects.size(); ++b) {
     const ObjectSummary& s = scene.objects[b];
-    o << "  object '" << s.name << "': " << s.phyxels << " phyxels (" << s.pinned
-      << " pinned), " << s.surfels << " surfels, volume " << s.volume << " m^3, mass " << s.mass
-      << " kg\n";
+    o << "  object '" << s.name << "': " << s.phyxels << " phyxels (" << s.pinned << " pinned), "
+      << s.surfels << " surfels, volume " << s.volume << " m^3, mass " << s.mass << " kg\n";
   }
   const RestStateReport& r = sim.rest_report();
   o << "  neighbours per phyxel: mean " << r.neighbors_mean << ", min " << r.neighbors_min
@@ -168,11 +169,13 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const std::string video = !opt.video.empty() ? opt.video : job.output.video;
   const std::string png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
   if (video.empty() && png_dir.empty())
-    throw InputError(job.path + ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
+    throw InputError(job.path +
+                     ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
   const int total = job.frame_count();
   const int first = std::clamp(opt.first_frame, 0, total);
   const int last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
-  if (first >= last) throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
+  if (first >= last)
+    throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
   if (!video.empty()) make_parent_dirs(video);
   if (!png_dir.empty()) make_dir(png_dir);
 

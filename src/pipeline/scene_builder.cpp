@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <numbers>
 #include <sstream>
 
@@ -18,7 +19,9 @@ namespace {
 // spoiling the sampling's uniformity.
 constexpr double kPhyxelJitter = 0.1;
 
-Vec3 vec(const Vec3d& a) { return Vec3(a[0], a[1], a[2]); }
+Vec3 vec(const Vec3d& a) {
+  return Vec3(a[0], a[1], a[2]);
+}
 glm::vec3 gvec(const Vec3d& a) {
   return glm::vec3(static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]));
 }
@@ -26,12 +29,18 @@ glm::vec3 gvec(const Vec3d& a) {
 std::unique_ptr<Solid> make_solid(const ObjectSpec& o) {
   const auto& s = o.size;
   switch (o.shape) {
-    case ShapeKind::Box: return make_box(Vec3(s[0], s[1], s[2]));
-    case ShapeKind::Sphere: return make_sphere(s[0]);
-    case ShapeKind::Cylinder: return make_cylinder(s[0], s[1]);
-    case ShapeKind::Torus: return make_torus(s[0], s[1]);
-    case ShapeKind::Capsule: return make_capsule(s[0], s[1]);
-    case ShapeKind::Mesh: return make_mesh_solid(load_mesh(o.mesh), o.scale, o.mesh);
+    case ShapeKind::Box:
+      return make_box(Vec3(s[0], s[1], s[2]));
+    case ShapeKind::Sphere:
+      return make_sphere(s[0]);
+    case ShapeKind::Cylinder:
+      return make_cylinder(s[0], s[1]);
+    case ShapeKind::Torus:
+      return make_torus(s[0], s[1]);
+    case ShapeKind::Capsule:
+      return make_capsule(s[0], s[1]);
+    case ShapeKind::Mesh:
+      return make_mesh_solid(load_mesh(o.mesh), o.scale, o.mesh);
   }
   throw InternalError("unknown shape");
 }
@@ -64,9 +73,9 @@ MaterialParams material(const MaterialSpec& m) {
 
 Collider collider(const ColliderSpec& c) {
   Collider out;
-  out.shape = c.type == ColliderKind::Plane  ? Collider::Shape::Plane
-              : c.type == ColliderKind::Box  ? Collider::Shape::Box
-                                             : Collider::Shape::Sphere;
+  out.shape = c.type == ColliderKind::Plane ? Collider::Shape::Plane
+              : c.type == ColliderKind::Box ? Collider::Shape::Box
+                                            : Collider::Shape::Sphere;
   out.point = vec(c.point);
   out.normal = vec(c.normal).normalized();
   out.min = vec(c.min);
@@ -89,16 +98,16 @@ void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
   body.material = material(o.material);
   body.neighbors = o.neighbors;
   body.solid_volume = solid->volume();
-  const std::vector<Vec3> local =
-      sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter, object_seed(job.simulation.seed, index, 1));
+  const std::vector<Vec3> local = sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter,
+                                                object_seed(job.simulation.seed, index, 1));
   if (local.size() < 5) {
     std::ostringstream m;
     m << "object '" << o.name << "': only " << local.size() << " phyxels at phyxel_spacing "
       << o.phyxel_spacing << " m; the object needs a smaller spacing";
     throw InputError(o.loc, m.str());
   }
-  ObjectSummary summary{o.name, local.size(), 0, 0, body.solid_volume,
-                        o.material.density * body.solid_volume};
+  ObjectSummary summary{o.name, local.size(),      0,
+                        0,      body.solid_volume, o.material.density * body.solid_volume};
   for (const Vec3& x : local) {
     const Vec3 rel = r * x;
     body.rest.push_back(rel + t);

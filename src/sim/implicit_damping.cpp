@@ -43,11 +43,15 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
     d_[i] = z_[i];
   }
   double rz = dot(p, r_, z_);
-  // Scale of the right-hand side: M v*, measured in the M^-1 norm like the residual.
-  const double b_norm = std::sqrt(deterministic_sum<double>(
-      p.size(), [&](std::size_t i) { return p.mass[i] * v[i].squaredNorm(); }));
+  // Converge the damping correction (v - v*) to `tolerance` of its first estimate, with a floor
+  // of 1e-6 m/s so a body at rest does not chase round-off. CG keeps sum m v and sum x x m v
+  // unchanged at every iteration (the residual carries no net force or torque), so stopping
+  // early never breaks momentum conservation.
+  const double total_mass =
+      deterministic_sum<double>(p.size(), [&](std::size_t i) { return p.mass[i]; });
+  const double r0 = std::sqrt(std::max(rz, 0.0));
   DampingSolve out;
-  const double goal = tolerance_ * std::max(b_norm, 1e-300);
+  const double goal = std::max(tolerance_ * r0, 1e-6 * std::sqrt(total_mass));
   while (std::sqrt(std::max(rz, 0.0)) > goal && out.iterations < max_iterations_) {
     apply_operator(forces, p, dt, d_, ad_);
     const double dad = dot(p, d_, ad_);
@@ -66,7 +70,7 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
     for (Index i = 0; i < n; ++i) d_[i] = z_[i] + beta * d_[i];
     ++out.iterations;
   }
-  out.relative_residual = std::sqrt(std::max(rz, 0.0)) / std::max(b_norm, 1e-300);
+  out.relative_residual = r0 > 0 ? std::sqrt(std::max(rz, 0.0)) / r0 : 0.0;
   return out;
 }
 

@@ -18,7 +18,7 @@ struct DampingSolve {
 
 class ImplicitDamping {
  public:
-  explicit ImplicitDamping(std::size_t n, double tolerance = 1e-6, int max_iterations = 200);
+  explicit ImplicitDamping(std::size_t n, double tolerance = 1e-2, int max_iterations = 200);
   DampingSolve apply(InternalForces& forces, const Phyxels& p, double dt, std::span<Vec3> velocity);
 
  private:

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "sim/deterministic_sum.h"
+#include "sim/stable_step.h"
 #include "util/error.h"
 
 namespace pba {
@@ -55,12 +56,13 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   }
   if (!std::isfinite(dt_cfl_) || dt_cfl_ <= 0)
     throw InputError("cannot choose a time step: phyxels have no neighbours");
-  dt_ = setup_.time_step > 0 ? std::min(setup_.time_step, dt_cfl_) : dt_cfl_;
+  dt_wave_ = dt_cfl_;
+  update_time_step(40);
   for (const std::string& s : stage_names()) stage_seconds_[s] = 0.0;
 }
 
 std::vector<std::string> Simulator::stage_names() const {
-  std::vector<std::string> s = {"elastic"};
+  std::vector<std::string> s = {"elastic", "time_step"};
   if (damping_) s.push_back("damping");
   if (!setup_.colliders.empty()) s.push_back("colliders");
   s.push_back("integrate");
@@ -74,9 +76,21 @@ void Simulator::timed(const char* stage, F&& f) {
   stage_seconds_[stage] += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The discrete operator's own limit, 2 / omega_max, scaled by the CFL factor, re-measured at
+// the current deformation: large stretch or compression stiffens the material, and a step that
+// was stable at rest is not stable there.
+void Simulator::update_time_step(int iterations) {
+  const double lambda = max_stiffness_eigenvalue(*forces_, p_, power_direction_, iterations);
+  omega_max_ = std::sqrt(std::max(0.0, lambda));
+  dt_cfl_ = dt_wave_;
+  if (omega_max_ > 0) dt_cfl_ = std::min(dt_cfl_, setup_.cfl * 2.0 / omega_max_);
+  dt_ = setup_.time_step > 0 ? std::min(setup_.time_step, dt_cfl_) : dt_cfl_;
+}
+
 void Simulator::advance_to(double t) {
   const double span = t - time_;
   if (span <= 0) return;
+  timed("time_step", [&] { update_time_step(4); });
   const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ - 1e-9)));
   const double h = span / steps;
   for (long k = 0; k < steps; ++k) step(h);
@@ -94,10 +108,12 @@ void Simulator::step(double dt) {
       p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
     }
   });
-  if (damping_)
+  if (damping_) {
     timed("damping", [&] {
       damping_iterations_ += damping_->apply(*forces_, p_, dt, p_.velocity).iterations;
     });
+    ++damping_solves_;
+  }
   timed("integrate", [&] {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {

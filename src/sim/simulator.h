@@ -31,6 +31,8 @@ class Simulator {
   double time() const { return time_; }
   double time_step() const { return dt_; }  // the step used (after CFL limiting)
   double cfl_time_step() const { return dt_cfl_; }
+  // Highest angular frequency of the discrete operator at rest (rad/s).
+  double omega_max() const { return omega_max_; }
   std::size_t substeps() const { return substeps_; }
   const Phyxels& phyxels() const { return p_; }
   Phyxels& mutable_phyxels() { return p_; }  // tests and test hooks (NaN injection)
@@ -46,9 +48,11 @@ class Simulator {
   std::vector<std::string> stage_names() const;
   // Damping solver statistics (iterations summed over substeps).
   std::size_t damping_iterations() const { return damping_iterations_; }
+  std::size_t damping_solves() const { return damping_solves_; }
 
  private:
   void check_finite() const;
+  void update_time_step(int power_iterations);
   template <typename F>
   void timed(const char* stage, F&& f);
 
@@ -61,7 +65,11 @@ class Simulator {
   std::optional<ImplicitDamping> damping_;
   bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
-  std::size_t substeps_ = 0, damping_iterations_ = 0;
+  double undamped_time_ = 0;
+  double omega_max_ = 0, dt_wave_ = 0;
+  std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration  // time since
+                                       // the last damping solve
+  std::size_t substeps_ = 0, damping_iterations_ = 0, damping_solves_ = 0;
   std::map<std::string, double> stage_seconds_;
 };
 

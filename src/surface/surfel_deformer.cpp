@@ -33,8 +33,9 @@ SurfelDeformer::SurfelDeformer(const Phyxels& p, const std::vector<std::size_t>&
       }
       // Keep the strongest `neighbors` weights, in index order (deterministic).
       if (static_cast<int>(row.size()) > neighbors) {
-        std::nth_element(row.begin(), row.begin() + neighbors, row.end(),
-                         [](auto& a, auto& c) { return a.second > c.second || (a.second == c.second && a.first < c.first); });
+        std::nth_element(row.begin(), row.begin() + neighbors, row.end(), [](auto& a, auto& c) {
+          return a.second > c.second || (a.second == c.second && a.first < c.first);
+        });
         row.resize(neighbors);
       }
       if (row.empty()) {  // outside every support (thin mesh feature): follow the nearest phyxel

@@ -54,18 +54,18 @@ template <typename A, typename B>
 }  // namespace pba
 
 // CHECK-style assertions that print both values; always on (they guard cheap invariants).
-#define PBA_CHECK(cond)                                                                      \
-  do {                                                                                       \
-    if (!(cond))                                                                             \
-      throw ::pba::InternalError(std::string(__FILE__) + ":" + std::to_string(__LINE__) +    \
-                                 ": check failed: " #cond);                                  \
+#define PBA_CHECK(cond)                                                                   \
+  do {                                                                                    \
+    if (!(cond))                                                                          \
+      throw ::pba::InternalError(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
+                                 ": check failed: " #cond);                               \
   } while (0)
-#define PBA_CHECK_OP(a, op, b)                                                               \
-  do {                                                                                       \
-    const auto& pba_a_ = (a);                                                                \
-    const auto& pba_b_ = (b);                                                                \
-    if (!(pba_a_ op pba_b_))                                                                 \
-      ::pba::detail::check_failed(#a " " #op " " #b, pba_a_, pba_b_, __FILE__, __LINE__);     \
+#define PBA_CHECK_OP(a, op, b)                                                            \
+  do {                                                                                    \
+    const auto& pba_a_ = (a);                                                             \
+    const auto& pba_b_ = (b);                                                             \
+    if (!(pba_a_ op pba_b_))                                                              \
+      ::pba::detail::check_failed(#a " " #op " " #b, pba_a_, pba_b_, __FILE__, __LINE__); \
   } while (0)
 #define PBA_CHECK_EQ(a, b) PBA_CHECK_OP(a, ==, b)
 #define PBA_CHECK_LT(a, b) PBA_CHECK_OP(a, <, b)

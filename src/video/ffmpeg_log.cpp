@@ -5,5 +5,7 @@ extern "C" {
 }
 
 namespace pba {
-void quiet_ffmpeg_log() { av_log_set_level(AV_LOG_ERROR); }
+void quiet_ffmpeg_log() {
+  av_log_set_level(AV_LOG_ERROR);
+}
 }  // namespace pba

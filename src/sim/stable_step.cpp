@@ -1,0 +1,55 @@
+#include "sim/stable_step.h"
+
+#include <cmath>
+
+#include "sim/deterministic_sum.h"
+
+namespace pba {
+
+namespace {
+// Deterministic pseudo-random start vector (SplitMix64 of the index).
+double hash_unit(std::uint64_t i) {
+  std::uint64_t x = i * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+}
+}  // namespace
+
+double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<Vec3>& x,
+                                int iterations) {
+  const std::size_t n = p.size();
+  const std::vector<Vec3> saved = p.position;
+  double spacing = 0;
+  for (double r : p.mean_spacing) spacing = std::max(spacing, r);
+  std::vector<Vec3> kx(n), f_plus(n), f_minus(n);
+  if (x.size() != n) {
+    x.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      x[i] = p.pinned[i] ? Vec3::Zero()
+                         : Vec3(hash_unit(3 * i), hash_unit(3 * i + 1), hash_unit(3 * i + 2));
+  }
+  double lambda = 0;
+  for (int it = 0; it < iterations; ++it) {
+    // Normalise in the mass norm, then K x by central differences of the forces.
+    const double norm = std::sqrt(deterministic_sum<double>(
+        n, [&](std::size_t i) { return p.mass[i] * x[i].squaredNorm(); }));
+    if (!(norm > 0)) return 0.0;
+    double xmax = 0;
+    for (std::size_t i = 0; i < n; ++i) x[i] /= norm, xmax = std::max(xmax, x[i].norm());
+    const double eps = 1e-7 * spacing / xmax;
+    for (std::size_t i = 0; i < n; ++i) p.position[i] = saved[i] + eps * x[i];
+    forces.compute(p, f_plus);
+    for (std::size_t i = 0; i < n; ++i) p.position[i] = saved[i] - eps * x[i];
+    forces.compute(p, f_minus);
+    for (std::size_t i = 0; i < n; ++i)
+      kx[i] = p.pinned[i] ? Vec3::Zero() : Vec3(-(f_plus[i] - f_minus[i]) / (2 * eps));
+    lambda = deterministic_sum<double>(n, [&](std::size_t i) { return x[i].dot(kx[i]); });
+    for (std::size_t i = 0; i < n; ++i) x[i] = kx[i] / p.mass[i];
+  }
+  p.position = saved;
+  return lambda;
+}
+
+}  // namespace pba

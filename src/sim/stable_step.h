@@ -1,0 +1,17 @@
+// The explicit step limit measured on the discrete operator: symplectic Euler is stable for
+// dt < 2 / omega_max, where omega_max^2 is the largest eigenvalue of M^-1 K (K the stiffness
+// at the rest state). The wave-speed CFL formula misses the stiffer boundary phyxels (one-sided
+// MLS neighbourhoods have larger d_ij), so the simulator takes the smaller of the two.
+#pragma once
+
+#include "sim/internal_forces.h"
+
+namespace pba {
+
+// Largest omega^2 of M^-1 K at the current positions by power iteration with the Rayleigh
+// quotient (converges from below; two force evaluations per iteration). `direction` carries the
+// iterate between calls (warm start): empty on the first call.
+double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<Vec3>& direction,
+                                int iterations);
+
+}  // namespace pba
