@@ -387,6 +387,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
   glViewport(0, 0, s.width, s.height);
   const float zero[4] = {0, 0, 0, 0};
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // clears obey the masks
   glClearBufferfv(GL_COLOR, 0, zero);
   glClearBufferfv(GL_COLOR, 1, zero);
   glDepthMask(GL_TRUE);
