@@ -56,5 +56,28 @@ TEST(RenderGroundShadow, DiscShadowsTheGroundBelowIt) {
   EXPECT_LT(brightness_at(flat, camera, {0, 0, 0}), 3 * 250);
 }
 
+// Shadows fall on splats too: the disc darkens a plane of splats (no ground) below it.
+TEST(RenderGroundShadow, DiscShadowsSplatsBelowIt) {
+  RenderSettings settings;
+  settings.width = 160;
+  settings.height = 120;
+  settings.ground = false;
+  settings.lights = {DirectionalLight{{0, -1, 0}, {1, 1, 1}, 1.0f}};
+  SplatFrame frame = disc_above_ground();
+  const float h = 0.05f;
+  for (int j = -30; j <= 30; ++j)
+    for (int i = -30; i <= 30; ++i)
+      test::add_splat(frame, {i * h, 0, j * h}, {0, 1, 0}, 1.1f * h, {0.5f, 0.5f, 0.5f});
+  Camera camera;
+  camera.position = {0, 3, 4};  // the ray to the origin passes beside the disc
+  camera.target = {0, 0, 0};
+  SplatRenderer renderer(settings);
+  const Image image = renderer.render(frame, camera);
+  const int below = brightness_at(image, camera, {0, 0, 0});
+  const int beside = brightness_at(image, camera, {1.0f, 0, 0});
+  EXPECT_LT(below, 0.7 * beside) << below << " vs " << beside;
+  EXPECT_LT(beside, 3 * 250);  // the plane is there, not background
+}
+
 }  // namespace
 }  // namespace pba
