@@ -5,11 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <glm/glm.hpp>
-#include <glm/gtc/matrix_access.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/gl_util.h"
+#include "render/view_setup.h"
 #include "util/error.h"
 
 namespace pba {
@@ -29,45 +29,6 @@ double ms_since(Clock::time_point& start) {
   const double ms = std::chrono::duration<double, std::milli>(now - start).count();
   start = now;
   return ms;
-}
-
-struct Bounds {
-  glm::vec3 center{0};
-  float radius = 0;
-  bool empty = true;
-};
-
-// Bounding sphere (of the bounding box) of everything that writes depth.
-Bounds frame_bounds(const SplatFrame& f) {
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (size_t i = 0; i < f.centers.size(); ++i) {
-    const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
-    lo = glm::min(lo, f.centers[i] - r);
-    hi = glm::max(hi, f.centers[i] + r);
-  }
-  for (size_t i = 0; i < f.sphere_centers.size(); ++i) {
-    lo = glm::min(lo, f.sphere_centers[i] - f.sphere_radii[i]);
-    hi = glm::max(hi, f.sphere_centers[i] + f.sphere_radii[i]);
-  }
-  Bounds b;
-  if (f.centers.empty() && f.sphere_centers.empty()) return b;
-  b.empty = false;
-  b.center = 0.5f * (lo + hi);
-  b.radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
-  return b;
-}
-
-// Eye-space frustum planes of projection p, normals inside and of unit length.
-std::array<glm::vec4, 6> frustum_planes(const glm::mat4& p) {
-  const glm::vec4 r0 = glm::row(p, 0), r1 = glm::row(p, 1), r2 = glm::row(p, 2),
-                  r3 = glm::row(p, 3);
-  std::array<glm::vec4, 6> planes = {r3 + r0, r3 - r0, r3 + r1, r3 - r1, r3 + r2, r3 - r2};
-  for (auto& q : planes) q /= glm::length(glm::vec3(q));
-  return planes;
-}
-
-glm::vec3 any_perpendicular_up(const glm::vec3& dir) {
-  return std::abs(dir.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
 }
 
 // Uniform setters by name; a location of -1 (optimized out) is ignored by GL.
@@ -95,13 +56,6 @@ void set(GLuint p, const char* n, const glm::mat4& m) {
 void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
   glProgramUniform4fv(p, loc(p, "u_frustum"), 6, glm::value_ptr(planes[0]));
 }
-
-// The view a pass is drawn from.
-struct View {
-  glm::mat4 view, proj;
-  bool ortho;
-  glm::vec2 viewport;
-};
 
 }  // namespace
 
@@ -313,21 +267,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
                  indices.data(), GL_STATIC_DRAW);
   }
 
-  // Camera: near/far enclose the frame's bounding sphere.
   const Bounds bounds = frame_bounds(frame);
-  float near = 0.1f, far = 100.0f;
-  if (!bounds.empty) {
-    const float d = glm::length(bounds.center - camera.position);
-    far = (d + bounds.radius) * 1.01f;
-    near = std::max((d - bounds.radius) * 0.99f, far * 1e-4f);
-  }
-  View cam;
-  cam.view = glm::lookAt(camera.position, camera.target, camera.up);
-  cam.proj =
-      glm::perspective(glm::radians(camera.fov_y_degrees),
-                       static_cast<float>(s.width) / static_cast<float>(s.height), near, far);
-  cam.ortho = false;
-  cam.viewport = glm::vec2(s.width, s.height);
+  const View cam = camera_view(camera, bounds, s.width, s.height);
   const glm::mat3 to_eye(cam.view);
   glFinish();
   times_.upload = ms_since(t);
@@ -358,14 +299,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glClear(GL_DEPTH_BUFFER_BIT);
   }
   if (s.shadows && !bounds.empty) {
-    const glm::vec3 dir = glm::normalize(s.lights[0].direction);
+    const View light = light_view(s.lights[0].direction, bounds, s.shadow_map_size);
     const float r = bounds.radius;
-    View light;
-    light.view =
-        glm::lookAt(bounds.center - dir * (2 * r), bounds.center, any_perpendicular_up(dir));
-    light.proj = glm::ortho(-r, r, -r, r, r, 3 * r);
-    light.ortho = true;
-    light.viewport = glm::vec2(static_cast<float>(s.shadow_map_size));
     glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -421,8 +356,10 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     light_to[i] = glm::normalize(to_eye * -s.lights[i].direction);
     radiance[i] = s.lights[i].color * s.lights[i].intensity;
   }
-  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), kMaxLights, glm::value_ptr(light_to[0]));
-  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), kMaxLights,
+  const auto light_count = static_cast<GLsizei>(s.lights.size());
+  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), light_count,
+                      glm::value_ptr(light_to[0]));
+  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), light_count,
                       glm::value_ptr(radiance[0]));
   if (s.ground) {
     const glm::vec3 gn = glm::normalize(s.ground_normal);

@@ -11,7 +11,7 @@
 namespace pba {
 namespace {
 
-void expect_lambert_plane(bool shadows) {
+void expect_lambert_plane(bool shadows, int lights = 1) {
   RenderSettings settings;
   settings.width = 160;
   settings.height = 120;
@@ -19,7 +19,13 @@ void expect_lambert_plane(bool shadows) {
   settings.shadows = shadows;
   settings.ambient = 0.2f;
   settings.specular = 0;
-  settings.lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}, 0.7f}};
+  if (lights == 1)
+    settings.lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}, 0.7f}};
+  else  // same total: a head-on 0.4 plus a second head-on light of 0.3 in two colours
+    settings.lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}, 0.4f},
+                       DirectionalLight{{0, 0, -1}, {0.5f, 0.5f, 0.5f}, 0.3f},
+                       DirectionalLight{{0, 0, -1}, {0.5f, 0.5f, 0.5f}, 0.3f},
+                       DirectionalLight{{0, 0, 1}, {1, 1, 1}, 5.0f}};  // from behind: no effect
   SplatRenderer renderer(settings);
 
   // Jittered grid (irregular overlaps), larger than the view.
