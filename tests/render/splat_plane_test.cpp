@@ -62,6 +62,9 @@ TEST(SplatPlane, ConstantColourIsAnalyticLambert) {
 TEST(SplatPlane, ConstantColourIsAnalyticLambertWithShadowMap) {
   expect_lambert_plane(true);
 }
+TEST(SplatPlane, LightsAddUp) {
+  expect_lambert_plane(true, 4);
+}
 
 }  // namespace
 }  // namespace pba
