@@ -1,6 +1,7 @@
 // Three-pass EWA frame at 1280×720 for 100k/200k/500k splats on a bumpy sphere (about 2×
 // overlap), with ground and shadow map. Reports ms per frame and per pass (glFinish after
-// each pass). llvmpipe's thread count is LP_NUM_THREADS from the environment.
+// each pass when per_pass = 1; frame_ms without it is the real frame time). llvmpipe's
+// thread count is LP_NUM_THREADS from the environment.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -38,6 +39,7 @@ void BM_SplatFrame(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   pba::RenderSettings settings;  // 1280×720, ground, shadows, default key light
   settings.shadows = state.range(1) != 0;
+  settings.time_passes = state.range(2) != 0;
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(n);
   pba::Camera camera;
@@ -72,11 +74,15 @@ void BM_SplatFrame(benchmark::State& state) {
 }
 
 BENCHMARK(BM_SplatFrame)
-    ->ArgNames({"splats", "shadows"})
-    ->Args({100000, 1})
-    ->Args({200000, 1})
-    ->Args({200000, 0})
-    ->Args({500000, 1})
+    ->ArgNames({"splats", "shadows", "per_pass"})
+    ->Args({100000, 1, 0})
+    ->Args({100000, 1, 1})
+    ->Args({200000, 1, 0})
+    ->Args({200000, 1, 1})
+    ->Args({200000, 0, 0})
+    ->Args({200000, 0, 1})
+    ->Args({500000, 1, 0})
+    ->Args({500000, 1, 1})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);

@@ -31,6 +31,9 @@ struct RenderSettings {
   float specular = 0.15f;                // Blinn–Phong specular strength (0 = Lambert only)
   float shininess = 40;
 
+  // Measure each pass (SplatRenderer::last_pass_ms); costs some overlap between passes.
+  bool time_passes = false;
+
   // Empty: shaders embedded at build time. Otherwise *.glsl files are loaded from this folder
   // (a missing file is an InputError naming it).
   std::string shader_dir;

@@ -243,6 +243,13 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   times_ = PassTimes{};
   const auto frame_start = Clock::now();
   auto t = frame_start;
+  // Per-pass times need a glFinish after each pass, which stops llvmpipe from binning one
+  // pass while its threads still rasterize the previous one; so only when asked for.
+  auto end_pass = [&](double& slot) {
+    if (!s.time_passes) return;
+    glFinish();
+    slot = ms_since(t);
+  };
 
   for (GLuint i = 0; i < 4; ++i) {
     const std::vector<glm::vec3>* arrays[4] = {&frame.centers, &frame.axis_u, &frame.axis_v,
@@ -270,8 +277,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const Bounds bounds = frame_bounds(frame);
   const View cam = camera_view(camera, bounds, s.width, s.height);
   const glm::mat3 to_eye(cam.view);
-  glFinish();
-  times_.upload = ms_since(t);
+  end_pass(times_.upload);
 
   auto draw_splats = [&](GLuint program, const View& v, float depth_offset, bool cull) {
     if (n > 0) {
@@ -314,8 +320,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
     set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
     set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
-    glFinish();
-    times_.shadow = ms_since(t);
+    end_pass(times_.shadow);
   }
 
   // Pass 1: visibility.
@@ -332,8 +337,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   draw_splats(g.splat_visibility, cam, kDepthOffset, true);
-  glFinish();
-  times_.visibility = ms_since(t);
+  end_pass(times_.visibility);
 
   // Pass 2: attributes, blended within ε of the front surface.
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -343,8 +347,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
   draw_splats(g.splat_attribute, cam, 0.0f, true);
-  glFinish();
-  times_.attribute = ms_since(t);
+  end_pass(times_.attribute);
 
   // Pass 3: normalization and deferred shading.
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
@@ -381,8 +384,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glUseProgram(g.shade);
   glBindVertexArray(g.shade_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  glFinish();
-  times_.shade = ms_since(t);
+  end_pass(times_.shade);
 
   // Read back; GL rows run bottom-up, Image rows top-down.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.output_fbo);
@@ -393,7 +395,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const size_t row = static_cast<size_t>(s.width) * 4;
   for (int y = 0; y < s.height; ++y)
     std::copy_n(&g.pixels[static_cast<size_t>(s.height - 1 - y) * row], row, image.pixel(0, y));
-  times_.readback = ms_since(t);
+  if (s.time_passes) times_.readback = ms_since(t);
   times_.total = std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
   return image;
 }

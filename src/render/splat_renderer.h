@@ -16,7 +16,8 @@
 
 namespace pba {
 
-// Wall time of each pass of the last render() (glFinish after each), milliseconds.
+// Wall time of the last render() and, with RenderSettings::time_passes, of each pass
+// (glFinish after each), milliseconds.
 struct PassTimes {
   double upload = 0, shadow = 0, visibility = 0, attribute = 0, shade = 0, readback = 0;
   double total = 0;
