@@ -84,6 +84,7 @@ BENCHMARK(BM_SplatFrame)
     ->Args({500000, 1, 0})
     ->Args({500000, 1, 1})
     ->UseManualTime()
+    ->MeasureProcessCPUTime()  // CPU column: all llvmpipe threads, robust to other load
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
