@@ -9,6 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/gl_util.h"
+#include "render/splat_culling.h"
 #include "render/view_setup.h"
 #include "util/error.h"
 
@@ -70,6 +71,7 @@ struct SplatRenderer::Gl {
   GLuint output = 0, output_fbo = 0;
   GLuint shadow_map = 0, shadow_fbo = 0;
   std::vector<std::uint8_t> pixels;
+  SplatArrays front_facing;  // scratch: the splats one view draws
 };
 
 SplatRenderer::SplatRenderer(const RenderSettings& settings)
@@ -251,11 +253,18 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     slot = ms_since(t);
   };
 
-  for (GLuint i = 0; i < 4; ++i) {
-    const std::vector<glm::vec3>* arrays[4] = {&frame.centers, &frame.axis_u, &frame.axis_v,
-                                               &frame.colors};
-    upload(g.splat_vbo[i], i, *arrays[i]);
-  }
+  // Uploads the splats of `frame` facing a view into storage buffers 0–3; returns the count.
+  auto upload_front_facing = [&](bool ortho, const glm::vec3& eye_or_direction) {
+    if (ortho)
+      keep_front_facing_orthographic(frame, eye_or_direction, g.front_facing);
+    else
+      keep_front_facing_perspective(frame, eye_or_direction, g.front_facing);
+    upload(g.splat_vbo[0], 0, g.front_facing.centers);
+    upload(g.splat_vbo[1], 1, g.front_facing.axis_u);
+    upload(g.splat_vbo[2], 2, g.front_facing.axis_v);
+    upload(g.splat_vbo[3], 3, g.front_facing.colors);
+    return g.front_facing.size();
+  };
   upload(g.sphere_vbo[0], 4, frame.sphere_centers);
   upload(g.sphere_vbo[1], 5, frame.sphere_radii);
   upload(g.sphere_vbo[2], 6, frame.sphere_colors);
@@ -279,14 +288,15 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const glm::mat3 to_eye(cam.view);
   end_pass(times_.upload);
 
-  auto draw_splats = [&](GLuint program, const View& v, float depth_offset, bool cull) {
-    if (n > 0) {
+  auto draw_splats = [&](GLuint program, const View& v, size_t n_splats, float depth_offset,
+                         bool cull) {
+    if (n_splats > 0) {
       set_view(program, v);
       set(program, "u_depth_offset", depth_offset);
       set(program, "u_cull_backfaces", cull);
       glUseProgram(program);
       glBindVertexArray(g.splat_vao);
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n), GL_UNSIGNED_INT, nullptr);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_splats), GL_UNSIGNED_INT, nullptr);
     }
     if (n_spheres > 0) {
       set_view(g.sphere, v);
@@ -311,7 +321,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
-    draw_splats(g.splat_visibility, light, 0.0f, true);
+    const size_t lit = upload_front_facing(true, s.lights[0].direction);
+    draw_splats(g.splat_visibility, light, lit, 0.0f, true);
 
     const glm::mat4 to_texture =
         glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
@@ -336,7 +347,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  draw_splats(g.splat_visibility, cam, kDepthOffset, true);
+  const size_t visible = upload_front_facing(false, camera.position);
+  draw_splats(g.splat_visibility, cam, visible, kDepthOffset, true);
   end_pass(times_.visibility);
 
   // Pass 2: attributes, blended within ε of the front surface.
@@ -346,7 +358,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glEnable(GL_BLEND);
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
-  draw_splats(g.splat_attribute, cam, 0.0f, true);
+  draw_splats(g.splat_attribute, cam, visible, 0.0f, true);
   end_pass(times_.attribute);
 
   // Pass 3: normalization and deferred shading.
