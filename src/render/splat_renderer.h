@@ -18,6 +18,8 @@ namespace pba {
 
 // Wall time of the last render() and, with RenderSettings::time_passes, of each pass
 // (glFinish after each), milliseconds.
+// `upload` covers spheres and view set-up; each splat pass includes culling and uploading
+// the splats it draws.
 struct PassTimes {
   double upload = 0, shadow = 0, visibility = 0, attribute = 0, shade = 0, readback = 0;
   double total = 0;
