@@ -5,11 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <glm/glm.hpp>
-#include <glm/gtc/matrix_access.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/gl_util.h"
+#include "render/splat_culling.h"
+#include "render/view_setup.h"
 #include "util/error.h"
 
 namespace pba {
@@ -29,45 +30,6 @@ double ms_since(Clock::time_point& start) {
   const double ms = std::chrono::duration<double, std::milli>(now - start).count();
   start = now;
   return ms;
-}
-
-struct Bounds {
-  glm::vec3 center{0};
-  float radius = 0;
-  bool empty = true;
-};
-
-// Bounding sphere (of the bounding box) of everything that writes depth.
-Bounds frame_bounds(const SplatFrame& f) {
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (size_t i = 0; i < f.centers.size(); ++i) {
-    const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
-    lo = glm::min(lo, f.centers[i] - r);
-    hi = glm::max(hi, f.centers[i] + r);
-  }
-  for (size_t i = 0; i < f.sphere_centers.size(); ++i) {
-    lo = glm::min(lo, f.sphere_centers[i] - f.sphere_radii[i]);
-    hi = glm::max(hi, f.sphere_centers[i] + f.sphere_radii[i]);
-  }
-  Bounds b;
-  if (f.centers.empty() && f.sphere_centers.empty()) return b;
-  b.empty = false;
-  b.center = 0.5f * (lo + hi);
-  b.radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
-  return b;
-}
-
-// Eye-space frustum planes of projection p, normals inside and of unit length.
-std::array<glm::vec4, 6> frustum_planes(const glm::mat4& p) {
-  const glm::vec4 r0 = glm::row(p, 0), r1 = glm::row(p, 1), r2 = glm::row(p, 2),
-                  r3 = glm::row(p, 3);
-  std::array<glm::vec4, 6> planes = {r3 + r0, r3 - r0, r3 + r1, r3 - r1, r3 + r2, r3 - r2};
-  for (auto& q : planes) q /= glm::length(glm::vec3(q));
-  return planes;
-}
-
-glm::vec3 any_perpendicular_up(const glm::vec3& dir) {
-  return std::abs(dir.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
 }
 
 // Uniform setters by name; a location of -1 (optimized out) is ignored by GL.
@@ -96,13 +58,6 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
   glProgramUniform4fv(p, loc(p, "u_frustum"), 6, glm::value_ptr(planes[0]));
 }
 
-// The view a pass is drawn from.
-struct View {
-  glm::mat4 view, proj;
-  bool ortho;
-  glm::vec2 viewport;
-};
-
 }  // namespace
 
 struct SplatRenderer::Gl {
@@ -116,6 +71,7 @@ struct SplatRenderer::Gl {
   GLuint output = 0, output_fbo = 0;
   GLuint shadow_map = 0, shadow_fbo = 0;
   std::vector<std::uint8_t> pixels;
+  SplatArrays front_facing;  // scratch: the splats one view draws
 };
 
 SplatRenderer::SplatRenderer(const RenderSettings& settings)
@@ -289,12 +245,26 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   times_ = PassTimes{};
   const auto frame_start = Clock::now();
   auto t = frame_start;
+  // Per-pass times need a glFinish after each pass, which stops llvmpipe from binning one
+  // pass while its threads still rasterize the previous one; so only when asked for.
+  auto end_pass = [&](double& slot) {
+    if (!s.time_passes) return;
+    glFinish();
+    slot = ms_since(t);
+  };
 
-  for (GLuint i = 0; i < 4; ++i) {
-    const std::vector<glm::vec3>* arrays[4] = {&frame.centers, &frame.axis_u, &frame.axis_v,
-                                               &frame.colors};
-    upload(g.splat_vbo[i], i, *arrays[i]);
-  }
+  // Uploads the splats of `frame` facing a view into storage buffers 0–3; returns the count.
+  auto upload_front_facing = [&](bool ortho, const glm::vec3& eye_or_direction) {
+    if (ortho)
+      keep_front_facing_orthographic(frame, eye_or_direction, g.front_facing);
+    else
+      keep_front_facing_perspective(frame, eye_or_direction, g.front_facing);
+    upload(g.splat_vbo[0], 0, g.front_facing.centers);
+    upload(g.splat_vbo[1], 1, g.front_facing.axis_u);
+    upload(g.splat_vbo[2], 2, g.front_facing.axis_v);
+    upload(g.splat_vbo[3], 3, g.front_facing.colors);
+    return g.front_facing.size();
+  };
   upload(g.sphere_vbo[0], 4, frame.sphere_centers);
   upload(g.sphere_vbo[1], 5, frame.sphere_radii);
   upload(g.sphere_vbo[2], 6, frame.sphere_colors);
@@ -313,33 +283,20 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
                  indices.data(), GL_STATIC_DRAW);
   }
 
-  // Camera: near/far enclose the frame's bounding sphere.
   const Bounds bounds = frame_bounds(frame);
-  float near = 0.1f, far = 100.0f;
-  if (!bounds.empty) {
-    const float d = glm::length(bounds.center - camera.position);
-    far = (d + bounds.radius) * 1.01f;
-    near = std::max((d - bounds.radius) * 0.99f, far * 1e-4f);
-  }
-  View cam;
-  cam.view = glm::lookAt(camera.position, camera.target, camera.up);
-  cam.proj =
-      glm::perspective(glm::radians(camera.fov_y_degrees),
-                       static_cast<float>(s.width) / static_cast<float>(s.height), near, far);
-  cam.ortho = false;
-  cam.viewport = glm::vec2(s.width, s.height);
+  const View cam = camera_view(camera, bounds, s.width, s.height);
   const glm::mat3 to_eye(cam.view);
-  glFinish();
-  times_.upload = ms_since(t);
+  end_pass(times_.upload);
 
-  auto draw_splats = [&](GLuint program, const View& v, float depth_offset, bool cull) {
-    if (n > 0) {
+  auto draw_splats = [&](GLuint program, const View& v, size_t n_splats, float depth_offset,
+                         bool cull) {
+    if (n_splats > 0) {
       set_view(program, v);
       set(program, "u_depth_offset", depth_offset);
       set(program, "u_cull_backfaces", cull);
       glUseProgram(program);
       glBindVertexArray(g.splat_vao);
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n), GL_UNSIGNED_INT, nullptr);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_splats), GL_UNSIGNED_INT, nullptr);
     }
     if (n_spheres > 0) {
       set_view(g.sphere, v);
@@ -358,19 +315,14 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glClear(GL_DEPTH_BUFFER_BIT);
   }
   if (s.shadows && !bounds.empty) {
-    const glm::vec3 dir = glm::normalize(s.lights[0].direction);
+    const View light = light_view(s.lights[0].direction, bounds, s.shadow_map_size);
     const float r = bounds.radius;
-    View light;
-    light.view =
-        glm::lookAt(bounds.center - dir * (2 * r), bounds.center, any_perpendicular_up(dir));
-    light.proj = glm::ortho(-r, r, -r, r, r, 3 * r);
-    light.ortho = true;
-    light.viewport = glm::vec2(static_cast<float>(s.shadow_map_size));
     glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
-    draw_splats(g.splat_visibility, light, 0.0f, true);
+    const size_t lit = upload_front_facing(true, s.lights[0].direction);
+    draw_splats(g.splat_visibility, light, lit, 0.0f, true);
 
     const glm::mat4 to_texture =
         glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
@@ -379,14 +331,14 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
     set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
     set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
-    glFinish();
-    times_.shadow = ms_since(t);
+    end_pass(times_.shadow);
   }
 
   // Pass 1: visibility.
   glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
   glViewport(0, 0, s.width, s.height);
   const float zero[4] = {0, 0, 0, 0};
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // clears obey the masks
   glClearBufferfv(GL_COLOR, 0, zero);
   glClearBufferfv(GL_COLOR, 1, zero);
   glDepthMask(GL_TRUE);
@@ -395,9 +347,9 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  draw_splats(g.splat_visibility, cam, kDepthOffset, true);
-  glFinish();
-  times_.visibility = ms_since(t);
+  const size_t visible = upload_front_facing(false, camera.position);
+  draw_splats(g.splat_visibility, cam, visible, kDepthOffset, true);
+  end_pass(times_.visibility);
 
   // Pass 2: attributes, blended within ε of the front surface.
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -406,9 +358,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glEnable(GL_BLEND);
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
-  draw_splats(g.splat_attribute, cam, 0.0f, true);
-  glFinish();
-  times_.attribute = ms_since(t);
+  draw_splats(g.splat_attribute, cam, visible, 0.0f, true);
+  end_pass(times_.attribute);
 
   // Pass 3: normalization and deferred shading.
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
@@ -420,8 +371,10 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     light_to[i] = glm::normalize(to_eye * -s.lights[i].direction);
     radiance[i] = s.lights[i].color * s.lights[i].intensity;
   }
-  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), kMaxLights, glm::value_ptr(light_to[0]));
-  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), kMaxLights,
+  const auto light_count = static_cast<GLsizei>(s.lights.size());
+  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), light_count,
+                      glm::value_ptr(light_to[0]));
+  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), light_count,
                       glm::value_ptr(radiance[0]));
   if (s.ground) {
     const glm::vec3 gn = glm::normalize(s.ground_normal);
@@ -443,8 +396,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glUseProgram(g.shade);
   glBindVertexArray(g.shade_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  glFinish();
-  times_.shade = ms_since(t);
+  end_pass(times_.shade);
 
   // Read back; GL rows run bottom-up, Image rows top-down.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.output_fbo);
@@ -455,7 +407,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const size_t row = static_cast<size_t>(s.width) * 4;
   for (int y = 0; y < s.height; ++y)
     std::copy_n(&g.pixels[static_cast<size_t>(s.height - 1 - y) * row], row, image.pixel(0, y));
-  times_.readback = ms_since(t);
+  if (s.time_passes) times_.readback = ms_since(t);
   times_.total = std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
   return image;
 }

@@ -2,7 +2,7 @@
 // (1) visibility pass, depth of splats pushed back by ε ∝ radius; (2) attribute pass,
 // additive Gaussian-weighted colour/normal/depth into float targets; (3) normalization and
 // deferred Blinn–Phong, with a shadow map from lights[0], an analytic ground plane and
-// sRGB output. See docs in shaders/*.glsl and /work/shared/reference/rendering.md.
+// sRGB output. The per-stage details are in shaders/*.glsl.
 #pragma once
 
 #include <memory>
@@ -16,7 +16,10 @@
 
 namespace pba {
 
-// Wall time of each pass of the last render() (glFinish after each), milliseconds.
+// Wall time of the last render() and, with RenderSettings::time_passes, of each pass
+// (glFinish after each), milliseconds.
+// `upload` covers spheres and view set-up; each splat pass includes culling and uploading
+// the splats it draws.
 struct PassTimes {
   double upload = 0, shadow = 0, visibility = 0, attribute = 0, shade = 0, readback = 0;
   double total = 0;
