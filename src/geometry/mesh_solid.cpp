@@ -1,7 +1,8 @@
 // A solid bounded by a closed triangle mesh: inside test by the generalized winding number
 // (winding_number.h), answered in O(1) away from the surface by a cell grid (inside_grid.h)
 // and exactly near it; volume = signed volume, surface samples by area-weighted candidates and
-// Poisson-disk elimination with face normals and interpolated vertex colours.
+// Poisson-disk elimination with smooth (vertex-interpolated) normals and interpolated vertex
+// colours.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -37,7 +38,21 @@ class MeshSolid final : public Solid {
       area += 0.5 * n.norm();
       cumulative_area_.push_back(area);
       normals_.push_back(n.normalized());
+      // Area-weighted vertex normals (the cross product's length is twice the area).
+      vertex_normals_.resize(mesh_.vertices.size(), Eigen::Vector3d::Zero());
+      for (int k = 0; k < 3; ++k) vertex_normals_[t[k]] += n;
     }
+    for (Eigen::Vector3d& vn : vertex_normals_) vn.normalize();
+  }
+
+  // Smooth shading normal: vertex normals interpolated across the face, except across sharp
+  // creases (more than 60 degrees from the face normal), where the face normal is kept.
+  Eigen::Vector3d shading_normal(std::size_t f, double w0, double w1, double w2) const {
+    const Eigen::Vector3i& t = mesh_.triangles[f];
+    const Eigen::Vector3d n =
+        (w0 * vertex_normals_[t[0]] + w1 * vertex_normals_[t[1]] + w2 * vertex_normals_[t[2]])
+            .normalized();
+    return n.allFinite() && n.dot(normals_[f]) > 0.5 ? n : normals_[f];
   }
 
   bool contains(const Eigen::Vector3d& p) const override {
@@ -66,7 +81,7 @@ class MeshSolid final : public Solid {
       SurfacePoint p;
       p.position =
           w0 * mesh_.vertices[t[0]] + w1 * mesh_.vertices[t[1]] + w2 * mesh_.vertices[t[2]];
-      p.normal = normals_[f];
+      p.normal = shading_normal(f, w0, w1, w2);
       if (has_color) {
         p.color = static_cast<float>(w0) * mesh_.colors[t[0]] +
                   static_cast<float>(w1) * mesh_.colors[t[1]] +
@@ -84,7 +99,7 @@ class MeshSolid final : public Solid {
   double volume_;
   Aabb bounds_;
   std::vector<double> cumulative_area_;
-  std::vector<Eigen::Vector3d> normals_;
+  std::vector<Eigen::Vector3d> normals_, vertex_normals_;
 };
 
 }  // namespace
