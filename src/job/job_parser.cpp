@@ -51,6 +51,7 @@ void read_simulation(TableReader& r, SimulationSpec& s) {
   s.seed =
       static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), at_least(0)));
   s.air_temperature = r.number("air_temperature", s.air_temperature, greater(0));
+  s.contact_friction = r.number("contact_friction", s.contact_friction, at_least(0));
   r.finish();
 }
 

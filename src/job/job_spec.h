@@ -19,6 +19,7 @@ struct SimulationSpec {
   Vec3d gravity = {0.0, -9.81, 0.0};
   std::uint64_t seed = 7;
   double air_temperature = 293.15;  // K (used once heat lands)
+  double contact_friction = 0.5;    // Coulomb coefficient between different objects, >= 0
 };
 
 struct MaterialSpec {

@@ -22,9 +22,10 @@ Color diverging_color(double t) {
                  : Color(white + (red - white) * static_cast<float>(2 * t - 1));
 }
 
-FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels, const RenderSpec& render,
+FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
+                           const Surfels& static_surfels, const RenderSpec& render,
                            const std::vector<Vec3d>& object_colors)
-    : surfels_(surfels), render_(render) {
+    : surfels_(surfels), static_surfels_(static_surfels), render_(render) {
   for (const Vec3d& c : object_colors)
     object_colors_.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]),
                                 static_cast<float>(c[2]));
@@ -48,6 +49,7 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       frame.axis_v[s] = g(deformed_.axis_v[s]);
       frame.colors[s] = g(surfels_.color[s]);
     }
+    append_static(frame);
     return frame;
   }
   // Phyxel view: spheres of half the local spacing, coloured by the chosen scalar.
@@ -67,7 +69,17 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       c = diverging_color(0.5 + 0.25 * p.velocity[i].norm());
     frame.sphere_colors[i] = g(c);
   }
+  append_static(frame);
   return frame;
+}
+
+void FrameBuilder::append_static(SplatFrame& frame) const {
+  for (std::size_t s = 0; s < static_surfels_.size(); ++s) {
+    frame.centers.push_back(g(static_surfels_.center[s]));
+    frame.axis_u.push_back(g(static_surfels_.axis_u[s]));
+    frame.axis_v.push_back(g(static_surfels_.axis_v[s]));
+    frame.colors.push_back(g(static_surfels_.color[s]));
+  }
 }
 
 }  // namespace pba

@@ -13,13 +13,17 @@ namespace pba {
 
 class FrameBuilder {
  public:
-  FrameBuilder(const Simulator& sim, const Surfels& surfels, const RenderSpec& render,
-               const std::vector<Vec3d>& object_colors);
+  // `static_surfels` (collider surfaces) are appended to every frame unchanged.
+  FrameBuilder(const Simulator& sim, const Surfels& surfels, const Surfels& static_surfels,
+               const RenderSpec& render, const std::vector<Vec3d>& object_colors);
   // `gradients` = sim.deformation_gradients() for the current state.
   SplatFrame build(const Simulator& sim, const std::vector<Mat3>& gradients);
 
  private:
+  void append_static(SplatFrame& frame) const;
+
   const Surfels& surfels_;
+  const Surfels& static_surfels_;
   RenderSpec render_;
   std::vector<Color> object_colors_;
   std::unique_ptr<SurfelDeformer> deformer_;  // only for the surfel view

@@ -181,7 +181,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
 
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
-  FrameBuilder builder(sim, scene.surfels, job.render, object_colors(job));
+  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job));
   Watchdog watchdog(sim);
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);

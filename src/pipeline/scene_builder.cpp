@@ -152,6 +152,36 @@ void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
   scene.sim.bodies.push_back(std::move(body));
 }
 
+// Box and sphere colliders are drawn as static surfels (the plane is the ground).
+void add_collider_surfels(const ColliderSpec& c, std::uint64_t seed, Surfels& out) {
+  std::unique_ptr<Solid> solid;
+  Vec3 centre;
+  if (c.type == ColliderKind::Box) {
+    solid = make_box(vec(c.max) - vec(c.min));
+    centre = 0.5 * (vec(c.min) + vec(c.max));
+  } else if (c.type == ColliderKind::Sphere) {
+    solid = make_sphere(c.radius);
+    centre = vec(c.center);
+  } else {
+    return;
+  }
+  const Aabb b = solid->bounds();
+  const double spacing = std::clamp((b.max - b.min).minCoeff() / 12.0, 0.002, 0.02);
+  const std::vector<SurfacePoint> samples = solid->sample_surface(spacing, seed);
+  std::vector<Vec3> centers;
+  for (const SurfacePoint& sp : samples) centers.push_back(sp.position + centre);
+  const std::vector<double> radii = coverage_radii(centers);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    Vec3 u, v;
+    tangent_axes(samples[k].normal, radii[k], &u, &v);
+    out.center.push_back(centers[k]);
+    out.axis_u.push_back(u);
+    out.axis_v.push_back(v);
+    out.color.push_back(Color(0.55f, 0.56f, 0.58f));
+    out.body.push_back(0);
+  }
+}
+
 void set_render(const JobSpec& job, Scene& scene) {
   RenderSettings& rs = scene.render;
   rs.width = job.render.width;
@@ -191,8 +221,13 @@ Scene build_scene(const JobSpec& job) {
   scene.sim.gravity = vec(job.simulation.gravity);
   scene.sim.time_step = job.simulation.time_step;
   scene.sim.cfl = job.simulation.cfl;
+  scene.sim.contact_friction = job.simulation.contact_friction;
   for (std::size_t i = 0; i < job.objects.size(); ++i) add_object(job, i, scene);
-  for (const ColliderSpec& c : job.colliders) scene.sim.colliders.push_back(collider(c));
+  for (std::size_t k = 0; k < job.colliders.size(); ++k) {
+    scene.sim.colliders.push_back(collider(job.colliders[k]));
+    add_collider_surfels(job.colliders[k], object_seed(job.simulation.seed, k, 3),
+                         scene.static_surfels);
+  }
   set_render(job, scene);
   return scene;
 }

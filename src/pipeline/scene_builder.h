@@ -22,6 +22,7 @@ struct ObjectSummary {
 struct Scene {
   SimulationSetup sim;
   Surfels surfels;
+  Surfels static_surfels;  // box and sphere colliders: drawn every frame, never deformed
   std::vector<ObjectSummary> objects;
   RenderSettings render;
   Camera camera;

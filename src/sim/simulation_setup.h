@@ -27,6 +27,7 @@ struct SimulationSetup {
   Vec3 gravity = Vec3(0, -9.81, 0);
   double time_step = 0;  // s; 0 = automatic; larger than the stable step = subdivided
   double cfl = 0.5;
+  double contact_friction = 0.5;  // between different bodies
   RestStateSettings rest;
 };
 

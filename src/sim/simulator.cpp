@@ -47,6 +47,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
   forces_ = std::make_unique<InternalForces>(p_, nb_, materials);
   if (forces_->has_damping()) damping_.emplace(p_.size());
+  if (setup_.bodies.size() > 1) contact_.emplace(p_, setup_.contact_friction);
 
   // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
   dt_cfl_ = INFINITY;
@@ -63,6 +64,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
 
 std::vector<std::string> Simulator::stage_names() const {
   std::vector<std::string> s = {"elastic", "time_step"};
+  if (contact_) s.push_back("contact");
   if (damping_) s.push_back("damping");
   if (!setup_.colliders.empty()) s.push_back("colliders");
   s.push_back("integrate");
@@ -100,6 +102,7 @@ void Simulator::advance_to(double t) {
 void Simulator::step(double dt) {
   const Index n = static_cast<Index>(p_.size());
   timed("elastic", [&] { forces_->compute(p_, p_.force); });
+  if (contact_) timed("contact", [&] { contact_->add_forces(p_, dt, p_.force); });
   timed("integrate", [&] {
     const Vec3 g = setup_.gravity;
 #pragma omp parallel for schedule(static)

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "sim/body_contact.h"
 #include "sim/implicit_damping.h"
 #include "sim/internal_forces.h"
 #include "sim/simulation_setup.h"
@@ -63,6 +64,7 @@ class Simulator {
   RestStateReport rest_report_;
   std::unique_ptr<InternalForces> forces_;
   std::optional<ImplicitDamping> damping_;
+  std::optional<BodyContact> contact_;  // only with two or more bodies
   bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
   double undamped_time_ = 0;

@@ -1,0 +1,91 @@
+#include "sim/body_contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace pba {
+
+namespace {
+using Index = std::ptrdiff_t;
+constexpr std::int64_t kBias = 1 << 20;  // cell coordinates fit 21 bits each
+
+std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
+  return (static_cast<std::uint64_t>(x + kBias) << 42) |
+         (static_cast<std::uint64_t>(y + kBias) << 21) | static_cast<std::uint64_t>(z + kBias);
+}
+}  // namespace
+
+BodyContact::BodyContact(const Phyxels& p, double friction) : friction_(friction) {
+  radius_.resize(p.size());
+  double rmax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    radius_[i] = 0.4 * p.mean_spacing[i];  // about half the lattice spacing
+    rmax = std::max(rmax, radius_[i]);
+  }
+  cell_ = 2 * rmax;
+}
+
+void BodyContact::build_hash(const Phyxels& p) {
+  const std::size_t n = p.size();
+  key_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < static_cast<Index>(n); ++i) {
+    const Vec3 c = (p.position[i] / cell_).array().floor();
+    key_[i] = pack(static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
+                   static_cast<std::int64_t>(c.z()));
+  }
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0u);
+  std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return key_[a] != key_[b] ? key_[a] < key_[b] : a < b;
+  });
+  sorted_keys_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) sorted_keys_[k] = key_[order_[k]];
+}
+
+void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force) {
+  build_hash(p);
+  const std::size_t n = p.size();
+  std::size_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs)
+  for (Index i = 0; i < static_cast<Index>(n); ++i) {
+    const Vec3 c = (p.position[i] / cell_).array().floor();
+    Vec3 f = Vec3::Zero();
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::uint64_t key =
+              pack(static_cast<std::int64_t>(c.x()) + dx, static_cast<std::int64_t>(c.y()) + dy,
+                   static_cast<std::int64_t>(c.z()) + dz);
+          auto lo = std::lower_bound(sorted_keys_.begin(), sorted_keys_.end(), key);
+          for (auto it = lo; it != sorted_keys_.end() && *it == key; ++it) {
+            const std::size_t j = order_[it - sorted_keys_.begin()];
+            if (p.body[j] == p.body[i]) continue;
+            const Vec3 d = p.position[i] - p.position[j];
+            const double reach = radius_[i] + radius_[j];
+            const double dist2 = d.squaredNorm();
+            if (dist2 >= reach * reach || dist2 == 0) continue;
+            ++pairs;
+            const double dist = std::sqrt(dist2);
+            const Vec3 nrm = d / dist;
+            // Symmetric in i and j, so f_ij = -f_ji exactly.
+            const double m = std::min(p.mass[i], p.mass[j]);
+            const double k = m * 0.25 / (dt * dt);
+            const double c_damp = 0.5 * std::sqrt(k * m);
+            const Vec3 dv = p.velocity[i] - p.velocity[j];
+            const double vn = dv.dot(nrm);
+            const double fn = std::max(0.0, k * (reach - dist) - c_damp * vn);
+            const Vec3 vt = dv - vn * nrm;
+            const double vt_len = vt.norm();
+            Vec3 ft = Vec3::Zero();
+            if (vt_len > 0) ft = -std::min(friction_ * fn, c_damp * vt_len) * (vt / vt_len);
+            f += fn * nrm + ft;
+          }
+        }
+    force[i] += f;
+  }
+  pairs_ = pairs;
+}
+
+}  // namespace pba

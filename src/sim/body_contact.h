@@ -1,0 +1,35 @@
+// Contact between different bodies at phyxel level: pairs of phyxels of different objects closer
+// than the sum of their contact radii (half their spacing) repel with a damped penalty spring and
+// Coulomb friction. Pairs are found with a spatial hash rebuilt every substep. Each phyxel sums
+// its own pairs in a fixed order (gathered, not scattered), and f_ij = -f_ji to the bit, so
+// momentum is conserved exactly. The spring is as stiff as the time step allows
+// (omega dt = 0.5), so contact never limits the step.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "sim/phyxels.h"
+
+namespace pba {
+
+class BodyContact {
+ public:
+  BodyContact(const Phyxels& p, double friction);
+  // Adds contact forces for the current positions and velocities at step dt.
+  void add_forces(const Phyxels& p, double dt, std::span<Vec3> force);
+  std::size_t last_pairs() const { return pairs_; }
+
+ private:
+  void build_hash(const Phyxels& p);
+
+  double friction_;
+  double cell_ = 0;                   // hash cell size: the largest contact distance
+  std::vector<double> radius_;        // contact radius per phyxel
+  std::vector<std::uint64_t> key_;    // cell key per phyxel
+  std::vector<std::uint32_t> order_;  // phyxels sorted by (cell key, index)
+  std::vector<std::uint64_t> sorted_keys_;
+  std::size_t pairs_ = 0;
+};
+
+}  // namespace pba
