@@ -1,0 +1,194 @@
+// Helpers for the end-to-end tests: a per-test scratch directory, running the `pba` binary as a
+// child process (fork/exec, stdout and stderr captured, extra environment), small files.
+#pragma once
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace pba::e2e {
+
+namespace fs = std::filesystem;
+
+inline std::string source_dir() {
+  return PBA_SOURCE_DIR;
+}
+inline std::string pba_binary() {
+  return PBA_BINARY;
+}
+
+// "<tmp>/pba-e2e-<Suite>.<Test>-<pid>", created empty; removed on destruction unless the test
+// failed (so actual and diff images stay for inspection) or PBA_KEEP_TEST_OUTPUT is set.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "x";
+    for (char& c : name)
+      if (c == '/') c = '_';
+    path_ = fs::temp_directory_path() / ("pba-e2e-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    const bool failed = ::testing::Test::HasFailure();
+    if (failed || std::getenv("PBA_KEEP_TEST_OUTPUT")) {
+      std::cerr << "[ e2e ] test output kept in " << path_ << "\n";
+      return;
+    }
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const fs::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+inline void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+// Entries of a directory, by file name (sorted).
+inline std::vector<std::string> list_dir(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+inline std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : " ") + x;
+  return s;
+}
+
+struct ProcessResult {
+  int exit_code = -1;  // exit status, or 128 + signal if the child was killed by a signal
+  std::string out, err;
+  double seconds = 0;
+};
+
+// A child process running PBA_BINARY with `args`; stdout/stderr go to files in `capture_dir`.
+// `env` entries are set (or, with an empty value, unset) in the child only.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const fs::path& capture_dir,
+        const std::map<std::string, std::string>& env = {}) {
+    static int counter = 0;
+    const std::string tag = std::to_string(counter++);
+    out_path_ = (capture_dir / ("stdout_" + tag + ".txt")).string();
+    err_path_ = (capture_dir / ("stderr_" + tag + ".txt")).string();
+    std::vector<std::string> argv_s = {pba_binary()};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    start_ = std::chrono::steady_clock::now();
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      for (const auto& [k, v] : env) {
+        if (v.empty())
+          ::unsetenv(k.c_str());
+        else
+          ::setenv(k.c_str(), v.c_str(), 1);
+      }
+      const int o = ::open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (o < 0 || e < 0) ::_exit(126);
+      ::dup2(o, 1);
+      ::dup2(e, 2);
+      const int null_in = ::open("/dev/null", O_RDONLY);
+      if (null_in >= 0) ::dup2(null_in, 0);
+      std::vector<char*> argv;
+      for (auto& a : argv_s) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      int st;
+      ::waitpid(pid_, &st, 0);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+  void signal(int sig) const { ::kill(pid_, sig); }
+
+  // Waits at most `timeout_s` (then kills the child and fails the test).
+  ProcessResult wait(double timeout_s = 120) {
+    ProcessResult r;
+    int status = 0;
+    const auto deadline = start_ + std::chrono::duration<double>(timeout_s);
+    while (true) {
+      const pid_t w = ::waitpid(pid_, &status, WNOHANG);
+      if (w == pid_) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        ADD_FAILURE() << "pba did not finish within " << timeout_s << " s; killed";
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    reaped_ = true;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = read_text(out_path_);
+    r.err = read_text(err_path_);
+    return r;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  std::string out_path_, err_path_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+inline ProcessResult run_pba(const std::vector<std::string>& args, const fs::path& capture_dir,
+                             const std::map<std::string, std::string>& env = {},
+                             double timeout_s = 120) {
+  Child c(args, capture_dir, env);
+  return c.wait(timeout_s);
+}
+
+// For assertion messages.
+inline std::string describe(const ProcessResult& r) {
+  std::ostringstream o;
+  o << "exit " << r.exit_code << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err;
+  return o.str();
+}
+
+}  // namespace pba::e2e
