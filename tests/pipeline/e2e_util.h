@@ -146,35 +146,49 @@ class Child {
   pid_t pid() const { return pid_; }
   void signal(int sig) const { ::kill(pid_, sig); }
 
-  // Waits at most `timeout_s` (then kills the child and fails the test).
+  // Whether the child is still running (reaps it if it has exited).
+  bool running() {
+    if (reaped_) return false;
+    if (::waitpid(pid_, &status_, WNOHANG) == pid_) {
+      reaped_ = true;
+      end_ = std::chrono::steady_clock::now();
+    }
+    return !reaped_;
+  }
+
+  // Waits at most `timeout_s` from the start (then kills the child and fails the test).
   ProcessResult wait(double timeout_s = 120) {
-    ProcessResult r;
-    int status = 0;
     const auto deadline = start_ + std::chrono::duration<double>(timeout_s);
-    while (true) {
-      const pid_t w = ::waitpid(pid_, &status, WNOHANG);
-      if (w == pid_) break;
+    while (running()) {
       if (std::chrono::steady_clock::now() > deadline) {
         ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &status, 0);
+        ::waitpid(pid_, &status_, 0);
+        reaped_ = true;
+        end_ = std::chrono::steady_clock::now();
         ADD_FAILURE() << "pba did not finish within " << timeout_s << " s; killed";
         break;
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    reaped_ = true;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    ProcessResult r;
+    r.seconds = std::chrono::duration<double>(end_ - start_).count();
+    r.exit_code = WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
     r.out = read_text(out_path_);
     r.err = read_text(err_path_);
     return r;
   }
 
+  // Seconds since the child was started.
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
  private:
   pid_t pid_ = -1;
   bool reaped_ = false;
+  int status_ = 0;
   std::string out_path_, err_path_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, end_;
 };
 
 inline ProcessResult run_pba(const std::vector<std::string>& args, const fs::path& capture_dir,

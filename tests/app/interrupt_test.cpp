@@ -1,0 +1,96 @@
+// Interrupted runs: SIGINT or SIGTERM during `pba render` stops it promptly with exit code
+// 128 + signal, and leaves neither the requested video nor any temporary (.partial) file.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <string>
+#include <thread>
+
+#include "../pipeline/e2e_util.h"
+
+namespace pba {
+namespace {
+
+using e2e::TempDir;
+namespace fs = std::filesystem;
+
+// A job that takes far longer than the test waits (601 frames), so the signal always lands
+// in the middle of the run.
+const char* kLongJob = R"(
+[simulation]
+duration = 20.0
+[[object]]
+shape = "sphere"
+size = [0.1]
+position = [0.0, 0.3, 0.0]
+phyxel_spacing = 0.025
+neighbors = 12
+[object.material]
+young = 5.0e4
+damping = 0.0
+[[collider]]
+type = "plane"
+restitution = 0.5
+[camera]
+position = [0.0, 0.3, 0.8]
+target = [0.0, 0.15, 0.0]
+[render]
+width = 160
+height = 120
+fps = 30
+[output]
+preset = "ultrafast"
+)";
+
+std::vector<std::string> partial_files(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const std::string& f : e2e::list_dir(dir))
+    if (f.find(".partial") != std::string::npos) found.push_back(f);
+  return found;
+}
+
+void interrupt_render(int sig, bool with_pngs) {
+  TempDir tmp;
+  const std::string job = tmp.file("long.toml");
+  e2e::write_text(job, kLongJob);
+  const fs::path out = tmp.path() / "out", png = tmp.path() / "png";
+  fs::create_directories(out);
+  std::vector<std::string> args = {"render", job, "-o", (out / "long.mp4").string(), "--quiet"};
+  if (with_pngs) args.insert(args.end(), {"--png-dir", png.string()});
+  e2e::Child child(args, tmp.path());
+
+  // Wait until the encoder has its temporary file open and the first PNG is written (so there
+  // is something to clean up), and at least 1 s has passed.
+  bool started = false;
+  while (child.elapsed() < 30 && child.running()) {
+    started = !partial_files(out).empty() && (!with_pngs || !e2e::list_dir(png).empty());
+    if (started && child.elapsed() >= 1.0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(child.running()) << "pba ended before it was interrupted\n"
+                               << e2e::describe(child.wait());
+  ASSERT_TRUE(started) << "no temporary video file (or PNG frame) appeared: " << out << ": "
+                       << e2e::join(e2e::list_dir(out));
+
+  const double sent = child.elapsed();
+  child.signal(sig);
+  const e2e::ProcessResult r = child.wait(sent + 30);
+  EXPECT_LE(r.seconds - sent, 5.0) << "pba took too long to stop after the signal";
+  EXPECT_EQ(r.exit_code, 128 + sig) << e2e::describe(r);
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << e2e::describe(r);
+  EXPECT_EQ(e2e::join(e2e::list_dir(out)), "") << "files left in the output directory";
+  if (with_pngs) {
+    EXPECT_EQ(e2e::join(partial_files(png)), "") << "temporary PNG files left";
+  }
+}
+
+TEST(Interrupt, SigintStopsRenderAndLeavesNoVideo) {
+  interrupt_render(SIGINT, false);
+}
+
+TEST(Interrupt, SigtermStopsRenderAndLeavesNoVideoOrPartialPng) {
+  interrupt_render(SIGTERM, true);
+}
+
+}  // namespace
+}  // namespace pba
