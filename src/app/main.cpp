@@ -117,6 +117,8 @@ int main(int argc, char** argv) {
   try {
     pba::quiet_ffmpeg_log();
     pba::install_interrupt_handlers();
+    if (threads < 0)
+      throw pba::InputError("--threads: expected a count >= 0, got " + std::to_string(threads));
     if (threads > 0) omp_set_num_threads(threads);
     if (*sim) {
       pba::SimulateOptions o{export_dir, stats, quiet};

@@ -16,6 +16,7 @@
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
+#include "video/atomic_file.h"
 #include "video/png_io.h"
 #include "video/video_encoder.h"
 
@@ -138,6 +139,8 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   if (!opt.export_dir.empty()) make_dir(opt.export_dir);
+  if (!opt.stats_path.empty())
+    make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
   Watchdog watchdog(sim);
   const int frames = job.frame_count();
   Progress progress("simulate", frames, !opt.quiet);
@@ -176,8 +179,20 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const int last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
   if (first >= last)
     throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
+  VideoSettings vs;
+  vs.path = video;
+  vs.width = job.render.width;
+  vs.height = job.render.height;
+  vs.fps = job.render.fps;
+  vs.codec = job.output.codec;
+  vs.crf = job.output.crf;
+  vs.preset = job.output.preset;
+  // Everything that can be rejected is checked before any directory is made.
+  if (!video.empty()) validate_video_settings(vs);
   if (!video.empty()) make_parent_dirs(video);
   if (!png_dir.empty()) make_dir(png_dir);
+  if (!opt.stats_path.empty())
+    make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
 
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
@@ -234,17 +249,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   std::thread encode([&] {
     try {
       std::optional<VideoEncoder> encoder;
-      if (!video.empty()) {
-        VideoSettings vs;
-        vs.path = video;
-        vs.width = job.render.width;
-        vs.height = job.render.height;
-        vs.fps = job.render.fps;
-        vs.codec = job.output.codec;
-        vs.crf = job.output.crf;
-        vs.preset = job.output.preset;
-        encoder.emplace(vs);
-      }
+      if (!video.empty()) encoder.emplace(vs);
       Progress progress("render", last - first, !opt.quiet);
       int done = 0;
       while (std::optional<ImagePacket> img = images.pop()) {

@@ -1,5 +1,6 @@
 #include "pipeline/run_stats.h"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -39,10 +40,15 @@ std::string RunStats::to_json() const {
 }
 
 void write_stats(const std::string& path, const RunStats& stats) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write stats file");
-  out << stats.to_json();
-  if (!out) throw InternalError(path + ": write failed");
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path + ": cannot write stats file");
+    out << stats.to_json();
+    if (!out) throw InternalError(path + ": write failed (disk full?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw InternalError(path + ": cannot rename the finished stats file into place");
 }
 
 }  // namespace pba

@@ -52,7 +52,7 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-const CodecChoice& validate(const VideoSettings& s) {
+const CodecChoice& validate_settings(const VideoSettings& s) {
   const CodecChoice& choice = choose_codec(s.codec);
   const std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
   if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
@@ -76,11 +76,20 @@ const CodecChoice& validate(const VideoSettings& s) {
   if (lower_extension(s.path) != choice.extension)
     throw InputError("'" + s.path + "': " + choice.name + " video must be written to a " +
                      choice.extension + " file");
+  return choice;
+}
+
+const CodecChoice& validate(const VideoSettings& s) {
+  const CodecChoice& choice = validate_settings(s);
   check_output_directory(s.path);
   return choice;
 }
 
 }  // namespace
+
+void validate_video_settings(const VideoSettings& s) {
+  validate_settings(s);
+}
 
 struct VideoEncoder::Impl {
   VideoSettings settings;

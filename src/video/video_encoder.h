@@ -20,6 +20,10 @@ struct VideoSettings {
   int threads = 0;                // 0 = auto
 };
 
+// Checks codec, size, fps, crf, preset and extension (InputError), but not the directory:
+// lets a caller reject bad settings before it creates any output directory.
+void validate_video_settings(const VideoSettings& settings);
+
 class VideoEncoder {
  public:
   // Validates the settings (InputError) and opens the output under temporary_path().
