@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sim/capacity.h"
 #include "sim/deterministic_sum.h"
 
 namespace pba {
@@ -68,6 +69,10 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
   }
   out.relative_residual = std::sqrt(std::max(rz, 0.0)) / std::max(b_norm, 1e-300);
   return out;
+}
+
+std::size_t ImplicitDamping::state_bytes() const {
+  return capacity_bytes(r_, z_, d_, ad_, tmp_);
 }
 
 }  // namespace pba

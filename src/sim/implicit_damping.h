@@ -20,6 +20,7 @@ class ImplicitDamping {
  public:
   explicit ImplicitDamping(std::size_t n, double tolerance = 1e-6, int max_iterations = 200);
   DampingSolve apply(InternalForces& forces, const Phyxels& p, double dt, std::span<Vec3> velocity);
+  std::size_t state_bytes() const;  // capacity of the CG vectors
 
  private:
   void apply_operator(InternalForces& forces, const Phyxels& p, double dt, std::span<const Vec3> x,

@@ -1,5 +1,6 @@
 #include "sim/internal_forces.h"
 
+#include "sim/capacity.h"
 #include "sim/continuum.h"
 #include "sim/deterministic_sum.h"
 
@@ -8,19 +9,21 @@ namespace pba {
 namespace {
 using Index = std::ptrdiff_t;
 
-// Hourglass (zero-energy mode) penalty on edge e of phyxel i: the bond's deviation from the
-// affine prediction, e_ij = x_ij - F_i X_ij, weighted by w_ij / |X_ij|^2. Returns the direct
-// gradient coefficient c = k v_i w_hat / |X|^2 (so dU/dx_j = c e_ij) and e_ij.
+// Hourglass (zero-energy mode) penalty on the bond i -> j: the bond's deviation from the
+// affine prediction, e_ij = x_ij - F_i X_ij, weighted by w_ij / sum_j w_ij / |X_ij|^2. Returns
+// the direct gradient coefficient c = k v_i w_hat / |X|^2 (so dU/dx_j = c e_ij) and e_ij.
 struct HourglassEdge {
   Vec3 error;
   double coeff;
 };
 inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
-                                    double k, std::size_t i, std::size_t e) {
-  const std::size_t j = nb.index[e];
+                                    double k, std::size_t i, std::size_t j) {
   const Vec3 rest = p.rest[j] - p.rest[i];
   const Vec3 cur = p.position[j] - p.position[i];
-  return {cur - f * rest, k * p.volume[i] * nb.weight[e] / rest.squaredNorm()};
+  const double r2 = rest.squaredNorm();
+  const double w =
+      Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]) * nb.weight_scale[i];
+  return {cur - f * rest, k * p.volume[i] * w / r2};
 }
 }  // namespace
 
@@ -33,28 +36,35 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
     has_damping_ |= m.damping > 0;
   }
   f_.assign(p.size(), Mat3::Identity());
-  pv_.assign(p.size(), Mat3::Zero());
+  q_.assign(p.size(), Mat3::Zero());
   self_.assign(p.size(), Vec3::Zero());
+}
+
+// sum_j (a_j - a_i) d_ij^T = [sum_j w~_ij (a_j - a_i) x_ij^T] M_i: one 3x3 product per phyxel
+// instead of one per edge.
+template <typename Field>
+Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx) const {
+  const Vec3 xi = p.rest[i];
+  const Vec3 ai = a(i);
+  const double h2 = p.support[i] * p.support[i];
+  Mat3 g = Mat3::Zero();
+  Vec3 s = Vec3::Zero();
+  for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
+    const std::size_t j = nb_.index[e];
+    const Vec3 x = p.rest[j] - xi;
+    const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
+    g.noalias() += (w * (a(j) - ai)) * x.transpose();
+    s += w * x;
+  }
+  if (wx) *wx = s;
+  return g * nb_.moment_inverse[i];
 }
 
 // F_i = I + sum_j (u_j - u_i) d_ij^T (displacement form: stays I in directions a regularised
 // A^-1 cannot resolve).
 Mat3 InternalForces::gradient(const Phyxels& p, std::size_t i) const {
-  Mat3 f = Mat3::Identity();
-  const Vec3 ui = p.position[i] - p.rest[i];
-  for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-    const std::size_t j = nb_.index[e];
-    f.noalias() += (p.position[j] - p.rest[j] - ui) * nb_.d[e].transpose();
-  }
-  return f;
-}
-
-Mat3 InternalForces::rate(const Phyxels& p, std::span<const Vec3> v, std::size_t i) const {
-  Mat3 fdot = Mat3::Zero();
-  for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e)
-    fdot.noalias() += (v[nb_.index[e]] - v[i]) * nb_.d[e].transpose();
-  (void)p;
-  return fdot;
+  const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
+  return Mat3::Identity() + mls_gradient(p, i, u, nullptr);
 }
 
 void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
@@ -62,26 +72,34 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
-    const Mat3 f = gradient(p, i);
+    const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
+    Vec3 wx;
+    const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx);
     const Mat3 strain = green_strain(f);
     Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
     if (m.volume_stiffness > 0) piola += m.volume_stiffness * (f.determinant() - 1.0) * cofactor(f);
-    Mat3 pv = p.volume[i] * piola;
-    Vec3 self = Vec3::Zero();
+    const Mat3 q = (p.volume[i] * piola) * nb_.moment_inverse[i];
+    // Own force sum_j Pv d_ij = Q_i sum_j w~_ij x_ij (d_ii = -sum_j d_ij).
+    Vec3 self = q * wx;
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young;
-      Mat3 q = Mat3::Zero();
+      Mat3 hq = Mat3::Zero();
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, e);
+        const std::size_t j = nb_.index[e];
+        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, j);
         const Vec3 g = h.coeff * h.error;
-        q.noalias() -= g * (p.rest[nb_.index[e]] - p.rest[i]).transpose();
+        hq.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
         self += g;
       }
-      pv += q;
+      // The hourglass term's dependence on F enters through d_ij like the elastic one.
+      const Mat3 hqm = hq * nb_.moment_inverse[i];
+      self += hqm * wx;
+      f_[i] = f;
+      q_[i] = q + hqm;
+    } else {
+      f_[i] = f;
+      q_[i] = q;
     }
-    for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) self += pv * nb_.d[e];
-    f_[i] = f;
-    pv_[i] = pv;
     self_[i] = self;
   }
   gather(p, force, has_hourglass_);
@@ -93,32 +111,36 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::spa
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
     const Mat3& f = f_[i];
-    const Mat3 fdot = rate(p, v, i);
+    Vec3 wx;
+    const Mat3 fdot = mls_gradient(
+        p, i, [&](std::size_t j) { return v[j]; }, &wx);
     const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
     const Mat3 pv = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
-    Vec3 self = Vec3::Zero();
-    for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) self += pv * nb_.d[e];
-    pv_[i] = pv;
-    self_[i] = self;
+    const Mat3 q = pv * nb_.moment_inverse[i];
+    q_[i] = q;
+    self_[i] = q * wx;
   }
   gather(p, force, false);
 }
 
-// force_j = self_j - sum over edges (i -> j) of [Pv_i d_ij + hourglass direct term], where
-// self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij), so sum_j force_j = 0 exactly.
+// force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
+// self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij), so sum_j force_j = 0 up to
+// round-off.
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force, bool with_hourglass) const {
   const Index n = static_cast<Index>(p.size());
 #pragma omp parallel for schedule(static)
   for (Index j = 0; j < n; ++j) {
     Vec3 f = self_[j];
+    const Vec3 xj = p.rest[j];
     for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
-      const std::uint32_t e = nb_.reverse_edge[r];
-      const std::size_t i = nb_.source[e];
-      f -= pv_[i] * nb_.d[e];
+      const std::size_t i = nb_.reverse_source[r];
+      const Vec3 x = xj - p.rest[i];
+      const double w = Neighborhoods::kernel_shape(x.squaredNorm(), p.support[i] * p.support[i]);
+      f -= q_[i] * (w * x);
       if (with_hourglass) {
         const MaterialParams& m = materials_[p.body[i]];
         if (m.hourglass > 0) {
-          const HourglassEdge h = hourglass_edge(p, nb_, f_[i], m.hourglass * m.young, i, e);
+          const HourglassEdge h = hourglass_edge(p, nb_, f_[i], m.hourglass * m.young, i, j);
           f -= h.coeff * h.error;
         }
       }
@@ -142,7 +164,7 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young;
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, e);
+        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e]);
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
       }
     }
@@ -155,6 +177,10 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < static_cast<Index>(p.size()); ++i) out[i] = gradient(p, i);
   return out;
+}
+
+std::size_t InternalForces::state_bytes() const {
+  return capacity_bytes(f_, q_, self_);
 }
 
 }  // namespace pba

@@ -5,6 +5,9 @@
 // Forces are gathered, not scattered (DESIGN.md rule 2): pass 1 computes each phyxel's
 // first-Piola-like matrix Pv_i = dU_i/dF_i and its own force; pass 2 lets every phyxel j sum the
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
+// d_ij = M_i x_ij w~_ij is rebuilt on the fly (see Neighborhoods), so pass 1 keeps
+// Q_i = Pv_i M_i and pass 2 only needs x_ij, h_i and Q_i: two reads of positions, no per-edge
+// floating-point arrays.
 #pragma once
 
 #include <span>
@@ -39,17 +42,21 @@ class InternalForces {
   bool has_volume_term() const { return has_volume_; }
   bool has_hourglass() const { return has_hourglass_; }
   bool has_damping() const { return has_damping_; }
+  std::size_t state_bytes() const;  // capacity of the per-phyxel work arrays
 
  private:
+  // sum_j w~_ij (a_j - a_i) x_ij^T M_i for a field a (displacement: F - I; velocity: dF/dt),
+  // and sum_j w~_ij x_ij into *wx (so that sum_j Q d_ij = Q_i-form * wx).
+  template <typename Field>
+  Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx) const;
   Mat3 gradient(const Phyxels& p, std::size_t i) const;
-  Mat3 rate(const Phyxels& p, std::span<const Vec3> v, std::size_t i) const;
   void gather(const Phyxels& p, std::span<Vec3> force, bool with_hourglass) const;
 
   const Neighborhoods& nb_;
   std::vector<MaterialParams> materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
   std::vector<Mat3> f_;     // F_i of the last compute()
-  std::vector<Mat3> pv_;    // v_i dPsi/dF_i, the matrix gathered through d_ij
+  std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
 };
 

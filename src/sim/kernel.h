@@ -5,12 +5,17 @@
 
 namespace pba {
 
+// The constant factor 315 / (64 pi h^9).
+inline double poly6_constant(double h) {
+  const double h2 = h * h;
+  return 315.0 / (64.0 * std::numbers::pi * (h2 * h2 * h2 * h2 * h));
+}
+
 inline double poly6_kernel(double r2, double h) {
   const double h2 = h * h;
   if (r2 >= h2) return 0.0;
   const double t = h2 - r2;
-  const double h9 = h2 * h2 * h2 * h2 * h;
-  return 315.0 / (64.0 * std::numbers::pi * h9) * t * t * t;
+  return poly6_constant(h) * (t * t * t);
 }
 
 }  // namespace pba

@@ -26,19 +26,32 @@ struct MaterialParams {
   double wave_speed() const;
 };
 
-// Rest-state neighbourhoods in compressed rows: neighbours of i are
-// index[offset[i] .. offset[i+1]) with MLS vectors d[...] (PAPER.md d_ij = A_i^-1 x_ij w_ij).
+// Rest-state neighbourhoods in compressed rows: neighbours of i are index[offset[i] ..
+// offset[i+1]). The MLS vectors are not stored per edge (they would be most of the memory and
+// of the memory traffic); they are rebuilt where needed from per-phyxel data:
+//   d_ij = A_i^-1 x_ij w_ij = M_i x_ij w~_ij,  w~_ij = (h_i^2 - |x_ij|^2)^3,  M_i = c_i A_i^-1,
+// where c_i is the constant factor of the poly6 kernel (PAPER.md), so w_ij = c_i w~_ij.
 struct Neighborhoods {
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;   // neighbour j of each edge
-  std::vector<std::uint32_t> source;  // phyxel i that owns each edge
-  std::vector<Vec3> d;                // d_ij per edge
-  std::vector<double> weight;         // w_ij / sum_j w_ij per edge (hourglass term)
-  // Reverse adjacency for gathering: edges (i -> j) grouped by j, sorted by i.
+  std::vector<Mat3> moment_inverse;   // M_i = (sum_j x_ij x_ij^T w~_ij)^-1 (regularised)
+  std::vector<double> weight_scale;   // 1 / sum_j w~_ij: w~_ij times this is the hourglass weight
+  // Reverse adjacency for gathering: the phyxels i whose rows hold j, ascending.
   std::vector<std::uint32_t> reverse_offset;  // size n + 1
-  std::vector<std::uint32_t> reverse_edge;    // edge id e with index[e] == j
+  std::vector<std::uint32_t> reverse_source;  // i for each reverse entry
 
   std::size_t edge_count() const { return index.size(); }
+  // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).
+  static double kernel_shape(double r2, double h2) {
+    const double t = h2 > r2 ? h2 - r2 : 0.0;
+    return t * t * t;
+  }
+  // d_ij for phyxel i and its neighbour j (rest positions `rest`, supports `support`).
+  Vec3 mls_vector(const std::vector<Vec3>& rest, const std::vector<double>& support, std::size_t i,
+                  std::size_t j) const {
+    const Vec3 x = rest[j] - rest[i];
+    return moment_inverse[i] * (kernel_shape(x.squaredNorm(), support[i] * support[i]) * x);
+  }
 };
 
 struct Phyxels {

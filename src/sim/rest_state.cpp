@@ -56,36 +56,31 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
   for (std::size_t i = 0; i < n; ++i) nb.offset[i + 1] = nb.offset[i] + rows[i].j.size();
   const std::size_t edges = nb.offset[n];
   nb.index.resize(edges);
-  nb.source.resize(edges);
-  nb.d.resize(edges);
-  nb.weight.resize(edges);
+  nb.moment_inverse.resize(n);
+  nb.weight_scale.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
     const Row& row = rows[i];
+    const double h2 = p.support[i] * p.support[i];
     double wsum = 0;
     for (std::size_t k = 0; k < row.j.size(); ++k) {
-      const std::size_t e = nb.offset[i] + k;
-      const Vec3 x = p.rest[row.j[k]] - p.rest[i];
-      const double w = poly6_kernel(x.squaredNorm(), p.support[i]);
-      nb.index[e] = row.j[k];
-      nb.source[e] = static_cast<std::uint32_t>(i);
-      nb.d[e] = row.inv.a_inv * x * w;
-      nb.weight[e] = w;
-      wsum += w;
+      nb.index[nb.offset[i] + k] = row.j[k];
+      wsum += Neighborhoods::kernel_shape((p.rest[row.j[k]] - p.rest[i]).squaredNorm(), h2);
     }
-    for (std::size_t k = 0; k < row.j.size(); ++k)
-      nb.weight[nb.offset[i] + k] = wsum > 0 ? nb.weight[nb.offset[i] + k] / wsum : 0.0;
+    // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
+    nb.moment_inverse[i] = poly6_constant(p.support[i]) * row.inv.a_inv;
+    nb.weight_scale[i] = wsum > 0 ? 1.0 / wsum : 0.0;
   }
 
   // Reverse adjacency, grouped by target j and ordered by source i (counting sort).
   nb.reverse_offset.assign(n + 1, 0);
   for (std::size_t e = 0; e < edges; ++e) ++nb.reverse_offset[nb.index[e] + 1];
   for (std::size_t j = 0; j < n; ++j) nb.reverse_offset[j + 1] += nb.reverse_offset[j];
-  nb.reverse_edge.resize(edges);
+  nb.reverse_source.resize(edges);
   std::vector<std::uint32_t> fill(nb.reverse_offset.begin(), nb.reverse_offset.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e)
-      nb.reverse_edge[fill[nb.index[e]]++] = e;
+      nb.reverse_source[fill[nb.index[e]]++] = static_cast<std::uint32_t>(i);
 
   std::size_t total = 0;
   report.neighbors_min = n ? SIZE_MAX : 0;

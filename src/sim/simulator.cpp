@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "sim/capacity.h"
 #include "sim/deterministic_sum.h"
 #include "util/error.h"
 
@@ -141,6 +142,16 @@ EnergyReport Simulator::energy() const {
       p_.size(), [&](std::size_t i) { return -p_.mass[i] * setup_.gravity.dot(p_.position[i]); });
   e.internal = forces_->energy(p_);
   return e;
+}
+
+std::size_t Simulator::state_bytes() const {
+  std::size_t b = capacity_bytes(p_.rest, p_.mass, p_.volume, p_.support, p_.mean_spacing, p_.body,
+                                 p_.pinned, p_.position, p_.velocity, p_.force);
+  b += capacity_bytes(nb_.offset, nb_.index, nb_.moment_inverse, nb_.weight_scale,
+                      nb_.reverse_offset, nb_.reverse_source);
+  b += forces_->state_bytes();
+  if (damping_) b += damping_->state_bytes();
+  return b;
 }
 
 }  // namespace pba

@@ -46,6 +46,8 @@ class Simulator {
   std::vector<std::string> stage_names() const;
   // Damping solver statistics (iterations summed over substeps).
   std::size_t damping_iterations() const { return damping_iterations_; }
+  // Bytes held by all per-phyxel and per-edge arrays (capacities), for the memory benchmark.
+  std::size_t state_bytes() const;
 
  private:
   void check_finite() const;

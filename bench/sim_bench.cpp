@@ -1,0 +1,194 @@
+// Throughput of Simulator::step in phyxel-steps per second on jittered-lattice boxes of ~1k,
+// ~10k and ~100k phyxels (16-neighbour r_bar, elastic + volume term, no colliders), with 1 and 2
+// OpenMP threads; plus damping on (implicit CG, mean iterations per step) and hourglass on.
+// Besides Google Benchmark's output it prints a plain table and writes bench_sim.csv in the
+// working directory, with the simulator's state bytes per phyxel and the mean neighbour count.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sim/simulator.h"
+
+namespace {
+
+using pba::Vec3;
+
+enum class Variant { Elastic, Damping, Hourglass };
+const char* variant_name(Variant v) {
+  return v == Variant::Elastic   ? "elastic+volume"
+         : v == Variant::Damping ? "+damping"
+                                 : "+hourglass";
+}
+
+// A jittered cubic lattice (spacing 1 cm) with a smooth initial velocity field, so the body
+// deforms and the damping solve has work to do.
+pba::SimulationSetup box_setup(int nx, int ny, int nz, Variant v) {
+  const double a = 0.01;
+  pba::BodySetup b;
+  b.name = "box";
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.2 * a, 0.2 * a);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) {
+        const Vec3 x((i + 0.5) * a + jitter(rng), (j + 0.5) * a + jitter(rng),
+                     (k + 0.5) * a + jitter(rng));
+        b.rest.push_back(x);
+        b.velocity.emplace_back(0.0, 0.2 * std::sin(x.x() / (nx * a) * 3.14159), -0.1 * x.y());
+      }
+  b.solid_volume = nx * ny * nz * a * a * a;
+  b.material.density = 1000;
+  b.material.young = 1e5;
+  b.material.poisson = 0.3;
+  b.material.volume_stiffness = 1e5;
+  if (v == Variant::Damping) b.material.damping = 0.01;
+  if (v == Variant::Hourglass) b.material.hourglass = 0.1;
+  b.neighbors = 16;
+  pba::SimulationSetup s;
+  s.bodies.push_back(std::move(b));
+  s.gravity = Vec3::Zero();
+  return s;
+}
+
+struct Size {
+  const char* label;
+  int nx, ny, nz;
+};
+constexpr Size kSizes[] = {{"1k", 10, 10, 10}, {"10k", 22, 22, 21}, {"100k", 46, 47, 46}};
+
+// Simulators are built once per (size, variant) and reused by every run of that case.
+pba::Simulator& simulator(int size, Variant v) {
+  static std::map<std::pair<int, Variant>, std::unique_ptr<pba::Simulator>> cache;
+  auto& sim = cache[{size, v}];
+  if (!sim) {
+    const Size& s = kSizes[size];
+    sim = std::make_unique<pba::Simulator>(box_setup(s.nx, s.ny, s.nz, v));
+  }
+  return *sim;
+}
+
+struct Row {
+  std::string size, variant;
+  int threads = 0;
+  std::size_t phyxels = 0;
+  double steps_per_s = 0, cg_per_step = 0, bytes_per_phyxel = 0, neighbors = 0;
+};
+std::map<std::string, Row> g_rows;  // by benchmark name; the last (measured) run wins
+std::vector<std::string> g_order;   // registration order, for the table
+
+void step_bench(benchmark::State& state, const std::string& name, int size, Variant v,
+                int threads) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  pba::Simulator& sim = simulator(size, v);
+  const double dt = sim.time_step();
+  sim.step(dt);  // warm caches and the thread pool
+  const std::size_t iter0 = sim.damping_iterations(), steps0 = sim.substeps();
+  for (auto _ : state) sim.step(dt);
+  omp_set_num_threads(before);
+
+  const std::size_t n = sim.phyxels().size();
+  const double steps = double(sim.substeps() - steps0);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+  state.counters["phyxels"] = double(n);
+  state.counters["threads"] = threads;
+  state.counters["bytes/phyxel"] = double(sim.state_bytes()) / double(n);
+  state.counters["neighbours"] = sim.rest_report().neighbors_mean;
+  if (v == Variant::Damping)
+    state.counters["cg/step"] = double(sim.damping_iterations() - iter0) / steps;
+
+  Row r;
+  r.size = kSizes[size].label;
+  r.variant = variant_name(v);
+  r.threads = threads;
+  r.phyxels = n;
+  r.bytes_per_phyxel = double(sim.state_bytes()) / double(n);
+  r.neighbors = sim.rest_report().neighbors_mean;
+  r.cg_per_step = v == Variant::Damping ? double(sim.damping_iterations() - iter0) / steps : 0;
+  g_rows[name] = r;  // steps_per_s is filled from the reporter's timing
+}
+
+// Captures Google Benchmark's real-time measurement for the plain table.
+class TableReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      // The run's name carries suffixes such as "/min_time:0.500/real_time".
+      const std::string full = run.benchmark_name();
+      auto it = g_rows.find(full.substr(0, full.find("/min_time")));
+      if (it == g_rows.end() || run.iterations == 0) continue;
+      const double seconds = run.GetAdjustedRealTime() * 1e-9;  // per iteration (ns unit)
+      it->second.steps_per_s = double(it->second.phyxels) / seconds;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+void register_all() {
+  for (int size = 0; size < 3; ++size)
+    for (int t : {1, 2}) {
+      const std::string name = std::string("step/") + kSizes[size].label +
+                               "/elastic+volume/threads:" + std::to_string(t);
+      g_order.push_back(name);
+      benchmark::RegisterBenchmark(
+          name.c_str(),
+          [=](benchmark::State& s) { step_bench(s, name, size, Variant::Elastic, t); })
+          ->UseRealTime()
+          ->Unit(benchmark::kNanosecond)
+          ->MinTime(0.5);
+    }
+  for (Variant v : {Variant::Damping, Variant::Hourglass})
+    for (int t : {1, 2}) {
+      const std::string name =
+          std::string("step/10k/") + variant_name(v) + "/threads:" + std::to_string(t);
+      g_order.push_back(name);
+      benchmark::RegisterBenchmark(name.c_str(),
+                                   [=](benchmark::State& s) { step_bench(s, name, 1, v, t); })
+          ->UseRealTime()
+          ->Unit(benchmark::kNanosecond)
+          ->MinTime(0.5);
+    }
+}
+
+void write_table() {
+  std::printf("\nSimulator::step on %u hardware threads\n", std::thread::hardware_concurrency());
+  std::printf("%-6s %-15s %7s %8s %14s %8s %12s %10s\n", "size", "variant", "threads", "phyxels",
+              "Mphyxel-step/s", "cg/step", "bytes/phyxel", "neighbours");
+  std::FILE* csv = std::fopen("bench_sim.csv", "w");
+  if (csv)
+    std::fprintf(csv,
+                 "size,variant,threads,phyxels,phyxel_steps_per_s,cg_per_step,bytes_per_phyxel,"
+                 "mean_neighbours\n");
+  for (const std::string& name : g_order) {
+    const Row& r = g_rows[name];
+    std::printf("%-6s %-15s %7d %8zu %14.3f %8.2f %12.0f %10.2f\n", r.size.c_str(),
+                r.variant.c_str(), r.threads, r.phyxels, r.steps_per_s * 1e-6, r.cg_per_step,
+                r.bytes_per_phyxel, r.neighbors);
+    if (csv)
+      std::fprintf(csv, "%s,%s,%d,%zu,%.6g,%.4g,%.1f,%.3f\n", r.size.c_str(), r.variant.c_str(),
+                   r.threads, r.phyxels, r.steps_per_s, r.cg_per_step, r.bytes_per_phyxel,
+                   r.neighbors);
+  }
+  if (csv) std::fclose(csv);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  TableReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  write_table();
+  return 0;
+}
