@@ -84,37 +84,49 @@ void Simulator::advance_to(double t) {
   time_ = t;  // no drift from summing steps
 }
 
+// Without damping the velocity and position updates are one loop, and without colliders the
+// watchdog's scan is part of it: fewer parallel regions (and barriers) per substep.
 void Simulator::step(double dt) {
   const Index n = static_cast<Index>(p_.size());
+  const Vec3 g = setup_.gravity;
+  const bool fused_check = setup_.colliders.empty();
+  Index first_bad = n;
   timed("elastic", [&] { forces_->compute(p_, p_.force); });
-  timed("integrate", [&] {
-    const Vec3 g = setup_.gravity;
+  if (damping_) {
+    timed("integrate", [&] {
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      if (p_.pinned[i]) continue;
-      p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
-    }
-  });
-  if (damping_)
+      for (Index i = 0; i < n; ++i) {
+        if (p_.pinned[i]) continue;
+        p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
+      }
+    });
     timed("damping", [&] {
       damping_iterations_ += damping_->apply(*forces_, p_, dt, p_.velocity).iterations;
     });
+  }
   timed("integrate", [&] {
-#pragma omp parallel for schedule(static)
+    const bool kick = !damping_;  // the velocity update is still to do
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
     for (Index i = 0; i < n; ++i) {
       if (p_.pinned[i]) {
         p_.velocity[i].setZero();
         p_.position[i] = p_.rest[i];
         continue;
       }
+      if (kick) p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
       p_.position[i] += dt * p_.velocity[i];
+      if (fused_check && !(p_.position[i].allFinite() && p_.velocity[i].allFinite()))
+        first_bad = std::min(first_bad, i);
     }
   });
   if (!setup_.colliders.empty())
     timed("colliders", [&] { resolve_collisions(setup_.colliders, p_.position, p_.velocity); });
   time_ += dt;
   ++substeps_;
-  check_finite();
+  if (fused_check)
+    report_non_finite(first_bad);
+  else
+    check_finite();
 }
 
 // Watchdog, per substep: a NaN or inf stops the run naming the phyxel and the quantity.
@@ -125,7 +137,11 @@ void Simulator::check_finite() const {
   for (Index i = 0; i < n; ++i)
     if (!p_.position[i].allFinite() || !p_.velocity[i].allFinite())
       first_bad = std::min(first_bad, i);
-  if (first_bad == n) return;
+  report_non_finite(first_bad);
+}
+
+void Simulator::report_non_finite(std::ptrdiff_t first_bad) const {
+  if (first_bad == static_cast<Index>(p_.size())) return;
   const bool pos = !p_.position[first_bad].allFinite();
   std::ostringstream s;
   s << "simulation became unstable at t = " << time_ << " s (substep " << substeps_ << "): phyxel "

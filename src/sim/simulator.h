@@ -51,6 +51,7 @@ class Simulator {
 
  private:
   void check_finite() const;
+  void report_non_finite(std::ptrdiff_t first_bad) const;  // throws unless first_bad == size
   template <typename F>
   void timed(const char* stage, F&& f);
 
