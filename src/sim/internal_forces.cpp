@@ -135,7 +135,7 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force, bool with_h
     for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
       const std::size_t i = nb_.reverse_source[r];
       const Vec3 x = xj - p.rest[i];
-      const double w = Neighborhoods::kernel_shape(x.squaredNorm(), p.support[i] * p.support[i]);
+      const double w = nb_.reverse_weight[r];
       f -= q_[i] * (w * x);
       if (with_hourglass) {
         const MaterialParams& m = materials_[p.body[i]];

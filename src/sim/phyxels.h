@@ -39,6 +39,8 @@ struct Neighborhoods {
   // Reverse adjacency for gathering: the phyxels i whose rows hold j, ascending.
   std::vector<std::uint32_t> reverse_offset;  // size n + 1
   std::vector<std::uint32_t> reverse_source;  // i for each reverse entry
+  std::vector<double> reverse_weight;         // w~_ij for each reverse entry (saves the gather
+                                              // the kernel evaluation)
 
   std::size_t edge_count() const { return index.size(); }
   // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).

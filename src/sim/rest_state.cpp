@@ -78,9 +78,14 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
   for (std::size_t j = 0; j < n; ++j) nb.reverse_offset[j + 1] += nb.reverse_offset[j];
   nb.reverse_source.resize(edges);
   std::vector<std::uint32_t> fill(nb.reverse_offset.begin(), nb.reverse_offset.end() - 1);
+  nb.reverse_weight.resize(edges);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e)
-      nb.reverse_source[fill[nb.index[e]]++] = static_cast<std::uint32_t>(i);
+    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+      const std::uint32_t j = nb.index[e], r = fill[j]++;
+      nb.reverse_source[r] = static_cast<std::uint32_t>(i);
+      nb.reverse_weight[r] = Neighborhoods::kernel_shape((p.rest[j] - p.rest[i]).squaredNorm(),
+                                                         p.support[i] * p.support[i]);
+    }
 
   std::size_t total = 0;
   report.neighbors_min = n ? SIZE_MAX : 0;
