@@ -16,13 +16,14 @@ struct HourglassEdge {
   Vec3 error;
   double coeff;
 };
+// `shape` is w~_ij when the caller has it (the gather), else negative.
 inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
-                                    double k, std::size_t i, std::size_t j) {
+                                    double k, std::size_t i, std::size_t j, double shape = -1) {
   const Vec3 rest = p.rest[j] - p.rest[i];
   const Vec3 cur = p.position[j] - p.position[i];
   const double r2 = rest.squaredNorm();
-  const double w =
-      Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]) * nb.weight_scale[i];
+  if (shape < 0) shape = Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]);
+  const double w = shape * nb.weight_scale[i];
   return {cur - f * rest, k * p.volume[i] * w / r2};
 }
 }  // namespace
@@ -140,7 +141,7 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force, bool with_h
       if (with_hourglass) {
         const MaterialParams& m = materials_[p.body[i]];
         if (m.hourglass > 0) {
-          const HourglassEdge h = hourglass_edge(p, nb_, f_[i], m.hourglass * m.young, i, j);
+          const HourglassEdge h = hourglass_edge(p, nb_, f_[i], m.hourglass * m.young, i, j, w);
           f -= h.coeff * h.error;
         }
       }
