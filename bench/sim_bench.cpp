@@ -3,9 +3,11 @@
 // OpenMP threads; plus damping on (implicit CG, mean iterations per step) and hourglass on.
 // Besides Google Benchmark's output it prints a plain table and writes bench_sim.csv in the
 // working directory, with the simulator's state bytes per phyxel and the mean neighbour count.
+// With --benchmark_repetitions=N the table shows the best of the N runs.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -113,20 +115,25 @@ void step_bench(benchmark::State& state, const std::string& name, int size, Vari
   r.bytes_per_phyxel = double(sim.state_bytes()) / double(n);
   r.neighbors = sim.rest_report().neighbors_mean;
   r.cg_per_step = v == Variant::Damping ? double(sim.damping_iterations() - iter0) / steps : 0;
-  g_rows[name] = r;  // steps_per_s is filled from the reporter's timing
+  r.steps_per_s = g_rows[name].steps_per_s;  // filled by the reporter, best over repetitions
+  g_rows[name] = r;
 }
 
-// Captures Google Benchmark's real-time measurement for the plain table.
+// Captures Google Benchmark's real-time measurement for the plain table: iteration runs only
+// (not the mean/median/stddev aggregates), the best of any repetitions, since the machine is
+// shared and slowdowns come from outside.
 class TableReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
+      if (run.run_type != Run::RT_Iteration || run.iterations == 0) continue;
       // The run's name carries suffixes such as "/min_time:0.500/real_time".
       const std::string full = run.benchmark_name();
       auto it = g_rows.find(full.substr(0, full.find("/min_time")));
-      if (it == g_rows.end() || run.iterations == 0) continue;
+      if (it == g_rows.end()) continue;
       const double seconds = run.GetAdjustedRealTime() * 1e-9;  // per iteration (ns unit)
-      it->second.steps_per_s = double(it->second.phyxels) / seconds;
+      it->second.steps_per_s =
+          std::max(it->second.steps_per_s, double(it->second.phyxels) / seconds);
     }
     ConsoleReporter::ReportRuns(runs);
   }
