@@ -50,9 +50,12 @@ class Simulator {
   // Damping solver statistics (iterations summed over substeps).
   std::size_t damping_iterations() const { return damping_iterations_; }
   std::size_t damping_solves() const { return damping_solves_; }
+  // Bytes held by all per-phyxel and per-edge arrays (capacities), for the memory benchmark.
+  std::size_t state_bytes() const;
 
  private:
   void check_finite() const;
+  void report_non_finite(std::ptrdiff_t first_bad) const;  // throws unless first_bad == size
   void update_time_step(int power_iterations);
   template <typename F>
   void timed(const char* stage, F&& f);
