@@ -119,13 +119,14 @@ int main(int argc, char** argv) {
     pba::install_interrupt_handlers();
     if (threads < 0)
       throw pba::InputError("--threads: expected a count >= 0, got " + std::to_string(threads));
-    if (threads > 0) omp_set_num_threads(threads);
+    if (threads > 0 && !*render) omp_set_num_threads(threads);
     if (*sim) {
       pba::SimulateOptions o{export_dir, stats, quiet};
       pba::simulate_job(pba::load_job(job_path), o);
     } else if (*render) {
       if (!frames.empty()) parse_frame_range(frames, &ropt.first_frame, &ropt.last_frame);
       ropt.stats_path = stats;
+      ropt.sim_threads = threads;
       ropt.quiet = quiet;
       pba::render_job(pba::load_job(job_path), ropt);
     } else if (*validate) {

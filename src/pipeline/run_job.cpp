@@ -1,7 +1,10 @@
 #include "pipeline/run_job.h"
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -92,6 +95,20 @@ class FirstError {
 
 void check_interrupt() {
   if (int sig = interrupt_signal()) throw Interrupted(sig);
+}
+
+// Simulation and rasterisation run at the same time, so they split the cores instead of both
+// taking all of them: oversubscribed OpenMP barriers cost a time slice each, which made the
+// demo 1.7x slower on 2 cores. llvmpipe gets a quarter (at least one), the simulator the rest.
+// An explicit --threads or LP_NUM_THREADS wins. Results do not depend on either count.
+void split_threads(int sim_threads) {
+  const int cores = std::max(1, omp_get_num_procs());
+  int raster = std::max(1, cores / 4);
+  if (const char* lp = std::getenv("LP_NUM_THREADS"))
+    raster = std::max(1, std::atoi(lp));
+  else
+    setenv("LP_NUM_THREADS", std::to_string(raster).c_str(), 0);
+  omp_set_num_threads(sim_threads > 0 ? sim_threads : std::max(1, cores - raster));
 }
 
 struct FramePacket {
@@ -194,6 +211,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
 
+  split_threads(opt.sim_threads);
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job));

@@ -23,6 +23,8 @@ struct RenderOptions {
   std::string stats_path;
   bool quiet = false;
   std::size_t queue_capacity = 3;
+  // OpenMP threads of the simulator; 0 = the cores llvmpipe does not get (see run_job.cpp).
+  int sim_threads = 0;
 };
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& options);
