@@ -1,12 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One test binary: every tests/**/*_test.cpp, mirroring src/.
+# One test binary: every tests/**/*_test.cpp, mirroring src/ (test_main.cpp sets the threads).
 file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(pba_tests ${test_srcs})
-target_link_libraries(pba_tests PRIVATE pba_pipeline GTest::gtest GTest::gtest_main)
+add_executable(pba_tests ${test_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
+target_link_libraries(pba_tests PRIVATE pba_pipeline GTest::gtest)
 target_compile_definitions(pba_tests PRIVATE
   PBA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PBA_BINARY="$<TARGET_FILE:pba>")
 add_dependencies(pba_tests pba)
-gtest_discover_tests(pba_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
+gtest_discover_tests(pba_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
