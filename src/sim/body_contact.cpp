@@ -20,7 +20,7 @@ BodyContact::BodyContact(const Phyxels& p, double friction) : friction_(friction
   radius_.resize(p.size());
   double rmax = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    radius_[i] = 0.4 * p.mean_spacing[i];  // about half the lattice spacing
+    radius_[i] = contact_radius(p, i);
     rmax = std::max(rmax, radius_[i]);
   }
   cell_ = 2 * rmax;

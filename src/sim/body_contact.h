@@ -13,6 +13,11 @@
 
 namespace pba {
 
+// Contact radius of a phyxel: about half the lattice spacing (r_bar is ~1.26 spacings).
+inline double contact_radius(const Phyxels& p, std::size_t i) {
+  return 0.4 * p.mean_spacing[i];
+}
+
 class BodyContact {
  public:
   BodyContact(const Phyxels& p, double friction);

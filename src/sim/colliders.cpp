@@ -36,7 +36,8 @@ double Collider::distance(const Vec3& p, Vec3* outward) const {
   return 1.0;
 }
 
-std::size_t resolve_collisions(const std::vector<Collider>& colliders, std::span<Vec3> position,
+std::size_t resolve_collisions(const std::vector<Collider>& colliders,
+                               std::span<const double> radius, std::span<Vec3> position,
                                std::span<Vec3> velocity) {
   std::size_t contacts = 0;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(position.size());
@@ -44,7 +45,7 @@ std::size_t resolve_collisions(const std::vector<Collider>& colliders, std::span
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     for (const Collider& c : colliders) {
       Vec3 nrm;
-      const double d = c.distance(position[i], &nrm);
+      const double d = c.distance(position[i], &nrm) - radius[i];
       if (d >= 0) continue;
       ++contacts;
       position[i] -= d * nrm;

@@ -25,8 +25,11 @@ struct Collider {
   double distance(const Vec3& p, Vec3* outward) const;
 };
 
-// Resolves contacts of all phyxels; returns the number of phyxels in contact.
-std::size_t resolve_collisions(const std::vector<Collider>& colliders, std::span<Vec3> position,
+// Resolves contacts of all phyxels, each a sphere of `radius` (about half its spacing, so the
+// sampled surface rests on a collider instead of sinking into it); returns the number of
+// phyxels in contact.
+std::size_t resolve_collisions(const std::vector<Collider>& colliders,
+                               std::span<const double> radius, std::span<Vec3> position,
                                std::span<Vec3> velocity);
 
 }  // namespace pba

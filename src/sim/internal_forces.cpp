@@ -16,11 +16,14 @@ struct HourglassEdge {
   Vec3 error;
   double coeff;
 };
+// `field` is the positions (elastic term) or the velocities with f = dF/dt (its viscous
+// counterpart: the error is linear in the displacements, so its rate has the same form).
 // `shape` is w~_ij when the caller has it (the gather), else negative.
 inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
-                                    double k, std::size_t i, std::size_t j, double shape = -1) {
+                                    double k, std::size_t i, std::size_t j,
+                                    std::span<const Vec3> field, double shape = -1) {
   const Vec3 rest = p.rest[j] - p.rest[i];
-  const Vec3 cur = p.position[j] - p.position[i];
+  const Vec3 cur = field[j] - field[i];
   const double r2 = rest.squaredNorm();
   if (shape < 0) shape = Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]);
   const double w = shape * nb.weight_scale[i];
@@ -87,7 +90,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       Mat3 hq = Mat3::Zero();
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
         const std::size_t j = nb_.index[e];
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, j);
+        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, j, p.position);
         const Vec3 g = h.coeff * h.error;
         hq.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
         self += g;
@@ -103,11 +106,16 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     }
     self_[i] = self;
   }
-  gather(p, force, has_hourglass_);
+  gather(p, force, has_hourglass_ ? std::span<const Vec3>(p.position) : std::span<const Vec3>(), f_,
+         false);
 }
 
+// Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
+// no MLS strain, so the hourglass penalty gets the same viscous counterpart (the rate of its
+// bond error), or zig-zag motion excited by contacts would ring undamped.
 void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
+  if (has_hourglass_) fdot_.resize(p.size());
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
@@ -117,17 +125,36 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::spa
         p, i, [&](std::size_t j) { return v[j]; }, &wx);
     const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
     const Mat3 pv = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
-    const Mat3 q = pv * nb_.moment_inverse[i];
+    Mat3 q = pv * nb_.moment_inverse[i];
+    Vec3 self = q * wx;
+    if (m.hourglass > 0) {
+      const double k = m.damping * m.hourglass * m.young;
+      Mat3 hq = Mat3::Zero();
+      for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
+        const std::size_t j = nb_.index[e];
+        const HourglassEdge h = hourglass_edge(p, nb_, fdot, k, i, j, v);
+        const Vec3 g = h.coeff * h.error;
+        hq.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
+        self += g;
+      }
+      const Mat3 hqm = hq * nb_.moment_inverse[i];
+      self += hqm * wx;
+      q += hqm;
+      fdot_[i] = fdot;
+    }
     q_[i] = q;
-    self_[i] = q * wx;
+    self_[i] = self;
   }
-  gather(p, force, false);
+  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_, true);
 }
 
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
 // self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij), so sum_j force_j = 0 up to
 // round-off.
-void InternalForces::gather(const Phyxels& p, std::span<Vec3> force, bool with_hourglass) const {
+void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
+                            std::span<const Vec3> hourglass_field,
+                            const std::vector<Mat3>& hourglass_f, bool viscous) const {
+  const bool with_hourglass = !hourglass_field.empty();
   const Index n = static_cast<Index>(p.size());
 #pragma omp parallel for schedule(static)
   for (Index j = 0; j < n; ++j) {
@@ -141,7 +168,9 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force, bool with_h
       if (with_hourglass) {
         const MaterialParams& m = materials_[p.body[i]];
         if (m.hourglass > 0) {
-          const HourglassEdge h = hourglass_edge(p, nb_, f_[i], m.hourglass * m.young, i, j, w);
+          const double k = (viscous ? m.damping : 1.0) * m.hourglass * m.young;
+          const HourglassEdge h =
+              hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
           f -= h.coeff * h.error;
         }
       }
@@ -165,7 +194,7 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young;
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e]);
+        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e], p.position);
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
       }
     }

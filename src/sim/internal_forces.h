@@ -50,12 +50,17 @@ class InternalForces {
   template <typename Field>
   Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx) const;
   Mat3 gradient(const Phyxels& p, std::size_t i) const;
-  void gather(const Phyxels& p, std::span<Vec3> force, bool with_hourglass) const;
+  // `hourglass_field` empty = no hourglass term; else positions (with F) or velocities (with
+  // dF/dt, viscous = true).
+  void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field,
+              const std::vector<Mat3>& hourglass_f, bool viscous) const;
 
   const Neighborhoods& nb_;
   std::vector<MaterialParams> materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
-  std::vector<Mat3> f_;     // F_i of the last compute()
+  std::vector<Mat3> f_;
+  std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)     // F_i of
+                            // the last compute()
   std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
 };

@@ -49,6 +49,8 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   forces_ = std::make_unique<InternalForces>(p_, nb_, materials);
   if (forces_->has_damping()) damping_.emplace(p_.size());
   if (setup_.bodies.size() > 1) contact_.emplace(p_, setup_.contact_friction);
+  contact_radius_.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
 
   // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
   dt_cfl_ = INFINITY;
@@ -138,7 +140,8 @@ void Simulator::step(double dt) {
     }
   });
   if (!setup_.colliders.empty())
-    timed("colliders", [&] { resolve_collisions(setup_.colliders, p_.position, p_.velocity); });
+    timed("colliders",
+          [&] { resolve_collisions(setup_.colliders, contact_radius_, p_.position, p_.velocity); });
   time_ += dt;
   ++substeps_;
   if (fused_check)

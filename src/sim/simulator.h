@@ -68,6 +68,7 @@ class Simulator {
   std::unique_ptr<InternalForces> forces_;
   std::optional<ImplicitDamping> damping_;
   std::optional<BodyContact> contact_;  // only with two or more bodies
+  std::vector<double> contact_radius_;  // of each phyxel against colliders
   bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
   double undamped_time_ = 0;
