@@ -37,22 +37,27 @@ void orient_outward(TriangleMesh& mesh) {
   for (Eigen::Vector3i& t : mesh.triangles) std::swap(t[1], t[2]);
 }
 
-void validate_solid_mesh(const TriangleMesh& mesh, const std::string& path) {
-  const int nv = static_cast<int>(mesh.vertices.size());
+void check_mesh_data(const TriangleMesh& mesh, const std::string& path) {
   if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles");
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
     if (!mesh.vertices[i].allFinite())
       throw InputError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
-    lo = lo.cwiseMin(mesh.vertices[i]);
-    hi = hi.cwiseMax(mesh.vertices[i]);
-  }
+  const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.triangles[f][k] < 0 || mesh.triangles[f][k] >= nv)
         throw InputError(path + ": triangle " + std::to_string(f) + " has vertex index " +
                          std::to_string(mesh.triangles[f][k]) + " out of range [0, " +
                          std::to_string(nv) + ")");
+}
+
+void validate_solid_mesh(const TriangleMesh& mesh, const std::string& path) {
+  check_mesh_data(mesh, path);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
 
   // Degenerate triangles, relative to the mesh size.
   const double diag2 = (hi - lo).squaredNorm();

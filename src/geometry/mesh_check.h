@@ -17,6 +17,8 @@
 
 namespace pba {
 
+// Throws InputError unless the mesh has triangles, finite coordinates and indices in range.
+void check_mesh_data(const TriangleMesh& mesh, const std::string& path_for_messages);
 void validate_solid_mesh(const TriangleMesh& mesh, const std::string& path_for_messages);
 double signed_volume(const TriangleMesh& mesh);
 void orient_outward(TriangleMesh& mesh);

@@ -1,5 +1,7 @@
 #include "geometry/mesh_loader.h"
 
+#include "geometry/mesh_check.h"
+
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -130,17 +132,7 @@ TriangleMesh load_mesh(const std::string& path) {
 
   TriangleMesh mesh = ext == ".obj" ? read_obj(path) : read_ply(path);
 
-  if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles");
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    if (!mesh.vertices[i].allFinite())
-      throw InputError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
-  const int nv = static_cast<int>(mesh.vertices.size());
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (mesh.triangles[f][k] < 0 || mesh.triangles[f][k] >= nv)
-        throw InputError(path + ": triangle " + std::to_string(f) + " has vertex index " +
-                         std::to_string(mesh.triangles[f][k]) + " out of range [0, " +
-                         std::to_string(nv) + ")");
+  check_mesh_data(mesh, path);
   return mesh;
 }
 

@@ -87,6 +87,24 @@ Collider collider(const ColliderSpec& c) {
   return out;
 }
 
+// Surfels from surface samples placed by rotation r and translation t; splat radii for
+// hole-free coverage; the sample's own colour where the mesh has one, else `color`.
+void append_surfels(const std::vector<SurfacePoint>& samples, const Mat3& r, const Vec3& t,
+                    const Color& color, std::size_t body, Surfels& out) {
+  std::vector<Vec3> centers;
+  for (const SurfacePoint& s : samples) centers.push_back(r * s.position + t);
+  const std::vector<double> radii = coverage_radii(centers);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    Vec3 u, v;
+    tangent_axes(r * samples[k].normal, radii[k], &u, &v);
+    out.center.push_back(centers[k]);
+    out.axis_u.push_back(u);
+    out.axis_v.push_back(v);
+    out.color.push_back(samples[k].has_color ? samples[k].color : color);
+    out.body.push_back(static_cast<std::uint16_t>(body));
+  }
+}
+
 void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
   const ObjectSpec& o = job.objects[index];
   const std::unique_ptr<Solid> solid = make_solid(o);
@@ -134,19 +152,7 @@ void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
   const double spacing = o.surfel_spacing > 0 ? o.surfel_spacing : o.phyxel_spacing / 3.0;
   const std::vector<SurfacePoint> samples =
       solid->sample_surface(spacing, object_seed(job.simulation.seed, index, 2));
-  std::vector<Vec3> centers;
-  for (const SurfacePoint& s : samples) centers.push_back(r * s.position + t);
-  const std::vector<double> radii = coverage_radii(centers);
-  const Color base(o.color[0], o.color[1], o.color[2]);
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    Vec3 u, v;
-    tangent_axes(r * samples[k].normal, radii[k], &u, &v);
-    scene.surfels.center.push_back(centers[k]);
-    scene.surfels.axis_u.push_back(u);
-    scene.surfels.axis_v.push_back(v);
-    scene.surfels.color.push_back(samples[k].has_color ? samples[k].color : base);
-    scene.surfels.body.push_back(static_cast<std::uint16_t>(index));
-  }
+  append_surfels(samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index, scene.surfels);
   summary.surfels = samples.size();
   scene.objects.push_back(summary);
   scene.sim.bodies.push_back(std::move(body));
@@ -168,18 +174,7 @@ void add_collider_surfels(const ColliderSpec& c, std::uint64_t seed, Surfels& ou
   const Aabb b = solid->bounds();
   const double spacing = std::clamp((b.max - b.min).minCoeff() / 12.0, 0.002, 0.02);
   const std::vector<SurfacePoint> samples = solid->sample_surface(spacing, seed);
-  std::vector<Vec3> centers;
-  for (const SurfacePoint& sp : samples) centers.push_back(sp.position + centre);
-  const std::vector<double> radii = coverage_radii(centers);
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    Vec3 u, v;
-    tangent_axes(samples[k].normal, radii[k], &u, &v);
-    out.center.push_back(centers[k]);
-    out.axis_u.push_back(u);
-    out.axis_v.push_back(v);
-    out.color.push_back(Color(0.55f, 0.56f, 0.58f));
-    out.body.push_back(0);
-  }
+  append_surfels(samples, Mat3::Identity(), centre, Color(0.55f, 0.56f, 0.58f), 0, out);
 }
 
 void set_render(const JobSpec& job, Scene& scene) {
