@@ -37,12 +37,13 @@ double Collider::distance(const Vec3& p, Vec3* outward) const {
 }
 
 std::size_t resolve_collisions(const std::vector<Collider>& colliders,
-                               std::span<const double> radius, std::span<Vec3> position,
-                               std::span<Vec3> velocity) {
+                               std::span<const double> radius, std::span<const std::uint8_t> pinned,
+                               std::span<Vec3> position, std::span<Vec3> velocity) {
   std::size_t contacts = 0;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(position.size());
 #pragma omp parallel for schedule(static) reduction(+ : contacts)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (pinned[i]) continue;
     for (const Collider& c : colliders) {
       Vec3 nrm;
       const double d = c.distance(position[i], &nrm) - radius[i];

@@ -27,9 +27,10 @@ struct Collider {
 
 // Resolves contacts of all phyxels, each a sphere of `radius` (about half its spacing, so the
 // sampled surface rests on a collider instead of sinking into it); returns the number of
-// phyxels in contact.
+// phyxels in contact. Pinned phyxels are held where they are (a clamp inside a wall is not
+// pushed out of it).
 std::size_t resolve_collisions(const std::vector<Collider>& colliders,
-                               std::span<const double> radius, std::span<Vec3> position,
-                               std::span<Vec3> velocity);
+                               std::span<const double> radius, std::span<const std::uint8_t> pinned,
+                               std::span<Vec3> position, std::span<Vec3> velocity);
 
 }  // namespace pba

@@ -140,8 +140,9 @@ void Simulator::step(double dt) {
     }
   });
   if (!setup_.colliders.empty())
-    timed("colliders",
-          [&] { resolve_collisions(setup_.colliders, contact_radius_, p_.position, p_.velocity); });
+    timed("colliders", [&] {
+      resolve_collisions(setup_.colliders, contact_radius_, p_.pinned, p_.position, p_.velocity);
+    });
   time_ += dt;
   ++substeps_;
   if (fused_check)
