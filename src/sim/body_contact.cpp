@@ -47,8 +47,7 @@ void BodyContact::build_hash(const Phyxels& p) {
 void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force) {
   build_hash(p);
   const std::size_t n = p.size();
-  std::size_t pairs = 0;
-#pragma omp parallel for schedule(static) reduction(+ : pairs)
+#pragma omp parallel for schedule(static)
   for (Index i = 0; i < static_cast<Index>(n); ++i) {
     const Vec3 c = (p.position[i] / cell_).array().floor();
     Vec3 f = Vec3::Zero();
@@ -66,7 +65,6 @@ void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force)
             const double reach = radius_[i] + radius_[j];
             const double dist2 = d.squaredNorm();
             if (dist2 >= reach * reach || dist2 == 0) continue;
-            ++pairs;
             const double dist = std::sqrt(dist2);
             const Vec3 nrm = d / dist;
             // Symmetric in i and j, so f_ij = -f_ji exactly.
@@ -85,7 +83,6 @@ void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force)
         }
     force[i] += f;
   }
-  pairs_ = pairs;
 }
 
 }  // namespace pba

@@ -23,7 +23,6 @@ class BodyContact {
   BodyContact(const Phyxels& p, double friction);
   // Adds contact forces for the current positions and velocities at step dt.
   void add_forces(const Phyxels& p, double dt, std::span<Vec3> force);
-  std::size_t last_pairs() const { return pairs_; }
 
  private:
   void build_hash(const Phyxels& p);
@@ -34,7 +33,6 @@ class BodyContact {
   std::vector<std::uint64_t> key_;    // cell key per phyxel
   std::vector<std::uint32_t> order_;  // phyxels sorted by (cell key, index)
   std::vector<std::uint64_t> sorted_keys_;
-  std::size_t pairs_ = 0;
 };
 
 }  // namespace pba

@@ -14,14 +14,15 @@ double dot(const Phyxels& p, std::span<const Vec3> a, std::span<const Vec3> b) {
 }
 }  // namespace
 
-ImplicitDamping::ImplicitDamping(std::size_t n, double tolerance, int max_iterations)
+ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_iterations)
     : tolerance_(tolerance),
+      total_mass_(deterministic_sum<double>(p.size(), [&](std::size_t i) { return p.mass[i]; })),
       max_iterations_(max_iterations),
-      r_(n),
-      z_(n),
-      d_(n),
-      ad_(n),
-      tmp_(n) {}
+      r_(p.size()),
+      z_(p.size()),
+      d_(p.size()),
+      ad_(p.size()),
+      tmp_(p.size()) {}
 
 // out = (M + dt K_v) x, zero at pinned phyxels (their velocity is prescribed).
 void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, double dt,
@@ -48,11 +49,9 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
   // of 1e-6 m/s so a body at rest does not chase round-off. CG keeps sum m v and sum x x m v
   // unchanged at every iteration (the residual carries no net force or torque), so stopping
   // early never breaks momentum conservation.
-  const double total_mass =
-      deterministic_sum<double>(p.size(), [&](std::size_t i) { return p.mass[i]; });
   const double r0 = std::sqrt(std::max(rz, 0.0));
   DampingSolve out;
-  const double goal = std::max(tolerance_ * r0, 1e-6 * std::sqrt(total_mass));
+  const double goal = std::max(tolerance_ * r0, 1e-6 * std::sqrt(total_mass_));
   while (std::sqrt(std::max(rz, 0.0)) > goal && out.iterations < max_iterations_) {
     apply_operator(forces, p, dt, d_, ad_);
     const double dad = dot(p, d_, ad_);
@@ -71,7 +70,6 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
     for (Index i = 0; i < n; ++i) d_[i] = z_[i] + beta * d_[i];
     ++out.iterations;
   }
-  out.relative_residual = r0 > 0 ? std::sqrt(std::max(rz, 0.0)) / r0 : 0.0;
   return out;
 }
 

@@ -13,12 +13,11 @@ namespace pba {
 
 struct DampingSolve {
   int iterations = 0;
-  double relative_residual = 0;
 };
 
 class ImplicitDamping {
  public:
-  explicit ImplicitDamping(std::size_t n, double tolerance = 1e-2, int max_iterations = 200);
+  explicit ImplicitDamping(const Phyxels& p, double tolerance = 1e-2, int max_iterations = 200);
   DampingSolve apply(InternalForces& forces, const Phyxels& p, double dt, std::span<Vec3> velocity);
   std::size_t state_bytes() const;  // capacity of the CG vectors
 
@@ -26,6 +25,7 @@ class ImplicitDamping {
   void apply_operator(InternalForces& forces, const Phyxels& p, double dt, std::span<const Vec3> x,
                       std::span<Vec3> out);
   double tolerance_;
+  double total_mass_;  // masses are fixed for the whole run
   int max_iterations_;
   std::vector<Vec3> r_, z_, d_, ad_, tmp_;
 };

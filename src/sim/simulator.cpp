@@ -47,7 +47,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   p_.force.assign(p_.size(), Vec3::Zero());
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
   forces_ = std::make_unique<InternalForces>(p_, nb_, materials);
-  if (forces_->has_damping()) damping_.emplace(p_.size());
+  if (forces_->has_damping()) damping_.emplace(p_);
   if (setup_.bodies.size() > 1) contact_.emplace(p_, setup_.contact_friction);
   contact_radius_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
@@ -122,7 +122,6 @@ void Simulator::step(double dt) {
     timed("damping", [&] {
       damping_iterations_ += damping_->apply(*forces_, p_, dt, p_.velocity).iterations;
     });
-    ++damping_solves_;
   }
   timed("integrate", [&] {
     const bool kick = !damping_;  // the velocity update is still to do

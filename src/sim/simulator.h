@@ -49,7 +49,6 @@ class Simulator {
   std::vector<std::string> stage_names() const;
   // Damping solver statistics (iterations summed over substeps).
   std::size_t damping_iterations() const { return damping_iterations_; }
-  std::size_t damping_solves() const { return damping_solves_; }
   // Bytes held by all per-phyxel and per-edge arrays (capacities), for the memory benchmark.
   std::size_t state_bytes() const;
 
@@ -75,7 +74,7 @@ class Simulator {
   double omega_max_ = 0, dt_wave_ = 0;
   std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration  // time since
                                        // the last damping solve
-  std::size_t substeps_ = 0, damping_iterations_ = 0, damping_solves_ = 0;
+  std::size_t substeps_ = 0, damping_iterations_ = 0;
   std::map<std::string, double> stage_seconds_;
 };
 

@@ -36,14 +36,12 @@ void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& g
       << "); try a smaller cfl or time_step";
     throw SimulationError(m.str());
   }
-  inverted_now_ = 0;
   for (std::size_t i = 0; i < gradients.size(); ++i) {
     const double det = gradients[i].determinant();
     if (det > 0) {
       inverted_since_[i] = -1;
       continue;
     }
-    ++inverted_now_;
     if (inverted_since_[i] < 0) inverted_since_[i] = t;
     if (t - inverted_since_[i] >= s_.inversion_seconds) {
       const Phyxels& p = sim.phyxels();
@@ -55,7 +53,6 @@ void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& g
       throw SimulationError(m.str());
     }
   }
-  last_time_ = t;
 }
 
 }  // namespace pba

@@ -19,13 +19,11 @@ class Watchdog {
   Watchdog(const Simulator& sim, WatchdogSettings s = {});
   // Call after each output frame with the frame's deformation gradients.
   void check(const Simulator& sim, int frame, const std::vector<Mat3>& gradients);
-  std::size_t inverted_now() const { return inverted_now_; }
 
  private:
   WatchdogSettings s_;
-  double e0_ = 0, scale_ = 0, last_time_ = 0;
+  double e0_ = 0, scale_ = 0;
   std::vector<double> inverted_since_;  // < 0: not inverted
-  std::size_t inverted_now_ = 0;
 };
 
 }  // namespace pba

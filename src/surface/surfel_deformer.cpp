@@ -89,8 +89,4 @@ void SurfelDeformer::deform(const Phyxels& p, const std::vector<Mat3>& gradients
   }
 }
 
-double SurfelDeformer::mean_phyxels_per_surfel() const {
-  return offset_.size() > 1 ? static_cast<double>(phyxel_.size()) / (offset_.size() - 1) : 0.0;
-}
-
 }  // namespace pba

@@ -24,8 +24,6 @@ class SurfelDeformer {
   void deform(const Phyxels& p, const std::vector<Mat3>& gradients, const Surfels& surfels,
               DeformedSurfels& out) const;
 
-  double mean_phyxels_per_surfel() const;
-
  private:
   std::vector<std::uint32_t> offset_, phyxel_;
   std::vector<double> weight_;  // normalised: sum over a surfel's phyxels is 1
