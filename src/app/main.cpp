@@ -7,8 +7,10 @@
 #include <iostream>
 
 #include "job/job_parser.h"
+#include "pipeline/figure.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/run_job.h"
+#include "pipeline/stress.h"
 #include "render/render_settings.h"
 #include "render/splat_renderer.h"
 #include "util/error.h"
@@ -105,6 +107,28 @@ int main(int argc, char** argv) {
   cmp->add_option("--threshold", threshold, "Channel difference that counts a pixel as differing");
   cmp->add_option("--max-fraction", max_fraction, "Largest allowed fraction of differing pixels");
 
+  auto* fig = app.add_subcommand("figure", "Render a filmstrip of chosen times for print (PNG)");
+  pba::FigureOptions fopt;
+  std::string fig_at, fig_frames, fig_background = "job";
+  fig->add_option("job", job_path, "Job file (TOML)")->required();
+  fig->add_option("--at", fig_at, "Simulated times in s, e.g. 0,1.0,2.0");
+  fig->add_option("--frames", fig_frames, "Output frame numbers instead, e.g. 0,30,60");
+  fig->add_option("-o,--output", fopt.output, "PNG file")->required();
+  fig->add_option("--width", fopt.panel_width, "Width of each panel in px (keeps the aspect)");
+  fig->add_option("--scale", fopt.scale, "Panel size relative to the job's width x height");
+  fig->add_option("--background", fig_background, "job, white or transparent");
+  fig->add_option("--gap", fopt.gap, "px between panels (default 2% of the panel width)");
+  fig->add_flag("!--no-labels", fopt.labels, "No 't = ... s' caption under the panels");
+  fig->add_option("--threads", threads, "OpenMP threads for the simulator (0 = all cores)");
+  fig->add_flag("--quiet", quiet, "No progress output");
+
+  auto* str = app.add_subcommand("stress", "Stability stress suite; exit 1 if any case explodes");
+  pba::StressOptions sopt;
+  str->add_flag("--quick", sopt.quick, "The short subset the test suite runs");
+  str->add_option("-o,--output", sopt.output_dir, "Write stress.md and stress.csv into DIR");
+  str->add_option("--threads", threads, "OpenMP threads (default 1: the bodies are small)");
+  str->add_flag("--quiet", quiet, "No progress output");
+
   auto* inf = app.add_subcommand("info", "Print the GL renderer and the available encoders");
 
   try {
@@ -119,7 +143,9 @@ int main(int argc, char** argv) {
     pba::install_interrupt_handlers();
     if (threads < 0)
       throw pba::InputError("--threads: expected a count >= 0, got " + std::to_string(threads));
-    if (threads > 0 && !*render) omp_set_num_threads(threads);
+    if (threads > 0 && !*render && !*fig) omp_set_num_threads(threads);
+    // The stress bodies are small: one thread beats two (barriers cost more than the work).
+    if (threads == 0 && *str) omp_set_num_threads(1);
     if (*sim) {
       pba::SimulateOptions o{export_dir, stats, quiet};
       pba::simulate_job(pba::load_job(job_path), o);
@@ -129,6 +155,22 @@ int main(int argc, char** argv) {
       ropt.sim_threads = threads;
       ropt.quiet = quiet;
       pba::render_job(pba::load_job(job_path), ropt);
+    } else if (*fig) {
+      if (!fig_at.empty()) fopt.times = pba::parse_time_list(fig_at, "--at");
+      if (!fig_frames.empty()) fopt.frames = pba::parse_frame_list(fig_frames, "--frames");
+      if (fig_background == "white")
+        fopt.background = pba::FigureBackground::White;
+      else if (fig_background == "transparent")
+        fopt.background = pba::FigureBackground::Transparent;
+      else if (fig_background != "job")
+        throw pba::InputError("--background: expected job, white or transparent, got '" +
+                              fig_background + "'");
+      fopt.sim_threads = threads;
+      fopt.quiet = quiet;
+      pba::write_figure(pba::load_job(job_path), fopt);
+    } else if (*str) {
+      sopt.quiet = quiet;
+      return pba::run_stress(sopt) == 0 ? 0 : 1;
     } else if (*validate) {
       std::cout << pba::describe_job(pba::load_job(job_path));
     } else if (*cmp) {

@@ -1,0 +1,342 @@
+// Accuracy against run time (issue 6): the static cantilever under gravity against
+// Euler-Bernoulli and Timoshenko beam theory over several spacings, the oscillating plate of
+// Gray, Monaghan & Swift 2001 (3D: a clamped square-section beam plucked in its first mode)
+// against the analytic period, the convergence order fitted from the spacings, and sweeps of
+// neighbour count, support factor, time step (fraction of the step limit), volume stiffness
+// and hourglass control. Writes one CSV row per run; scripts/plots draws error against wall
+// time. Usage: accuracy_bench [--quick] [-o DIR] [--only cantilever|plate|sweeps]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/simulator.h"
+
+namespace pba {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What a run varies; defaults are the simulator's (a job's) defaults.
+struct Settings {
+  int n_h = 6;                  // phyxels through the thickness
+  int neighbors = 16;           // target neighbour count
+  double support_factor = 1.5;  // h = factor * r_bar
+  double cfl = 0.9;             // fraction of the step limit (the quasi-static cantilever)
+  double volume_stiffness = 0;  // times E
+  double hourglass = 0;
+};
+
+struct Row {
+  std::string case_name, sweep;
+  double value = 0;
+  Settings s;
+  double spacing = 0;
+  std::size_t phyxels = 0, substeps = 0;
+  double neighbors = 0, wall_s = 0;
+  double simulated = 0, reference = 0, error = 0;  // error vs the primary reference (Timoshenko)
+  double reference_eb = 0, error_eb = 0;           // vs Euler-Bernoulli
+  bool ok = true;
+};
+
+// A cubic lattice of nx x ny x nz cell centres of spacing a, x from -clamp * a.
+BodySetup beam_lattice(int nx, int ny, int nz, double a, int clamp_layers) {
+  BodySetup b;
+  b.name = "beam";
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k)
+        b.rest.emplace_back((i + 0.5 - clamp_layers) * a, (j + 0.5) * a, (k + 0.5) * a);
+  b.solid_volume = nx * ny * nz * a * a * a;
+  for (const Vec3& x : b.rest) b.pinned.push_back(x.x() < 0);
+  return b;
+}
+
+SimulationSetup setup_for(BodySetup b, const Settings& s, Vec3 gravity) {
+  b.neighbors = s.neighbors;
+  b.material.volume_stiffness = s.volume_stiffness * b.material.young;
+  b.material.hourglass = s.hourglass;
+  SimulationSetup setup;
+  setup.bodies.push_back(std::move(b));
+  setup.gravity = gravity;
+  setup.rest.support_factor = s.support_factor;
+  setup.cfl = s.cfl;
+  return setup;
+}
+
+// Static cantilever (as tests/sim/cantilever_test.cpp): free length L = 8 H, square H x H
+// section, E = 1e8, nu = 0.3, rho = 1000, 3 pinned layers behind the root; settled by dynamic
+// relaxation (velocity damping about critical for the first mode) until the tip moves less
+// than 1e-4 of its deflection per quarter period.
+Row cantilever(const Settings& s) {
+  const auto t0 = Clock::now();
+  const double h_beam = 0.05, length = 8 * h_beam, a = h_beam / s.n_h;
+  const int clamp = 3;
+  BodySetup b = beam_lattice(8 * s.n_h + clamp, s.n_h, s.n_h, a, clamp);
+  b.material.young = 1e8;
+  b.material.poisson = 0.3;
+  b.material.density = 1000;
+  const MaterialParams m = b.material;
+  const double g = 9.81;
+  Simulator sim(setup_for(std::move(b), s, Vec3(0, -g, 0)));
+  const double inertia = std::pow(h_beam, 4) / 12, area = h_beam * h_beam;
+  const double omega1 =
+      1.8751 * 1.8751 / (length * length) * std::sqrt(m.young * inertia / (m.density * area));
+  const double dt = sim.time_step();
+  const double keep = std::exp(-1.6 * omega1 * dt);
+  const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
+  std::vector<std::size_t> tip;
+  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
+    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
+  const auto deflection = [&] {
+    double u = 0;
+    for (std::size_t i : tip) u += sim.phyxels().rest[i].y() - sim.phyxels().position[i].y();
+    return u / tip.size();
+  };
+  Row r;
+  double last = 0;
+  r.ok = false;
+  for (int c = 1; c <= 60; ++c) {
+    for (long k = 0; k < chunk; ++k) {
+      sim.step(dt);
+      for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
+    }
+    const double now = deflection();
+    const bool settled = c >= 6 && std::abs(now - last) < 1e-4 * std::abs(now);
+    last = now;
+    if (settled) {
+      r.ok = true;
+      break;
+    }
+  }
+  double x = 0;
+  for (std::size_t i : tip) x += sim.phyxels().rest[i].x() / tip.size();
+  const double q = m.density * g * area, l = length;
+  const double kappa = 10 * (1 + m.poisson) / (12 + 11 * m.poisson);  // Cowper, square
+  r.reference_eb = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * m.young * inertia);
+  r.reference = r.reference_eb + q * (l * x - 0.5 * x * x) / (kappa * m.mu() * area);
+  r.case_name = "cantilever";
+  r.s = s;
+  r.spacing = a;
+  r.simulated = last;
+  r.error = last / r.reference - 1;
+  r.error_eb = last / r.reference_eb - 1;
+  r.phyxels = sim.phyxels().size();
+  r.neighbors = sim.rest_report().neighbors_mean;
+  r.substeps = sim.substeps();
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+// Oscillating plate (Gray, Monaghan & Swift 2001; peers.md 2.2) in 3D: free length L = 0.2,
+// thickness H = 0.02, width H (square section), rho = 1000, E = 2e6, nu = 0.3975, clamped L/4
+// deep; initial velocity of the first bending mode, kL = 1.875,
+//   v_y = V_f c0 [M (cos kx - cosh kx) - N (sin kx - sinh kx)] / Q,
+// with V_f = 0.005 (tip amplitude about 3% of L: small deflection, unlike the 2001 paper's
+// 0.05). No gravity. The period is measured from the tip's zero crossings over 2.5 periods.
+// Reference: Euler-Bernoulli omega^2 = E I k^4 / (rho A), and Timoshenko's first-order
+// correction for shear and rotary inertia, omega_T = omega_EB / sqrt(1 + r^2 k^2 (1 + E / (kappa
+// G))).
+Row plate(const Settings& s) {
+  const auto t0 = Clock::now();
+  const double length = 0.2, h = 0.02, a = h / s.n_h;
+  const int clamp = static_cast<int>(std::lround(0.25 * length / a));
+  const int nx = static_cast<int>(std::lround(length / a)) + clamp;
+  BodySetup b = beam_lattice(nx, s.n_h, s.n_h, a, clamp);
+  for (Vec3& x : b.rest) x.y() -= 0.5 * h;  // centre line at y = 0
+  b.material.young = 2e6;
+  b.material.poisson = 0.3975;
+  b.material.density = 1000;
+  const MaterialParams m = b.material;
+  const double kl = 1.875, k = kl / length;
+  const double mm = std::sin(kl) + std::sinh(kl), nn = std::cos(kl) + std::cosh(kl);
+  const double qq = 2 * (std::cos(kl) * std::sinh(kl) - std::sin(kl) * std::cosh(kl));
+  const double c0 = std::sqrt(m.young / (3 * (1 - 2 * m.poisson) * m.density));  // bulk sound speed
+  const double vf = 0.005;
+  for (const Vec3& x : b.rest) {
+    const double kx = k * std::max(0.0, x.x());
+    const double shape =
+        (mm * (std::cos(kx) - std::cosh(kx)) - nn * (std::sin(kx) - std::sinh(kx))) / qq;
+    b.velocity.push_back(Vec3(0, vf * c0 * shape, 0));
+  }
+  Settings plate_settings = s;
+  Simulator sim(setup_for(std::move(b), plate_settings, Vec3::Zero()));
+
+  const double inertia = std::pow(h, 4) / 12, area = h * h;
+  const double omega_eb = k * k * std::sqrt(m.young * inertia / (m.density * area));
+  const double kappa = 10 * (1 + m.poisson) / (12 + 11 * m.poisson);
+  const double omega_t =
+      omega_eb / std::sqrt(1 + inertia / area * k * k * (1 + m.young / (kappa * m.mu())));
+  std::vector<std::size_t> tip;
+  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
+    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
+  const auto tip_y = [&] {
+    double u = 0;
+    for (std::size_t i : tip) u += sim.phyxels().position[i].y() - sim.phyxels().rest[i].y();
+    return u / tip.size();
+  };
+  // Sample the tip 200 times per period (advance_to keeps the substeps equal).
+  const double period_t = 2 * M_PI / omega_t, sample = period_t / 200;
+  std::vector<double> crossings;
+  double prev = tip_y(), t_prev = 0;
+  for (int i = 1; i <= 500; ++i) {
+    sim.advance_to(i * sample);
+    const double y = tip_y();
+    if ((prev > 0) != (y > 0) && i > 1) crossings.push_back(t_prev + sample * prev / (prev - y));
+    prev = y, t_prev = sim.time();
+  }
+  Row r;
+  r.case_name = "plate";
+  r.s = s;
+  r.spacing = a;
+  r.reference = period_t;
+  r.reference_eb = 2 * M_PI / omega_eb;
+  r.ok = crossings.size() >= 3;
+  if (r.ok) {  // crossings are half a period apart; fit the mean spacing of all of them
+    r.simulated = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1);
+    r.error = r.simulated / r.reference - 1;
+    r.error_eb = r.simulated / r.reference_eb - 1;
+  }
+  r.phyxels = sim.phyxels().size();
+  r.neighbors = sim.rest_report().neighbors_mean;
+  r.substeps = sim.substeps();
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+// Least-squares slope of log|error| against log(spacing).
+double convergence_order(const std::vector<Row>& rows) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (const Row& r : rows) {
+    if (!r.ok || r.error == 0) continue;
+    const double x = std::log(r.spacing), y = std::log(std::abs(r.error));
+    sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+  }
+  if (n < 2) return NAN;
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+void print_row(const Row& r, std::FILE* csv) {
+  std::fprintf(stderr,
+               "%-10s %-16s %8.3g  n_h %d  phyxels %6zu  nb %5.1f  substeps %7zu  %7.2f s  "
+               "sim %.5e  ref %.5e  err %+7.2f%%  (EB %+7.2f%%)%s\n",
+               r.case_name.c_str(), r.sweep.c_str(), r.value, r.s.n_h, r.phyxels, r.neighbors,
+               r.substeps, r.wall_s, r.simulated, r.reference, 100 * r.error, 100 * r.error_eb,
+               r.ok ? "" : "  NOT SETTLED");
+  std::fprintf(csv, "%s,%s,%g,%d,%g,%d,%g,%g,%g,%g,%zu,%.2f,%zu,%.4f,%.6e,%.6e,%.6f,%.6e,%.6f,%d\n",
+               r.case_name.c_str(), r.sweep.c_str(), r.value, r.s.n_h, r.spacing, r.s.neighbors,
+               r.s.support_factor, r.s.cfl, r.s.volume_stiffness, r.s.hourglass, r.phyxels,
+               r.neighbors, r.substeps, r.wall_s, r.simulated, r.reference, r.error, r.reference_eb,
+               r.error_eb, r.ok ? 1 : 0);
+  std::fflush(csv);
+}
+
+}  // namespace
+}  // namespace pba
+
+int main(int argc, char** argv) {
+  using namespace pba;
+  bool quick = false;
+  std::string dir = ".", only;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick"))
+      quick = true;
+    else if (!std::strcmp(argv[i], "-o") && i + 1 < argc)
+      dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: %s [--quick] [-o DIR] [--only cantilever|plate|sweeps]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  std::filesystem::create_directories(dir);
+  const std::string path = (std::filesystem::path(dir) / "accuracy.csv").string();
+  std::FILE* csv = std::fopen(path.c_str(), "w");
+  if (!csv) {
+    std::fprintf(stderr, "cannot write %s\n", path.c_str());
+    return 1;
+  }
+  std::fprintf(csv,
+               "case,sweep,value,n_h,spacing,neighbors,support_factor,cfl,volume_stiffness,"
+               "hourglass,phyxels,neighbors_mean,substeps,wall_s,simulated,reference,error,"
+               "reference_eb,error_eb,settled\n");
+
+  const std::vector<int> spacings = quick ? std::vector<int>{3, 4, 6} : std::vector<int>{4, 6, 8};
+  std::vector<Row> rows;
+  auto run = [&](Row (*f)(const Settings&), const Settings& s, const char* sweep, double value) {
+    Row r = f(s);
+    r.sweep = sweep;
+    r.value = value;
+    print_row(r, csv);
+    rows.push_back(r);
+    return r;
+  };
+
+  std::vector<Row> cant, plt;
+  if (only.empty() || only == "cantilever")
+    for (int n : spacings) {
+      Settings s;
+      s.n_h = n;
+      cant.push_back(run(cantilever, s, "spacing", n));
+    }
+  if (only.empty() || only == "plate")
+    for (int n : quick ? std::vector<int>{3, 4} : std::vector<int>{3, 4, 6}) {
+      Settings s;
+      s.n_h = n;
+      s.cfl = 0.5;  // dynamic: the job default
+      plt.push_back(run(plate, s, "spacing", n));
+    }
+
+  if (only.empty() || only == "sweeps") {
+    // Sweeps on the cantilever at a mid resolution; one setting changed at a time.
+    const int n = quick ? 4 : 6;
+    auto sweep = [&](const char* name, auto set, std::vector<double> values) {
+      for (double v : values) {
+        Settings s;
+        s.n_h = n;
+        set(s, v);
+        run(cantilever, s, name, v);
+      }
+    };
+    sweep(
+        "neighbors", [](Settings& s, double v) { s.neighbors = static_cast<int>(v); },
+        quick ? std::vector<double>{10, 24} : std::vector<double>{10, 16, 24, 32});
+    sweep(
+        "support_factor", [](Settings& s, double v) { s.support_factor = v; },
+        quick ? std::vector<double>{1.25, 2.0} : std::vector<double>{1.25, 1.5, 2.0, 2.5});
+    sweep(
+        "cfl", [](Settings& s, double v) { s.cfl = v; },
+        quick ? std::vector<double>{0.5} : std::vector<double>{0.25, 0.5, 0.9});
+    sweep(
+        "volume_stiffness", [](Settings& s, double v) { s.volume_stiffness = v; },
+        quick ? std::vector<double>{1.0} : std::vector<double>{0.1, 1.0});
+    sweep(
+        "hourglass", [](Settings& s, double v) { s.hourglass = v; },
+        quick ? std::vector<double>{0.1} : std::vector<double>{0.02, 0.1, 0.5});
+    // The time step on the plate, where it matters (dynamics).
+    if (!quick)
+      for (double f : {0.25, 0.9}) {
+        Settings s;
+        s.n_h = 4;
+        s.cfl = f;
+        run(plate, s, "cfl", f);
+      }
+  }
+  std::fclose(csv);
+  if (cant.size() >= 2)
+    std::printf("cantilever convergence order (|error| ~ spacing^p): p = %.2f\n",
+                convergence_order(cant));
+  if (plt.size() >= 2)
+    std::printf("plate convergence order (|error| ~ spacing^p): p = %.2f\n",
+                convergence_order(plt));
+  std::printf("wrote %s (%zu rows)\n", path.c_str(), rows.size());
+  return 0;
+}

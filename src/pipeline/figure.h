@@ -1,0 +1,51 @@
+// `pba figure`: a filmstrip of a job at chosen simulated times (or frame numbers), panels side
+// by side, for print. Same scene, renderer, camera and lights as `pba render`, so at scale 1 a
+// panel at a frame time is the very frame the video shows.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "job/job_spec.h"
+#include "util/image.h"
+
+namespace pba {
+
+enum class FigureBackground { Job, White, Transparent };
+
+struct FigureOptions {
+  std::vector<double> times;  // s; ascending, within [0, duration]
+  std::vector<int> frames;    // alternatively output frame numbers (exactly one list is set)
+  std::string output;         // PNG path
+  int panel_width = 0;        // px per panel; 0 = the job's width times `scale`
+  double scale = 1.0;         // panel size relative to the job's [render] width x height
+  FigureBackground background = FigureBackground::Job;
+  bool labels = true;  // a caption under each panel: "t = 1.00 s" (or "frame 30")
+  int gap = -1;        // px between panels; -1 = 2% of the panel width
+  int sim_threads = 0;
+  bool quiet = false;
+};
+
+struct FigureLayout {
+  int panel_width = 0, panel_height = 0, gap = 0, caption_height = 0;
+  int panel_x(int k) const { return k * (panel_width + gap); }  // panels start at y = 0
+};
+
+// Parses "0,1.0,2.5" (times) or "0,30,60" (frames): InputError naming `option` on bad values.
+std::vector<double> parse_time_list(const std::string& list, const std::string& option);
+std::vector<int> parse_frame_list(const std::string& list, const std::string& option);
+
+// The layout render_figure uses for this job and these options (panel size, gap, caption).
+FigureLayout figure_layout(const JobSpec& job, const FigureOptions& options);
+
+// Simulates the job up to the last requested time and composes the filmstrip.
+Image render_figure(const JobSpec& job, const FigureOptions& options);
+
+// render_figure, then writes options.output.
+void write_figure(const JobSpec& job, const FigureOptions& options);
+
+// Un-composites a render over white and the same render over black into straight RGBA: alpha
+// is 0 where both show their background, 255 where the scene is opaque (sRGB in, sRGB out).
+Image alpha_from_white_black(const Image& over_white, const Image& over_black);
+
+}  // namespace pba

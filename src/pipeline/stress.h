@@ -1,0 +1,72 @@
+// `pba stress`: the stability stress suite (issue 6). Runs the simulator on a grid of
+// materials (E, nu) and step sizes and on hard scenes (sparse and one-layer-thin sampling,
+// squash flat and release, high-speed impact, large rotation, inside-out start) and sorts each
+// run into: stable, stopped by the watchdog with a SimulationError, or exploded (non-finite,
+// energy or positions blown up without the watchdog stopping it), judged by checks of its own.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/simulation_setup.h"
+
+namespace pba {
+
+struct StressCase {
+  std::string group;  // "grid", "sparse", "thin", "squash", "impact", "rotation", ...
+  std::string name;
+  SimulationSetup setup;
+  double step_factor = 0.5;  // setup.cfl: fraction of the simulator's own step limit
+  int max_substeps = 2000;
+  double max_time = 1.5;    // s of simulated time, whichever comes first
+  std::vector<Vec3> start;  // initial positions when they differ from rest (empty = rest)
+};
+
+enum class StressOutcome { Stable, Stopped, Exploded };
+const char* to_string(StressOutcome o);
+
+struct StressResult {
+  std::string group, name;
+  StressOutcome outcome = StressOutcome::Stable;
+  std::string message;  // the watchdog's message, or what the independent check found
+  std::size_t phyxels = 0, substeps = 0;
+  double young = 0, poisson = 0;
+  double step_factor = 0;
+  double time_step = 0;      // s, the step the simulator chose at the start
+  double cfl_formula = 0;    // s, min r_bar / c (CFL formula with C = 1)
+  double stable_limit = 0;   // s, 2 / omega_max measured at rest
+  double sim_time = 0;       // s reached
+  double energy_change = 0;  // (E_end - E_0) / energy scale
+  double wall_s = 0;
+};
+
+// The cases of the suite; `quick` is the short subset the test suite runs.
+std::vector<StressCase> stress_cases(bool quick);
+StressResult run_stress_case(const StressCase& c);
+
+// Largest time step (s) at which `c` runs stable, by bisection on a log scale between
+// 0.05 and 8 times the CFL formula step, with the simulator's own limit switched off.
+struct StepSearch {
+  std::string name;
+  double young = 0, poisson = 0;
+  double cfl_formula = 0, stable_limit = 0, default_step = 0;
+  double largest_stable = 0;
+};
+StepSearch largest_stable_step(const StressCase& c, int iterations);
+std::vector<StressCase> step_search_cases(bool quick);
+
+struct StressOptions {
+  bool quick = false;
+  std::string output_dir;  // writes stress.md and stress.csv here; empty = print only
+  bool quiet = false;
+};
+
+// Runs everything, prints the markdown report; returns the number of exploded cases.
+int run_stress(const StressOptions& options);
+
+std::string stress_markdown(const std::vector<StressResult>& results,
+                            const std::vector<StepSearch>& searches);
+std::string stress_csv(const std::vector<StressResult>& results,
+                       const std::vector<StepSearch>& searches);
+
+}  // namespace pba

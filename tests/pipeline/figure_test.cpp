@@ -1,0 +1,193 @@
+// `pba figure`: panels are exactly the frames `pba render` writes, laid out side by side with
+// captions; the transparent background is alpha 0 wherever no object (or ground) is seen.
+#include "pipeline/figure.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "e2e_util.h"
+#include "job/job_parser.h"
+#include "pipeline/run_job.h"
+#include "util/error.h"
+#include "video/png_io.h"
+
+namespace pba {
+namespace {
+
+using e2e::TempDir;
+namespace fs = std::filesystem;
+
+JobSpec sphere_drop() {
+  return load_job((fs::path(e2e::source_dir()) / "tests" / "golden" / "sphere_drop.toml").string());
+}
+
+// Panel k of `fig` (at the layout's position) against the image `frame`: largest channel
+// difference, alpha included.
+int panel_max_diff(const Image& fig, const FigureLayout& l, int k, const Image& frame) {
+  EXPECT_EQ(frame.width, l.panel_width);
+  EXPECT_EQ(frame.height, l.panel_height);
+  int worst = 0;
+  for (int y = 0; y < l.panel_height; ++y)
+    for (int x = 0; x < l.panel_width; ++x)
+      for (int c = 0; c < 4; ++c)
+        worst = std::max(worst, std::abs(fig.pixel(l.panel_x(k) + x, y)[c] - frame.pixel(x, y)[c]));
+  return worst;
+}
+
+TEST(Figure, PanelsAreTheRenderedFramesSideBySide) {
+  const JobSpec job = sphere_drop();
+  TempDir tmp;
+  RenderOptions ro;
+  ro.png_dir = tmp.file("frames");
+  ro.quiet = true;
+  render_job(job, ro);
+
+  FigureOptions fo;
+  fo.frames = {0, 2, 4};
+  fo.quiet = true;
+  const FigureLayout l = figure_layout(job, fo);
+  const Image fig = render_figure(job, fo);
+  ASSERT_EQ(l.panel_width, job.render.width);
+  ASSERT_EQ(l.panel_height, job.render.height);
+  EXPECT_EQ(fig.width, 3 * l.panel_width + 2 * l.gap);
+  EXPECT_EQ(fig.height, l.panel_height + l.caption_height);
+  EXPECT_GT(l.caption_height, 0);
+  for (int k = 0; k < 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", fo.frames[k]);
+    const Image frame = read_png((fs::path(ro.png_dir) / name).string());
+    // Same simulation substeps, same renderer and settings: the same bytes.
+    EXPECT_EQ(panel_max_diff(fig, l, k, frame), 0) << "panel " << k;
+  }
+  // Panels differ (the ball falls), and the caption strip has ink in it.
+  EXPECT_GT(
+      panel_max_diff(fig, l, 0, read_png((fs::path(ro.png_dir) / "frame_00004.png").string())), 0);
+  int ink = 0;
+  for (int y = l.panel_height; y < fig.height; ++y)
+    for (int x = 0; x < l.panel_width; ++x) ink += fig.pixel(x, y)[0] < 128;
+  EXPECT_GT(ink, 20);
+}
+
+TEST(Figure, TimesOnTheFrameGridGiveTheFramesAndSizesFollowTheOptions) {
+  const JobSpec job = sphere_drop();
+  FigureOptions by_frame, by_time;
+  by_frame.frames = {0, 3};
+  by_time.times = {0.0, 0.1};  // 0.1 s * 30 fps = frame 3
+  by_frame.quiet = by_time.quiet = true;
+  by_frame.labels = by_time.labels = false;
+  const Image a = render_figure(job, by_frame), b = render_figure(job, by_time);
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(a.height, job.render.height);  // no caption
+
+  FigureOptions wide;
+  wide.times = {0.05};
+  wide.panel_width = 240;
+  wide.gap = 0;
+  const FigureLayout l = figure_layout(job, wide);
+  EXPECT_EQ(l.panel_width, 240);
+  EXPECT_EQ(l.panel_height, 180);  // the job's 4:3
+  wide.scale = 0.5;
+  wide.panel_width = 0;
+  EXPECT_EQ(figure_layout(job, wide).panel_width, 80);
+}
+
+TEST(Figure, TransparentBackgroundIsClearWhereNoObjectIs) {
+  JobSpec job = sphere_drop();
+  job.render.ground = false;
+  job.render.shadows = false;
+  TempDir tmp;
+  RenderOptions ro;
+  ro.png_dir = tmp.file("frames");
+  ro.quiet = true;
+  ro.first_frame = 1;
+  ro.last_frame = 2;
+  render_job(job, ro);
+  const Image frame = read_png(tmp.file("frames/frame_00001.png"));
+
+  FigureOptions fo;
+  fo.frames = {1};
+  fo.background = FigureBackground::Transparent;
+  fo.quiet = true;
+  const FigureLayout l = figure_layout(job, fo);
+  const Image fig = render_figure(job, fo);
+  const std::uint8_t* bg = frame.pixel(0, 0);  // a corner shows the job's background
+  int clear = 0, opaque = 0;
+  for (int y = 0; y < l.panel_height; ++y)
+    for (int x = 0; x < l.panel_width; ++x) {
+      const bool background = std::memcmp(frame.pixel(x, y), bg, 3) == 0;
+      const std::uint8_t alpha = fig.pixel(x, y)[3];
+      if (background) {
+        EXPECT_EQ(alpha, 0) << "at " << x << "," << y;
+        clear += alpha == 0;
+      } else {
+        opaque += alpha == 255;
+      }
+    }
+  EXPECT_GT(clear, l.panel_width * l.panel_height / 2);
+  EXPECT_GT(opaque, 100);  // the ball
+  // The caption strip of a transparent figure is clear too, apart from the ink.
+  EXPECT_EQ(fig.pixel(fig.width - 1, fig.height - 1)[3], 0);
+}
+
+TEST(Figure, UnCompositingRecoversAlphaAndColour) {
+  Image w(3, 1), b(3, 1);
+  const std::uint8_t white[4] = {255, 255, 255, 255}, black[4] = {0, 0, 0, 255},
+                     red[4] = {200, 30, 10, 255};
+  std::memcpy(w.pixel(0, 0), white, 4), std::memcpy(b.pixel(0, 0), black, 4);  // background
+  std::memcpy(w.pixel(1, 0), red, 4), std::memcpy(b.pixel(1, 0), red, 4);      // opaque
+  // Half-covered mid grey 0.5 (linear): 0.75 over white, 0.25 over black (linear).
+  const std::uint8_t w_half[4] = {225, 225, 225, 255}, b_half[4] = {137, 137, 137, 255};
+  std::memcpy(w.pixel(2, 0), w_half, 4), std::memcpy(b.pixel(2, 0), b_half, 4);
+  const Image a = alpha_from_white_black(w, b);
+  EXPECT_EQ(a.pixel(0, 0)[3], 0);
+  EXPECT_EQ(a.pixel(1, 0)[3], 255);
+  EXPECT_EQ(a.pixel(1, 0)[0], 200);
+  EXPECT_NEAR(a.pixel(2, 0)[3], 128, 2);
+  EXPECT_NEAR(a.pixel(2, 0)[0], 188, 3);  // sRGB of linear 0.5
+}
+
+TEST(Figure, BadTimesAreInputErrors) {
+  const JobSpec job = sphere_drop();
+  EXPECT_THROW(parse_time_list("0,abc", "--at"), InputError);
+  EXPECT_THROW(parse_time_list("0,", "--at"), InputError);
+  EXPECT_THROW(parse_time_list("1.0s", "--at"), InputError);
+  EXPECT_THROW(parse_frame_list("1.5", "--frames"), InputError);
+  EXPECT_EQ(parse_time_list("0, 0.5,1e-1", "--at"), (std::vector<double>{0, 0.5, 0.1}));
+  FigureOptions o;
+  o.quiet = true;
+  o.times = {0.0, 5.0};  // the job lasts 0.1333 s
+  EXPECT_THROW(render_figure(job, o), InputError);
+  o.times = {0.1, 0.0};
+  EXPECT_THROW(render_figure(job, o), InputError);
+  o.times = {};
+  o.frames = {0, 99};
+  EXPECT_THROW(render_figure(job, o), InputError);
+  o.frames = {};
+  EXPECT_THROW(render_figure(job, o), InputError);  // neither list
+}
+
+TEST(Figure, CommandLineWritesThePngAndRejectsBadValuesWithExitCode2) {
+  TempDir tmp;
+  const std::string job = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
+  const auto ok = e2e::run_pba({"figure", job, "--frames", "0,4", "--background", "white", "-o",
+                                tmp.file("f.png"), "--quiet"},
+                               tmp.path());
+  ASSERT_EQ(ok.exit_code, 0) << e2e::describe(ok);
+  const Image f = read_png(tmp.file("f.png"));
+  EXPECT_EQ(f.pixel(0, 0)[0], 255);  // white background instead of the job's blue
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--at", "0,x"}, {"--at", "0,9"}, {"--background", "pink"}}) {
+    std::vector<std::string> args = {"figure", job, "-o", tmp.file("g.png"), "--quiet"};
+    if (bad[0] == "--background") args.insert(args.end(), {"--at", "0"});
+    args.insert(args.end(), bad.begin(), bad.end());
+    const auto r = e2e::run_pba(args, tmp.path());
+    EXPECT_EQ(r.exit_code, 2) << e2e::describe(r);
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp.file("g.png")));
+  }
+}
+
+}  // namespace
+}  // namespace pba
