@@ -4,7 +4,9 @@
 // against the analytic period, the convergence order fitted from the spacings, and sweeps of
 // neighbour count, support factor, time step (fraction of the step limit), volume stiffness
 // and hourglass control. Writes one CSV row per run; scripts/plots draws error against wall
-// time. Usage: accuracy_bench [--quick] [-o DIR] [--only cantilever|plate|sweeps]
+// time. Usage: accuracy_bench [--quick] [-o DIR] [--threads N] [--only cantilever|plate|sweeps]
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -249,10 +251,12 @@ int main(int argc, char** argv) {
       quick = true;
     else if (!std::strcmp(argv[i], "-o") && i + 1 < argc)
       dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
+      omp_set_num_threads(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
       only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--quick] [-o DIR] [--only cantilever|plate|sweeps]\n",
+      std::fprintf(stderr, "usage: %s [--quick] [-o DIR] [--threads N] [--only cantilever|plate|sweeps]\n",
                    argv[0]);
       return 2;
     }

@@ -360,8 +360,10 @@ StepSearch largest_stable_step(const StressCase& base, int iterations) {
     c.step_factor = 1e9;  // the simulator's own limit off: the user step is taken as given
     return run_stress_case(c).outcome == StressOutcome::Stable;
   };
-  double lo = 0.05 * out.cfl_formula, hi = 8 * out.cfl_formula;
-  if (!stable(lo)) return out;  // largest_stable = 0: not even a twentieth is stable
+  // Bracket around the smaller of the two estimates (thin sheets: 2 / omega is far below r / c).
+  const double guess = std::min(out.cfl_formula, out.stable_limit);
+  double lo = 0.25 * guess, hi = 4 * guess;
+  if (!stable(lo)) return out;  // largest_stable = 0: not even a quarter is stable
   if (stable(hi)) {
     out.largest_stable = hi;
     return out;

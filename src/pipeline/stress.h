@@ -44,8 +44,9 @@ struct StressResult {
 std::vector<StressCase> stress_cases(bool quick);
 StressResult run_stress_case(const StressCase& c);
 
-// Largest time step (s) at which `c` runs stable, by bisection on a log scale between
-// 0.05 and 8 times the CFL formula step, with the simulator's own limit switched off.
+// Largest time step (s) at which `c` runs stable, by bisection on a log scale between 1/4 and
+// 4 times the smaller of the CFL formula step and 2 / omega_max, with the simulator's own limit
+// switched off (the user's time_step taken as given).
 struct StepSearch {
   std::string name;
   double young = 0, poisson = 0;

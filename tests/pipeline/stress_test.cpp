@@ -1,0 +1,49 @@
+// The short subset of the stability stress suite (`pba stress --quick`): nothing explodes,
+// a step beyond the limit is stopped by the watchdog with its message, the step a job gets is
+// stable, and the bisected largest stable step lies between the default step and twice the
+// measured limit.
+#include "pipeline/stress.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace pba {
+namespace {
+
+TEST(Stress, QuickSuiteHasNoExplosionsAndTheWatchdogStopsOversizedSteps) {
+  int stopped_oversized = 0, stable_default = 0;
+  std::vector<StressResult> results;
+  for (const StressCase& c : stress_cases(/*quick=*/true)) {
+    const StressResult r = run_stress_case(c);
+    results.push_back(r);
+    EXPECT_NE(r.outcome, StressOutcome::Exploded) << r.name << ": " << r.message;
+    if (r.group != "grid") continue;
+    if (r.step_factor > 1) {
+      // Twice the limit must blow up, and the watchdog must say so (not run on silently).
+      EXPECT_EQ(r.outcome, StressOutcome::Stopped) << r.name;
+      EXPECT_NE(r.message.find("unstable"), std::string::npos) << r.message;
+      stopped_oversized += r.outcome == StressOutcome::Stopped;
+    } else if (r.young >= 1e5) {  // stiff enough to carry its own weight
+      EXPECT_EQ(r.outcome, StressOutcome::Stable) << r.name << ": " << r.message;
+      stable_default += r.outcome == StressOutcome::Stable;
+    }
+  }
+  EXPECT_GE(stopped_oversized, 4);
+  EXPECT_GE(stable_default, 2);
+  const std::string md = stress_markdown(results, {});
+  EXPECT_NE(md.find("0 exploded"), std::string::npos) << md;
+  EXPECT_EQ(std::count(md.begin(), md.end(), '\n'), static_cast<long>(results.size()) + 4);
+}
+
+TEST(Stress, LargestStableStepLiesBetweenTheDefaultStepAndTwiceTheLimit) {
+  const std::vector<StressCase> cases = step_search_cases(/*quick=*/true);
+  ASSERT_FALSE(cases.empty());
+  const StepSearch s = largest_stable_step(cases[0], 3);
+  EXPECT_GE(s.largest_stable, s.default_step);
+  EXPECT_LT(s.largest_stable, 2 * s.stable_limit);
+  EXPECT_GT(s.cfl_formula, 0);
+}
+
+}  // namespace
+}  // namespace pba
