@@ -256,7 +256,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
       only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--quick] [-o DIR] [--threads N] [--only cantilever|plate|sweeps]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--quick] [-o DIR] [--threads N] [--only cantilever|plate|sweeps]\n",
                    argv[0]);
       return 2;
     }

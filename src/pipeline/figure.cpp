@@ -128,6 +128,10 @@ std::vector<int> parse_frame_list(const std::string& list, const std::string& op
 FigureLayout figure_layout(const JobSpec& job, const FigureOptions& o) {
   if (!(o.scale > 0) || !std::isfinite(o.scale))
     throw InputError("--scale: expected a factor > 0, got " + std::to_string(o.scale));
+  if (o.panel_width < 0)
+    throw InputError("--width: expected a panel width in px > 0, got " +
+                     std::to_string(o.panel_width));
+  if (o.gap < -1) throw InputError("--gap: expected px >= 0, got " + std::to_string(o.gap));
   FigureLayout l;
   const double aspect = static_cast<double>(job.render.height) / job.render.width;
   l.panel_width =

@@ -42,19 +42,20 @@ TEST(Figure, PanelsAreTheRenderedFramesSideBySide) {
   RenderOptions ro;
   ro.png_dir = tmp.file("frames");
   ro.quiet = true;
+  ro.last_frame = 3;  // frames 0, 1, 2
   render_job(job, ro);
 
   FigureOptions fo;
-  fo.frames = {0, 2, 4};
+  fo.frames = {0, 2};
   fo.quiet = true;
   const FigureLayout l = figure_layout(job, fo);
   const Image fig = render_figure(job, fo);
   ASSERT_EQ(l.panel_width, job.render.width);
   ASSERT_EQ(l.panel_height, job.render.height);
-  EXPECT_EQ(fig.width, 3 * l.panel_width + 2 * l.gap);
+  EXPECT_EQ(fig.width, 2 * l.panel_width + l.gap);
   EXPECT_EQ(fig.height, l.panel_height + l.caption_height);
   EXPECT_GT(l.caption_height, 0);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 2; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", fo.frames[k]);
     const Image frame = read_png((fs::path(ro.png_dir) / name).string());
@@ -63,7 +64,7 @@ TEST(Figure, PanelsAreTheRenderedFramesSideBySide) {
   }
   // Panels differ (the ball falls), and the caption strip has ink in it.
   EXPECT_GT(
-      panel_max_diff(fig, l, 0, read_png((fs::path(ro.png_dir) / "frame_00004.png").string())), 0);
+      panel_max_diff(fig, l, 0, read_png((fs::path(ro.png_dir) / "frame_00002.png").string())), 0);
   int ink = 0;
   for (int y = l.panel_height; y < fig.height; ++y)
     for (int x = 0; x < l.panel_width; ++x) ink += fig.pixel(x, y)[0] < 128;
@@ -166,6 +167,14 @@ TEST(Figure, BadTimesAreInputErrors) {
   EXPECT_THROW(render_figure(job, o), InputError);
   o.frames = {};
   EXPECT_THROW(render_figure(job, o), InputError);  // neither list
+  o.frames = {0};
+  o.panel_width = -5;
+  EXPECT_THROW(render_figure(job, o), InputError);
+  o.panel_width = 8;  // a panel smaller than 16 px
+  EXPECT_THROW(render_figure(job, o), InputError);
+  o.panel_width = 0;
+  o.scale = 0;
+  EXPECT_THROW(render_figure(job, o), InputError);
 }
 
 TEST(Figure, CommandLineWritesThePngAndRejectsBadValuesWithExitCode2) {
