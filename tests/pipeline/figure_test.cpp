@@ -180,8 +180,8 @@ TEST(Figure, BadTimesAreInputErrors) {
 TEST(Figure, CommandLineWritesThePngAndRejectsBadValuesWithExitCode2) {
   TempDir tmp;
   const std::string job = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
-  const auto ok = e2e::run_pba({"figure", job, "--frames", "0,4", "--background", "white", "-o",
-                                tmp.file("f.png"), "--quiet"},
+  const auto ok = e2e::run_pba({"figure", job, "--frames", "0,1", "--background", "white",
+                                "--threads", "1", "-o", tmp.file("f.png"), "--quiet"},
                                tmp.path());
   ASSERT_EQ(ok.exit_code, 0) << e2e::describe(ok);
   const Image f = read_png(tmp.file("f.png"));
