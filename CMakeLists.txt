@@ -13,6 +13,7 @@ endif()
 option(PBA_NATIVE "Tune for the build machine (results may differ across machines)" OFF)
 option(PBA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PBA_BUILD_BENCH "Build the benchmarks" ON)
+option(PBA_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -66,6 +67,10 @@ pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba
 add_executable(pba src/app/main.cpp)
 target_link_libraries(pba PRIVATE pba_pipeline CLI11::CLI11)
 
+if(PBA_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 if(PBA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

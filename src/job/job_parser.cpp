@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "job/table_reader.h"
+#include "job/toml_prescan.h"
+#include "util/output_paths.h"
 
 static_assert(TOML_EXCEPTIONS, "the job parser relies on toml::parse_error exceptions");
 
@@ -126,7 +128,9 @@ std::string read_mesh_path(TableReader& r, const fs::path& job_dir) {
   std::error_code ec;
   if (!fs::is_regular_file(resolved, ec))
     r.fail("mesh", "expected an existing mesh file, got \"" + written + "\" (resolved to " +
-                       resolved.string() + ", which does not exist)");
+                       resolved.string() +
+                       (fs::exists(resolved, ec) ? ", which is not a regular file)"
+                                                 : ", which does not exist)"));
   return resolved.string();
 }
 
@@ -273,6 +277,13 @@ void read_output(TableReader& r, OutputSpec& o) {
                                          {"slow", "slow"},
                                          {"slower", "slower"},
                                          {"veryslow", "veryslow"}});
+  // Paths stay relative to the working directory; one that cannot be written is refused now.
+  for (const auto& [key, problem] : {std::pair{"video", output_file_problem(o.video)},
+                                     std::pair{"frames", output_dir_problem(o.frames)}})
+    if (!problem.empty())
+      r.fail(key, "expected a path that can be written, got \"" +
+                      std::string(key == std::string_view("video") ? o.video : o.frames) +
+                      "\": " + problem);
   if (!o.video.empty()) {
     for (const auto& codec : kCodecs)
       if (codec.name == o.codec && lower_extension(o.video) != codec.extension)
@@ -291,9 +302,23 @@ void check_even_size(TableReader& render, const RenderSpec& s, const OutputSpec&
                            std::to_string(value));
 }
 
+// frame_count() is an int: a duration of 1e300 s must be an error, not an overflow.
+constexpr double kMaxFrames = 1e7;
+void check_frame_count(TableReader& root, const JobSpec& job) {
+  const double frames = job.simulation.duration * job.render.fps;
+  if (frames <= kMaxFrames) return;
+  const toml::table* t = root.table("simulation");
+  if (!t) return;  // the default duration is short
+  TableReader r(*t, "simulation", root.file());
+  r.fail("duration", "expected at most " + format_number(kMaxFrames / job.render.fps) +
+                         " s (10^7 frames at render.fps = " + std::to_string(job.render.fps) +
+                         "), got " + format_number(job.simulation.duration));
+}
+
 }  // namespace
 
 JobSpec parse_job(std::string_view toml_text, const std::string& path) {
+  prescan_toml(toml_text, path);  // keeps toml++ 3.3.0 away from its undefined behaviour
   toml::table root_table;
   try {
     root_table = toml::parse(toml_text, path);
@@ -359,6 +384,7 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
     read_output(r, job.output);
   }
   check_even_size(render, job.render, job.output);
+  check_frame_count(root, job);
 
   root.finish();
   return job;

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "pipeline/bounded_queue.h"
+#include "pipeline/fault_injection.h"
 #include "pipeline/frame_builder.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/phyxel_export.h"
@@ -19,6 +20,7 @@
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
+#include "util/output_paths.h"
 #include "video/atomic_file.h"
 #include "video/png_io.h"
 #include "video/video_encoder.h"
@@ -97,6 +99,17 @@ void check_interrupt() {
   if (int sig = interrupt_signal()) throw Interrupted(sig);
 }
 
+// Simulates up to frame k. The simulator names the substep, time, phyxel and quantity of a
+// numerical fault; the frame is the pipeline's, so it is added here.
+void advance_to_frame(Simulator& sim, int k, int fps, const std::optional<NanInjection>& nan) {
+  inject_nan(nan, k, sim);
+  try {
+    sim.advance_to(static_cast<double>(k) / fps);
+  } catch (const SimulationError& e) {
+    throw SimulationError("frame " + std::to_string(k) + ": " + e.what());
+  }
+}
+
 // Simulation and rasterisation run at the same time, so they split the cores instead of both
 // taking all of them: oversubscribed OpenMP barriers cost a time slice each, which made the
 // demo 1.7x slower on 2 cores. llvmpipe gets a quarter (at least one), the simulator the rest.
@@ -153,8 +166,10 @@ std::string describe_job(const JobSpec& job) {
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const auto t0 = Clock::now();
-  const Scene scene = build_scene(job);
+  const std::optional<NanInjection> nan = nan_injection_from_env();
+  const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
+  sim.set_abort_check(check_interrupt);
   if (!opt.export_dir.empty()) make_dir(opt.export_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
@@ -164,7 +179,7 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   double export_seconds = 0;
   for (int k = 0; k < frames; ++k) {
     check_interrupt();
-    sim.advance_to(static_cast<double>(k) / job.render.fps);
+    advance_to_frame(sim, k, job.render.fps, nan);
     const std::vector<Mat3> f = sim.deformation_gradients();
     watchdog.check(sim, k, f);
     if (!opt.export_dir.empty()) {
@@ -204,16 +219,25 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   vs.codec = job.output.codec;
   vs.crf = job.output.crf;
   vs.preset = job.output.preset;
-  // Everything that can be rejected is checked before any directory is made.
+  // Everything that can be rejected (settings, meshes, memory) is checked before any
+  // directory is made.
   if (!video.empty()) validate_video_settings(vs);
+  // Impossible outputs (-o, --png-dir and --stats too) are refused before the scene is built.
+  for (const auto& [path, problem] :
+       {std::pair{video, output_file_problem(video)},
+        std::pair{png_dir, output_dir_problem(png_dir)},
+        std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
+    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
+  const std::optional<NanInjection> nan = nan_injection_from_env();
+  split_threads(opt.sim_threads);
+  const Scene scene = build_scene(job);
   if (!video.empty()) make_parent_dirs(video);
   if (!png_dir.empty()) make_dir(png_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
 
-  split_threads(opt.sim_threads);
-  const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
+  sim.set_abort_check(check_interrupt);
   FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job));
   Watchdog watchdog(sim);
 
@@ -232,7 +256,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
       for (int k = 0; k < last; ++k) {
         check_interrupt();
         const auto ts = Clock::now();
-        sim.advance_to(static_cast<double>(k) / job.render.fps);
+        advance_to_frame(sim, k, job.render.fps, nan);
         const std::vector<Mat3> f = sim.deformation_gradients();
         watchdog.check(sim, k, f);
         sim_busy += since(ts);

@@ -9,6 +9,7 @@
 #include "geometry/mesh_loader.h"
 #include "geometry/solid.h"
 #include "geometry/volume_sampler.h"
+#include "pipeline/resource_estimate.h"
 #include "util/error.h"
 
 namespace pba {
@@ -26,8 +27,37 @@ glm::vec3 gvec(const Vec3d& a) {
   return glm::vec3(static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]));
 }
 
-std::unique_ptr<Solid> make_solid(const ObjectSpec& o) {
+// Surface area of the primitive or of the scaled mesh, for the memory estimate.
+double mesh_area(const TriangleMesh& m, double scale) {
+  double a = 0;
+  for (const auto& t : m.triangles)
+    a += 0.5 *
+         (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+  return a * scale * scale;
+}
+double primitive_area(const ObjectSpec& o) {
   const auto& s = o.size;
+  const double pi = std::numbers::pi;
+  switch (o.shape) {
+    case ShapeKind::Box:
+      return 2 * (s[0] * s[1] + s[1] * s[2] + s[2] * s[0]);
+    case ShapeKind::Sphere:
+      return 4 * pi * s[0] * s[0];
+    case ShapeKind::Cylinder:
+      return 2 * pi * s[0] * (s[0] + s[1]);
+    case ShapeKind::Torus:
+      return 4 * pi * pi * s[0] * s[1];
+    case ShapeKind::Capsule:
+      return 2 * pi * s[0] * (2 * s[0] + s[1]);
+    case ShapeKind::Mesh:
+      break;
+  }
+  return 0;
+}
+
+std::unique_ptr<Solid> make_solid(const ObjectSpec& o, double* area) {
+  const auto& s = o.size;
+  *area = primitive_area(o);
   switch (o.shape) {
     case ShapeKind::Box:
       return make_box(Vec3(s[0], s[1], s[2]));
@@ -39,8 +69,11 @@ std::unique_ptr<Solid> make_solid(const ObjectSpec& o) {
       return make_torus(s[0], s[1]);
     case ShapeKind::Capsule:
       return make_capsule(s[0], s[1]);
-    case ShapeKind::Mesh:
-      return make_mesh_solid(load_mesh(o.mesh), o.scale, o.mesh);
+    case ShapeKind::Mesh: {
+      TriangleMesh mesh = load_mesh(o.mesh);
+      *area = mesh_area(mesh, o.scale);
+      return make_mesh_solid(std::move(mesh), o.scale, o.mesh);
+    }
   }
   throw InternalError("unknown shape");
 }
@@ -105,9 +138,12 @@ void append_surfels(const std::vector<SurfacePoint>& samples, const Mat3& r, con
   }
 }
 
-void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
+double surfel_spacing(const ObjectSpec& o) {
+  return o.surfel_spacing > 0 ? o.surfel_spacing : o.phyxel_spacing / 3.0;
+}
+
+void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene& scene) {
   const ObjectSpec& o = job.objects[index];
-  const std::unique_ptr<Solid> solid = make_solid(o);
   const Mat3 r = rotation(o.rotation);
   const Vec3 t = vec(o.position), v0 = vec(o.velocity), w0 = vec(o.angular_velocity);
 
@@ -149,7 +185,7 @@ void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
     summary.pinned += held;
   }
 
-  const double spacing = o.surfel_spacing > 0 ? o.surfel_spacing : o.phyxel_spacing / 3.0;
+  const double spacing = surfel_spacing(o);
   const std::vector<SurfacePoint> samples =
       solid->sample_surface(spacing, object_seed(job.simulation.seed, index, 2));
   append_surfels(samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index, scene.surfels);
@@ -211,13 +247,25 @@ void set_render(const JobSpec& job, Scene& scene) {
 
 }  // namespace
 
-Scene build_scene(const JobSpec& job) {
+Scene build_scene(const JobSpec& job, bool render) {
+  // Every solid first (meshes are loaded and checked), then the memory estimate, and only then
+  // the sampling, which is what a too-fine spacing would make gigantic.
+  std::vector<std::unique_ptr<Solid>> solids;
+  std::vector<ObjectExtent> extents;
+  for (const ObjectSpec& o : job.objects) {
+    double area = 0;
+    solids.push_back(make_solid(o, &area));
+    extents.push_back({o.name, solids.back()->volume(), area, o.phyxel_spacing, surfel_spacing(o)});
+  }
+  check_memory(estimate_resources(extents, job.render.width, job.render.height, render),
+               available_memory(), job.path);
+
   Scene scene;
   scene.sim.gravity = vec(job.simulation.gravity);
   scene.sim.time_step = job.simulation.time_step;
   scene.sim.cfl = job.simulation.cfl;
   scene.sim.contact_friction = job.simulation.contact_friction;
-  for (std::size_t i = 0; i < job.objects.size(); ++i) add_object(job, i, scene);
+  for (std::size_t i = 0; i < job.objects.size(); ++i) add_object(job, i, solids[i].get(), scene);
   for (std::size_t k = 0; k < job.colliders.size(); ++k) {
     scene.sim.colliders.push_back(collider(job.colliders[k]));
     add_collider_surfels(job.colliders[k], object_seed(job.simulation.seed, k, 3),

@@ -29,7 +29,9 @@ struct Scene {
 };
 
 // Samples every object (phyxels inside the solid, surfels on its surface). Bad meshes and
-// objects too small for their spacing are InputErrors naming the object.
-Scene build_scene(const JobSpec& job);
+// objects too small for their spacing are InputErrors naming the object; so is a job whose
+// estimated memory (frame buffers too when `render`) exceeds what is available
+// (pipeline/resource_estimate.h), checked before anything is sampled.
+Scene build_scene(const JobSpec& job, bool render = true);
 
 }  // namespace pba

@@ -98,7 +98,10 @@ void Simulator::advance_to(double t) {
   timed("time_step", [&] { update_time_step(4); });
   const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ - 1e-9)));
   const double h = span / steps;
-  for (long k = 0; k < steps; ++k) step(h);
+  for (long k = 0; k < steps; ++k) {
+    if (abort_check_) abort_check_();
+    step(h);
+  }
   time_ = t;  // no drift from summing steps
 }
 

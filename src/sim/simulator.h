@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -37,6 +38,8 @@ class Simulator {
   std::size_t substeps() const { return substeps_; }
   const Phyxels& phyxels() const { return p_; }
   Phyxels& mutable_phyxels() { return p_; }  // tests and test hooks (NaN injection)
+  // Called between substeps of advance_to; may throw to abandon the run (SIGINT/SIGTERM).
+  void set_abort_check(std::function<void()> check) { abort_check_ = std::move(check); }
   const Neighborhoods& neighborhoods() const { return nb_; }
   const RestStateReport& rest_report() const { return rest_report_; }
   const std::vector<std::size_t>& body_begin() const { return body_begin_; }
@@ -75,6 +78,7 @@ class Simulator {
   std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration  // time since
                                        // the last damping solve
   std::size_t substeps_ = 0, damping_iterations_ = 0;
+  std::function<void()> abort_check_;
   std::map<std::string, double> stage_seconds_;
 };
 

@@ -31,38 +31,70 @@ std::string first_line(const std::string& path) {
   return line;
 }
 
-TEST(Cli, EveryBadJobFailsValidationWithItsMessage) {
+// Every bad job, through `pba validate` and `pba render`: exit code 2, the expected message
+// on stderr, nothing on stdout (validate), and no file left behind (render runs in an empty
+// working directory, where the jobs' relative output paths point). Sharded so ctest spreads
+// the ~250 process starts over the cores.
+constexpr int kBadJobShards = 8;
+class BadJobs : public ::testing::TestWithParam<int> {};
+INSTANTIATE_TEST_SUITE_P(Cli, BadJobs, ::testing::Range(0, kBadJobShards));
+
+TEST(Cli, BadJobCorpusCoversEveryRule) {
+  std::size_t n = 0;
+  for (const std::string& name : e2e::list_dir(fs::path(e2e::source_dir()) / "tests/jobs/bad"))
+    n += fs::path(name).extension() == ".toml";
+  EXPECT_GE(n, 120u) << "tests/jobs/bad/ should hold one job per rule";
+}
+
+TEST_P(BadJobs, FailValidationAndRenderWithTheirMessage) {
   TempDir tmp;
   const fs::path bad = fs::path(e2e::source_dir()) / "tests" / "jobs" / "bad";
   struct Case {
     std::string name, expect;
-    std::unique_ptr<e2e::Child> child;
+    fs::path cwd;
+    std::unique_ptr<e2e::Child> validate, render;
   };
   std::vector<Case> cases;
+  int index = 0;
   for (const std::string& name : e2e::list_dir(bad)) {
     if (fs::path(name).extension() != ".toml") continue;
+    if (index++ % kBadJobShards != GetParam()) continue;
     const std::string line = first_line((bad / name).string());
     const std::string tag = "# expect: ";
     ASSERT_EQ(line.rfind(tag, 0), 0u) << name << ": first line is not '# expect: ...'";
     ASSERT_GT(line.size(), tag.size()) << name;
-    cases.push_back({name, line.substr(tag.size()), nullptr});
+    cases.push_back(
+        {name, line.substr(tag.size()), tmp.path() / ("run_" + name), nullptr, nullptr});
+    fs::create_directories(cases.back().cwd);
   }
-  EXPECT_GE(cases.size(), 50u) << "tests/jobs/bad/ should hold one job per rule";
+  const fs::path capture = tmp.path() / "capture";
+  fs::create_directories(capture);
   // A few children at a time: start-up (dynamic linking) dominates, not the parse.
-  constexpr std::size_t kBatch = 4;
+  constexpr std::size_t kBatch = 3;
   for (std::size_t b = 0; b < cases.size(); b += kBatch) {
     const std::size_t e = std::min(cases.size(), b + kBatch);
-    for (std::size_t i = b; i < e; ++i)
-      cases[i].child = std::make_unique<e2e::Child>(
-          std::vector<std::string>{"validate", (bad / cases[i].name).string()}, tmp.path());
+    for (std::size_t i = b; i < e; ++i) {
+      const std::string job = (bad / cases[i].name).string();
+      cases[i].validate =
+          std::make_unique<e2e::Child>(std::vector<std::string>{"validate", job}, capture);
+      cases[i].render = std::make_unique<e2e::Child>(
+          std::vector<std::string>{"render", job, "--quiet"}, capture,
+          std::map<std::string, std::string>{}, e2e::ChildOptions{cases[i].cwd});
+    }
     for (std::size_t i = b; i < e; ++i) {
       const Case& c = cases[i];
-      const ProcessResult r = c.child->wait();
-      EXPECT_EQ(r.exit_code, 2) << c.name << "\n" << describe(r);
+      const ProcessResult v = c.validate->wait();
+      EXPECT_EQ(v.exit_code, 2) << c.name << " (validate)\n" << describe(v);
+      EXPECT_NE(v.err.find(c.expect), std::string::npos)
+          << c.name << " (validate): stderr lacks '" << c.expect << "'\n"
+          << describe(v);
+      EXPECT_EQ(v.out, "") << c.name << ": a failed validate prints nothing on stdout";
+      const ProcessResult r = c.render->wait();
+      EXPECT_EQ(r.exit_code, 2) << c.name << " (render)\n" << describe(r);
       EXPECT_NE(r.err.find(c.expect), std::string::npos)
-          << c.name << ": stderr lacks '" << c.expect << "'\n"
+          << c.name << " (render): stderr lacks '" << c.expect << "'\n"
           << describe(r);
-      EXPECT_EQ(r.out, "") << c.name << ": a failed validate prints nothing on stdout";
+      EXPECT_EQ(e2e::join(e2e::list_dir(c.cwd)), "") << c.name << ": render left files behind";
     }
   }
 }

@@ -414,6 +414,14 @@ TEST(JobParserCorpus, BadJobsFailWithTheirMessage) {
     ASSERT_EQ(first.rfind(tag, 0), 0u) << "first line must be '# expect: ...'";
     const std::string fragment = first.substr(tag.size());
     ASSERT_FALSE(fragment.empty());
+    std::string second;
+    std::getline(in, second);
+    if (second.rfind("# stage: scene", 0) == 0) {
+      // A rule of the scene (meshes, sampling, memory): the parser must accept the job;
+      // tests/app/cli_test.cpp checks that validate and render refuse it.
+      EXPECT_NO_THROW(load_job(path));
+      continue;
+    }
     try {
       load_job(path);
       ADD_FAILURE() << "no error thrown";

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -97,12 +98,19 @@ struct ProcessResult {
   double seconds = 0;
 };
 
+// What else a child gets: a working directory, and a file size limit (RLIMIT_FSIZE, with
+// SIGXFSZ ignored so a write past it fails with EFBIG, like a full disk).
+struct ChildOptions {
+  fs::path cwd;                   // empty: the test's own
+  long long max_file_bytes = -1;  // < 0: unlimited
+};
+
 // A child process running PBA_BINARY with `args`; stdout/stderr go to files in `capture_dir`.
 // `env` entries are set (or, with an empty value, unset) in the child only.
 class Child {
  public:
   Child(const std::vector<std::string>& args, const fs::path& capture_dir,
-        const std::map<std::string, std::string>& env = {}) {
+        const std::map<std::string, std::string>& env = {}, const ChildOptions& options = {}) {
     static int counter = 0;
     const std::string tag = std::to_string(counter++);
     out_path_ = (capture_dir / ("stdout_" + tag + ".txt")).string();
@@ -126,6 +134,13 @@ class Child {
       ::dup2(e, 2);
       const int null_in = ::open("/dev/null", O_RDONLY);
       if (null_in >= 0) ::dup2(null_in, 0);
+      if (!options.cwd.empty() && ::chdir(options.cwd.c_str()) != 0) ::_exit(125);
+      if (options.max_file_bytes >= 0) {
+        ::signal(SIGXFSZ, SIG_IGN);
+        const rlimit limit{static_cast<rlim_t>(options.max_file_bytes),
+                           static_cast<rlim_t>(options.max_file_bytes)};
+        if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(124);
+      }
       std::vector<char*> argv;
       for (auto& a : argv_s) argv.push_back(a.data());
       argv.push_back(nullptr);
@@ -193,8 +208,8 @@ class Child {
 
 inline ProcessResult run_pba(const std::vector<std::string>& args, const fs::path& capture_dir,
                              const std::map<std::string, std::string>& env = {},
-                             double timeout_s = 120) {
-  Child c(args, capture_dir, env);
+                             double timeout_s = 120, const ChildOptions& options = {}) {
+  Child c(args, capture_dir, env, options);
   return c.wait(timeout_s);
 }
 

@@ -1,0 +1,126 @@
+#include "pipeline/resource_estimate.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace pba {
+
+namespace {
+
+// Simulator state: 833 B measured (bench/sim_bench, 24 neighbours); plus the scene's setup
+// copy (rest, velocity, pin flag) and the sampler's output, alive while the simulator is built.
+constexpr double kBytesPerPhyxel = 833 + 2 * 24 + 1 + 24;
+// Rest surfels (3 Vec3 + colour + body), deformer weights (16 x (4 + 8)), the deformed copy
+// (3 Vec3) and up to 5 splat frames in flight (4 x glm::vec3 each: two queues of 3, minus
+// what is waiting), plus the sampling's temporaries (SurfacePoint, centres, radii).
+constexpr double kBytesPerSurfel = 86 + 16 * 12 + 72 + 5 * 48 + 88;
+// Per pixel: llvmpipe's attachments (accumulation RGBA32F, normals, depth, final RGBA8 and
+// resolve copies, about 64 B), 5 RGBA8 images in flight and the encoder's frames (YUV 4:2:0
+// and its lookahead, about 40 B).
+constexpr double kBytesPerPixel = 64 + 5 * 4 + 40;
+// Surfel density of the Poisson-disk sampler (geometry/solid.h).
+constexpr double kSurfelDensity = 0.7;
+
+// The number in the first "KEY: N kB" line of /proc/meminfo, in bytes.
+std::optional<double> meminfo(const std::string& key) {
+  std::ifstream in("/proc/meminfo");
+  std::string name, unit;
+  double value = 0;
+  while (in >> name >> value) {
+    std::getline(in, unit);
+    if (name == key + ":") return value * 1024.0;
+  }
+  return std::nullopt;
+}
+
+// A number in a cgroup file ("max" and absurd v1 "unlimited" values are nullopt).
+std::optional<double> read_number(const std::string& path) {
+  std::ifstream in(path);
+  std::string text;
+  if (!(in >> text) || text == "max") return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !(v > 0) || v >= 0x1p62) return std::nullopt;
+  return v;
+}
+
+// This process's cgroup v2 directory ("0::/path" in /proc/self/cgroup).
+std::string cgroup_v2_dir() {
+  std::ifstream in("/proc/self/cgroup");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("0::", 0) == 0) return "/sys/fs/cgroup" + line.substr(3);
+  return "/sys/fs/cgroup";
+}
+
+void consider(std::optional<MemoryLimit>& best, double bytes, const char* source) {
+  if (!best || bytes < best->bytes) best = MemoryLimit{std::max(0.0, bytes), source};
+}
+
+}  // namespace
+
+std::string format_bytes(double bytes) {
+  static const char* const kUnits[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int u = 0;
+  while (bytes >= 1024 && u < 6) bytes /= 1024, ++u;
+  char s[32];
+  std::snprintf(s, sizeof s, u == 0 ? "%.0f %s" : "%.3g %s", bytes, kUnits[u]);
+  return s;
+}
+
+std::string ResourceEstimate::str() const {
+  std::ostringstream o;
+  o.precision(3);
+  o << "about " << phyxels << " phyxels (" << format_bytes(phyxel_bytes) << "), " << surfels
+    << " surfels (" << format_bytes(surfel_bytes) << ")";
+  if (pixels > 0) o << ", " << pixels << "-pixel frames (" << format_bytes(frame_bytes) << ")";
+  return o.str();
+}
+
+ResourceEstimate estimate_resources(const std::vector<ObjectExtent>& objects, int width, int height,
+                                    bool render) {
+  ResourceEstimate e;
+  for (const ObjectExtent& o : objects) {
+    e.phyxels += o.volume / (o.phyxel_spacing * o.phyxel_spacing * o.phyxel_spacing);
+    e.surfels += kSurfelDensity * o.area / (o.surfel_spacing * o.surfel_spacing);
+  }
+  if (render) e.pixels = static_cast<double>(width) * height;
+  e.phyxel_bytes = e.phyxels * kBytesPerPhyxel;
+  e.surfel_bytes = e.surfels * kBytesPerSurfel;
+  e.frame_bytes = e.pixels * kBytesPerPixel;
+  return e;
+}
+
+std::optional<MemoryLimit> available_memory() {
+  std::optional<MemoryLimit> best;
+  if (auto a = meminfo("MemAvailable")) consider(best, *a, "MemAvailable");
+  const std::string v2 = cgroup_v2_dir();
+  if (auto max = read_number(v2 + "/memory.max"))
+    consider(best, *max - read_number(v2 + "/memory.current").value_or(0), "cgroup memory.max");
+  if (auto max = read_number("/sys/fs/cgroup/memory/memory.limit_in_bytes"))
+    consider(best, *max - read_number("/sys/fs/cgroup/memory/memory.usage_in_bytes").value_or(0),
+             "cgroup memory.limit_in_bytes");
+  rlimit as{};
+  if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
+    consider(best, static_cast<double>(as.rlim_cur), "RLIMIT_AS");
+  return best;
+}
+
+void check_memory(const ResourceEstimate& estimate, const std::optional<MemoryLimit>& limit,
+                  const std::string& job_path) {
+  if (!limit || !(estimate.total_bytes() > limit->bytes)) return;
+  throw InputError(job_path + ": the job needs an estimated " +
+                   format_bytes(estimate.total_bytes()) + " of memory (" + estimate.str() +
+                   "), more than the " + format_bytes(limit->bytes) + " available (" +
+                   limit->source +
+                   "): use a larger phyxel_spacing or surfel_spacing, or a smaller frame");
+}
+
+}  // namespace pba
