@@ -14,22 +14,49 @@ class Scanner {
     if (starts("\xEF\xBB\xBF")) i_ = 3;  // a UTF-8 byte order mark (toml++ skips it)
   }
 
+  // A quote opens a string only where TOML allows one (toml++ reads ahead over a quote that
+  // follows a bare value, "0.0\"\"\"x", so treating every quote as a string would be wrong):
+  // at the start of a key (line start, after '{', after ',' in an inline table, after '.' in
+  // a key, in a table header) or of a value (after '=', '[' or ',' in an array).
   void run() {
+    bool key = true;      // in a key: a '.' may be followed by a quoted part
+    char prev = '\n';     // last significant character outside strings and comments
+    std::string nesting;  // 'h' table header, 'a' array, '{' inline table
     while (i_ < t_.size()) {
       const char c = t_[i_];
+      const bool string_may_start = prev == '\n' || prev == '=' || prev == '[' || prev == '{' ||
+                                    prev == ',' || (prev == '.' && key);
       if (c == '#') {
         while (i_ < t_.size() && t_[i_] != '\n') advance();
-      } else if (starts("\"\"\"")) {
-        skip(3), multi_line('"');
-      } else if (starts("'''")) {
-        skip(3), multi_line('\'');
-      } else if (c == '"' || c == '\'') {
-        advance(), single_line(c);
-      } else if (static_cast<unsigned char>(c) >= 0x80) {
-        fail("a non-ASCII character " + code_point() + " outside a string or comment");
-      } else {
-        advance();
+        continue;
       }
+      if ((c == '"' || c == '\'') && string_may_start) {
+        if (starts(c == '"' ? "\"\"\"" : "\'\'\'"))
+          skip(3), multi_line(c);
+        else
+          advance(), single_line(c);
+        prev = '"';
+        continue;
+      }
+      if (static_cast<unsigned char>(c) >= 0x80)
+        fail("a non-ASCII character " + code_point() + " outside a string or comment");
+      if (c == '\n' && nesting.empty()) {
+        key = true, prev = '\n';
+      } else if (c == '=') {
+        key = false, prev = c;
+      } else if (c == '{') {
+        nesting += '{', key = true, prev = c;
+      } else if (c == '[') {
+        nesting += key ? 'h' : 'a', prev = c;
+      } else if (c == ',') {
+        key = !nesting.empty() && nesting.back() == '{', prev = c;
+      } else if (c == ']' || c == '}') {
+        if (!nesting.empty()) nesting.pop_back();
+        key = false, prev = c;
+      } else if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
+        prev = c;
+      }
+      advance();
     }
   }
 
