@@ -1,7 +1,9 @@
 #include "pipeline/phyxel_export.h"
 
 #include <bit>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -23,7 +25,7 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
   const std::string tmp = path + ".partial";
   {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path + ": cannot write phyxel export");
+    if (!out) throw InputError(path + ": cannot write phyxel export: " + std::strerror(errno));
     out << "ply\nformat binary_little_endian 1.0\ncomment pba phyxels\nelement vertex " << p.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
            "property float vx\nproperty float vy\nproperty float vz\n"
@@ -42,11 +44,19 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
       buf.push_back(static_cast<char>(p.body[i] & 0xff));
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-    if (!out) throw InternalError(path + ": write failed (disk full?)");
+    out.close();  // a full disk often shows only when the buffer is flushed
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::remove(tmp.c_str());  // no truncated file is left behind
+      throw InternalError(path + ": writing the phyxel export failed: " + reason);
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InternalError(path + ": cannot rename partial export: " + ec.message());
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw InternalError(path + ": cannot rename partial export: " + ec.message());
+  }
 }
 
 }  // namespace pba

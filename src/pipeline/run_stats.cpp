@@ -1,6 +1,8 @@
 #include "pipeline/run_stats.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -43,12 +45,20 @@ void write_stats(const std::string& path, const RunStats& stats) {
   const std::string tmp = path + ".partial";
   {
     std::ofstream out(tmp);
-    if (!out) throw InputError(path + ": cannot write stats file");
+    if (!out) throw InputError(path + ": cannot write stats file: " + std::strerror(errno));
     out << stats.to_json();
-    if (!out) throw InternalError(path + ": write failed (disk full?)");
+    out.close();  // a full disk often shows only when the buffer is flushed
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::remove(tmp.c_str());
+      throw InternalError(path + ": writing the stats file failed: " + reason);
+    }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw InternalError(path + ": cannot rename the finished stats file into place");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw InternalError(path + ": cannot rename the finished stats file into place: " + reason);
+  }
 }
 
 }  // namespace pba

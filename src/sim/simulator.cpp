@@ -166,11 +166,14 @@ void Simulator::check_finite() const {
 
 void Simulator::report_non_finite(std::ptrdiff_t first_bad) const {
   if (first_bad == static_cast<Index>(p_.size())) return;
-  const bool pos = !p_.position[first_bad].allFinite();
+  const bool pos = !p_.position[first_bad].allFinite(), vel = !p_.velocity[first_bad].allFinite();
   std::ostringstream s;
   s << "simulation became unstable at t = " << time_ << " s (substep " << substeps_ << "): phyxel "
     << first_bad << " of object '" << setup_.bodies[p_.body[first_bad]].name
-    << "' has a non-finite " << (pos ? "position" : "velocity");
+    << "' has a non-finite "
+    << (pos && vel ? "position and velocity"
+        : pos      ? "position"
+                   : "velocity");
   throw SimulationError(s.str());
 }
 
