@@ -92,5 +92,56 @@ TEST(Interrupt, SigtermStopsRenderAndLeavesNoVideoOrPartialPng) {
   interrupt_render(SIGTERM, true);
 }
 
+// One output frame per simulated second: each frame is thousands of substeps over 12k phyxels
+// (about 6 s of work on one core), so the signal lands inside advance_to and must stop it between
+// substeps, not at the next frame. PNG output only: the finished frame 0 stays, nothing partial
+// does.
+const char* kLongFrameJob = R"(
+[simulation]
+duration = 20.0
+[[object]]
+shape = "sphere"
+size = [0.1]
+position = [0.0, 0.3, 0.0]
+phyxel_spacing = 0.007
+neighbors = 12
+[object.material]
+young = 5.0e4
+damping = 0.0
+[[collider]]
+type = "plane"
+[camera]
+position = [0.0, 0.3, 0.8]
+target = [0.0, 0.15, 0.0]
+[render]
+width = 64
+height = 48
+fps = 1
+)";
+
+TEST(Interrupt, SigintInsideALongFrameStopsPngRenderBetweenSubsteps) {
+  TempDir tmp;
+  const std::string job = tmp.file("long_frame.toml");
+  e2e::write_text(job, kLongFrameJob);
+  const fs::path png = tmp.path() / "png";
+  e2e::Child child({"render", job, "--png-dir", png.string(), "--quiet", "--threads", "1"},
+                   tmp.path());
+  // Frame 0 (the rest state) is written at once; then frame 1 takes seconds.
+  while (child.elapsed() < 60 && child.running() && e2e::list_dir(png).empty())
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(child.running()) << e2e::describe(child.wait());
+  ASSERT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png") << "frame 1 came too soon";
+
+  const double sent = child.elapsed();
+  child.signal(SIGINT);
+  const e2e::ProcessResult r = child.wait(sent + 60);
+  // Stopping only at the end of the frame would take seconds.
+  EXPECT_LE(r.seconds - sent, 2.0) << "pba did not stop inside the frame";
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << e2e::describe(r);
+  EXPECT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png")
+      << "only the completed frame may stay, no partial file";
+}
+
 }  // namespace
 }  // namespace pba
