@@ -231,6 +231,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const std::optional<NanInjection> nan = nan_injection_from_env();
   split_threads(opt.sim_threads);
   const Scene scene = build_scene(job);
+  check_interrupt();  // sampling a big scene takes a while: stop before anything is created
   if (!video.empty()) make_parent_dirs(video);
   if (!png_dir.empty()) make_dir(png_dir);
   if (!opt.stats_path.empty())
