@@ -166,6 +166,10 @@ std::string describe_job(const JobSpec& job) {
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const auto t0 = Clock::now();
+  for (const auto& [path, problem] :
+       {std::pair{opt.export_dir, output_dir_problem(opt.export_dir)},
+        std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
+    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
   const std::optional<NanInjection> nan = nan_injection_from_env();
   const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
