@@ -36,8 +36,9 @@ TEST(NumericalFault, NanVelocityDuringRenderNamesFramePhyxelAndQuantity) {
 TEST(NumericalFault, NanPositionDuringSimulateNamesFramePhyxelAndQuantity) {
   TempDir tmp;
   const fs::path ply = tmp.path() / "ply";
-  const ProcessResult r = e2e::run_pba({"simulate", kSphere, "--export", ply.string(), "--quiet"},
-                                       tmp.path(), {{"PBA_TEST_INJECT_NAN", "2:0:position"}});
+  const ProcessResult r =
+      e2e::run_pba({"simulate", kSphere, "--export", ply.string(), "--quiet", "--threads", "1"},
+                   tmp.path(), {{"PBA_TEST_INJECT_NAN", "2:0:position"}});
   EXPECT_EQ(r.exit_code, 1) << describe(r);
   EXPECT_NE(r.err.find("frame 2: simulation became unstable"), std::string::npos) << describe(r);
   EXPECT_NE(r.err.find("phyxel 0 of object 'ball' has a non-finite position"), std::string::npos)
@@ -48,8 +49,8 @@ TEST(NumericalFault, NanPositionDuringSimulateNamesFramePhyxelAndQuantity) {
 
 TEST(NumericalFault, MalformedInjectionIsAnInputError) {
   TempDir tmp;
-  const ProcessResult r =
-      e2e::run_pba({"simulate", kSphere, "--quiet"}, tmp.path(), {{"PBA_TEST_INJECT_NAN", "3:x"}});
+  const ProcessResult r = e2e::run_pba({"simulate", kSphere, "--quiet", "--threads", "1"},
+                                       tmp.path(), {{"PBA_TEST_INJECT_NAN", "3:x"}});
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_NE(r.err.find("PBA_TEST_INJECT_NAN"), std::string::npos) << describe(r);
 }

@@ -64,7 +64,7 @@ TEST_F(FullDisk, StatsWriteFailsCleanly) {
   // The JSON (about 400 B) is far smaller than a stream buffer: the failure shows only when
   // it is flushed. 200 B still leave room for the message on the captured stderr.
   const std::string stats = (out_ / "s.json").string();
-  const ProcessResult r = run({"simulate", kSphere, "--stats", stats}, 200);
+  const ProcessResult r = run({"simulate", kSphere, "--stats", stats, "--threads", "1"}, 200);
   EXPECT_EQ(r.exit_code, 1) << describe(r);
   EXPECT_NE(r.err.find(stats + ": writing the stats file failed: File too large"),
             std::string::npos)
@@ -74,7 +74,7 @@ TEST_F(FullDisk, StatsWriteFailsCleanly) {
 
 TEST_F(FullDisk, PhyxelExportFailsCleanly) {
   const std::string dir = (out_ / "ply").string();
-  const ProcessResult r = run({"simulate", kSphere, "--export", dir}, 2048);
+  const ProcessResult r = run({"simulate", kSphere, "--export", dir, "--threads", "1"}, 2048);
   EXPECT_EQ(r.exit_code, 1) << describe(r);
   EXPECT_NE(r.err.find("phyxels_00000.ply: writing the phyxel export failed: File too large"),
             std::string::npos)
