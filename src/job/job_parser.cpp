@@ -157,6 +157,8 @@ ObjectSpec read_object(TableReader& r, std::size_t index, const fs::path& job_di
   o.phyxel_spacing = r.number("phyxel_spacing", o.phyxel_spacing, greater(0));
   o.neighbors = static_cast<int>(r.integer("neighbors", o.neighbors, closed(6, 64)));
   o.surfel_spacing = r.number("surfel_spacing", o.surfel_spacing, at_least(0));
+  o.surface = r.choice("surface", o.surface,
+                       {{"displacement", SurfaceKind::Displacement}, {"multi", SurfaceKind::Multi}});
   o.color = r.vec3("color", o.color, closed(0, 1));
   if (const toml::table* m = r.table("material")) {
     TableReader mr(*m, r.path_of("material"), r.file());

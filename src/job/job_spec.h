@@ -39,6 +39,10 @@ struct PinSpec {
   Vec3d max = {0, 0, 0};
 };
 
+// How an object's surface follows its phyxels (docs/physics.md): by the displacement field
+// only, or the multi-representation surface that survives splitting, merging and melting.
+enum class SurfaceKind { Displacement, Multi };
+
 struct ObjectSpec {
   FileLoc loc;  // where the [[object]] table starts
   std::string name;
@@ -56,6 +60,7 @@ struct ObjectSpec {
   double phyxel_spacing = 0.02;        // m, > 0
   int neighbors = 16;                  // target neighbour count, [6, 64]
   double surfel_spacing = 0.0;         // m; 0 = automatic (phyxel_spacing / 3)
+  SurfaceKind surface = SurfaceKind::Displacement;
   Vec3d color = {0.85, 0.55, 0.30};    // linear RGB in [0, 1]
   MaterialSpec material;
   std::vector<PinSpec> pins;

@@ -24,21 +24,36 @@ Color diverging_color(double t) {
 
 FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
                            const Surfels& static_surfels, const RenderSpec& render,
-                           const std::vector<Vec3d>& object_colors)
-    : surfels_(surfels), static_surfels_(static_surfels), render_(render) {
+                           const std::vector<Vec3d>& object_colors,
+                           const std::vector<std::uint8_t>& multi_surface)
+    : surfels_(&surfels), static_surfels_(static_surfels), render_(render) {
   for (const Vec3d& c : object_colors)
     object_colors_.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]),
                                 static_cast<float>(c[2]));
-  if (render_.view == RenderView::Surfels)
-    deformer_ = std::make_unique<SurfelDeformer>(sim.phyxels(), sim.body_begin(), surfels_);
+  if (render_.view != RenderView::Surfels) return;
+  const auto multi = [&](std::size_t b) { return b < multi_surface.size() && multi_surface[b]; };
+  if (std::any_of(multi_surface.begin(), multi_surface.end(), [](auto m) { return m != 0; })) {
+    for (std::size_t s = 0; s < surfels.size(); ++s) {
+      if (multi(surfels.body[s])) continue;
+      displaced_only_.center.push_back(surfels.center[s]);
+      displaced_only_.axis_u.push_back(surfels.axis_u[s]);
+      displaced_only_.axis_v.push_back(surfels.axis_v[s]);
+      displaced_only_.color.push_back(surfels.color[s]);
+      displaced_only_.body.push_back(surfels.body[s]);
+    }
+    surfels_ = &displaced_only_;
+    multi_ = std::make_unique<MultiSurface>(sim.phyxels(), sim.body_begin(), surfels,
+                                            multi_surface);
+  }
+  deformer_ = std::make_unique<SurfelDeformer>(sim.phyxels(), sim.body_begin(), *surfels_);
 }
 
 SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gradients) {
   SplatFrame frame;
   const Phyxels& p = sim.phyxels();
   if (deformer_) {
-    deformer_->deform(p, gradients, surfels_, deformed_);
-    const std::size_t n = surfels_.size();
+    deformer_->deform(p, gradients, *surfels_, deformed_);
+    const std::size_t n = surfels_->size();
     frame.centers.resize(n);
     frame.axis_u.resize(n);
     frame.axis_v.resize(n);
@@ -47,7 +62,17 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       frame.centers[s] = g(deformed_.center[s]);
       frame.axis_u[s] = g(deformed_.axis_u[s]);
       frame.axis_v[s] = g(deformed_.axis_v[s]);
-      frame.colors[s] = g(surfels_.color[s]);
+      frame.colors[s] = g(surfels_->color[s]);
+    }
+    if (multi_) {
+      multi_->update(p, gradients);
+      const Surfels& m = multi_->surfels();
+      for (std::size_t s = 0; s < m.size(); ++s) {
+        frame.centers.push_back(g(m.center[s]));
+        frame.axis_u.push_back(g(m.axis_u[s]));
+        frame.axis_v.push_back(g(m.axis_v[s]));
+        frame.colors.push_back(g(m.color[s]));
+      }
     }
     append_static(frame);
     return frame;

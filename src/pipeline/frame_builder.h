@@ -1,5 +1,6 @@
 // Turns the simulator's state at an output frame into the renderer's plain splat frame:
-// surfels deformed by the displacement approach, or phyxel spheres coloured by a scalar.
+// surfels deformed by the displacement approach (and the multi-representation surface of the
+// objects that chose it), or phyxel spheres coloured by a scalar.
 #pragma once
 
 #include <string>
@@ -7,27 +8,33 @@
 #include "job/job_spec.h"
 #include "render/splat_frame.h"
 #include "sim/simulator.h"
+#include "surface/multi_surface.h"
 #include "surface/surfel_deformer.h"
 
 namespace pba {
 
 class FrameBuilder {
  public:
-  // `static_surfels` (collider surfaces) are appended to every frame unchanged.
+  // `static_surfels` (collider surfaces) are appended to every frame unchanged. Objects with
+  // `multi_surface[body] != 0` get the multi-representation surface (its splat count changes
+  // from frame to frame); the others follow the displacement field.
   FrameBuilder(const Simulator& sim, const Surfels& surfels, const Surfels& static_surfels,
-               const RenderSpec& render, const std::vector<Vec3d>& object_colors);
+               const RenderSpec& render, const std::vector<Vec3d>& object_colors,
+               const std::vector<std::uint8_t>& multi_surface = {});
   // `gradients` = sim.deformation_gradients() for the current state.
   SplatFrame build(const Simulator& sim, const std::vector<Mat3>& gradients);
 
  private:
   void append_static(SplatFrame& frame) const;
 
-  const Surfels& surfels_;
+  const Surfels* surfels_;  // displaced surfels: all, or those of the displacement objects
+  Surfels displaced_only_;  // owned subset when some objects use the multi surface
   const Surfels& static_surfels_;
   RenderSpec render_;
   std::vector<Color> object_colors_;
   std::unique_ptr<SurfelDeformer> deformer_;  // only for the surfel view
   DeformedSurfels deformed_;
+  std::unique_ptr<MultiSurface> multi_;  // only if an object chose surface = "multi"
 };
 
 // Blue-white-red map of t in [0, 1] for scalar views.

@@ -214,7 +214,8 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   split_threads(opt.sim_threads);
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
-  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job));
+  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                       scene.multi_surface);
   Watchdog watchdog(sim);
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);

@@ -154,6 +154,7 @@ void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
       solid->sample_surface(spacing, object_seed(job.simulation.seed, index, 2));
   append_surfels(samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index, scene.surfels);
   summary.surfels = samples.size();
+  scene.multi_surface.push_back(o.surface == SurfaceKind::Multi);
   scene.objects.push_back(summary);
   scene.sim.bodies.push_back(std::move(body));
 }

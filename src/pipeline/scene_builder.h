@@ -23,6 +23,7 @@ struct Scene {
   SimulationSetup sim;
   Surfels surfels;
   Surfels static_surfels;  // box and sphere colliders: drawn every frame, never deformed
+  std::vector<std::uint8_t> multi_surface;  // per object: 1 = surface = "multi"
   std::vector<ObjectSummary> objects;
   RenderSettings render;
   Camera camera;

@@ -1,0 +1,79 @@
+#include "surface/implicit_surface.h"
+
+#include <algorithm>
+
+namespace pba {
+
+namespace {
+constexpr int kNewtonSteps = 8;
+constexpr double kTolerance = 1e-4;  // of the kernel radius
+}  // namespace
+
+ImplicitSurface::ImplicitSurface(std::vector<double> kernel_radius,
+                                 std::vector<double> surface_radius)
+    : kernel_radius_(std::move(kernel_radius)), surface_radius_(std::move(surface_radius)) {
+  for (double h : kernel_radius_) h_max_ = std::max(h_max_, h);
+}
+
+void ImplicitSurface::update(std::span<const Vec3> positions) {
+  hash_.build(positions, h_max_);
+}
+
+FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
+  // xbar = S / W and rbar = R / W; their gradients from dS = sum x_j grad w_j^T, dW, dR.
+  double w_sum = 0, r_sum = 0;
+  Vec3 s_sum = Vec3::Zero(), dw_sum = Vec3::Zero(), dr_sum = Vec3::Zero();
+  Mat3 ds_sum = Mat3::Zero();
+  hash_.for_each_within(x, h_max_, [&](std::uint32_t j, double d2) {
+    const double h2 = kernel_radius_[j] * kernel_radius_[j];
+    if (d2 >= h2) return;
+    const double t = 1.0 - d2 / h2;
+    const double w = t * t * t;
+    const Vec3& xj = hash_.point(j);
+    const Vec3 dw = (-6.0 * t * t / h2) * (x - xj);
+    w_sum += w;
+    s_sum += w * xj;
+    r_sum += w * surface_radius_[j];
+    dw_sum += dw;
+    ds_sum += xj * dw.transpose();
+    dr_sum += surface_radius_[j] * dw;
+  });
+  FieldSample f;
+  if (w_sum <= 1e-12) return f;
+  const Vec3 xbar = s_sum / w_sum;
+  const double rbar = r_sum / w_sum;
+  const Vec3 d = x - xbar;
+  const double len = d.norm();
+  if (len <= 1e-12 * h_max_) return f;  // on the centroid: no direction
+  // d xbar / dx = (dS - xbar dW^T) / W;  d rbar / dx = (dR - rbar dW) / W.
+  const Mat3 jac = (ds_sum - xbar * dw_sum.transpose()) / w_sum;
+  const Vec3 dr = (dr_sum - rbar * dw_sum) / w_sum;
+  f.defined = true;
+  f.value = len - rbar;
+  f.gradient = (Mat3::Identity() - jac).transpose() * (d / len) - dr;
+  f.depth = len / rbar;
+  return f;
+}
+
+bool ImplicitSurface::project(Vec3& x, FieldSample* at) const {
+  Vec3 y = x;
+  const double max_step = 0.5 * h_max_;
+  for (int k = 0; k < kNewtonSteps; ++k) {
+    const FieldSample f = evaluate(y);
+    if (!f.defined) return false;
+    const double g2 = f.gradient.squaredNorm();
+    if (std::abs(f.value) < kTolerance * h_max_) {
+      if (at) *at = f;
+      x = y;
+      return true;
+    }
+    if (g2 < 1e-12) return false;
+    Vec3 step = (f.value / g2) * f.gradient;
+    const double len = step.norm();
+    if (len > max_step) step *= max_step / len;
+    y -= step;
+  }
+  return false;
+}
+
+}  // namespace pba

@@ -1,0 +1,85 @@
+// Multi-representation surface (PAPER.md "Surfels"): for objects that split, merge or melt.
+// Once per output frame:
+//   1. displacement: every surfel follows the first-order MLS field of its phyxels, as in
+//      SurfelDeformer, but from the previous frame to this one (surfels created by resampling
+//      have no rest position, and a reference update may rewrite the rest state);
+//   2. projection and blend: each surfel is projected onto the implicit surface of the phyxels
+//      (ImplicitSurface) and its position and normal are blended between the displaced and the
+//      projected ones with a weight from the local topological change (topology_measure.h);
+//      surfels left deep inside the material (a merge) are removed;
+//   3. resampling (surfel_resampler.h): crowded surfels are removed, gaps are filled, moved
+//      surfels are relaxed and their normals and radii re-estimated.
+// Reads the simulator's phyxels; never changes them.
+#pragma once
+
+#include <vector>
+
+#include "surface/implicit_surface.h"
+#include "surface/surfel_resampler.h"
+#include "surface/surfels.h"
+#include "surface/topology_measure.h"
+
+namespace pba {
+
+struct MultiSurfaceSettings {
+  double kernel_factor = 2.0;   // implicit-surface kernel radius h_j = factor * mean spacing
+  double measure_factor = 3.0;  // neighbourhood radius of the topology measure, likewise
+  // Isotropy (lambda_min / lambda_max) at or above which a phyxel counts as inside, and at or
+  // below which it counts as boundary (docs/physics.md, "Surfaces through topology change").
+  double interior_isotropy = 0.80;
+  double boundary_isotropy = 0.50;
+  // Change of neighbourhood shape (shape_change in units of interior - boundary isotropy,
+  // weighted over a surfel's phyxels) where the blend weight starts to rise from 0 and where
+  // it reaches 1 (implicit surface only).
+  double change_low = 0.2, change_high = 0.5;
+  // A displaced surfel farther than these (times the kernel radius) from the implicit surface
+  // has left it (a tear the phyxel measure misses): the blend weight rises to 1 between them.
+  double distance_low = 0.25, distance_high = 0.5;
+  // A displaced surfel with |x - xbar| / rbar below this lies deep inside material: removed.
+  double inside_depth = 0.35;
+  int neighbors = 12;  // phyxels per surfel for the displacement
+  ResampleSettings resample;
+};
+
+struct SurfaceUpdateStats {
+  double displacement_s = 0, projection_s = 0, resampling_s = 0;
+  std::size_t blended = 0, removed_inside = 0;
+  ResampleStats resample;
+};
+
+class MultiSurface {
+ public:
+  // Takes the surfels of the bodies with `selected[body] != 0`; the phyxels of those bodies
+  // make the implicit surface.
+  MultiSurface(const Phyxels& p, const std::vector<std::size_t>& body_begin, const Surfels& rest,
+               const std::vector<std::uint8_t>& selected, MultiSurfaceSettings settings = {});
+
+  // `gradients` are the deformation gradients F_j of all phyxels for the current positions.
+  void update(const Phyxels& p, const std::vector<Mat3>& gradients);
+
+  const Surfels& surfels() const { return surfels_; }
+  const ImplicitSurface& field() const { return field_; }
+  const SurfaceUpdateStats& last_stats() const { return stats_; }
+  // Target surfel spacing of a body (median nearest-neighbour distance at rest).
+  double spacing(std::size_t body) const { return ctx_.spacing[body]; }
+
+ private:
+  void bind(const Phyxels& p);  // displacement weights of every surfel at the current positions
+  std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
+
+  MultiSurfaceSettings settings_;
+  std::vector<std::uint32_t> members_;  // global indices of the phyxels used, ascending
+  std::vector<std::int32_t> local_;     // global -> local index, -1 if not a member
+  std::vector<double> shape_radius_;    // per member: neighbourhood radius of the measure
+  std::vector<NeighborhoodShape> shape0_;  // per member: neighbourhood shape at the start
+  std::vector<Vec3> prev_position_;     // per member, at the last update
+  std::vector<Mat3> prev_inverse_;      // per member: F^-1 at the last update
+  ImplicitSurface field_;
+  ResampleContext ctx_;
+  Surfels surfels_;
+  std::vector<std::uint32_t> offset_, phyxel_;  // per surfel: local phyxel indices, weights
+  std::vector<double> weight_;
+  SurfaceUpdateStats stats_;
+};
+
+}  // namespace pba

@@ -1,0 +1,60 @@
+// Resampling of the multi-representation surface: keeps it covered and its density even.
+//   - crowded surfels (closer than `crowded` * spacing to a lower-numbered one) are removed;
+//   - gaps are filled: around every surfel with an uncovered spot on its tangent ring, and at
+//     boundary phyxels with no surfel near, candidates are projected onto the implicit surface
+//     and accepted where no surfel is within `accept` * spacing (repeated from the new
+//     surfels until none is added); new surfels inherit colour and body from their parent;
+//   - moved and new surfels are relaxed along the surface, then get normals from the PCA of
+//     their neighbours (oriented by the field gradient) and coverage radii.
+// Acceptance and removal run sequentially in index order, everything else in parallel loops
+// that write only their own element: the same input gives the same surfels on any threads.
+#pragma once
+
+#include <vector>
+
+#include "surface/implicit_surface.h"
+#include "surface/surfels.h"
+
+namespace pba {
+
+struct ResampleSettings {
+  double crowded = 0.5;   // of the spacing
+  double accept = 0.8;    // of the spacing
+  double ring = 1.0;      // distance of the split candidates from their parent, of the spacing
+  int ring_points = 6;
+  int fill_passes = 8;
+  int relax_iterations = 2;
+  int coverage_rank = 4;  // splat radius = factor * distance to the rank-th nearest surfel
+  double coverage_factor = 1.15;
+};
+
+struct ResampleStats {
+  std::size_t crowded = 0, created = 0, seeded = 0;
+  int passes = 0;
+};
+
+struct ResampleContext {
+  std::vector<double> spacing;    // per body: target surfel spacing (m)
+  std::vector<Color> mean_color;  // per body: colour for surfels with no parent nearby
+};
+
+// Where a boundary phyxel may need surface: a start point for the projection, the radius
+// within which a surfel counts as covering it, and its body.
+struct SurfaceSeed {
+  Vec3 start;
+  double cover_radius;
+  std::uint16_t body;
+};
+
+// `touched[s]` = 1 for surfels the implicit surface moved (they are relaxed and get new
+// normals and radii); grows with the surfels (new ones are touched).
+ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
+                               const ImplicitSurface& field, const ResampleContext& ctx,
+                               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& s);
+
+// Normal of a surfel (unit cross product of its axes).
+inline Vec3 surfel_normal(const Surfels& s, std::size_t i) {
+  return s.axis_u[i].cross(s.axis_v[i]).normalized();
+}
+
+}  // namespace pba
