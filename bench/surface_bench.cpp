@@ -43,7 +43,8 @@ void run(const char* label, double surfel_spacing, bool split) {
       if (split)
         p.position[i] = x + Vec3((x.x() > 0 ? 1 : -1) * 0.1 * k / frames, 0, 0);
       else
-        p.position[i] = x + 0.02 * std::sin(0.7 * k) * Vec3(std::sin(8 * x.y()), 0, std::cos(8 * x.x()));
+        p.position[i] =
+            x + 0.02 * std::sin(0.7 * k) * Vec3(std::sin(8 * x.y()), 0, std::cos(8 * x.x()));
     }
     const std::vector<Mat3> f = sim.deformation_gradients();
     const auto t0 = std::chrono::steady_clock::now();
@@ -53,10 +54,11 @@ void run(const char* label, double surfel_spacing, bool split) {
     disp += s.displacement_s, proj += s.projection_s, res += s.resampling_s;
     created += s.resample.created + s.resample.seeded;
   }
-  std::printf("%-8s phyxels %6zu surfels %7zu -> %7zu | s/frame: displacement %.3f  projection+blend %.3f"
-              "  resampling %.3f  total %.3f | created/frame %zu\n",
-              label, sim.phyxels().size(), scene.surfels.size(), surface.surfels().size(),
-              disp / frames, proj / frames, res / frames, total / frames, created / frames);
+  std::printf(
+      "%-8s phyxels %6zu surfels %7zu -> %7zu | s/frame: displacement %.3f  projection+blend %.3f"
+      "  resampling %.3f  total %.3f | created/frame %zu\n",
+      label, sim.phyxels().size(), scene.surfels.size(), surface.surfels().size(), disp / frames,
+      proj / frames, res / frames, total / frames, created / frames);
 }
 
 }  // namespace

@@ -42,8 +42,8 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
       displaced_only_.body.push_back(surfels.body[s]);
     }
     surfels_ = &displaced_only_;
-    multi_ = std::make_unique<MultiSurface>(sim.phyxels(), sim.body_begin(), surfels,
-                                            multi_surface);
+    multi_ =
+        std::make_unique<MultiSurface>(sim.phyxels(), sim.body_begin(), surfels, multi_surface);
   }
   deformer_ = std::make_unique<SurfelDeformer>(sim.phyxels(), sim.body_begin(), *surfels_);
 }

@@ -44,7 +44,8 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
       kernel.push_back(settings_.kernel_factor * p.mean_spacing[j]);
     }
   }
-  for (std::uint32_t j : members_) shape_radius_.push_back(settings_.measure_factor * p.mean_spacing[j]);
+  for (std::uint32_t j : members_)
+    shape_radius_.push_back(settings_.measure_factor * p.mean_spacing[j]);
   field_ = ImplicitSurface(kernel, std::vector<double>(members_.size(), 0.0));
 
   for (std::size_t s = 0; s < rest.size(); ++s) {
@@ -94,8 +95,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   bind(p);
 }
 
-std::vector<double> MultiSurface::boundaryness(
-    const std::vector<NeighborhoodShape>& shapes) const {
+std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodShape>& shapes) const {
   std::vector<double> b(shapes.size());
   for (std::size_t l = 0; l < shapes.size(); ++l)
     b[l] = pba::boundaryness(shapes[l].isotropy, settings_.interior_isotropy,
@@ -197,8 +197,7 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   const std::vector<NeighborhoodShape> shapes = neighborhood_shapes(field_.hash(), shape_radius_);
   const std::vector<double> boundary = boundaryness(shapes);
   std::vector<double> change(m);
-  const double scale = settings_.interior_isotropy - settings_.boundary_isotropy;
-  for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l], scale);
+  for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
   std::vector<std::uint8_t> drop(n, 0), touched(n, 0);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
@@ -257,8 +256,8 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
     if (boundary[l] < 0.5 || shapes[l].outward.squaredNorm() == 0) continue;
     const std::uint32_t j = members_[l];
     const double r = settings_.kernel_factor * p.mean_spacing[j];
-    seeds.push_back({now[l] + 0.25 * r * shapes[l].outward, 0.5 * r,
-                     static_cast<std::uint16_t>(p.body[j])});
+    seeds.push_back(
+        {now[l] + 0.25 * r * shapes[l].outward, 0.5 * r, static_cast<std::uint16_t>(p.body[j])});
   }
   stats_.resample = resample_surfels(surfels_, touched, field_, ctx_, seeds, settings_.resample);
   stats_.resampling_s = since(t);

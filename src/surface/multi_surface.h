@@ -28,10 +28,11 @@ struct MultiSurfaceSettings {
   // below which it counts as boundary (docs/physics.md, "Surfaces through topology change").
   double interior_isotropy = 0.80;
   double boundary_isotropy = 0.50;
-  // Change of neighbourhood shape (shape_change in units of interior - boundary isotropy,
-  // weighted over a surfel's phyxels) where the blend weight starts to rise from 0 and where
-  // it reaches 1 (implicit surface only).
-  double change_low = 0.2, change_high = 0.5;
+  // Change of neighbourhood shape (shape_change, weighted over a surfel's phyxels) where the
+  // blend weight starts to rise from 0 and where it reaches 1 (implicit surface only). Smooth
+  // deformation changes it too (a compressed phyxel lies closer to the surface), by up to
+  // about 0.15 at 1.8 times stretch: the weight starts above that.
+  double change_low = 0.18, change_high = 0.35;
   // A displaced surfel farther than these (times the kernel radius) from the implicit surface
   // has left it (a tear the phyxel measure misses): the blend weight rises to 1 between them.
   double distance_low = 0.25, distance_high = 0.5;
@@ -68,12 +69,12 @@ class MultiSurface {
   std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
 
   MultiSurfaceSettings settings_;
-  std::vector<std::uint32_t> members_;  // global indices of the phyxels used, ascending
-  std::vector<std::int32_t> local_;     // global -> local index, -1 if not a member
-  std::vector<double> shape_radius_;    // per member: neighbourhood radius of the measure
+  std::vector<std::uint32_t> members_;     // global indices of the phyxels used, ascending
+  std::vector<std::int32_t> local_;        // global -> local index, -1 if not a member
+  std::vector<double> shape_radius_;       // per member: neighbourhood radius of the measure
   std::vector<NeighborhoodShape> shape0_;  // per member: neighbourhood shape at the start
-  std::vector<Vec3> prev_position_;     // per member, at the last update
-  std::vector<Mat3> prev_inverse_;      // per member: F^-1 at the last update
+  std::vector<Vec3> prev_position_;        // per member, at the last update
+  std::vector<Mat3> prev_inverse_;         // per member: F^-1 at the last update
   ImplicitSurface field_;
   ResampleContext ctx_;
   Surfels surfels_;

@@ -34,10 +34,14 @@ class PointHash {
 
  private:
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
-    const auto m = [](std::int64_t v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
+    const auto m = [](std::int64_t v) {
+      return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF;
+    };
     return m(x) | (m(y) << 21) | (m(z) << 42);
   }
-  std::int64_t coord(double v) const { return static_cast<std::int64_t>(std::floor(v * inv_cell_)); }
+  std::int64_t coord(double v) const {
+    return static_cast<std::int64_t>(std::floor(v * inv_cell_));
+  }
   // Range [begin, end) of `order_` for a cell key, empty if the cell holds no point.
   std::pair<std::uint32_t, std::uint32_t> cell_range(std::uint64_t k) const;
 

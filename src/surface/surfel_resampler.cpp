@@ -29,9 +29,7 @@ class GrowingGrid {
   void add(const Vec3& p) { cells_[key(cell_of(p))].push_back(p); }
 
  private:
-  Eigen::Vector3i cell_of(const Vec3& p) const {
-    return (p / cell_).array().floor().cast<int>();
-  }
+  Eigen::Vector3i cell_of(const Vec3& p) const { return (p / cell_).array().floor().cast<int>(); }
   static std::uint64_t key(const Eigen::Vector3i& c) {
     const auto m = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
     return m(c.x()) | (m(c.y()) << 21) | (m(c.z()) << 42);
@@ -65,8 +63,8 @@ void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched,
   touched.resize(k);
 }
 
-void append(Surfels& s, std::vector<std::uint8_t>& touched, const Vec3& x, const Vec3& n,
-            double r, const Color& c, std::uint16_t body) {
+void append(Surfels& s, std::vector<std::uint8_t>& touched, const Vec3& x, const Vec3& n, double r,
+            const Color& c, std::uint16_t body) {
   Vec3 u, v;
   tangent_axes(n, r, &u, &v);
   s.center.push_back(x);
@@ -95,9 +93,8 @@ std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
     if (!candidate[i]) continue;
     const double r = set.crowded * ctx.spacing[s.body[i]];
     bool crowded = false;
-    hash.for_each_within(s.center[i], r, [&](std::uint32_t j, double) {
-      crowded = crowded || (j < i && !drop[j]);
-    });
+    hash.for_each_within(
+        s.center[i], r, [&](std::uint32_t j, double) { crowded = crowded || (j < i && !drop[j]); });
     drop[i] = crowded;
     dropped += crowded;
   }
@@ -190,7 +187,8 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, const ImplicitSur
     stats.passes = pass + 1;
     stats.created += s.size() - before;
     sources.clear();
-    for (std::size_t i = before; i < s.size(); ++i) sources.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t i = before; i < s.size(); ++i)
+      sources.push_back(static_cast<std::uint32_t>(i));
   }
   stats.created -= std::min(stats.created, stats.seeded);
 }
@@ -226,9 +224,8 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
 }
 
 // Normals from the PCA of the neighbours (oriented by the field gradient) and coverage radii.
-void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched,
-                const ImplicitSurface& field, const ResampleContext& ctx,
-                const ResampleSettings& set) {
+void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitSurface& field,
+                const ResampleContext& ctx, const ResampleSettings& set) {
   const std::size_t n = s.size();
   const PointHash hash(s.center, max_spacing(ctx));
 #pragma omp parallel for schedule(dynamic, 256)

@@ -18,9 +18,9 @@
 namespace pba {
 
 struct ResampleSettings {
-  double crowded = 0.5;   // of the spacing
-  double accept = 0.8;    // of the spacing
-  double ring = 1.0;      // distance of the split candidates from their parent, of the spacing
+  double crowded = 0.5;  // of the spacing
+  double accept = 1.0;   // of the spacing
+  double ring = 1.1;     // distance of the split candidates from their parent, of the spacing
   int ring_points = 6;
   int fill_passes = 8;
   int relax_iterations = 2;

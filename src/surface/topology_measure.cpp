@@ -1,6 +1,7 @@
 #include "surface/topology_measure.h"
 
 #include <Eigen/Eigenvalues>
+#include <cstdlib>
 
 namespace pba {
 

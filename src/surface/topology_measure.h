@@ -16,9 +16,9 @@
 namespace pba {
 
 struct NeighborhoodShape {
-  double isotropy = 1;           // lambda_min / lambda_max of the weighted covariance
-  double planarity = 1;          // lambda_mid / lambda_max
-  Vec3 outward = Vec3::Zero();   // unit vector from the neighbourhood's centroid to the point
+  double isotropy = 1;          // lambda_min / lambda_max of the weighted covariance
+  double planarity = 1;         // lambda_mid / lambda_max
+  Vec3 outward = Vec3::Zero();  // unit vector from the neighbourhood's centroid to the point
 };
 
 // For every point of `hash`, over the neighbours within radius[i] (kernel (1 - r^2/h^2)^3,
@@ -26,12 +26,11 @@ struct NeighborhoodShape {
 std::vector<NeighborhoodShape> neighborhood_shapes(const PointHash& hash,
                                                    const std::vector<double>& radius);
 
-// Change of shape between two neighbourhoods: the larger change of the two eigenvalue ratios,
-// in units of `scale` (inside -> half ball changes lambda_min / lambda_max by about 0.5;
-// half ball -> quarter ball, a tear along a free surface, changes lambda_mid / lambda_max).
-inline double shape_change(const NeighborhoodShape& a, const NeighborhoodShape& b, double scale) {
-  const double d = std::max(std::abs(a.isotropy - b.isotropy), std::abs(a.planarity - b.planarity));
-  return std::min(1.0, d / scale);
+// Change of shape between two neighbourhoods: the larger change of the two eigenvalue ratios
+// (inside -> half ball changes lambda_min / lambda_max by about 0.5; half ball -> quarter
+// ball, a tear along a free surface, changes lambda_mid / lambda_max by about as much).
+inline double shape_change(const NeighborhoodShape& a, const NeighborhoodShape& b) {
+  return std::max(std::abs(a.isotropy - b.isotropy), std::abs(a.planarity - b.planarity));
 }
 
 // Boundary-ness in [0, 1]: 0 at isotropy >= interior, 1 at isotropy <= boundary, linear between.

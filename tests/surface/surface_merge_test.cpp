@@ -18,9 +18,9 @@ double union_distance(const Vec3& q) {  // signed: negative inside the union of 
 class SurfaceMerge : public ::testing::Test {
  protected:
   void SetUp() override {
-    scene_ = test::scene_from(test::sphere_object(kRadius, "[-0.12, 0.0, 0.0]", kSpacing) +
-                              test::sphere_object(kRadius, "[0.12, 0.0, 0.0]", kSpacing,
-                                                  "[0.2, 0.4, 0.8]"));
+    scene_ = test::scene_from(
+        test::sphere_object(kRadius, "[-0.12, 0.0, 0.0]", kSpacing) +
+        test::sphere_object(kRadius, "[0.12, 0.0, 0.0]", kSpacing, "[0.2, 0.4, 0.8]"));
     sim_ = std::make_unique<Simulator>(scene_.sim);
     surface_ = std::make_unique<MultiSurface>(sim_->phyxels(), sim_->body_begin(), scene_.surfels,
                                               std::vector<std::uint8_t>{1, 1});
@@ -59,14 +59,40 @@ TEST_F(SurfaceMerge, MergedBodyIsClosedFromAnyAngle) {
   SplatRenderer renderer(test::small_render());
   const SplatFrame frame = test::splats(surface_->surfels());
   test::debug_png("merge_oblique", frame, {0.5f, 0.4f, 0.5f});
-  for (const glm::vec3& eye : std::vector<glm::vec3>{{0, 0, 0.8}, {0.5, 0.4, 0.5}, {-0.3, -0.6, 0.4}}) {
-    const test::SilhouetteCount c =
-        test::silhouette_holes(renderer, frame, eye, [](const glm::dvec3& q) {
-          return union_distance(Vec3(q.x, q.y, q.z)) < -kSpacing;
-        });
+  for (const glm::vec3& eye :
+       std::vector<glm::vec3>{{0, 0, 0.8}, {0.5, 0.4, 0.5}, {-0.3, -0.6, 0.4}}) {
+    const test::SilhouetteCount c = test::silhouette_holes(
+        renderer, frame, eye,
+        [](const glm::dvec3& q) { return union_distance(Vec3(q.x, q.y, q.z)) < -kSpacing; });
     EXPECT_GT(c.inside, 300);
     EXPECT_EQ(c.holes, 0) << "eye " << eye.x << " " << eye.y << " " << eye.z;
   }
+}
+
+}  // namespace
+}  // namespace pba
+
+namespace pba {
+namespace {
+
+// Without the removal of surfels carried inside (and without blending), the caps stay inside
+// the other blob: the check above can fail.
+TEST(SurfaceMergeControl, DisplacementAloneLeavesSurfelsInside) {
+  const Scene scene = test::scene_from(
+      test::sphere_object(kRadius, "[-0.12, 0.0, 0.0]", kSpacing) +
+      test::sphere_object(kRadius, "[0.12, 0.0, 0.0]", kSpacing, "[0.2, 0.4, 0.8]"));
+  Simulator sim(scene.sim);
+  MultiSurfaceSettings off;
+  off.inside_depth = -1;
+  off.change_low = 10, off.change_high = 11, off.distance_low = 10, off.distance_high = 11;
+  MultiSurface surface(sim.phyxels(), sim.body_begin(), scene.surfels, {1, 1}, off);
+  Phyxels& p = sim.mutable_phyxels();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.position[i] = p.rest[i] + Vec3(p.body[i] == 0 ? kStart - kEnd : kEnd - kStart, 0, 0);
+  surface.update(sim.phyxels(), sim.deformation_gradients());
+  std::size_t inside = 0;
+  for (const Vec3& x : surface.surfels().center) inside += union_distance(x) < -kSpacing;
+  EXPECT_GT(inside, 100u);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // displacement field alone pulls the surfels apart along the stretch; the multi surface
 // splits and relaxes them so that the spacing stays within bounds everywhere:
 //   - no two surfels closer than 0.45 s0 (s0: median nearest-neighbour distance at rest),
-//   - no point of the stretched surface farther than 0.9 s0 from a surfel.
+//   - no point of the stretched surface farther than 1.15 s0 from a surfel (the rest
+//     sampling itself reaches 1.05 s0; the displacement field alone 1.4 s0).
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -13,7 +14,7 @@
 namespace pba {
 namespace {
 
-constexpr double kRadius = 0.1, kSpacing = 0.02;
+constexpr double kRadius = 0.1, kSpacing = 0.0125;
 const Vec3 kStretch(1.8, 0.75, 0.75);
 
 struct Spacing {
@@ -35,7 +36,8 @@ Spacing measure(const Surfels& s) {
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
   for (int k = 0; k < n; ++k) {
     const double y = 1.0 - 2.0 * (k + 0.5) / n, ring = std::sqrt(1 - y * y), phi = golden * k;
-    const Vec3 q = kRadius * Vec3(std::cos(phi) * ring, y, std::sin(phi) * ring).cwiseProduct(kStretch);
+    const Vec3 q =
+        kRadius * Vec3(std::cos(phi) * ring, y, std::sin(phi) * ring).cwiseProduct(kStretch);
     double best = INFINITY;
     hash.for_each_within(q, 0.05, [&](std::uint32_t, double d2) { best = std::min(best, d2); });
     m.max_gap = std::max(m.max_gap, std::sqrt(best));
@@ -65,7 +67,7 @@ TEST(SurfaceStretch, SpacingStaysWithinBounds) {
   std::printf("s0 %.4f  min nearest %.3f s0  max gap %.3f s0\n", s0, m.min_nearest / s0,
               m.max_gap / s0);
   EXPECT_GE(m.min_nearest, 0.45 * s0);
-  EXPECT_LE(m.max_gap, 0.9 * s0);
+  EXPECT_LE(m.max_gap, 1.15 * s0);
 }
 
 // The bound is tight enough to fail without resampling (the check can fail).
@@ -76,7 +78,7 @@ TEST(SurfaceStretch, DisplacementAloneBreaksTheBound) {
   double s0 = 0;
   const Spacing m = stretched(no_resampling, &s0);
   std::printf("displacement only: max gap %.3f s0\n", m.max_gap / s0);
-  EXPECT_GT(m.max_gap, 0.9 * s0);
+  EXPECT_GT(m.max_gap, 1.15 * s0);
 }
 
 }  // namespace

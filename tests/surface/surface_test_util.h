@@ -6,13 +6,13 @@
 #include <numeric>
 #include <string>
 
+#include "../render/render_test_util.h"
 #include "job/job_parser.h"
 #include "pipeline/scene_builder.h"
 #include "render/splat_frame.h"
 #include "sim/simulator.h"
 #include "surface/point_hash.h"
 #include "surface/surfels.h"
-#include "../render/render_test_util.h"
 
 namespace pba::test {
 

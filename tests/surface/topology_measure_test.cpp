@@ -16,7 +16,8 @@ TEST(TopologyMeasure, SeparatesInsideFromBoundaryPhyxels) {
   const Phyxels& p = sim.phyxels();
   const MultiSurfaceSettings set;
   std::vector<double> radius;
-  for (std::size_t i = 0; i < p.size(); ++i) radius.push_back(set.measure_factor * p.mean_spacing[i]);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    radius.push_back(set.measure_factor * p.mean_spacing[i]);
   const PointHash hash(p.position, 0.05);
   const auto shapes = neighborhood_shapes(hash, radius);
   double inside_min = 1, surface_max = 0;
