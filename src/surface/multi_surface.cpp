@@ -57,10 +57,13 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     surfels_.body.push_back(rest.body[s]);
   }
 
-  prev_position_.resize(members_.size());
-  for (std::size_t l = 0; l < members_.size(); ++l) prev_position_[l] = p.position[members_[l]];
-  prev_inverse_.assign(members_.size(), Mat3::Identity());
-  field_.update(prev_position_);
+  std::vector<Vec3> now(members_.size()), rest_pos(members_.size());
+  for (std::size_t l = 0; l < members_.size(); ++l) {
+    now[l] = p.position[members_[l]];
+    rest_pos[l] = p.rest[members_[l]];
+    support_max_ = std::max(support_max_, p.support[members_[l]]);
+  }
+  field_.update(now);
 
   // Per body: target spacing, mean colour, and the surface radius that puts phi = 0 through
   // the rest surfels (median of |x - xbar| over them).
@@ -92,7 +95,19 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   field_.set_surface_radius(r);
 
   shape0_ = neighborhood_shapes(field_.hash(), shape_radius_);
-  bind(p);
+
+  // Rest anchors: the rest surfels themselves, weights as in SurfelDeformer.
+  const std::size_t n = surfels_.size();
+  anchor_ = surfels_.center;
+  anchor_u_ = surfels_.axis_u;
+  anchor_v_ = surfels_.axis_v;
+  row_phyxel_.assign(n * kRow, 0);
+  row_weight_.assign(n * kRow, 0.0);
+  row_count_.assign(n, 0);
+  const PointHash rest_hash(rest_pos, std::max(support_max_, 1e-9));
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s)
+    bind(p, s, rest_hash, true, nullptr);
 }
 
 std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodShape>& shapes) const {
@@ -103,54 +118,63 @@ std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodSha
   return b;
 }
 
-void MultiSurface::bind(const Phyxels& p) {
-  // Same weights as SurfelDeformer (poly6 of the phyxel's support, the strongest
-  // `neighbors` of the surfel's own body), measured at the current positions.
-  const std::size_t n = surfels_.size();
-  double hmax = 0;
-  for (std::uint32_t j : members_) hmax = std::max(hmax, p.support[j]);
-  const PointHash& hash = field_.hash();  // current member positions
-  std::vector<std::vector<std::pair<std::uint32_t, double>>> rows(n);
-  const int keep = settings_.neighbors;
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
-    auto& row = rows[s];
-    const Vec3& x = surfels_.center[s];
-    hash.for_each_within(x, hmax, [&](std::uint32_t l, double d2) {
-      const std::uint32_t j = members_[l];
-      if (p.body[j] != surfels_.body[s]) return;
-      const double w = poly6_kernel(d2, p.support[j]);
-      if (w > 0) row.emplace_back(l, w);
+void MultiSurface::bind(const Phyxels& p, std::size_t s, const PointHash& hash, bool rest,
+                        const std::vector<Mat3>* f) {
+  // Poly6 of the phyxel's support, the strongest kRow of the surfel's own body (in index
+  // order), as SurfelDeformer does.
+  const Vec3 x = surfels_.center[s];
+  std::vector<std::pair<std::uint32_t, double>> row;
+  hash.for_each_within(x, support_max_, [&](std::uint32_t l, double d2) {
+    const std::uint32_t j = members_[l];
+    if (p.body[j] != surfels_.body[s]) return;
+    const double w = poly6_kernel(d2, p.support[j]);
+    if (w > 0) row.emplace_back(j, w);
+  });
+  if (static_cast<int>(row.size()) > kRow) {
+    std::nth_element(row.begin(), row.begin() + kRow, row.end(), [](auto& a, auto& c) {
+      return a.second > c.second || (a.second == c.second && a.first < c.first);
     });
-    if (static_cast<int>(row.size()) > keep) {
-      std::nth_element(row.begin(), row.begin() + keep, row.end(), [](auto& a, auto& c) {
-        return a.second > c.second || (a.second == c.second && a.first < c.first);
-      });
-      row.resize(keep);
-    }
-    if (row.empty()) {  // beyond every support: follow the nearest phyxel of the body
-      double best = INFINITY;
-      std::uint32_t bl = 0;
-      for (std::size_t l = 0; l < members_.size(); ++l) {
-        if (p.body[members_[l]] != surfels_.body[s]) continue;
-        const double d = (hash.point(l) - x).squaredNorm();
-        if (d < best) best = d, bl = static_cast<std::uint32_t>(l);
-      }
-      if (best < INFINITY) row.emplace_back(bl, 1.0);
-    }
-    std::sort(row.begin(), row.end());
+    row.resize(kRow);
   }
-  offset_.assign(n + 1, 0);
-  for (std::size_t s = 0; s < n; ++s) offset_[s + 1] = offset_[s] + rows[s].size();
-  phyxel_.resize(offset_[n]);
-  weight_.resize(offset_[n]);
-  for (std::size_t s = 0; s < n; ++s) {
-    double sum = 0;
-    for (const auto& [l, w] : rows[s]) sum += w;
-    for (std::size_t k = 0; k < rows[s].size(); ++k) {
-      phyxel_[offset_[s] + k] = rows[s][k].first;
-      weight_[offset_[s] + k] = rows[s][k].second / sum;
+  if (row.empty()) {  // beyond every support: follow the nearest phyxel of the body
+    double best = INFINITY;
+    std::uint32_t bj = 0;
+    for (std::size_t l = 0; l < members_.size(); ++l) {
+      const std::uint32_t j = members_[l];
+      if (p.body[j] != surfels_.body[s]) continue;
+      const double d = (hash.point(l) - x).squaredNorm();
+      if (d < best) best = d, bj = j;
     }
+    row.emplace_back(bj, 1.0);
+  }
+  std::sort(row.begin(), row.end());
+  double sum = 0;
+  for (const auto& [j, w] : row) sum += w;
+  row_count_[s] = static_cast<std::uint8_t>(row.size());
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    row_phyxel_[s * kRow + k] = row[k].first;
+    row_weight_[s * kRow + k] = row[k].second / sum;
+  }
+  if (rest) return;
+  // Anchor: invert x = sum_j w_j (x_j + F_j (m - X_j)) for m, and the axes by F_s^-1.
+  Mat3 fs = Mat3::Zero();
+  Vec3 c = Vec3::Zero(), u = Vec3::Zero();
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    const double w = row_weight_[s * kRow + k];
+    const std::uint32_t j = row[k].first;
+    fs += w * (*f)[j];
+    c += w * (p.position[j] - (*f)[j] * p.rest[j]);
+    u += w * (p.position[j] - p.rest[j]);
+  }
+  if (std::abs(fs.determinant()) > 1e-6) {
+    const Mat3 inv = fs.inverse();
+    anchor_[s] = inv * (x - c);
+    anchor_u_[s] = inv * surfels_.axis_u[s];
+    anchor_v_[s] = inv * surfels_.axis_v[s];
+  } else {  // degenerate gradient: translation only
+    anchor_[s] = x - u;
+    anchor_u_[s] = surfels_.axis_u[s];
+    anchor_v_[s] = surfels_.axis_v[s];
   }
 }
 
@@ -159,35 +183,27 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   stats_ = {};
   const std::size_t m = members_.size();
 
-  // 1. Displacement from the last update to now: u_s = sum_j w_sj (du_j + (G_j - I)(x_s - x_j))
-  //    with G_j = F_j F_j,prev^-1 the deformation since then.
+  // 1. Displacement from the anchors, as SurfelDeformer:
+  //    u_s = sum_j w_sj (u_j + (F_j - I)(m_s - X_j)), axes mapped by F_s = sum_j w_sj F_j.
   auto t = Clock::now();
   std::vector<Vec3> now(m);
-  std::vector<Mat3> step_gradient(m), inverse(m);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t l = 0; l < static_cast<std::ptrdiff_t>(m); ++l) {
-    const std::uint32_t j = members_[l];
-    now[l] = p.position[j];
-    const Mat3& f = gradients[j];
-    const double det = f.determinant();
-    inverse[l] = std::abs(det) > 1e-8 ? Mat3(f.inverse()) : Mat3::Identity();
-    step_gradient[l] = f * prev_inverse_[l];
-  }
+  for (std::size_t l = 0; l < m; ++l) now[l] = p.position[members_[l]];
   const std::size_t n = surfels_.size();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
     Vec3 u = Vec3::Zero();
-    Mat3 g = Mat3::Zero();
-    const Vec3 x = surfels_.center[s];
-    for (std::uint32_t k = offset_[s]; k < offset_[s + 1]; ++k) {
-      const std::uint32_t l = phyxel_[k];
-      u += weight_[k] * (now[l] - prev_position_[l] +
-                         (step_gradient[l] - Mat3::Identity()) * (x - prev_position_[l]));
-      g += weight_[k] * step_gradient[l];
+    Mat3 fs = Mat3::Zero();
+    for (int k = 0; k < row_count_[s]; ++k) {
+      const std::uint32_t j = row_phyxel_[s * kRow + k];
+      const double w = row_weight_[s * kRow + k];
+      const Mat3& fj = gradients[j];
+      const Vec3 uj = p.position[j] - p.rest[j];
+      u += w * (uj + (fj - Mat3::Identity()) * (anchor_[s] - p.rest[j]));
+      fs += w * fj;
     }
-    surfels_.center[s] = x + u;
-    surfels_.axis_u[s] = g * surfels_.axis_u[s];
-    surfels_.axis_v[s] = g * surfels_.axis_v[s];
+    surfels_.center[s] = anchor_[s] + u;
+    surfels_.axis_u[s] = fs * anchor_u_[s];
+    surfels_.axis_v[s] = fs * anchor_v_[s];
   }
   stats_.displacement_s = since(t);
 
@@ -199,11 +215,12 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   std::vector<double> change(m);
   for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
   std::vector<std::uint8_t> drop(n, 0), touched(n, 0);
+  std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
     double tau = 0;
-    for (std::uint32_t k = offset_[s]; k < offset_[s + 1]; ++k)
-      tau += weight_[k] * change[phyxel_[k]];
+    for (int k = 0; k < row_count_[s]; ++k)
+      tau += row_weight_[s * kRow + k] * change[local_[row_phyxel_[s * kRow + k]]];
     const Vec3 xd = surfels_.center[s];
     const FieldSample f = field_.evaluate(xd);
     const double h = field_.max_kernel_radius();
@@ -241,12 +258,14 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
     surfels_.color[k] = surfels_.color[s];
     surfels_.body[k] = surfels_.body[s];
     touched[k] = touched[s];
+    origin[k] = static_cast<std::int32_t>(s);
     ++k;
   }
   for (auto* v : {&surfels_.center, &surfels_.axis_u, &surfels_.axis_v}) v->resize(k);
   surfels_.color.resize(k);
   surfels_.body.resize(k);
   touched.resize(k);
+  origin.resize(k);
   stats_.projection_s = since(t);
 
   // 3. Resampling, seeded at boundary phyxels that may lack surface.
@@ -259,14 +278,29 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
     seeds.push_back(
         {now[l] + 0.25 * r * shapes[l].outward, 0.5 * r, static_cast<std::uint16_t>(p.body[j])});
   }
-  stats_.resample = resample_surfels(surfels_, touched, field_, ctx_, seeds, settings_.resample);
+  stats_.resample =
+      resample_surfels(surfels_, touched, origin, field_, ctx_, seeds, settings_.resample);
   stats_.resampling_s = since(t);
 
-  // Bind the (new) surfels to the phyxels for the next update.
+  // Carry the anchors of untouched surfels; re-anchor moved and new ones.
   t = Clock::now();
-  prev_position_ = std::move(now);
-  prev_inverse_ = std::move(inverse);
-  bind(p);
+  const std::size_t out = surfels_.size();
+  std::vector<Vec3> anchor(out), au(out), av(out);
+  std::vector<std::uint32_t> rp(out * kRow, 0);
+  std::vector<double> rw(out * kRow, 0.0);
+  std::vector<std::uint8_t> rc(out, 0);
+  for (std::size_t s = 0; s < out; ++s) {
+    if (touched[s] || origin[s] < 0) continue;
+    const std::size_t o = static_cast<std::size_t>(origin[s]);
+    anchor[s] = anchor_[o], au[s] = anchor_u_[o], av[s] = anchor_v_[o], rc[s] = row_count_[o];
+    std::copy_n(row_phyxel_.begin() + o * kRow, kRow, rp.begin() + s * kRow);
+    std::copy_n(row_weight_.begin() + o * kRow, kRow, rw.begin() + s * kRow);
+  }
+  anchor_ = std::move(anchor), anchor_u_ = std::move(au), anchor_v_ = std::move(av);
+  row_phyxel_ = std::move(rp), row_weight_ = std::move(rw), row_count_ = std::move(rc);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s)
+    if (touched[s] || origin[s] < 0) bind(p, s, field_.hash(), false, &gradients);
   stats_.displacement_s += since(t);
 }
 

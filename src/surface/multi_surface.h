@@ -1,8 +1,9 @@
 // Multi-representation surface (PAPER.md "Surfels"): for objects that split, merge or melt.
 // Once per output frame:
-//   1. displacement: every surfel follows the first-order MLS field of its phyxels, as in
-//      SurfelDeformer, but from the previous frame to this one (surfels created by resampling
-//      have no rest position, and a reference update may rewrite the rest state);
+//   1. displacement: every surfel follows the first-order MLS field of its phyxels exactly as
+//      in SurfelDeformer, from a rest anchor with fixed weights; surfels that the implicit
+//      surface moved or resampling created get a new anchor (the inverse of that map) and new
+//      weights at the end of the update;
 //   2. projection and blend: each surfel is projected onto the implicit surface of the phyxels
 //      (ImplicitSurface) and its position and normal are blended between the displaced and the
 //      projected ones with a weight from the local topological change (topology_measure.h);
@@ -38,7 +39,6 @@ struct MultiSurfaceSettings {
   double distance_low = 0.25, distance_high = 0.5;
   // A displaced surfel with |x - xbar| / rbar below this lies deep inside material: removed.
   double inside_depth = 0.35;
-  int neighbors = 12;  // phyxels per surfel for the displacement
   ResampleSettings resample;
 };
 
@@ -65,7 +65,10 @@ class MultiSurface {
   double spacing(std::size_t body) const { return ctx_.spacing[body]; }
 
  private:
-  void bind(const Phyxels& p);  // displacement weights of every surfel at the current positions
+  // Weights and rest anchor of surfel s at centre x: from the rest positions (at the start)
+  // or from the current ones (re-anchoring), with the current gradients `f`.
+  void bind(const Phyxels& p, std::size_t s, const PointHash& hash, bool rest,
+            const std::vector<Mat3>* f);
   std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
 
   MultiSurfaceSettings settings_;
@@ -73,13 +76,17 @@ class MultiSurface {
   std::vector<std::int32_t> local_;        // global -> local index, -1 if not a member
   std::vector<double> shape_radius_;       // per member: neighbourhood radius of the measure
   std::vector<NeighborhoodShape> shape0_;  // per member: neighbourhood shape at the start
-  std::vector<Vec3> prev_position_;        // per member, at the last update
-  std::vector<Mat3> prev_inverse_;         // per member: F^-1 at the last update
+  double support_max_ = 0;  // largest phyxel support among the members
   ImplicitSurface field_;
   ResampleContext ctx_;
   Surfels surfels_;
-  std::vector<std::uint32_t> offset_, phyxel_;  // per surfel: local phyxel indices, weights
-  std::vector<double> weight_;
+  // Per surfel: rest anchor m_s and rest axes (current = F_s * rest axes), and up to
+  // kRow (phyxel, weight) pairs, weights normalised.
+  static constexpr int kRow = 12;
+  std::vector<Vec3> anchor_, anchor_u_, anchor_v_;
+  std::vector<std::uint32_t> row_phyxel_;
+  std::vector<double> row_weight_;
+  std::vector<std::uint8_t> row_count_;
   SurfaceUpdateStats stats_;
 };
 

@@ -43,7 +43,7 @@ double max_spacing(const ResampleContext& ctx) {
 }
 
 void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched,
-                  const std::vector<std::uint8_t>& drop) {
+                  std::vector<std::int32_t>& origin, const std::vector<std::uint8_t>& drop) {
   std::size_t k = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (drop[i]) continue;
@@ -53,6 +53,7 @@ void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched,
     s.color[k] = s.color[i];
     s.body[k] = s.body[i];
     touched[k] = touched[i];
+    origin[k] = origin[i];
     ++k;
   }
   s.center.resize(k);
@@ -61,9 +62,11 @@ void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched,
   s.color.resize(k);
   s.body.resize(k);
   touched.resize(k);
+  origin.resize(k);
 }
 
-void append(Surfels& s, std::vector<std::uint8_t>& touched, const Vec3& x, const Vec3& n, double r,
+void append(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
+            const Vec3& x, const Vec3& n, double r,
             const Color& c, std::uint16_t body) {
   Vec3 u, v;
   tangent_axes(n, r, &u, &v);
@@ -73,9 +76,11 @@ void append(Surfels& s, std::vector<std::uint8_t>& touched, const Vec3& x, const
   s.color.push_back(c);
   s.body.push_back(body);
   touched.push_back(1);
+  origin.push_back(-1);
 }
 
 std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
+                           std::vector<std::int32_t>& origin,
                            const ResampleContext& ctx, const ResampleSettings& set) {
   const std::size_t n = s.size();
   const PointHash hash(s.center, max_spacing(ctx));
@@ -98,7 +103,7 @@ std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
     drop[i] = crowded;
     dropped += crowded;
   }
-  if (dropped) erase_marked(s, touched, drop);
+  if (dropped) erase_marked(s, touched, origin, drop);
   return dropped;
 }
 
@@ -120,7 +125,8 @@ Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, dou
 }
 
 // Fills gaps; returns {created, seeded, passes}.
-void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, const ImplicitSurface& field,
+void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
+               const ImplicitSurface& field,
                const ResampleContext& ctx, const std::vector<SurfaceSeed>& seeds,
                const ResampleSettings& set, ResampleStats& stats) {
   const double cell = max_spacing(ctx);
@@ -152,7 +158,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, const ImplicitSur
           if (s.body[j] == seeds[k].body && d2 < best) best = d2, color = s.color[j];
         });
         accepted.add(c.x);
-        append(s, touched, c.x, c.normal, sp, color, seeds[k].body);
+        append(s, touched, origin, c.x, c.normal, sp, color, seeds[k].body);
         ++stats.seeded;
       }
     }
@@ -181,7 +187,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, const ImplicitSur
         const Candidate& c = ring[k * m + a];
         if (!c.valid || accepted.any_within(c.x, set.accept * sp)) continue;
         accepted.add(c.x);
-        append(s, touched, c.x, c.normal, sp, s.color[i], s.body[i]);
+        append(s, touched, origin, c.x, c.normal, sp, s.color[i], s.body[i]);
       }
     }
     stats.passes = pass + 1;
@@ -269,12 +275,13 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
 }  // namespace
 
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
+                               std::vector<std::int32_t>& origin,
                                const ImplicitSurface& field, const ResampleContext& ctx,
                                const std::vector<SurfaceSeed>& seeds, const ResampleSettings& s) {
   ResampleStats stats;
   if (surfels.size() == 0 && seeds.empty()) return stats;
-  stats.crowded = remove_crowded(surfels, touched, ctx, s);
-  fill_gaps(surfels, touched, field, ctx, seeds, s, stats);
+  stats.crowded = remove_crowded(surfels, touched, origin, ctx, s);
+  fill_gaps(surfels, touched, origin, field, ctx, seeds, s, stats);
   relax(surfels, touched, field, ctx, s);
   reestimate(surfels, touched, field, ctx, s);
   return stats;

@@ -47,8 +47,10 @@ struct SurfaceSeed {
 };
 
 // `touched[s]` = 1 for surfels the implicit surface moved (they are relaxed and get new
-// normals and radii); grows with the surfels (new ones are touched).
+// normals and radii); grows with the surfels (new ones are touched). `origin` is any per-surfel
+// index the caller wants to follow the surfels through removal; new surfels get -1.
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
+                               std::vector<std::int32_t>& origin,
                                const ImplicitSurface& field, const ResampleContext& ctx,
                                const std::vector<SurfaceSeed>& seeds, const ResampleSettings& s);
 
