@@ -104,6 +104,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   row_phyxel_.assign(n * kRow, 0);
   row_weight_.assign(n * kRow, 0.0);
   row_count_.assign(n, 0);
+  implicit_left_.assign(n, 0);
   const PointHash rest_hash(rest_pos, std::max(support_max_, 1e-9));
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s)
@@ -214,7 +215,7 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   const std::vector<double> boundary = boundaryness(shapes);
   std::vector<double> change(m);
   for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
-  std::vector<std::uint8_t> drop(n, 0), touched(n, 0);
+  std::vector<std::uint8_t> drop(n, 0), touched(n, 0), blended_now(n, 0);
   std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
@@ -224,9 +225,13 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
     const Vec3 xd = surfels_.center[s];
     const FieldSample f = field_.evaluate(xd);
     const double h = field_.max_kernel_radius();
-    const double a = std::max(
+    const double measured = std::max(
         smoothstep(settings_.change_low, settings_.change_high, tau),
-        smoothstep(settings_.distance_low * h, settings_.distance_high * h, std::abs(f.value)));
+        f.defined ? smoothstep(settings_.distance_low * h, settings_.distance_high * h,
+                               std::abs(f.value))
+                  : 1.0);
+    blended_now[s] = measured >= 0.5;  // clearly changed: stays implicit for a while
+    const double a = implicit_left_[s] > 0 ? 1.0 : measured;
     // Left inside merged material, or beyond the reach of every phyxel: the fill step
     // restores the surface where it is missing.
     if (!f.defined || f.depth < settings_.inside_depth) {
@@ -288,16 +293,25 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   std::vector<Vec3> anchor(out), au(out), av(out);
   std::vector<std::uint32_t> rp(out * kRow, 0);
   std::vector<double> rw(out * kRow, 0.0);
-  std::vector<std::uint8_t> rc(out, 0);
+  std::vector<std::uint8_t> rc(out, 0), left(out, 0);
   for (std::size_t s = 0; s < out; ++s) {
-    if (touched[s] || origin[s] < 0) continue;
+    if (origin[s] < 0) {  // new: stays implicit if seeded or split from an implicit surfel
+      const std::int32_t parent = -2 - origin[s];
+      const bool implicit = parent < 0 || blended_now[parent] || implicit_left_[parent] > 0;
+      left[s] = implicit ? static_cast<std::uint8_t>(settings_.implicit_frames) : 0;
+      continue;
+    }
     const std::size_t o = static_cast<std::size_t>(origin[s]);
+    left[s] = blended_now[o] ? static_cast<std::uint8_t>(settings_.implicit_frames)
+                             : static_cast<std::uint8_t>(std::max(0, implicit_left_[o] - 1));
+    if (touched[s]) continue;
     anchor[s] = anchor_[o], au[s] = anchor_u_[o], av[s] = anchor_v_[o], rc[s] = row_count_[o];
     std::copy_n(row_phyxel_.begin() + o * kRow, kRow, rp.begin() + s * kRow);
     std::copy_n(row_weight_.begin() + o * kRow, kRow, rw.begin() + s * kRow);
   }
   anchor_ = std::move(anchor), anchor_u_ = std::move(au), anchor_v_ = std::move(av);
   row_phyxel_ = std::move(rp), row_weight_ = std::move(rw), row_count_ = std::move(rc);
+  implicit_left_ = std::move(left);
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s)
     if (touched[s] || origin[s] < 0) bind(p, s, field_.hash(), false, &gradients);

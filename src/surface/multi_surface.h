@@ -37,6 +37,10 @@ struct MultiSurfaceSettings {
   // A displaced surfel farther than these (times the kernel radius) from the implicit surface
   // has left it (a tear the phyxel measure misses): the blend weight rises to 1 between them.
   double distance_low = 0.25, distance_high = 0.5;
+  // Output frames a surfel stays on the implicit surface (projected, relaxed, re-estimated)
+  // after the last frame that blended it: lets a torn or parted region settle into a clean
+  // surface before the displacement field takes over again.
+  int implicit_frames = 10;
   // A displaced surfel with |x - xbar| / rbar below this lies deep inside material: removed.
   double inside_depth = 0.35;
   ResampleSettings resample;
@@ -87,6 +91,7 @@ class MultiSurface {
   std::vector<std::uint32_t> row_phyxel_;
   std::vector<double> row_weight_;
   std::vector<std::uint8_t> row_count_;
+  std::vector<std::uint8_t> implicit_left_;  // per surfel: frames left on the implicit surface
   SurfaceUpdateStats stats_;
 };
 

@@ -66,8 +66,8 @@ void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched,
 }
 
 void append(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
-            const Vec3& x, const Vec3& n, double r,
-            const Color& c, std::uint16_t body) {
+            const Vec3& x, const Vec3& n, double r, const Color& c, std::uint16_t body,
+            std::int32_t parent_origin = -1) {
   Vec3 u, v;
   tangent_axes(n, r, &u, &v);
   s.center.push_back(x);
@@ -76,7 +76,7 @@ void append(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int
   s.color.push_back(c);
   s.body.push_back(body);
   touched.push_back(1);
-  origin.push_back(-1);
+  origin.push_back(parent_origin >= 0 ? -2 - parent_origin : -1);
 }
 
 std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
@@ -187,7 +187,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
         const Candidate& c = ring[k * m + a];
         if (!c.valid || accepted.any_within(c.x, set.accept * sp)) continue;
         accepted.add(c.x);
-        append(s, touched, origin, c.x, c.normal, sp, s.color[i], s.body[i]);
+        append(s, touched, origin, c.x, c.normal, sp, s.color[i], s.body[i], origin[i]);
       }
     }
     stats.passes = pass + 1;

@@ -48,7 +48,8 @@ struct SurfaceSeed {
 
 // `touched[s]` = 1 for surfels the implicit surface moved (they are relaxed and get new
 // normals and radii); grows with the surfels (new ones are touched). `origin` is any per-surfel
-// index the caller wants to follow the surfels through removal; new surfels get -1.
+// index (>= 0) the caller wants to follow through removal; a new surfel gets -2 - origin of
+// the surfel it was split from (if that had one), else -1.
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
                                std::vector<std::int32_t>& origin,
                                const ImplicitSurface& field, const ResampleContext& ctx,
