@@ -39,6 +39,7 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
     dr_sum += surface_radius_[j] * dw;
   });
   FieldSample f;
+  f.weight = w_sum;
   if (w_sum <= 1e-12) return f;
   const Vec3 xbar = s_sum / w_sum;
   const double rbar = r_sum / w_sum;
@@ -52,6 +53,7 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
   f.value = len - rbar;
   f.gradient = (Mat3::Identity() - jac).transpose() * (d / len) - dr;
   f.depth = len / rbar;
+  f.outward = d / len;
   return f;
 }
 
@@ -67,8 +69,10 @@ bool ImplicitSurface::project(Vec3& x, FieldSample* at) const {
       x = y;
       return true;
     }
-    if (g2 < 1e-12) return false;
-    Vec3 step = (f.value / g2) * f.gradient;
+    // Newton along the gradient where it points out of the material; where it does not (xbar
+    // moving faster than x), a distance step along (x - xbar) instead.
+    const bool newton = g2 > 1e-12 && f.gradient.dot(f.outward) > 0.5 * std::sqrt(g2);
+    Vec3 step = newton ? Vec3((f.value / g2) * f.gradient) : Vec3(f.value * f.outward);
     const double len = step.norm();
     if (len > max_step) step *= max_step / len;
     y -= step;

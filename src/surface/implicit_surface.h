@@ -17,6 +17,10 @@ struct FieldSample {
   double value = 0;      // phi(x), m
   Vec3 gradient = Vec3::Zero();
   double depth = 0;  // |x - xbar| / rbar: 1 on the surface, 0 deep inside
+  // (x - xbar) / |x - xbar|: points out of the material even where the exact gradient does not
+  // (where xbar moves faster than x, in sparse or concave regions): used to orient normals.
+  Vec3 outward = Vec3::Zero();
+  double weight = 0;  // kernel sum sum_j w_j: about half the interior value on the surface
 };
 
 class ImplicitSurface {
@@ -28,7 +32,8 @@ class ImplicitSurface {
   void update(std::span<const Vec3> positions);
   void set_surface_radius(std::vector<double> r) { surface_radius_ = std::move(r); }
   FieldSample evaluate(const Vec3& x) const;
-  // Newton steps along the gradient onto phi = 0. Returns false (x unchanged) if the field is
+  // Newton steps along the gradient onto phi = 0 (distance steps along `outward` where the
+  // gradient turns away from it). Returns false (x unchanged) if the field is
   // undefined on the way or the iteration does not converge.
   bool project(Vec3& x, FieldSample* at = nullptr) const;
 

@@ -69,6 +69,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   // the rest surfels (median of |x - xbar| over them).
   ctx_.spacing.assign(bodies, 0.0);
   ctx_.mean_color.assign(bodies, Color(0.5f, 0.5f, 0.5f));
+  ctx_.inside_weight.assign(bodies, INFINITY);
   std::vector<double> radius_of_body(bodies, 0.0);
   for (std::size_t b = 0; b < bodies; ++b) {
     if (b >= selected.size() || !selected[b]) continue;
@@ -79,14 +80,22 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     if (pts.size() < 2) continue;
     ctx_.mean_color[b] = sum / static_cast<float>(pts.size());
     PointIndex index(pts);
-    std::vector<double> nn(pts.size()), dist(pts.size());
+    std::vector<double> nn(pts.size()), dist(pts.size()), w_surface(pts.size());
     for (std::size_t k = 0; k < pts.size(); ++k) {
       nn[k] = index.nearest_distances(pts[k], 1, k).front();
       const FieldSample f = field_.evaluate(pts[k]);  // radius 0: value = |x - xbar|
       dist[k] = f.defined ? f.value : 0.0;
+      w_surface[k] = f.weight;
     }
     ctx_.spacing[b] = median(nn);
     radius_of_body[b] = median(dist);
+    // Interior kernel sum: the upper decile over the body's phyxels (the deep ones).
+    std::vector<double> w_inside;
+    for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j)
+      w_inside.push_back(field_.evaluate(p.position[j]).weight);
+    std::sort(w_inside.begin(), w_inside.end());
+    const double wi = w_inside[w_inside.size() * 9 / 10], ws = median(w_surface);
+    ctx_.inside_weight[b] = ws + settings_.inside_fraction * (wi - ws);
   }
   for (double& sp : ctx_.spacing)
     if (sp <= 0) sp = *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end());
@@ -227,29 +236,30 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
     const double h = field_.max_kernel_radius();
     const double measured = std::max(
         smoothstep(settings_.change_low, settings_.change_high, tau),
-        f.defined ? smoothstep(settings_.distance_low * h, settings_.distance_high * h,
-                               std::abs(f.value))
-                  : 1.0);
+        f.defined
+            ? smoothstep(settings_.distance_low * h, settings_.distance_high * h, std::abs(f.value))
+            : 1.0);
     blended_now[s] = measured >= 0.5;  // clearly changed: stays implicit for a while
     const double a = implicit_left_[s] > 0 ? 1.0 : measured;
     // Left inside merged material, or beyond the reach of every phyxel: the fill step
     // restores the surface where it is missing.
-    if (!f.defined || f.depth < settings_.inside_depth) {
+    if (!f.defined || f.weight > ctx_.inside_weight[surfels_.body[s]]) {
       drop[s] = 1;
       continue;
     }
     if (a <= 0) continue;
     Vec3 xp = xd;
     FieldSample at;
-    if (!field_.project(xp, &at)) {
+    if (!field_.project(xp, &at) || at.weight > ctx_.inside_weight[surfels_.body[s]]) {
       drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
       continue;
     }
     touched[s] = 1;
     surfels_.center[s] = (1 - a) * xd + a * xp;
-    const Vec3 nd = surfel_normal(surfels_, s), np = at.gradient.normalized();
+    const Vec3 nd = surfel_normal(surfels_, s), np = at.outward;
     const Vec3 nb = ((1 - a) * nd + a * np).normalized();
-    const double r = std::sqrt(surfels_.axis_u[s].norm() * surfels_.axis_v[s].norm());
+    const double r = std::min(std::sqrt(surfels_.axis_u[s].norm() * surfels_.axis_v[s].norm()),
+                              settings_.resample.max_radius * ctx_.spacing[surfels_.body[s]]);
     tangent_axes(nb, r, &surfels_.axis_u[s], &surfels_.axis_v[s]);
   }
   std::size_t k = 0;

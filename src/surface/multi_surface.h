@@ -41,8 +41,10 @@ struct MultiSurfaceSettings {
   // after the last frame that blended it: lets a torn or parted region settle into a clean
   // surface before the displacement field takes over again.
   int implicit_frames = 10;
-  // A displaced surfel with |x - xbar| / rbar below this lies deep inside material: removed.
-  double inside_depth = 0.35;
+  // A point whose kernel sum exceeds surface + fraction * (interior - surface) (values at the
+  // rest surfels and deep rest phyxels) lies inside material: a displaced surfel there is
+  // removed (a merge carried it inside), a projection that ends there is rejected.
+  double inside_fraction = 0.6;
   ResampleSettings resample;
 };
 
@@ -80,7 +82,7 @@ class MultiSurface {
   std::vector<std::int32_t> local_;        // global -> local index, -1 if not a member
   std::vector<double> shape_radius_;       // per member: neighbourhood radius of the measure
   std::vector<NeighborhoodShape> shape0_;  // per member: neighbourhood shape at the start
-  double support_max_ = 0;  // largest phyxel support among the members
+  double support_max_ = 0;                 // largest phyxel support among the members
   ImplicitSurface field_;
   ResampleContext ctx_;
   Surfels surfels_;

@@ -42,8 +42,8 @@ double max_spacing(const ResampleContext& ctx) {
   return *std::max_element(ctx.spacing.begin(), ctx.spacing.end());
 }
 
-void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched,
-                  std::vector<std::int32_t>& origin, const std::vector<std::uint8_t>& drop) {
+void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
+                  const std::vector<std::uint8_t>& drop) {
   std::size_t k = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (drop[i]) continue;
@@ -80,8 +80,8 @@ void append(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int
 }
 
 std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
-                           std::vector<std::int32_t>& origin,
-                           const ResampleContext& ctx, const ResampleSettings& set) {
+                           std::vector<std::int32_t>& origin, const ResampleContext& ctx,
+                           const ResampleSettings& set) {
   const std::size_t n = s.size();
   const PointHash hash(s.center, max_spacing(ctx));
   std::vector<std::uint8_t> candidate(n, 0);
@@ -113,22 +113,23 @@ struct Candidate {
 };
 
 // Projects `start` onto the surface; valid if it moved at most `reach` and lies on it.
-Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, double reach) {
+Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, double reach,
+                            double inside_weight) {
   Candidate c;
   Vec3 x = start;
   FieldSample f;
-  if (!field.project(x, &f) || (x - start).norm() > reach) return c;
+  if (!field.project(x, &f) || (x - start).norm() > reach || f.weight > inside_weight) return c;
   c.valid = true;
   c.x = x;
-  c.normal = f.gradient.normalized();
+  c.normal = f.outward;
   return c;
 }
 
 // Fills gaps; returns {created, seeded, passes}.
 void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
-               const ImplicitSurface& field,
-               const ResampleContext& ctx, const std::vector<SurfaceSeed>& seeds,
-               const ResampleSettings& set, ResampleStats& stats) {
+               const ImplicitSurface& field, const ResampleContext& ctx,
+               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& set,
+               ResampleStats& stats) {
   const double cell = max_spacing(ctx);
   std::vector<std::uint32_t> sources(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) sources[i] = static_cast<std::uint32_t>(i);
@@ -144,7 +145,8 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
       for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(seeds.size()); ++k) {
         const SurfaceSeed& sd = seeds[k];
         if (hash.any_within(sd.start, sd.cover_radius)) continue;
-        seeded[k] = project_candidate(field, sd.start, 2 * sd.cover_radius);
+        seeded[k] =
+            project_candidate(field, sd.start, 2 * sd.cover_radius, ctx.inside_weight[sd.body]);
         if (seeded[k].valid && hash.any_within(seeded[k].x, sd.cover_radius)) seeded[k] = {};
       }
       for (std::size_t k = 0; k < seeds.size(); ++k) {
@@ -175,7 +177,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
         const double th = 2 * std::numbers::pi * a / m;
         const Vec3 start = s.center[i] + set.ring * sp * (std::cos(th) * t1 + std::sin(th) * t2);
         if (hash.any_within(start, set.accept * sp)) continue;
-        Candidate c = project_candidate(field, start, sp);
+        Candidate c = project_candidate(field, start, sp, ctx.inside_weight[s.body[i]]);
         if (c.valid && hash.any_within(c.x, set.accept * sp)) c = {};
         ring[k * m + a] = c;
       }
@@ -223,7 +225,10 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
       const double len = push.norm(), cap = 0.25 * sp;
       if (len > cap) push *= cap / len;
       Vec3 x = s.center[i] + push;
-      if (field.project(x) && (x - s.center[i]).norm() < sp) moved[i] = x;
+      FieldSample f;
+      if (field.project(x, &f) && (x - s.center[i]).norm() < sp &&
+          f.weight <= ctx.inside_weight[s.body[i]])
+        moved[i] = x;
     }
     s.center = std::move(moved);
   }
@@ -252,7 +257,7 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
     });
     Vec3 nrm = surfel_normal(s, i);
     const FieldSample f = field.evaluate(x);
-    const Vec3 outward = f.defined ? Vec3(f.gradient.normalized()) : nrm;
+    const Vec3 outward = f.defined ? f.outward : nrm;
     if (count >= 5) {
       const Vec3 mean = m1 / count;
       Eigen::SelfAdjointEigenSolver<Mat3> eig;
@@ -266,7 +271,7 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
     const std::size_t rank = static_cast<std::size_t>(set.coverage_rank);
     if (dist.size() >= rank) {
       std::nth_element(dist.begin(), dist.begin() + (rank - 1), dist.end());
-      r = set.coverage_factor * std::sqrt(dist[rank - 1]);
+      r = std::min(set.coverage_factor * std::sqrt(dist[rank - 1]), set.max_radius * sp);
     }
     tangent_axes(nrm, r, &s.axis_u[i], &s.axis_v[i]);
   }
@@ -275,9 +280,9 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
 }  // namespace
 
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
-                               std::vector<std::int32_t>& origin,
-                               const ImplicitSurface& field, const ResampleContext& ctx,
-                               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& s) {
+                               std::vector<std::int32_t>& origin, const ImplicitSurface& field,
+                               const ResampleContext& ctx, const std::vector<SurfaceSeed>& seeds,
+                               const ResampleSettings& s) {
   ResampleStats stats;
   if (surfels.size() == 0 && seeds.empty()) return stats;
   stats.crowded = remove_crowded(surfels, touched, origin, ctx, s);

@@ -26,6 +26,7 @@ struct ResampleSettings {
   int relax_iterations = 2;
   int coverage_rank = 4;  // splat radius = factor * distance to the rank-th nearest surfel
   double coverage_factor = 1.15;
+  double max_radius = 2.0;  // of the spacing: a stray surfel never becomes a large splat
 };
 
 struct ResampleStats {
@@ -36,6 +37,9 @@ struct ResampleStats {
 struct ResampleContext {
   std::vector<double> spacing;    // per body: target surfel spacing (m)
   std::vector<Color> mean_color;  // per body: colour for surfels with no parent nearby
+  // Per body: kernel sum (FieldSample::weight) above which a point lies inside material, not
+  // on its surface (the smoothed distance also vanishes on spurious sheets just inside).
+  std::vector<double> inside_weight;
 };
 
 // Where a boundary phyxel may need surface: a start point for the projection, the radius
@@ -51,9 +55,9 @@ struct SurfaceSeed {
 // index (>= 0) the caller wants to follow through removal; a new surfel gets -2 - origin of
 // the surfel it was split from (if that had one), else -1.
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
-                               std::vector<std::int32_t>& origin,
-                               const ImplicitSurface& field, const ResampleContext& ctx,
-                               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& s);
+                               std::vector<std::int32_t>& origin, const ImplicitSurface& field,
+                               const ResampleContext& ctx, const std::vector<SurfaceSeed>& seeds,
+                               const ResampleSettings& s);
 
 // Normal of a surfel (unit cross product of its axes).
 inline Vec3 surfel_normal(const Surfels& s, std::size_t i) {
