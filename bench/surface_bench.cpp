@@ -3,13 +3,15 @@
 // about 10k phyxels and 100k or 200k surfels:
 //   - "elastic": a smooth non-affine wobble (no topological change: the common case);
 //   - "split": the sphere pulled apart into two halves over the frames (heavy resampling).
-// Usage: bench_surface_bench [threads]   (default 2)
+// Wall seconds per part; cpu = process CPU seconds (all threads) per frame, which is what
+// a loaded machine distorts least. Usage: surface_bench [threads]   (default 2)
 #include <omp.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 
 #include "job/job_parser.h"
@@ -34,7 +36,7 @@ void run(const char* label, double surfel_spacing, bool split) {
   Simulator sim(scene.sim);
   MultiSurface surface(sim.phyxels(), sim.body_begin(), scene.surfels, {1});
   const int frames = 8;
-  double disp = 0, proj = 0, res = 0, total = 0;
+  double disp = 0, proj = 0, res = 0, total = 0, cpu = 0;
   std::size_t created = 0;
   for (int k = 1; k <= frames; ++k) {
     Phyxels& p = sim.mutable_phyxels();
@@ -48,17 +50,19 @@ void run(const char* label, double surfel_spacing, bool split) {
     }
     const std::vector<Mat3> f = sim.deformation_gradients();
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     surface.update(sim.phyxels(), f);
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const SurfaceUpdateStats& s = surface.last_stats();
     disp += s.displacement_s, proj += s.projection_s, res += s.resampling_s;
     created += s.resample.created + s.resample.seeded;
   }
   std::printf(
       "%-8s phyxels %6zu surfels %7zu -> %7zu | s/frame: displacement %.3f  projection+blend %.3f"
-      "  resampling %.3f  total %.3f | created/frame %zu\n",
+      "  resampling %.3f  total %.3f (cpu %.3f) | created/frame %zu\n",
       label, sim.phyxels().size(), scene.surfels.size(), surface.surfels().size(), disp / frames,
-      proj / frames, res / frames, total / frames, created / frames);
+      proj / frames, res / frames, total / frames, cpu / frames, created / frames);
 }
 
 }  // namespace
