@@ -270,7 +270,7 @@ TEST(JobParser, UnknownKeysAreReportedInFileOrder) {
       "[[object]]\nzzz = 1\naaa = 2\n", 2, 1,
       "object[0].zzz: unknown key (known keys "
       "here: name, shape, mesh, scale, size, position, rotation, velocity, angular_velocity, "
-      "phyxel_spacing, neighbors, surfel_spacing, color, material, pin)");
+      "phyxel_spacing, neighbors, surfel_spacing, surface, color, material, pin)");
 }
 
 TEST(JobParser, EnumsListTheAllowedValues) {
