@@ -243,7 +243,8 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
 
   Simulator sim(scene.sim);
   sim.set_abort_check(check_interrupt);
-  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job));
+  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                       scene.multi_surface);
   Watchdog watchdog(sim);
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);

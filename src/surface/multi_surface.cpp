@@ -1,0 +1,331 @@
+#include "surface/multi_surface.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "sim/kernel.h"
+#include "sim/point_index.h"
+#include "util/error.h"
+
+namespace pba {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+double smoothstep(double lo, double hi, double x) {
+  const double t = std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& body_begin,
+                           const Surfels& rest, const std::vector<std::uint8_t>& selected,
+                           MultiSurfaceSettings settings)
+    : settings_(settings), field_({}, {}) {
+  const std::size_t bodies = body_begin.size() - 1;
+  local_.assign(p.size(), -1);
+  std::vector<double> kernel;
+  for (std::size_t b = 0; b < bodies; ++b) {
+    if (b >= selected.size() || !selected[b]) continue;
+    for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j) {
+      local_[j] = static_cast<std::int32_t>(members_.size());
+      members_.push_back(static_cast<std::uint32_t>(j));
+      kernel.push_back(settings_.kernel_factor * p.mean_spacing[j]);
+    }
+  }
+  for (std::uint32_t j : members_)
+    shape_radius_.push_back(settings_.measure_factor * p.mean_spacing[j]);
+  field_ = ImplicitSurface(kernel, std::vector<double>(members_.size(), 0.0));
+
+  for (std::size_t s = 0; s < rest.size(); ++s) {
+    if (rest.body[s] >= selected.size() || !selected[rest.body[s]]) continue;
+    surfels_.center.push_back(rest.center[s]);
+    surfels_.axis_u.push_back(rest.axis_u[s]);
+    surfels_.axis_v.push_back(rest.axis_v[s]);
+    surfels_.color.push_back(rest.color[s]);
+    surfels_.body.push_back(rest.body[s]);
+  }
+
+  std::vector<Vec3> now(members_.size()), rest_pos(members_.size());
+  for (std::size_t l = 0; l < members_.size(); ++l) {
+    now[l] = p.position[members_[l]];
+    rest_pos[l] = p.rest[members_[l]];
+    support_max_ = std::max(support_max_, p.support[members_[l]]);
+  }
+  field_.update(now);
+
+  // Per body: target spacing, mean colour, and the surface radius that puts phi = 0 through
+  // the rest surfels (median of |x - xbar| over them).
+  ctx_.spacing.assign(bodies, 0.0);
+  ctx_.mean_color.assign(bodies, Color(0.5f, 0.5f, 0.5f));
+  ctx_.inside_weight.assign(bodies, INFINITY);
+  std::vector<double> radius_of_body(bodies, 0.0);
+  for (std::size_t b = 0; b < bodies; ++b) {
+    if (b >= selected.size() || !selected[b]) continue;
+    std::vector<Vec3> pts;
+    Color sum = Color::Zero();
+    for (std::size_t s = 0; s < surfels_.size(); ++s)
+      if (surfels_.body[s] == b) pts.push_back(surfels_.center[s]), sum += surfels_.color[s];
+    if (pts.size() < 2) continue;
+    ctx_.mean_color[b] = sum / static_cast<float>(pts.size());
+    PointIndex index(pts);
+    std::vector<double> nn(pts.size()), dist(pts.size()), w_surface(pts.size());
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      nn[k] = index.nearest_distances(pts[k], 1, k).front();
+      const FieldSample f = field_.evaluate(pts[k]);  // radius 0: value = |x - xbar|
+      dist[k] = f.defined ? f.value : 0.0;
+      w_surface[k] = f.weight;
+    }
+    ctx_.spacing[b] = median(nn);
+    radius_of_body[b] = median(dist);
+    // Interior kernel sum: the upper decile over the body's phyxels (the deep ones).
+    std::vector<double> w_inside;
+    for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j)
+      w_inside.push_back(field_.evaluate(p.position[j]).weight);
+    std::sort(w_inside.begin(), w_inside.end());
+    const double wi = w_inside[w_inside.size() * 9 / 10], ws = median(w_surface);
+    ctx_.inside_weight[b] = ws + settings_.inside_fraction * (wi - ws);
+  }
+  for (double& sp : ctx_.spacing)
+    if (sp <= 0) sp = *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end());
+  std::vector<double> r(members_.size());
+  for (std::size_t l = 0; l < members_.size(); ++l) r[l] = radius_of_body[p.body[members_[l]]];
+  field_.set_surface_radius(r);
+
+  shape0_ = neighborhood_shapes(field_.hash(), shape_radius_);
+
+  // Rest anchors: the rest surfels themselves, weights as in SurfelDeformer.
+  const std::size_t n = surfels_.size();
+  anchor_ = surfels_.center;
+  anchor_u_ = surfels_.axis_u;
+  anchor_v_ = surfels_.axis_v;
+  row_phyxel_.assign(n * kRow, 0);
+  row_weight_.assign(n * kRow, 0.0);
+  row_count_.assign(n, 0);
+  implicit_left_.assign(n, 0);
+  const PointHash rest_hash(rest_pos, std::max(support_max_, 1e-9));
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s)
+    bind(p, s, rest_hash, true, nullptr);
+}
+
+std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodShape>& shapes) const {
+  std::vector<double> b(shapes.size());
+  for (std::size_t l = 0; l < shapes.size(); ++l)
+    b[l] = pba::boundaryness(shapes[l].isotropy, settings_.interior_isotropy,
+                             settings_.boundary_isotropy);
+  return b;
+}
+
+void MultiSurface::bind(const Phyxels& p, std::size_t s, const PointHash& hash, bool rest,
+                        const std::vector<Mat3>* f) {
+  // Poly6 of the phyxel's support, the strongest kRow of the surfel's own body (in index
+  // order), as SurfelDeformer does.
+  const Vec3 x = surfels_.center[s];
+  std::vector<std::pair<std::uint32_t, double>> row;
+  hash.for_each_within(x, support_max_, [&](std::uint32_t l, double d2) {
+    const std::uint32_t j = members_[l];
+    if (p.body[j] != surfels_.body[s]) return;
+    const double w = poly6_kernel(d2, p.support[j]);
+    if (w > 0) row.emplace_back(j, w);
+  });
+  if (static_cast<int>(row.size()) > kRow) {
+    std::nth_element(row.begin(), row.begin() + kRow, row.end(), [](auto& a, auto& c) {
+      return a.second > c.second || (a.second == c.second && a.first < c.first);
+    });
+    row.resize(kRow);
+  }
+  if (row.empty()) {  // beyond every support: follow the nearest phyxel of the body
+    double best = INFINITY;
+    std::uint32_t bj = 0;
+    for (std::size_t l = 0; l < members_.size(); ++l) {
+      const std::uint32_t j = members_[l];
+      if (p.body[j] != surfels_.body[s]) continue;
+      const double d = (hash.point(l) - x).squaredNorm();
+      if (d < best) best = d, bj = j;
+    }
+    row.emplace_back(bj, 1.0);
+  }
+  std::sort(row.begin(), row.end());
+  double sum = 0;
+  for (const auto& [j, w] : row) sum += w;
+  row_count_[s] = static_cast<std::uint8_t>(row.size());
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    row_phyxel_[s * kRow + k] = row[k].first;
+    row_weight_[s * kRow + k] = row[k].second / sum;
+  }
+  if (rest) return;
+  // Anchor: invert x = sum_j w_j (x_j + F_j (m - X_j)) for m, and the axes by F_s^-1.
+  Mat3 fs = Mat3::Zero();
+  Vec3 c = Vec3::Zero(), u = Vec3::Zero();
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    const double w = row_weight_[s * kRow + k];
+    const std::uint32_t j = row[k].first;
+    fs += w * (*f)[j];
+    c += w * (p.position[j] - (*f)[j] * p.rest[j]);
+    u += w * (p.position[j] - p.rest[j]);
+  }
+  if (std::abs(fs.determinant()) > 1e-6) {
+    const Mat3 inv = fs.inverse();
+    anchor_[s] = inv * (x - c);
+    anchor_u_[s] = inv * surfels_.axis_u[s];
+    anchor_v_[s] = inv * surfels_.axis_v[s];
+  } else {  // degenerate gradient: translation only
+    anchor_[s] = x - u;
+    anchor_u_[s] = surfels_.axis_u[s];
+    anchor_v_[s] = surfels_.axis_v[s];
+  }
+}
+
+void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) {
+  PBA_CHECK_EQ(gradients.size(), p.size());
+  stats_ = {};
+  const std::size_t m = members_.size();
+
+  // 1. Displacement from the anchors, as SurfelDeformer:
+  //    u_s = sum_j w_sj (u_j + (F_j - I)(m_s - X_j)), axes mapped by F_s = sum_j w_sj F_j.
+  auto t = Clock::now();
+  std::vector<Vec3> now(m);
+  for (std::size_t l = 0; l < m; ++l) now[l] = p.position[members_[l]];
+  const std::size_t n = surfels_.size();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
+    Vec3 u = Vec3::Zero();
+    Mat3 fs = Mat3::Zero();
+    for (int k = 0; k < row_count_[s]; ++k) {
+      const std::uint32_t j = row_phyxel_[s * kRow + k];
+      const double w = row_weight_[s * kRow + k];
+      const Mat3& fj = gradients[j];
+      const Vec3 uj = p.position[j] - p.rest[j];
+      u += w * (uj + (fj - Mat3::Identity()) * (anchor_[s] - p.rest[j]));
+      fs += w * fj;
+    }
+    surfels_.center[s] = anchor_[s] + u;
+    surfels_.axis_u[s] = fs * anchor_u_[s];
+    surfels_.axis_v[s] = fs * anchor_v_[s];
+  }
+  stats_.displacement_s = since(t);
+
+  // 2. Implicit surface and topological change at the phyxels; projection and blend.
+  t = Clock::now();
+  field_.update(now);
+  const std::vector<NeighborhoodShape> shapes = neighborhood_shapes(field_.hash(), shape_radius_);
+  const std::vector<double> boundary = boundaryness(shapes);
+  std::vector<double> change(m);
+  for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
+  std::vector<std::uint8_t> drop(n, 0), touched(n, 0), blended_now(n, 0);
+  std::vector<std::int32_t> origin(n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
+    double tau = 0;
+    for (int k = 0; k < row_count_[s]; ++k)
+      tau += row_weight_[s * kRow + k] * change[local_[row_phyxel_[s * kRow + k]]];
+    const Vec3 xd = surfels_.center[s];
+    const FieldSample f = field_.evaluate(xd);
+    const double h = field_.max_kernel_radius();
+    const double measured = std::max(
+        smoothstep(settings_.change_low, settings_.change_high, tau),
+        f.defined
+            ? smoothstep(settings_.distance_low * h, settings_.distance_high * h, std::abs(f.value))
+            : 1.0);
+    blended_now[s] = measured >= 0.5;  // clearly changed: stays implicit for a while
+    const double a = implicit_left_[s] > 0 ? 1.0 : measured;
+    // Left inside merged material, or beyond the reach of every phyxel: the fill step
+    // restores the surface where it is missing.
+    if (!f.defined || f.weight > ctx_.inside_weight[surfels_.body[s]]) {
+      drop[s] = 1;
+      continue;
+    }
+    if (a <= 0) continue;
+    Vec3 xp = xd;
+    FieldSample at;
+    if (!field_.project(xp, &at) || at.weight > ctx_.inside_weight[surfels_.body[s]]) {
+      drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
+      continue;
+    }
+    touched[s] = 1;
+    surfels_.center[s] = (1 - a) * xd + a * xp;
+    const Vec3 nd = surfel_normal(surfels_, s), np = at.outward;
+    const Vec3 nb = ((1 - a) * nd + a * np).normalized();
+    const double r = std::min(std::sqrt(surfels_.axis_u[s].norm() * surfels_.axis_v[s].norm()),
+                              settings_.resample.max_radius * ctx_.spacing[surfels_.body[s]]);
+    tangent_axes(nb, r, &surfels_.axis_u[s], &surfels_.axis_v[s]);
+  }
+  std::size_t k = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    stats_.removed_inside += drop[s];
+    stats_.blended += touched[s];
+    if (drop[s]) continue;
+    surfels_.center[k] = surfels_.center[s];
+    surfels_.axis_u[k] = surfels_.axis_u[s];
+    surfels_.axis_v[k] = surfels_.axis_v[s];
+    surfels_.color[k] = surfels_.color[s];
+    surfels_.body[k] = surfels_.body[s];
+    touched[k] = touched[s];
+    origin[k] = static_cast<std::int32_t>(s);
+    ++k;
+  }
+  for (auto* v : {&surfels_.center, &surfels_.axis_u, &surfels_.axis_v}) v->resize(k);
+  surfels_.color.resize(k);
+  surfels_.body.resize(k);
+  touched.resize(k);
+  origin.resize(k);
+  stats_.projection_s = since(t);
+
+  // 3. Resampling, seeded at boundary phyxels that may lack surface.
+  t = Clock::now();
+  std::vector<SurfaceSeed> seeds;
+  for (std::size_t l = 0; l < m; ++l) {
+    if (boundary[l] < 0.5 || shapes[l].outward.squaredNorm() == 0) continue;
+    const std::uint32_t j = members_[l];
+    const double r = settings_.kernel_factor * p.mean_spacing[j];
+    seeds.push_back(
+        {now[l] + 0.25 * r * shapes[l].outward, 0.5 * r, static_cast<std::uint16_t>(p.body[j])});
+  }
+  stats_.resample =
+      resample_surfels(surfels_, touched, origin, field_, ctx_, seeds, settings_.resample);
+  stats_.resampling_s = since(t);
+
+  // Carry the anchors of untouched surfels; re-anchor moved and new ones.
+  t = Clock::now();
+  const std::size_t out = surfels_.size();
+  std::vector<Vec3> anchor(out), au(out), av(out);
+  std::vector<std::uint32_t> rp(out * kRow, 0);
+  std::vector<double> rw(out * kRow, 0.0);
+  std::vector<std::uint8_t> rc(out, 0), left(out, 0);
+  for (std::size_t s = 0; s < out; ++s) {
+    if (origin[s] < 0) {  // new: stays implicit if seeded or split from an implicit surfel
+      const std::int32_t parent = -2 - origin[s];
+      const bool implicit = parent < 0 || blended_now[parent] || implicit_left_[parent] > 0;
+      left[s] = implicit ? static_cast<std::uint8_t>(settings_.implicit_frames) : 0;
+      continue;
+    }
+    const std::size_t o = static_cast<std::size_t>(origin[s]);
+    left[s] = blended_now[o] ? static_cast<std::uint8_t>(settings_.implicit_frames)
+                             : static_cast<std::uint8_t>(std::max(0, implicit_left_[o] - 1));
+    if (touched[s]) continue;
+    anchor[s] = anchor_[o], au[s] = anchor_u_[o], av[s] = anchor_v_[o], rc[s] = row_count_[o];
+    std::copy_n(row_phyxel_.begin() + o * kRow, kRow, rp.begin() + s * kRow);
+    std::copy_n(row_weight_.begin() + o * kRow, kRow, rw.begin() + s * kRow);
+  }
+  anchor_ = std::move(anchor), anchor_u_ = std::move(au), anchor_v_ = std::move(av);
+  row_phyxel_ = std::move(rp), row_weight_ = std::move(rw), row_count_ = std::move(rc);
+  implicit_left_ = std::move(left);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s)
+    if (touched[s] || origin[s] < 0) bind(p, s, field_.hash(), false, &gradients);
+  stats_.displacement_s += since(t);
+}
+
+}  // namespace pba

@@ -1,0 +1,100 @@
+// Multi-representation surface (PAPER.md "Surfels"): for objects that split, merge or melt.
+// Once per output frame:
+//   1. displacement: every surfel follows the first-order MLS field of its phyxels exactly as
+//      in SurfelDeformer, from a rest anchor with fixed weights; surfels that the implicit
+//      surface moved or resampling created get a new anchor (the inverse of that map) and new
+//      weights at the end of the update;
+//   2. projection and blend: each surfel is projected onto the implicit surface of the phyxels
+//      (ImplicitSurface) and its position and normal are blended between the displaced and the
+//      projected ones with a weight from the local topological change (topology_measure.h);
+//      surfels left deep inside the material (a merge) are removed;
+//   3. resampling (surfel_resampler.h): crowded surfels are removed, gaps are filled, moved
+//      surfels are relaxed and their normals and radii re-estimated.
+// Reads the simulator's phyxels; never changes them.
+#pragma once
+
+#include <vector>
+
+#include "surface/implicit_surface.h"
+#include "surface/surfel_resampler.h"
+#include "surface/surfels.h"
+#include "surface/topology_measure.h"
+
+namespace pba {
+
+struct MultiSurfaceSettings {
+  double kernel_factor = 2.0;   // implicit-surface kernel radius h_j = factor * mean spacing
+  double measure_factor = 3.0;  // neighbourhood radius of the topology measure, likewise
+  // Isotropy (lambda_min / lambda_max) at or above which a phyxel counts as inside, and at or
+  // below which it counts as boundary (docs/physics.md, "Surfaces through topology change").
+  double interior_isotropy = 0.80;
+  double boundary_isotropy = 0.50;
+  // Change of neighbourhood shape (shape_change, weighted over a surfel's phyxels) where the
+  // blend weight starts to rise from 0 and where it reaches 1 (implicit surface only). Smooth
+  // deformation changes it too (a compressed phyxel lies closer to the surface), by up to
+  // about 0.15 at 1.8 times stretch: the weight starts above that.
+  double change_low = 0.18, change_high = 0.35;
+  // A displaced surfel farther than these (times the kernel radius) from the implicit surface
+  // has left it (a tear the phyxel measure misses): the blend weight rises to 1 between them.
+  double distance_low = 0.25, distance_high = 0.5;
+  // Output frames a surfel stays on the implicit surface (projected, relaxed, re-estimated)
+  // after the last frame that blended it: lets a torn or parted region settle into a clean
+  // surface before the displacement field takes over again.
+  int implicit_frames = 10;
+  // A point whose kernel sum exceeds surface + fraction * (interior - surface) (values at the
+  // rest surfels and deep rest phyxels) lies inside material: a displaced surfel there is
+  // removed (a merge carried it inside), a projection that ends there is rejected.
+  double inside_fraction = 0.6;
+  ResampleSettings resample;
+};
+
+struct SurfaceUpdateStats {
+  double displacement_s = 0, projection_s = 0, resampling_s = 0;
+  std::size_t blended = 0, removed_inside = 0;
+  ResampleStats resample;
+};
+
+class MultiSurface {
+ public:
+  // Takes the surfels of the bodies with `selected[body] != 0`; the phyxels of those bodies
+  // make the implicit surface.
+  MultiSurface(const Phyxels& p, const std::vector<std::size_t>& body_begin, const Surfels& rest,
+               const std::vector<std::uint8_t>& selected, MultiSurfaceSettings settings = {});
+
+  // `gradients` are the deformation gradients F_j of all phyxels for the current positions.
+  void update(const Phyxels& p, const std::vector<Mat3>& gradients);
+
+  const Surfels& surfels() const { return surfels_; }
+  const ImplicitSurface& field() const { return field_; }
+  const SurfaceUpdateStats& last_stats() const { return stats_; }
+  // Target surfel spacing of a body (median nearest-neighbour distance at rest).
+  double spacing(std::size_t body) const { return ctx_.spacing[body]; }
+
+ private:
+  // Weights and rest anchor of surfel s at centre x: from the rest positions (at the start)
+  // or from the current ones (re-anchoring), with the current gradients `f`.
+  void bind(const Phyxels& p, std::size_t s, const PointHash& hash, bool rest,
+            const std::vector<Mat3>* f);
+  std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
+
+  MultiSurfaceSettings settings_;
+  std::vector<std::uint32_t> members_;     // global indices of the phyxels used, ascending
+  std::vector<std::int32_t> local_;        // global -> local index, -1 if not a member
+  std::vector<double> shape_radius_;       // per member: neighbourhood radius of the measure
+  std::vector<NeighborhoodShape> shape0_;  // per member: neighbourhood shape at the start
+  double support_max_ = 0;                 // largest phyxel support among the members
+  ImplicitSurface field_;
+  ResampleContext ctx_;
+  Surfels surfels_;
+  // Per surfel: rest anchor m_s and rest axes (current = F_s * rest axes), and up to
+  // kRow (phyxel, weight) pairs, weights normalised.
+  static constexpr int kRow = 12;
+  std::vector<Vec3> anchor_, anchor_u_, anchor_v_;
+  std::vector<std::uint32_t> row_phyxel_;
+  std::vector<double> row_weight_;
+  std::vector<std::uint8_t> row_count_;
+  std::vector<std::uint8_t> implicit_left_;  // per surfel: frames left on the implicit surface
+  SurfaceUpdateStats stats_;
+};
+
+}  // namespace pba
