@@ -213,11 +213,11 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
   // The simulation follows exactly the frame sequence of `pba render` (same substeps), so a
   // panel at a frame time is that frame; a time between frames is one extra advance_to.
   Simulator sim(scene.sim);
-  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, [&] {
-    std::vector<Vec3d> c;
-    for (const ObjectSpec& ob : job.objects) c.push_back(ob.color);
-    return c;
-  }());
+  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                       scene.multi_surface);
+  // The multi surface carries state from frame to frame: build every frame, as render does.
+  const bool every_frame = std::find(scene.multi_surface.begin(), scene.multi_surface.end(), 1) !=
+                           scene.multi_surface.end();
   Watchdog watchdog(sim);
   Progress progress("figure", n, !o.quiet);
   const int decimals = label_decimals(times);
@@ -230,7 +230,9 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
       const double tf = static_cast<double>(frame) / job.render.fps;
       if (tf < sim.time()) continue;  // an earlier panel went past this frame time already
       sim.advance_to(tf);
-      watchdog.check(sim, frame, sim.deformation_gradients());
+      const std::vector<Mat3> gradients = sim.deformation_gradients();
+      watchdog.check(sim, frame, gradients);
+      if (every_frame && sim.time() < t) builder.build(sim, gradients);
     }
     sim.advance_to(t);
     const SplatFrame splats = builder.build(sim, sim.deformation_gradients());

@@ -22,6 +22,12 @@ Color diverging_color(double t) {
                  : Color(white + (red - white) * static_cast<float>(2 * t - 1));
 }
 
+std::vector<Vec3d> object_colors(const JobSpec& job) {
+  std::vector<Vec3d> c;
+  for (const ObjectSpec& o : job.objects) c.push_back(o.color);
+  return c;
+}
+
 FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
                            const Surfels& static_surfels, const RenderSpec& render,
                            const std::vector<Vec3d>& object_colors,

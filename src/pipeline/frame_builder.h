@@ -37,6 +37,9 @@ class FrameBuilder {
   std::unique_ptr<MultiSurface> multi_;  // only if an object chose surface = "multi"
 };
 
+// Each object's colour, in job order (FrameBuilder's `object_colors`).
+std::vector<Vec3d> object_colors(const JobSpec& job);
+
 // Blue-white-red map of t in [0, 1] for scalar views.
 Color diverging_color(double t);
 

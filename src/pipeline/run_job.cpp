@@ -51,12 +51,6 @@ void make_dir(const std::string& dir) {
     throw InputError(dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
 }
 
-std::vector<Vec3d> object_colors(const JobSpec& job) {
-  std::vector<Vec3d> c;
-  for (const ObjectSpec& o : job.objects) c.push_back(o.color);
-  return c;
-}
-
 void fill_sim_stats(const Simulator& sim, const Scene& scene, RunStats& s) {
   s.phyxels = sim.phyxels().size();
   s.surfels = scene.surfels.size();
