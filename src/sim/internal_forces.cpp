@@ -3,6 +3,7 @@
 #include "sim/capacity.h"
 #include "sim/continuum.h"
 #include "sim/deterministic_sum.h"
+#include "sim/mls.h"
 
 namespace pba {
 
@@ -42,33 +43,55 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
   f_.assign(p.size(), Mat3::Identity());
   q_.assign(p.size(), Mat3::Zero());
   self_.assign(p.size(), Vec3::Zero());
+  r_.assign(nb.quadratic.size(), Mat36::Zero());
 }
 
 // sum_j (a_j - a_i) d_ij^T = [sum_j w~_ij (a_j - a_i) x_ij^T] M_i: one 3x3 product per phyxel
-// instead of one per edge.
+// instead of one per edge; second-order rows add [sum_j w~_ij (a_j - a_i) q_ij^T] N_i^T.
 template <typename Field>
-Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx) const {
+Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx,
+                                  Vec6* wq) const {
   const Vec3 xi = p.rest[i];
   const Vec3 ai = a(i);
   const double h2 = p.support[i] * p.support[i];
+  const std::uint32_t quad = nb_.quadratic_row[i];
   Mat3 g = Mat3::Zero();
   Vec3 s = Vec3::Zero();
+  if (quad == Neighborhoods::kNoQuadratic) {
+    for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
+      const std::size_t j = nb_.index[e];
+      const Vec3 x = p.rest[j] - xi;
+      const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
+      g.noalias() += (w * (a(j) - ai)) * x.transpose();
+      s += w * x;
+    }
+    if (wx) *wx = s;
+    if (wq) wq->setZero();
+    return g * nb_.moment_inverse[i];
+  }
+  Mat36 g2 = Mat36::Zero();
+  Vec6 s2 = Vec6::Zero();
   for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
     const std::size_t j = nb_.index[e];
     const Vec3 x = p.rest[j] - xi;
     const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
-    g.noalias() += (w * (a(j) - ai)) * x.transpose();
+    const Vec3 da = w * (a(j) - ai);
+    const Vec6 q = quadratic_monomials(x);
+    g.noalias() += da * x.transpose();
+    g2.noalias() += da * q.transpose();
     s += w * x;
+    s2 += w * q;
   }
   if (wx) *wx = s;
-  return g * nb_.moment_inverse[i];
+  if (wq) *wq = s2;
+  return g * nb_.moment_inverse[i] + g2 * nb_.quadratic[quad].transpose();
 }
 
 // F_i = I + sum_j (u_j - u_i) d_ij^T (displacement form: stays I in directions a regularised
 // A^-1 cannot resolve).
 Mat3 InternalForces::gradient(const Phyxels& p, std::size_t i) const {
   const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
-  return Mat3::Identity() + mls_gradient(p, i, u, nullptr);
+  return Mat3::Identity() + mls_gradient(p, i, u, nullptr, nullptr);
 }
 
 void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
@@ -78,7 +101,8 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     const MaterialParams& m = materials_[p.body[i]];
     const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
     Vec3 wx;
-    const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx);
+    Vec6 wq;
+    const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx, &wq);
     const Mat3 strain = green_strain(f);
     Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
     if (m.volume_stiffness > 0) piola += m.volume_stiffness * (f.determinant() - 1.0) * cofactor(f);
@@ -100,9 +124,16 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       self += hqm * wx;
       f_[i] = f;
       q_[i] = q + hqm;
+      piola = p.volume[i] * piola + hq;  // all of dU_i/dF_i, for the second-order part
     } else {
       f_[i] = f;
       q_[i] = q;
+      piola *= p.volume[i];
+    }
+    // Second-order rows: d_ij also has N_i q_ij w~_ij, so Pv d_ij gains R_i q_ij w~_ij.
+    if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
+      r_[quad] = piola * nb_.quadratic[quad];
+      self += r_[quad] * wq;
     }
     self_[i] = self;
   }
@@ -121,12 +152,14 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::spa
     const MaterialParams& m = materials_[p.body[i]];
     const Mat3& f = f_[i];
     Vec3 wx;
+    Vec6 wq;
     const Mat3 fdot = mls_gradient(
-        p, i, [&](std::size_t j) { return v[j]; }, &wx);
+        p, i, [&](std::size_t j) { return v[j]; }, &wx, &wq);
     const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
     const Mat3 pv = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
     Mat3 q = pv * nb_.moment_inverse[i];
     Vec3 self = q * wx;
+    Mat3 dudf = pv;  // all of dU_i/dF_i (viscous), for the second-order part
     if (m.hourglass > 0) {
       const double k = m.damping * m.hourglass * m.young;
       Mat3 hq = Mat3::Zero();
@@ -140,7 +173,12 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::spa
       const Mat3 hqm = hq * nb_.moment_inverse[i];
       self += hqm * wx;
       q += hqm;
+      dudf += hq;
       fdot_[i] = fdot;
+    }
+    if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
+      r_[quad] = dudf * nb_.quadratic[quad];
+      self += r_[quad] * wq;
     }
     q_[i] = q;
     self_[i] = self;
@@ -165,6 +203,8 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
       const Vec3 x = xj - p.rest[i];
       const double w = nb_.reverse_weight[r];
       f -= q_[i] * (w * x);
+      if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+        f -= r_[quad] * (w * quadratic_monomials(x));
       if (with_hourglass) {
         const MaterialParams& m = materials_[p.body[i]];
         if (m.hourglass > 0) {
@@ -210,7 +250,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_);
+  return capacity_bytes(f_, q_, self_, r_);
 }
 
 }  // namespace pba

@@ -46,9 +46,10 @@ class InternalForces {
 
  private:
   // sum_j w~_ij (a_j - a_i) x_ij^T M_i for a field a (displacement: F - I; velocity: dF/dt),
-  // and sum_j w~_ij x_ij into *wx (so that sum_j Q d_ij = Q_i-form * wx).
+  // and sum_j w~_ij x_ij into *wx (so that sum_j Q d_ij = Q_i-form * wx); sum_j w~_ij q(x_ij)
+  // into *wq (second-order rows, else 0).
   template <typename Field>
-  Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx) const;
+  Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx, Vec6* wq) const;
   Mat3 gradient(const Phyxels& p, std::size_t i) const;
   // `hourglass_field` empty = no hourglass term; else positions (with F) or velocities (with
   // dF/dt, viscous = true).
@@ -63,6 +64,7 @@ class InternalForces {
                             // the last compute()
   std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
+  std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
 };
 
 }  // namespace pba

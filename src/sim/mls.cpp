@@ -1,6 +1,7 @@
 #include "sim/mls.h"
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "sim/kernel.h"
 
@@ -27,6 +28,53 @@ MomentInverse invert_moment_matrix(const Vec3& xi, std::span<const std::uint32_t
   for (int k = 0; k < 3; ++k) lambda[k] = std::max(lambda[k], min_ratio * largest);
   out.a_inv =
       eig.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  return out;
+}
+
+}  // namespace pba
+
+namespace pba {
+
+// Worked in the scaled coordinates s = x / h with weight (1 - |s|^2)^3 = w~ / h^6 so the
+// matrices are O(1); d for the physical gradient is then w~ (L / h^8 x + N / h^9 q(x)).
+SecondOrderStencil second_order_stencil(const Vec3& xi, std::span<const std::uint32_t> neighbors,
+                                        std::span<const Vec3> rest, double h, double min_bias,
+                                        double min_eigen_ratio) {
+  SecondOrderStencil out;
+  if (!(h > 0)) return out;
+  Mat3 a = Mat3::Zero();
+  Mat36 xq = Mat36::Zero();
+  Mat6 qq = Mat6::Zero();
+  for (std::uint32_t j : neighbors) {
+    const Vec3 s = (rest[j] - xi) / h;
+    const double t = 1.0 - s.squaredNorm();
+    if (t <= 0) continue;
+    const double w = t * t * t;
+    const Vec6 q = quadratic_monomials(s);
+    a += w * s * s.transpose();
+    xq += w * s * q.transpose();
+    qq += w * q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Mat3> eig_a(a);
+  if (!(eig_a.eigenvalues()[2] > 0) || eig_a.eigenvalues()[0] < 1e-3 * eig_a.eigenvalues()[2])
+    return out;
+  const Mat3 a_inv = a.inverse();
+  const Mat36 c = a_inv * xq;  // the linear fit's bias per quadratic monomial
+  out.bias = c.norm();
+  if (out.bias < min_bias) return out;
+  const Mat6 schur = qq - xq.transpose() * c;
+  Eigen::SelfAdjointEigenSolver<Mat6> eig(schur);
+  const double largest = eig.eigenvalues()[5];
+  if (!(largest > 0)) return out;
+  Vec6 inv = Vec6::Zero();
+  for (int k = 0; k < 6; ++k)
+    if (eig.eigenvalues()[k] > min_eigen_ratio * largest) inv[k] = 1.0 / eig.eigenvalues()[k];
+  const Mat6 s_pinv = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  const Mat36 n = -c * s_pinv;
+  const double h8 = std::pow(h, 8);
+  out.linear = (a_inv - n * c.transpose()) / h8;
+  out.quadratic = n / (h8 * h);
+  out.used = true;
   return out;
 }
 

@@ -10,6 +10,9 @@ namespace pba {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Mat36 = Eigen::Matrix<double, 3, 6>;
 
 // Per-object material in simulator units (Lamé parameters precomputed).
 struct MaterialParams {
@@ -36,6 +39,11 @@ struct Neighborhoods {
   std::vector<std::uint32_t> index;   // neighbour j of each edge
   std::vector<Mat3> moment_inverse;   // M_i = (sum_j x_ij x_ij^T w~_ij)^-1 (regularised)
   std::vector<double> weight_scale;   // 1 / sum_j w~_ij: w~_ij times this is the hourglass weight
+  // Second-order rows (one-sided neighbourhoods, docs/physics.md): d_ij gains N_i q(x_ij) w~_ij,
+  // q the quadratic monomials. quadratic_row[i] indexes `quadratic`, or kNoQuadratic.
+  static constexpr std::uint32_t kNoQuadratic = UINT32_MAX;
+  std::vector<std::uint32_t> quadratic_row;  // size n
+  std::vector<Mat36> quadratic;              // N_i of the second-order rows
   // Reverse adjacency for gathering: the phyxels i whose rows hold j, ascending.
   std::vector<std::uint32_t> reverse_offset;  // size n + 1
   std::vector<std::uint32_t> reverse_source;  // i for each reverse entry

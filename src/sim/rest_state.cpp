@@ -13,6 +13,7 @@ namespace {
 struct Row {
   std::vector<std::uint32_t> j;  // global indices
   MomentInverse inv;
+  SecondOrderStencil second;
   bool grown = false;
 };
 }  // namespace
@@ -46,6 +47,9 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
         h *= s.growth;
         row.grown = true;
       }
+      if (s.second_order && !row.inv.regularized)
+        row.second = second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
+                                          s.second_order_min_eigen_ratio);
       p.mean_spacing[i] = rbar;
       p.support[i] = h;
     }
@@ -68,9 +72,19 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
       wsum += Neighborhoods::kernel_shape((p.rest[row.j[k]] - p.rest[i]).squaredNorm(), h2);
     }
     // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
-    nb.moment_inverse[i] = poly6_constant(p.support[i]) * row.inv.a_inv;
+    nb.moment_inverse[i] =
+        row.second.used ? row.second.linear : poly6_constant(p.support[i]) * row.inv.a_inv;
     nb.weight_scale[i] = wsum > 0 ? 1.0 / wsum : 0.0;
   }
+
+  nb.quadratic_row.assign(n, Neighborhoods::kNoQuadratic);
+  nb.quadratic.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (rows[i].second.used) {
+      nb.quadratic_row[i] = static_cast<std::uint32_t>(nb.quadratic.size());
+      nb.quadratic.push_back(rows[i].second.quadratic);
+    }
+  report.second_order = nb.quadratic.size();
 
   // Reverse adjacency, grouped by target j and ordered by source i (counting sort).
   nb.reverse_offset.assign(n + 1, 0);

@@ -1,0 +1,190 @@
+// Quick accuracy probe for the simulator's gradient/rest-state choices (not a benchmark of
+// record; bench/accuracy is): a square beam of side H = 0.05 m, n_h phyxels through H, on an
+// unjittered lattice.
+//   static  : clamped cantilever (free length 8 H, 3 pinned layers behind the root) under
+//             gravity, settled by dynamic relaxation; tip deflection against Timoshenko.
+//   clamped : the same beam without gravity, plucked in its first bending mode; period against
+//             a Timoshenko-beam finite-element reference (shear and rotary inertia included).
+//   free    : a free-free beam of length 8 H (no clamp at all): isolates bulk and surface errors
+//             from the clamp's.
+// Usage: bench_beam_probe MODE N_H [support_factor] [second_order 0|1]
+// Prints one line: mode n_h phyxels neighbours steps wall_s simulated reference error.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "sim/simulator.h"
+
+namespace {
+
+using pba::Vec3;
+
+constexpr double kH = 0.05, kE = 1e8, kNu = 0.3, kRho = 1000;
+
+struct Beam {
+  pba::SimulationSetup setup;
+  double length = 0;
+};
+
+Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, bool gravity) {
+  const double a = kH / n_h;
+  const int clamp_layers = clamped ? 3 : 0, n_x = 8 * n_h + clamp_layers;
+  pba::BodySetup b;
+  b.name = "beam";
+  for (int i = 0; i < n_x; ++i)
+    for (int j = 0; j < n_h; ++j)
+      for (int k = 0; k < n_h; ++k) {
+        b.rest.emplace_back((i + 0.5 - clamp_layers) * a, (j + 0.5) * a - 0.5 * kH,
+                            (k + 0.5) * a - 0.5 * kH);
+        b.pinned.push_back(b.rest.back().x() < 0);
+      }
+  b.solid_volume = n_x * n_h * n_h * a * a * a;
+  b.material.young = kE;
+  b.material.poisson = kNu;
+  b.material.density = kRho;
+  Beam beam;
+  beam.setup.bodies.push_back(b);
+  beam.setup.gravity = gravity ? Vec3(0, -9.81, 0) : Vec3::Zero();
+  beam.setup.rest.support_factor = support_factor;
+  beam.setup.rest.second_order = second_order;
+  beam.setup.cfl = 0.9;
+  beam.length = 8 * kH;
+  return beam;
+}
+
+// Timoshenko beam, linear elements with one-point (reduced) shear integration, consistent
+// mass with rotary inertia. Returns the first flexural angular frequency and its mode shape w
+// at `samples` (x in [0, L]).
+double timoshenko_mode(double length, bool clamped, std::vector<double>& w_at,
+                       const std::vector<double>& samples) {
+  const int ne = 160, nn = ne + 1;
+  const double le = length / ne, area = kH * kH, inertia = std::pow(kH, 4) / 12;
+  const double g = kE / (2 * (1 + kNu)), kappa = 10 * (1 + kNu) / (12 + 11 * kNu);
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(2 * nn, 2 * nn), m = k;
+  for (int e = 0; e < ne; ++e) {
+    const int d[4] = {2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3};  // w0 t0 w1 t1
+    // Bending EI (t1 - t0)^2 / le; shear kGA le ((w1 - w0)/le - (t0 + t1)/2)^2.
+    Eigen::Vector4d bend(0, -1 / le, 0, 1 / le), shear(-1 / le, -0.5, 1 / le, -0.5);
+    Eigen::Matrix4d ke = kE * inertia * le * bend * bend.transpose() +
+                         kappa * g * area * le * shear * shear.transpose();
+    Eigen::Matrix4d me = Eigen::Matrix4d::Zero();
+    const double mt = kRho * area * le / 6, mr = kRho * inertia * le / 6;
+    me(0, 0) = me(2, 2) = 2 * mt, me(0, 2) = me(2, 0) = mt;
+    me(1, 1) = me(3, 3) = 2 * mr, me(1, 3) = me(3, 1) = mr;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) k(d[r], d[c]) += ke(r, c), m(d[r], d[c]) += me(r, c);
+  }
+  const int skip = clamped ? 2 : 0;
+  const int nd = 2 * nn - skip;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      k.bottomRightCorner(nd, nd), m.bottomRightCorner(nd, nd));
+  const int mode = clamped ? 0 : 2;  // free-free: two rigid modes first
+  const double omega = std::sqrt(eig.eigenvalues()[mode]);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(2 * nn);
+  v.tail(nd) = eig.eigenvectors().col(mode);
+  w_at.clear();
+  for (double x : samples) {
+    const double s = std::clamp(x / le, 0.0, ne - 1e-9);
+    const int e = static_cast<int>(s);
+    const double t = s - e;
+    w_at.push_back((1 - t) * v[2 * e] + t * v[2 * e + 2]);
+  }
+  return omega;
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s static|clamped|free N_H [support] [second_order]\n", argv[0]);
+    return 2;
+  }
+  const std::string mode = argv[1];
+  const int n_h = std::atoi(argv[2]);
+  const double support = argc > 3 ? std::atof(argv[3]) : 1.5;
+  const bool second = argc > 4 ? std::atoi(argv[4]) != 0 : false;
+  const bool clamped = mode != "free";
+  Beam beam = make_beam(n_h, clamped, support, second, mode == "static");
+  const double t0 = now();
+  pba::Simulator sim(beam.setup);
+  const double length = beam.length, a = kH / n_h;
+  std::vector<std::size_t> tip;
+  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
+    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
+  const auto tip_y = [&] {
+    double u = 0;
+    for (std::size_t i : tip) u += sim.phyxels().position[i].y() - sim.phyxels().rest[i].y();
+    return u / tip.size();
+  };
+  double tip_x = 0;
+  for (std::size_t i : tip) tip_x += sim.phyxels().rest[i].x() / tip.size();
+  const double dt = sim.time_step();
+  const double inertia = std::pow(kH, 4) / 12, area = kH * kH;
+  double simulated = 0, reference = 0;
+  long steps = 0;
+
+  if (mode == "static") {
+    const double omega1 =
+        1.8751 * 1.8751 / (length * length) * std::sqrt(kE * inertia / (kRho * area));
+    const double keep = std::exp(-1.6 * omega1 * dt);
+    const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
+    double last = 0;
+    for (int c = 1; c <= 60; ++c) {
+      for (long k = 0; k < chunk; ++k, ++steps) {
+        sim.step(dt);
+        for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
+      }
+      const double u = -tip_y();
+      const bool settled = c >= 6 && std::abs(u - last) < 1e-4 * std::abs(u);
+      last = u;
+      if (settled) break;
+    }
+    const double q = kRho * 9.81 * area, g = kE / (2 * (1 + kNu));
+    const double kappa = 10 * (1 + kNu) / (12 + 11 * kNu), x = tip_x, l = length;
+    simulated = last;
+    reference = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * kE * inertia) +
+                q * (l * x - 0.5 * x * x) / (kappa * g * area);
+  } else {
+    // Pluck: velocity along the reference mode shape, amplitude 1e-3 L.
+    std::vector<double> xs, w;
+    for (std::size_t i = 0; i < sim.phyxels().size(); ++i) xs.push_back(sim.phyxels().rest[i].x());
+    const double omega = timoshenko_mode(length, clamped, w, xs);
+    double wmax = 0;
+    for (std::size_t i : tip) wmax += w[i] / tip.size();
+    pba::Phyxels& p = sim.mutable_phyxels();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.pinned[i]) p.velocity[i] = Vec3(0, 1e-3 * length * omega * w[i] / wmax, 0);
+    const double period = 2 * M_PI / omega;
+    const long total = static_cast<long>(std::ceil(2.6 * period / dt));
+    std::vector<double> crossings;
+    double prev = 0;
+    for (long k = 1; k <= total; ++k, ++steps) {
+      sim.step(dt);
+      const double y = tip_y();
+      if (k * dt > 0.25 * period && (prev < 0) != (y < 0))
+        crossings.push_back((k - 1) * dt + dt * prev / (prev - y));
+      prev = y;
+    }
+    reference = period;
+    simulated = crossings.size() >= 2
+                    ? 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1)
+                    : NAN;
+  }
+  const double wall = now() - t0;
+  std::printf("%s n_h %d support %.2f second %d phyxels %zu neighbours %.1f steps %ld wall %.1f s "
+              "simulated %.6e reference %.6e error %+.2f%%\n",
+              mode.c_str(), n_h, support, second ? 1 : 0, sim.phyxels().size(),
+              sim.rest_report().neighbors_mean, steps, wall, simulated, reference,
+              100 * (simulated / reference - 1));
+  return 0;
+}
