@@ -34,6 +34,8 @@ struct Beam {
 Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, bool gravity) {
   const double a = kH / n_h;
   const int clamp_layers = clamped ? 3 : 0, n_x = 8 * n_h + clamp_layers;
+  const char* pin_env = std::getenv("PROBE_PIN_X");  // pin x < PROBE_PIN_X spacings (default 0)
+  const double pin_x = pin_env ? std::atof(pin_env) : 0.0;
   pba::BodySetup b;
   b.name = "beam";
   for (int i = 0; i < n_x; ++i)
@@ -41,7 +43,7 @@ Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, 
       for (int k = 0; k < n_h; ++k) {
         b.rest.emplace_back((i + 0.5 - clamp_layers) * a, (j + 0.5) * a - 0.5 * kH,
                             (k + 0.5) * a - 0.5 * kH);
-        b.pinned.push_back(b.rest.back().x() < 0);
+        b.pinned.push_back(b.rest.back().x() < pin_x * a);
       }
   b.solid_volume = n_x * n_h * n_h * a * a * a;
   b.material.young = kE;
@@ -52,6 +54,10 @@ Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, 
   beam.setup.gravity = gravity ? Vec3(0, -9.81, 0) : Vec3::Zero();
   beam.setup.rest.support_factor = support_factor;
   beam.setup.rest.second_order = second_order;
+  if (const char* r = std::getenv("PROBE_EIGEN_RATIO"))
+    beam.setup.rest.second_order_min_eigen_ratio = std::atof(r);
+  if (const char* r = std::getenv("PROBE_MIN_BIAS"))
+    beam.setup.rest.second_order_min_bias = std::atof(r);
   beam.setup.cfl = 0.9;
   beam.length = 8 * kH;
   return beam;
@@ -81,8 +87,8 @@ double timoshenko_mode(double length, bool clamped, std::vector<double>& w_at,
   }
   const int skip = clamped ? 2 : 0;
   const int nd = 2 * nn - skip;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
-      k.bottomRightCorner(nd, nd), m.bottomRightCorner(nd, nd));
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(k.bottomRightCorner(nd, nd),
+                                                                m.bottomRightCorner(nd, nd));
   const int mode = clamped ? 0 : 2;  // free-free: two rigid modes first
   const double omega = std::sqrt(eig.eigenvalues()[mode]);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(2 * nn);
@@ -98,8 +104,7 @@ double timoshenko_mode(double length, bool clamped, std::vector<double>& w_at,
 }
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -117,6 +122,9 @@ int main(int argc, char** argv) {
   Beam beam = make_beam(n_h, clamped, support, second, mode == "static");
   const double t0 = now();
   pba::Simulator sim(beam.setup);
+  if (std::getenv("PROBE_PINNED_NO_ENERGY"))
+    for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
+      if (sim.phyxels().pinned[i]) sim.mutable_phyxels().volume[i] = 0;
   const double length = beam.length, a = kH / n_h;
   std::vector<std::size_t> tip;
   for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
@@ -181,10 +189,12 @@ int main(int argc, char** argv) {
                     : NAN;
   }
   const double wall = now() - t0;
-  std::printf("%s n_h %d support %.2f second %d phyxels %zu neighbours %.1f steps %ld wall %.1f s "
-              "simulated %.6e reference %.6e error %+.2f%%\n",
-              mode.c_str(), n_h, support, second ? 1 : 0, sim.phyxels().size(),
-              sim.rest_report().neighbors_mean, steps, wall, simulated, reference,
-              100 * (simulated / reference - 1));
+  std::printf(
+      "%s n_h %d support %.2f second %d (%zu rows) dt %.3e phyxels %zu neighbours %.1f steps %ld "
+      "wall %.1f s "
+      "simulated %.6e reference %.6e error %+.2f%%\n",
+      mode.c_str(), n_h, support, second ? 1 : 0, sim.rest_report().second_order, dt,
+      sim.phyxels().size(), sim.rest_report().neighbors_mean, steps, wall, simulated, reference,
+      100 * (simulated / reference - 1));
   return 0;
 }

@@ -39,7 +39,7 @@ inline Vec6 quadratic_monomials(const Vec3& x) {
 // stay exact whatever is truncated. `used` is false where the linear fit is already unbiased
 // (|C| / h < min_bias, e.g. the interior of a lattice) or A is ill-conditioned.
 struct SecondOrderStencil {
-  Mat3 linear = Mat3::Zero();    // replaces M_i = (sum_j w~ x x^T)^-1
+  Mat3 linear = Mat3::Zero();  // replaces M_i = (sum_j w~ x x^T)^-1
   Mat36 quadratic = Mat36::Zero();
   double bias = 0;  // |C| / h, the first-order fit's third-moment bias
   bool used = false;

@@ -13,19 +13,22 @@ struct RestStateSettings {
   double min_eigen_ratio = 1e-3;  // A is ill-conditioned below this eigenvalue ratio
   int max_growth = 4;             // times h_i is grown by `growth` before regularising
   double growth = 1.3;
-  // Second-order (bias-free) gradient where the first-order fit is biased by more than
-  // second_order_min_bias * h, e.g. at surfaces; quadratic directions below
-  // second_order_min_eigen_ratio of the largest are left out (see mls.h).
+  // Second-order (bias-free) gradient where the first-order fit's bias |C| exceeds
+  // second_order_min_bias * h: surface rows (0.32..0.95 on lattices with jitter 0..0.2), not
+  // interior ones (0 unjittered, at most 0.24 with jitter 0.2), which keep the cheaper linear
+  // row. Quadratic directions below second_order_min_eigen_ratio of the largest are left out
+  // (see mls.h): above 0.03 the xy term at an edge along z is lost (bending there is off by
+  // 17%), at 0.15 a face's tangential terms go (docs/physics.md).
   bool second_order = true;
-  double second_order_min_bias = 1e-3;
-  double second_order_min_eigen_ratio = 1e-2;
+  double second_order_min_bias = 0.3;
+  double second_order_min_eigen_ratio = 0.03;
 };
 
 struct RestStateReport {
   double neighbors_mean = 0;
   std::size_t neighbors_min = 0, neighbors_max = 0;
-  std::size_t grown = 0;        // phyxels whose support had to grow for a well-posed A
-  std::size_t regularized = 0;  // phyxels left with a regularised A^-1 (sheets, rods)
+  std::size_t grown = 0;         // phyxels whose support had to grow for a well-posed A
+  std::size_t regularized = 0;   // phyxels left with a regularised A^-1 (sheets, rods)
   std::size_t second_order = 0;  // phyxels with the second-order gradient
   std::vector<std::uint32_t> regularized_ids;  // the first few, for reporting
 };

@@ -36,6 +36,28 @@ TEST(MlsPatchTest, AffineFieldGivesExactGradient) {
   double worst = 0;
   for (const Mat3& fi : f) worst = std::max(worst, (fi - expect).norm() / expect.norm());
   EXPECT_LE(worst, 1e-10);  // every phyxel, boundary ones included: MLS is linearly consistent
+  EXPECT_GT(sim.rest_report().second_order, 0u);  // the second-order rows included
+}
+
+// Bending (u_x = k x y, the field of a beam's outer fibres) on an unjittered box: the
+// first-order fit at a surface phyxel returns the strain of a point inside (the plain MLS
+// gives du_x/dx = k (y - 0.23 a) on the top face: docs/physics.md); the second-order rows
+// make it exact at every phyxel, faces, edges and corners included.
+TEST(MlsPatchTest, BendingFieldGivesExactGradientAtSurfaces) {
+  BodySetup b = test::lattice_box(6, 5, 4, 0.1, 0.0);
+  Simulator sim(test::single_body(b));
+  const double k = 0.2;
+  deform(sim.mutable_phyxels(),
+         [&](const Vec3& x) { return Vec3(x + Vec3(k * x.x() * x.y(), 0, 0)); });
+  const std::vector<Mat3> f = sim.deformation_gradients();
+  double worst = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Vec3& x = sim.phyxels().rest[i];
+    Mat3 expect = Mat3::Identity();
+    expect(0, 0) += k * x.y(), expect(0, 1) += k * x.x();
+    worst = std::max(worst, (f[i] - expect).norm());
+  }
+  EXPECT_LE(worst, 1e-10);
 }
 
 TEST(InternalForces, RigidMotionHasNoStrainAndNoForce) {
