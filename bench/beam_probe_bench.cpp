@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/sim/timoshenko_beam.h"
 #include "sim/simulator.h"
 
 namespace {
@@ -61,46 +62,6 @@ Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, 
   beam.setup.cfl = 0.9;
   beam.length = 8 * kH;
   return beam;
-}
-
-// Timoshenko beam, linear elements with one-point (reduced) shear integration, consistent
-// mass with rotary inertia. Returns the first flexural angular frequency and its mode shape w
-// at `samples` (x in [0, L]).
-double timoshenko_mode(double length, bool clamped, std::vector<double>& w_at,
-                       const std::vector<double>& samples) {
-  const int ne = 160, nn = ne + 1;
-  const double le = length / ne, area = kH * kH, inertia = std::pow(kH, 4) / 12;
-  const double g = kE / (2 * (1 + kNu)), kappa = 10 * (1 + kNu) / (12 + 11 * kNu);
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(2 * nn, 2 * nn), m = k;
-  for (int e = 0; e < ne; ++e) {
-    const int d[4] = {2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3};  // w0 t0 w1 t1
-    // Bending EI (t1 - t0)^2 / le; shear kGA le ((w1 - w0)/le - (t0 + t1)/2)^2.
-    Eigen::Vector4d bend(0, -1 / le, 0, 1 / le), shear(-1 / le, -0.5, 1 / le, -0.5);
-    Eigen::Matrix4d ke = kE * inertia * le * bend * bend.transpose() +
-                         kappa * g * area * le * shear * shear.transpose();
-    Eigen::Matrix4d me = Eigen::Matrix4d::Zero();
-    const double mt = kRho * area * le / 6, mr = kRho * inertia * le / 6;
-    me(0, 0) = me(2, 2) = 2 * mt, me(0, 2) = me(2, 0) = mt;
-    me(1, 1) = me(3, 3) = 2 * mr, me(1, 3) = me(3, 1) = mr;
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) k(d[r], d[c]) += ke(r, c), m(d[r], d[c]) += me(r, c);
-  }
-  const int skip = clamped ? 2 : 0;
-  const int nd = 2 * nn - skip;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(k.bottomRightCorner(nd, nd),
-                                                                m.bottomRightCorner(nd, nd));
-  const int mode = clamped ? 0 : 2;  // free-free: two rigid modes first
-  const double omega = std::sqrt(eig.eigenvalues()[mode]);
-  Eigen::VectorXd v = Eigen::VectorXd::Zero(2 * nn);
-  v.tail(nd) = eig.eigenvectors().col(mode);
-  w_at.clear();
-  for (double x : samples) {
-    const double s = std::clamp(x / le, 0.0, ne - 1e-9);
-    const int e = static_cast<int>(s);
-    const double t = s - e;
-    w_at.push_back((1 - t) * v[2 * e] + t * v[2 * e + 2]);
-  }
-  return omega;
 }
 
 double now() {
@@ -164,9 +125,12 @@ int main(int argc, char** argv) {
                 q * (l * x - 0.5 * x * x) / (kappa * g * area);
   } else {
     // Pluck: velocity along the reference mode shape, amplitude 1e-3 L.
-    std::vector<double> xs, w;
+    std::vector<double> xs;
     for (std::size_t i = 0; i < sim.phyxels().size(); ++i) xs.push_back(sim.phyxels().rest[i].x());
-    const double omega = timoshenko_mode(length, clamped, w, xs);
+    const pba::test::BeamMode ref =
+        pba::test::timoshenko_first_mode(length, kH, kE, kNu, kRho, clamped, xs);
+    const double omega = ref.omega;
+    const std::vector<double>& w = ref.w;
     double wmax = 0;
     for (std::size_t i : tip) wmax += w[i] / tip.size();
     pba::Phyxels& p = sim.mutable_phyxels();

@@ -16,6 +16,8 @@ namespace {
 
 struct CantileverResult {
   double simulated = 0, theory = 0, error = 0;  // tip deflection (m, downwards) and rel. error
+  // Theory and error with the root at the discrete clamp's plane, x = -a (below).
+  double theory_at_clamp_plane = 0, error_at_clamp_plane = 0;
   std::size_t phyxels = 0;
   double neighbours = 0;
   int quarters = 0;  // quarter periods of relaxation until settled (0 = not settled)
@@ -36,7 +38,7 @@ CantileverResult cantilever(int n_h, int max_quarters = 40, double support_facto
   const double g = 9.81;
   SimulationSetup s = test::single_body(b, Vec3(0, -g, 0));
   s.rest.support_factor = support_factor;
-  s.cfl = 0.9;  // of the measured limit 2 / omega_max: quasi-static, so no margin for impacts needed
+  s.cfl = 0.9;  // of the measured limit 2 / omega_max: quasi-static, no margin for impacts
   Simulator sim(s);
   CantileverResult result;
 
@@ -81,34 +83,45 @@ CantileverResult cantilever(int n_h, int max_quarters = 40, double support_facto
   const double q = m.density * g * area;  // load per length
   const double shear = m.mu(), nu = m.poisson;
   const double kappa = 10 * (1 + nu) / (12 + 11 * nu);  // Cowper, square section
-  const double x = tip_x, l = length;
-  const double bending = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * m.young * inertia);
-  const double shear_part = q * (l * x - 0.5 * x * x) / (kappa * shear * area);
+  const auto timoshenko = [&](double x, double l) {
+    const double bending = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * m.young * inertia);
+    return bending + q * (l * x - 0.5 * x * x) / (kappa * shear * area);
+  };
   CantileverResult& r = result;
   r.simulated = last;
-  r.theory = bending + shear_part;
+  r.theory = timoshenko(tip_x, length);
   r.error = r.simulated / r.theory - 1;
+  r.theory_at_clamp_plane = timoshenko(tip_x + a, length + a);
+  r.error_at_clamp_plane = r.simulated / r.theory_at_clamp_plane - 1;
   r.phyxels = p.size();
   r.neighbours = sim.rest_report().neighbors_mean;
   return r;
 }
 
-// Six phyxels through the thickness (1836 phyxels, ~5 s on 2 cores). Measured: +23.5% (too
-// soft). The plain first-order MLS gradient underestimates the bending strain of the outermost
-// layer, whose one-sided neighbourhood fits the linear field at its centroid rather than at the
-// phyxel; the outer layers carry most of the bending energy, so thin beams come out soft, and
-// the error falls about as spacing^2 (+55.6%, +23.5%, +13.6% at 4, 6, 8 phyxels through
-// H; docs/physics.md). The band 10%..30% is that measurement with room for small changes of the
-// rest state (neighbour choice, lattice jitter), while the known implementation errors land
-// outside it: MKN04's strain without the 1/2 (4x stiffer: about -70%), a halved shear term in
-// the stress (tens of percent softer), h = 3 r_bar (PAPER.md: about +50% more).
+// Four phyxels through the thickness (560 phyxels, ~3 s on one thread). Two comparisons:
+// - against Timoshenko with the root at the wall face x = 0 (the intended clamp): measured
+//   +17.5%. Of that, the free-free beam (beam_vibration_test) shows about +6% is the operator
+//   (nodal quadrature, 1 - 1/n^2 of EI at n = 4); the rest is the clamp. A nodal gradient at x
+//   spans x - a .. x + a, so of the phyxels near the root, every other layer couples to the
+//   last pinned layer (x = -a/2) and the others to the one behind it (x = -3a/2): the discrete
+//   clamp acts about one spacing behind the face (measured 0.8-0.9 a), a length error that
+//   falls only as a / L (docs/physics.md).
+// - against the same theory with the root at that plane, x = -a: measured +3.9% (+1.0% at
+//   six phyxels through H).
+// Bands: 12%..24% and -1%..+6%. The plain first-order MLS gives +55.6% / +40% and fails both,
+// as do strain without the 1/2 (about -70%) and h = 3 r_bar.
 TEST(Cantilever, TipDeflectionUnderGravityMatchesBeamTheory) {
-  const CantileverResult r = cantilever(6);
+  const CantileverResult r = cantilever(4);
   RecordProperty("error", std::to_string(r.error));
+  RecordProperty("error_at_clamp_plane", std::to_string(r.error_at_clamp_plane));
   RecordProperty("quarter_periods", r.quarters);
   ASSERT_GT(r.quarters, 0) << "did not settle";
-  EXPECT_GT(r.error, 0.10) << "simulated " << r.simulated << " m, theory " << r.theory << " m";
-  EXPECT_LT(r.error, 0.30) << "simulated " << r.simulated << " m, theory " << r.theory << " m";
+  EXPECT_GT(r.error, 0.12) << "simulated " << r.simulated << " m, theory " << r.theory << " m";
+  EXPECT_LT(r.error, 0.24) << "simulated " << r.simulated << " m, theory " << r.theory << " m";
+  EXPECT_GT(r.error_at_clamp_plane, -0.01)
+      << "simulated " << r.simulated << " m, theory " << r.theory_at_clamp_plane << " m";
+  EXPECT_LT(r.error_at_clamp_plane, 0.06)
+      << "simulated " << r.simulated << " m, theory " << r.theory_at_clamp_plane << " m";
 }
 
 // Throwaway measurement across spacings (run with --gtest_also_run_disabled_tests).
@@ -117,8 +130,9 @@ TEST(Cantilever, DISABLED_ErrorPerSpacing) {
     const CantileverResult r = cantilever(n_h);
     std::printf(
         "n_h %d phyxels %zu neighbours %.1f quarters %d simulated %.6e theory %.6e error "
-        "%+.2f%%\n",
-        n_h, r.phyxels, r.neighbours, r.quarters, r.simulated, r.theory, 100 * r.error);
+        "%+.2f%% at the clamp plane %+.2f%%\n",
+        n_h, r.phyxels, r.neighbours, r.quarters, r.simulated, r.theory, 100 * r.error,
+        100 * r.error_at_clamp_plane);
     std::fflush(stdout);
   }
 }

@@ -40,9 +40,9 @@ TEST(MlsPatchTest, AffineFieldGivesExactGradient) {
 }
 
 // Bending (u_x = k x y, the field of a beam's outer fibres) on an unjittered box: the
-// first-order fit at a surface phyxel returns the strain of a point inside (the plain MLS
-// gives du_x/dx = k (y - 0.23 a) on the top face: docs/physics.md); the second-order rows
-// make it exact at every phyxel, faces, edges and corners included.
+// first-order fit at a surface phyxel returns the strain of a point inside the body
+// (docs/physics.md); the second-order rows make it exact at every phyxel, faces, edges and
+// corners included.
 TEST(MlsPatchTest, BendingFieldGivesExactGradientAtSurfaces) {
   BodySetup b = test::lattice_box(6, 5, 4, 0.1, 0.0);
   Simulator sim(test::single_body(b));
