@@ -57,6 +57,8 @@ Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, 
   beam.setup.rest.second_order = second_order;
   if (const char* r = std::getenv("PROBE_EIGEN_RATIO"))
     beam.setup.rest.second_order_min_eigen_ratio = std::atof(r);
+  if (const char* r = std::getenv("PROBE_MAX_STIFFNESS"))
+    beam.setup.rest.second_order_max_stiffness = std::atof(r);
   if (const char* r = std::getenv("PROBE_MIN_BIAS"))
     beam.setup.rest.second_order_min_bias = std::atof(r);
   beam.setup.cfl = 0.9;

@@ -36,16 +36,20 @@ inline Vec6 quadratic_monomials(const Vec3& x) {
 // the quadratic terms remove that bias. Quadratic directions the neighbourhood cannot tell
 // from linear ones (y^2 = -a y on a face two layers deep) are left out through a truncated
 // pseudo-inverse of the Schur complement S = sum w q~ q~^T, q~ = q - C^T x, so affine fields
-// stay exact whatever is truncated. `used` is false where the linear fit is already unbiased
+// stay exact whatever is truncated. A row whose stiffness sum_j |d_ij|^2 would grow above
+// max_stiffness times the linear row's (it sets the stable step) stays linear. `used` is false
+// where the linear fit is already unbiased
 // (|C| / h < min_bias, e.g. the interior of a lattice) or A is ill-conditioned.
 struct SecondOrderStencil {
   Mat3 linear = Mat3::Zero();  // replaces M_i = (sum_j w~ x x^T)^-1
   Mat36 quadratic = Mat36::Zero();
-  double bias = 0;  // |C| / h, the first-order fit's third-moment bias
+  double bias = 0;             // |C| / h, the first-order fit's third-moment bias
+  int kept = 0;                // quadratic directions kept
+  double stiffness_ratio = 0;  // sum_j |d_ij|^2 over the linear row's
   bool used = false;
 };
 SecondOrderStencil second_order_stencil(const Vec3& xi, std::span<const std::uint32_t> neighbors,
                                         std::span<const Vec3> rest, double h, double min_bias,
-                                        double min_eigen_ratio);
+                                        double min_eigen_ratio, double max_stiffness);
 
 }  // namespace pba

@@ -48,8 +48,9 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
         row.grown = true;
       }
       if (s.second_order && !row.inv.regularized)
-        row.second = second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
-                                          s.second_order_min_eigen_ratio);
+        row.second =
+            second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
+                                 s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
       p.mean_spacing[i] = rbar;
       p.support[i] = h;
     }

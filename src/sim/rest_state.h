@@ -17,11 +17,12 @@ struct RestStateSettings {
   // second_order_min_bias * h: surface rows (0.32..0.95 on lattices with jitter 0..0.2), not
   // interior ones (0 unjittered, at most 0.24 with jitter 0.2), which keep the cheaper linear
   // row. Quadratic directions below second_order_min_eigen_ratio of the largest are left out
-  // (see mls.h): above 0.03 the xy term at an edge along z is lost (bending there is off by
-  // 17%), at 0.15 a face's tangential terms go (docs/physics.md).
+  // (see mls.h); rows whose stiffness sum_j |d_ij|^2 would more than double stay linear
+  // (docs/physics.md has the measurements behind these three numbers).
   bool second_order = true;
   double second_order_min_bias = 0.3;
   double second_order_min_eigen_ratio = 0.03;
+  double second_order_max_stiffness = 2.0;  // sum_j |d_ij|^2 over the linear row's, at most
 };
 
 struct RestStateReport {

@@ -43,21 +43,43 @@ TEST(MlsPatchTest, AffineFieldGivesExactGradient) {
 // first-order fit at a surface phyxel returns the strain of a point inside the body
 // (docs/physics.md); the second-order rows make it exact at every phyxel, faces, edges and
 // corners included.
-TEST(MlsPatchTest, BendingFieldGivesExactGradientAtSurfaces) {
-  BodySetup b = test::lattice_box(6, 5, 4, 0.1, 0.0);
-  Simulator sim(test::single_body(b));
-  const double k = 0.2;
+// Largest error of F for the bending field u_x = k x y on an unjittered 6 x 5 x 4 box, over
+// the phyxels on faces (one box face within a spacing) and on edges or corners (two or three).
+struct BendingErrors {
+  double faces = 0, edges = 0;
+};
+BendingErrors bending_gradient_errors(bool second_order) {
+  const double a = 0.1, k = 0.2;
+  const Vec3 size(6 * a, 5 * a, 4 * a);
+  SimulationSetup s = test::single_body(test::lattice_box(6, 5, 4, a, 0.0));
+  s.rest.second_order = second_order;
+  Simulator sim(s);
   deform(sim.mutable_phyxels(),
          [&](const Vec3& x) { return Vec3(x + Vec3(k * x.x() * x.y(), 0, 0)); });
   const std::vector<Mat3> f = sim.deformation_gradients();
-  double worst = 0;
+  BendingErrors out;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const Vec3& x = sim.phyxels().rest[i];
     Mat3 expect = Mat3::Identity();
     expect(0, 0) += k * x.y(), expect(0, 1) += k * x.x();
-    worst = std::max(worst, (f[i] - expect).norm());
+    int normals = 0;
+    for (int c = 0; c < 3; ++c) normals += x[c] < a || x[c] > size[c] - a;
+    double& worst = normals == 1 ? out.faces : out.edges;
+    worst = std::max(worst, (f[i] - expect).norm() / (k * a));
   }
-  EXPECT_LE(worst, 1e-10);
+  return out;
+}
+
+// Bending (the field of a beam's outer fibres): the first-order fit at a surface phyxel returns
+// the strain of a point inside the body (docs/physics.md); the second-order rows make it exact
+// on faces. Edge and corner rows whose second-order fit would cost more than twice the
+// stiffness (the stable step) stay linear: no worse than before. (A beam's long edges do get it.)
+TEST(MlsPatchTest, BendingFieldGivesExactGradientOnFaces) {
+  const BendingErrors plain = bending_gradient_errors(false);
+  const BendingErrors second = bending_gradient_errors(true);
+  EXPECT_GT(plain.faces, 0.1);  // relative to k a
+  EXPECT_LE(second.faces, 1e-9);
+  EXPECT_LE(second.edges, plain.edges * (1 + 1e-9));
 }
 
 TEST(InternalForces, RigidMotionHasNoStrainAndNoForce) {
