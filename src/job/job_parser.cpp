@@ -57,6 +57,20 @@ void read_simulation(TableReader& r, SimulationSpec& s) {
 
 // === [[object]]
 
+PlasticitySpec read_plasticity(TableReader& r) {
+  PlasticitySpec p;
+  p.yield = r.number("yield", p.yield, at_least(0));
+  p.creep = r.number("creep", p.creep, greater(0));
+  p.max = r.number("max", p.max, greater(0));
+  p.flow = r.number("flow", p.flow, at_least(0));
+  if (p.flow > 0 && !(p.flow < p.max))
+    r.fail("flow", "expected 0 or less than max " + format_number(p.max) +
+                       " (plastic strain is clamped to max, so it would never flow), got " +
+                       format_number(p.flow));
+  r.finish();
+  return p;
+}
+
 void read_material(TableReader& r, MaterialSpec& m) {
   m.density = r.number("density", m.density, greater(0));
   m.young = r.number("young", m.young, greater(0));
@@ -64,6 +78,10 @@ void read_material(TableReader& r, MaterialSpec& m) {
   m.volume_stiffness = r.number("volume_stiffness", m.volume_stiffness, at_least(0));
   m.damping = r.number("damping", m.damping, at_least(0));
   m.hourglass = r.number("hourglass", m.hourglass, at_least(0));
+  if (const toml::table* t = r.table("plasticity")) {
+    TableReader pr(*t, r.path_of("plasticity"), r.file());
+    m.plasticity = read_plasticity(pr);
+  }
   r.finish();
 }
 
@@ -246,9 +264,12 @@ void read_render(TableReader& r, RenderSpec& s) {
   s.shadows = r.boolean("shadows", s.shadows);
   s.view = r.choice("view", s.view,
                     {{"surfels", RenderView::Surfels}, {"phyxels", RenderView::Phyxels}});
-  s.phyxel_color = r.choice<std::string_view>(
-      "phyxel_color", s.phyxel_color,
-      {{"object", "object"}, {"strain", "strain"}, {"detJ", "detJ"}, {"speed", "speed"}});
+  s.phyxel_color = r.choice<std::string_view>("phyxel_color", s.phyxel_color,
+                                              {{"object", "object"},
+                                               {"strain", "strain"},
+                                               {"detJ", "detJ"},
+                                               {"speed", "speed"},
+                                               {"plastic", "plastic"}});
   r.finish();
 }
 

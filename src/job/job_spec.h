@@ -22,6 +22,14 @@ struct SimulationSpec {
   double contact_friction = 0.5;    // Coulomb coefficient between different objects, >= 0
 };
 
+// [object.material.plasticity] (sim/plasticity.h): present = plastic.
+struct PlasticitySpec {
+  double yield = 0.01;  // |dev eps_e|_F above which the material flows, >= 0
+  double creep = 20.0;  // 1/s, > 0
+  double max = 0.5;     // bound on |eps_p|_F, > 0
+  double flow = 0.0;    // plastic strain growth that rebases the body, [0, max); 0 = never
+};
+
 struct MaterialSpec {
   double density = 1000.0;        // kg/m^3, > 0
   double young = 1.0e7;           // Pa, > 0
@@ -29,6 +37,9 @@ struct MaterialSpec {
   double volume_stiffness = 0.0;  // Pa (k_v), >= 0; 0 = off
   double damping = 0.02;          // s, strain-rate damping, >= 0
   double hourglass = 0.0;         // >= 0; 0 = off
+
+  // Absent = elastic.
+  std::optional<PlasticitySpec> plasticity;
 };
 
 enum class ShapeKind { Box, Sphere, Cylinder, Torus, Capsule, Mesh };
@@ -100,7 +111,7 @@ struct RenderSpec {
   bool ground = true;   // draw the first upward plane collider (or y = 0) as a ground
   bool shadows = true;  // shadow map from the first light
   RenderView view = RenderView::Surfels;
-  std::string phyxel_color = "object";  // phyxel view: object | strain | detJ | speed
+  std::string phyxel_color = "object";  // phyxel view: object | strain | detJ | speed | plastic
 };
 
 struct OutputSpec {

@@ -37,7 +37,11 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
   SplatFrame frame;
   const Phyxels& p = sim.phyxels();
   if (deformer_) {
-    deformer_->deform(p, gradients, surfels_, deformed_);
+    // After a reference update the surfels still hang on the original rest state.
+    if (const ReferenceUpdate* ref = sim.reference_update())
+      deformer_->deform(p, ref->origin(), ref->origin_gradients(gradients), surfels_, deformed_);
+    else
+      deformer_->deform(p, gradients, surfels_, deformed_);
     const std::size_t n = surfels_.size();
     frame.centers.resize(n);
     frame.axis_u.resize(n);
@@ -65,6 +69,8 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       c = diverging_color(0.5 + 5.0 * green_strain(gradients[i]).norm());
     else if (render_.phyxel_color == "detJ")
       c = diverging_color(0.5 + 2.5 * (gradients[i].determinant() - 1.0));
+    else if (render_.phyxel_color == "plastic" && !p.plastic_strain.empty())
+      c = diverging_color(0.5 + 2.5 * p.plastic_strain[i].norm());
     else if (render_.phyxel_color == "speed")
       c = diverging_color(0.5 + 0.25 * p.velocity[i].norm());
     frame.sphere_colors[i] = g(c);

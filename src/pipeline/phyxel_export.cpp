@@ -27,7 +27,10 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
     out << "ply\nformat binary_little_endian 1.0\ncomment pba phyxels\nelement vertex " << p.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
            "property float vx\nproperty float vy\nproperty float vz\n"
-           "property float detJ\nproperty float strain\nproperty uchar body\nend_header\n";
+           "property float detJ\nproperty float strain\nproperty uchar body\n";
+    const bool plastic = !p.plastic_strain.empty();
+    if (plastic) out << "property float plastic\n";
+    out << "end_header\n";
     std::vector<char> buf;
     buf.reserve(p.size() * 33);
     auto put = [&](float v) {
@@ -40,6 +43,7 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
       put(static_cast<float>(gradients[i].determinant()));
       put(static_cast<float>(green_strain(gradients[i]).norm()));
       buf.push_back(static_cast<char>(p.body[i] & 0xff));
+      if (plastic) put(static_cast<float>(p.plastic_strain[i].norm()));
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     if (!out) throw InternalError(path + ": write failed (disk full?)");

@@ -1,5 +1,6 @@
 // Phyxels of one frame as a binary little-endian PLY point cloud (ParaView, Blender, Houdini):
-// vertex properties x y z vx vy vz detJ strain body (float, float..., uchar).
+// vertex properties x y z vx vy vz detJ strain body (float, float..., uchar), and when a body is
+// plastic (Phyxels::plastic_strain not empty) a last float `plastic`, |eps_p|_F.
 #pragma once
 
 #include <string>

@@ -68,6 +68,9 @@ MaterialParams material(const MaterialSpec& m) {
   p.volume_stiffness = m.volume_stiffness;
   p.damping = m.damping;
   p.hourglass = m.hourglass;
+  if (m.plasticity)
+    p.plasticity = {m.plasticity->yield, m.plasticity->creep, m.plasticity->max,
+                    m.plasticity->flow};
   return p;
 }
 

@@ -16,7 +16,13 @@ std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
 }
 }  // namespace
 
-BodyContact::BodyContact(const Phyxels& p, double friction) : friction_(friction) {
+BodyContact::BodyContact(const Phyxels& p, const Neighborhoods& nb, double friction,
+                         std::vector<std::uint8_t> self_contact)
+    : nb_(nb), self_contact_(std::move(self_contact)), friction_(friction) {
+  update_radii(p);
+}
+
+void BodyContact::update_radii(const Phyxels& p) {
   radius_.resize(p.size());
   double rmax = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -24,6 +30,17 @@ BodyContact::BodyContact(const Phyxels& p, double friction) : friction_(friction
     rmax = std::max(rmax, radius_[i]);
   }
   cell_ = 2 * rmax;
+}
+
+bool BodyContact::skip_same_body(const Phyxels& p, std::size_t i, std::size_t j) const {
+  const std::size_t b = p.body[i];
+  if (b >= self_contact_.size() || !self_contact_[b]) return true;
+  const auto holds = [&](std::size_t a, std::size_t c) {
+    const auto first = nb_.index.begin() + nb_.offset[a],
+               last = nb_.index.begin() + nb_.offset[a + 1];
+    return std::binary_search(first, last, static_cast<std::uint32_t>(c));
+  };
+  return holds(i, j) || holds(j, i);
 }
 
 void BodyContact::build_hash(const Phyxels& p) {
@@ -60,7 +77,8 @@ void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force)
           auto lo = std::lower_bound(sorted_keys_.begin(), sorted_keys_.end(), key);
           for (auto it = lo; it != sorted_keys_.end() && *it == key; ++it) {
             const std::size_t j = order_[it - sorted_keys_.begin()];
-            if (p.body[j] == p.body[i]) continue;
+            if (j == static_cast<std::size_t>(i)) continue;
+            if (p.body[j] == p.body[i] && skip_same_body(p, i, j)) continue;
             const Vec3 d = p.position[i] - p.position[j];
             const double reach = radius_[i] + radius_[j];
             const double dist2 = d.squaredNorm();

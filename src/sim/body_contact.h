@@ -4,6 +4,10 @@
 // its own pairs in a fixed order (gathered, not scattered), and f_ij = -f_ji to the bit, so
 // momentum is conserved exactly. The spring is as stiff as the time step allows
 // (omega dt = 0.5), so contact never limits the step.
+//
+// Self-contact: in a body that can flow (self_contact[b]), distant parts of the same body meet
+// too: same-body pairs take part unless they are rest neighbours (j in N_i or i in N_j, a
+// symmetric test, so f_ij = -f_ji still holds); the elastic forces already act between those.
 #pragma once
 
 #include <span>
@@ -20,13 +24,22 @@ inline double contact_radius(const Phyxels& p, std::size_t i) {
 
 class BodyContact {
  public:
-  BodyContact(const Phyxels& p, double friction);
+  // `self_contact` has one flag per body (empty = none); `nb` is read at each call, so a
+  // reference update's new neighbours are seen.
+  BodyContact(const Phyxels& p, const Neighborhoods& nb, double friction,
+              std::vector<std::uint8_t> self_contact = {});
+  // Re-reads the contact radii (r_bar changed in a reference update).
+  void update_radii(const Phyxels& p);
   // Adds contact forces for the current positions and velocities at step dt.
   void add_forces(const Phyxels& p, double dt, std::span<Vec3> force);
 
  private:
   void build_hash(const Phyxels& p);
+  // Same-body pair that the contact skips: no self-contact for the body, or rest neighbours.
+  bool skip_same_body(const Phyxels& p, std::size_t i, std::size_t j) const;
 
+  const Neighborhoods& nb_;
+  std::vector<std::uint8_t> self_contact_;
   double friction_;
   double cell_ = 0;                   // hash cell size: the largest contact distance
   std::vector<double> radius_;        // contact radius per phyxel

@@ -79,7 +79,8 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
     Vec3 wx;
     const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx);
-    const Mat3 strain = green_strain(f);
+    Mat3 strain = green_strain(f);
+    if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];  // elastic part (plasticity.h)
     Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
     if (m.volume_stiffness > 0) piola += m.volume_stiffness * (f.determinant() - 1.0) * cofactor(f);
     const Mat3 q = (p.volume[i] * piola) * nb_.moment_inverse[i];
@@ -183,7 +184,8 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
   return deterministic_sum<EnergyParts>(p.size(), [&](std::size_t i) {
     const MaterialParams& m = materials_[p.body[i]];
     const Mat3 f = gradient(p, i);
-    const Mat3 strain = green_strain(f);
+    Mat3 strain = green_strain(f);
+    if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];
     EnergyParts u;
     u.elastic =
         p.volume[i] * strain_energy_density(strain, hooke_stress(strain, m.lambda(), m.mu()));

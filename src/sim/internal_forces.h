@@ -39,6 +39,8 @@ class InternalForces {
   // F_i for the current positions (computed on demand; frames and diagnostics).
   std::vector<Mat3> deformation_gradients(const Phyxels& p) const;
 
+  // F_i of the last compute() (the plasticity stage reads them after the force pass).
+  const std::vector<Mat3>& last_gradients() const { return f_; }
   bool has_volume_term() const { return has_volume_; }
   bool has_hourglass() const { return has_hourglass_; }
   bool has_damping() const { return has_damping_; }

@@ -11,6 +11,15 @@ namespace pba {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
+// Strain-state plasticity of one material (src/sim/plasticity.h). creep = 0 or max = 0: elastic.
+struct PlasticityParams {
+  double yield = 0;  // |dev eps_e|_F above which the material flows
+  double creep = 0;  // 1/s, rate at which the excess over yield turns plastic
+  double max = 0;    // bound on |eps_p|_F
+  double flow = 0;   // |eps_p|_F that triggers a reference update of the body; 0 = never
+  bool enabled() const { return creep > 0 && max > 0; }
+};
+
 // Per-object material in simulator units (Lamé parameters precomputed).
 struct MaterialParams {
   double density = 1000.0;        // kg/m^3
@@ -19,6 +28,7 @@ struct MaterialParams {
   double volume_stiffness = 0.0;  // Pa, k_v of the volume-conservation term
   double damping = 0.0;           // s, Kelvin-Voigt retardation time (strain-rate damping)
   double hourglass = 0.0;         // -, zero-energy-mode control strength (times E)
+  PlasticityParams plasticity;
 
   double lambda() const { return young * poisson / ((1 + poisson) * (1 - 2 * poisson)); }
   double mu() const { return young / (2 * (1 + poisson)); }
@@ -69,6 +79,8 @@ struct Phyxels {
   std::vector<Vec3> position;  // x_i + u_i
   std::vector<Vec3> velocity;
   std::vector<Vec3> force;
+  // Plastic Green strain eps_p (stress comes from eps - eps_p); empty unless a body is plastic.
+  std::vector<Mat3> plastic_strain;
 
   std::size_t size() const { return rest.size(); }
 };

@@ -14,19 +14,33 @@ struct Row {
   std::vector<std::uint32_t> j;  // global indices
   MomentInverse inv;
   bool grown = false;
+  bool kept = false;  // copied from the previous rest state (rebuild_rest_state)
+  Mat3 kept_moment_inverse;
+  double kept_weight_scale = 0;
 };
-}  // namespace
 
-RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
-                                 const std::vector<std::size_t>& body_begin,
-                                 const std::vector<int>& body_k, const RestStateSettings& s) {
+RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size_t>& body_begin,
+                      const std::vector<int>& body_k, const RestStateSettings& s,
+                      const std::vector<std::uint8_t>* rebuild) {
   const std::size_t n = p.size();
-  p.support.assign(n, 0.0);
-  p.mean_spacing.assign(n, 0.0);
+  if (!rebuild) {
+    p.support.assign(n, 0.0);
+    p.mean_spacing.assign(n, 0.0);
+  }
   std::vector<Row> rows(n);
 
   for (std::size_t b = 0; b + 1 < body_begin.size(); ++b) {
     const std::size_t first = body_begin[b], last = body_begin[b + 1];
+    if (rebuild && !(*rebuild)[b]) {
+      for (std::size_t i = first; i < last; ++i) {
+        Row& row = rows[i];
+        row.kept = true;
+        row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
+        row.kept_moment_inverse = nb.moment_inverse[i];
+        row.kept_weight_scale = nb.weight_scale[i];
+      }
+      continue;
+    }
     std::span<const Vec3> pts(p.rest.data() + first, last - first);
     PointIndex index(pts);
     const int k = body_k[b];
@@ -61,6 +75,12 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
     const Row& row = rows[i];
+    if (row.kept) {
+      std::copy(row.j.begin(), row.j.end(), nb.index.begin() + nb.offset[i]);
+      nb.moment_inverse[i] = row.kept_moment_inverse;
+      nb.weight_scale[i] = row.kept_weight_scale;
+      continue;
+    }
     const double h2 = p.support[i] * p.support[i];
     double wsum = 0;
     for (std::size_t k = 0; k < row.j.size(); ++k) {
@@ -90,6 +110,7 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
   std::size_t total = 0;
   report.neighbors_min = n ? SIZE_MAX : 0;
   for (std::size_t i = 0; i < n; ++i) {
+    if (rows[i].kept) continue;
     const std::size_t c = rows[i].j.size();
     total += c;
     report.neighbors_min = std::min(report.neighbors_min, c);
@@ -100,8 +121,25 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
       if (report.regularized_ids.size() < 8) report.regularized_ids.push_back(i);
     }
   }
-  report.neighbors_mean = n ? static_cast<double>(total) / n : 0.0;
+  std::size_t counted = 0;
+  for (const Row& row : rows) counted += !row.kept;
+  if (counted == 0) report.neighbors_min = 0;
+  report.neighbors_mean = counted ? static_cast<double>(total) / counted : 0.0;
   return report;
+}
+}  // namespace
+
+RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
+                                 const std::vector<std::size_t>& body_begin,
+                                 const std::vector<int>& body_k, const RestStateSettings& s) {
+  return build(p, nb, body_begin, body_k, s, nullptr);
+}
+
+RestStateReport rebuild_rest_state(Phyxels& p, Neighborhoods& nb,
+                                   const std::vector<std::size_t>& body_begin,
+                                   const std::vector<int>& body_k, const RestStateSettings& s,
+                                   const std::vector<std::uint8_t>& rebuild) {
+  return build(p, nb, body_begin, body_k, s, &rebuild);
 }
 
 }  // namespace pba

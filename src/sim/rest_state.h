@@ -30,4 +30,12 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
                                  const std::vector<std::size_t>& body_begin,
                                  const std::vector<int>& body_k, const RestStateSettings& s);
 
+// The same for the bodies with rebuild[b] != 0 only (reference update, sim/reference_update.h):
+// the other bodies keep their rows, r_bar, h and A^-1 as they are in `nb`; the arrays and the
+// reverse adjacency are reassembled for all. The report covers the rebuilt bodies.
+RestStateReport rebuild_rest_state(Phyxels& p, Neighborhoods& nb,
+                                   const std::vector<std::size_t>& body_begin,
+                                   const std::vector<int>& body_k, const RestStateSettings& s,
+                                   const std::vector<std::uint8_t>& rebuild);
+
 }  // namespace pba

@@ -48,16 +48,23 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
   forces_ = std::make_unique<InternalForces>(p_, nb_, materials);
   if (forces_->has_damping()) damping_.emplace(p_);
-  if (setup_.bodies.size() > 1) contact_.emplace(p_, setup_.contact_friction);
+  std::vector<std::uint8_t> self_contact;
+  bool plastic = false, flow = false;
+  for (const MaterialParams& m : materials) {
+    plastic |= m.plasticity.enabled();
+    flow |= m.plasticity.enabled() && m.plasticity.flow > 0;
+    self_contact.push_back(m.plasticity.enabled());
+  }
+  if (plastic) plasticity_.emplace(p_, materials);
+  if (flow) reference_.emplace(p_, materials, body_begin_);
+  if (setup_.bodies.size() > 1 || plastic)
+    contact_.emplace(p_, nb_, setup_.contact_friction, self_contact);
   contact_radius_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
+  materials_ = std::move(materials);
+  body_k_ = std::move(body_k);
 
-  // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
-  dt_cfl_ = INFINITY;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double c = materials[p_.body[i]].wave_speed();
-    dt_cfl_ = std::min(dt_cfl_, setup_.cfl * p_.mean_spacing[i] / c);
-  }
+  dt_cfl_ = wave_time_step();
   if (!std::isfinite(dt_cfl_) || dt_cfl_ <= 0)
     throw InputError("cannot choose a time step: phyxels have no neighbours");
   dt_wave_ = dt_cfl_;
@@ -65,13 +72,44 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   for (const std::string& s : stage_names()) stage_seconds_[s] = 0.0;
 }
 
+// CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
+double Simulator::wave_time_step() const {
+  double dt = INFINITY;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double c = materials_[p_.body[i]].wave_speed();
+    dt = std::min(dt, setup_.cfl * p_.mean_spacing[i] / c);
+  }
+  return dt;
+}
+
 std::vector<std::string> Simulator::stage_names() const {
   std::vector<std::string> s = {"elastic", "time_step"};
+  if (plasticity_) s.push_back("plasticity");
   if (contact_) s.push_back("contact");
   if (damping_) s.push_back("damping");
   if (!setup_.colliders.empty()) s.push_back("colliders");
   s.push_back("integrate");
+  if (reference_) s.push_back("reference_update");
   return s;
+}
+
+void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
+  if (!reference_) reference_.emplace(p_, materials_, body_begin_);
+  const std::vector<Mat3> f = forces_->deformation_gradients(p_);
+  reference_->rebase(p_, nb_, bodies, f, body_k_, setup_.rest);
+  // What depends on r_bar: contact radii, the wave-speed limit, and the measured stable step
+  // (the new rest state may be stiffer, e.g. compressed).
+  for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
+  if (contact_) contact_->update_radii(p_);
+  dt_wave_ = wave_time_step();
+  update_time_step(8);
+  rebased_ = true;
+}
+
+void Simulator::rebase_phyxels(const std::vector<std::uint32_t>& ids) {
+  std::vector<std::uint8_t> bodies(setup_.bodies.size(), 0);
+  for (std::uint32_t i : ids) bodies.at(p_.body.at(i)) = 1;
+  rebase_bodies(bodies);
 }
 
 template <typename F>
@@ -96,9 +134,22 @@ void Simulator::advance_to(double t) {
   const double span = t - time_;
   if (span <= 0) return;
   timed("time_step", [&] { update_time_step(4); });
-  const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ - 1e-9)));
-  const double h = span / steps;
-  for (long k = 0; k < steps; ++k) step(h);
+  long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ - 1e-9)));
+  double h = span / steps;
+  for (long k = 0; k < steps; ++k) {
+    step(h);
+    if (rebased_) {
+      rebased_ = false;
+      // A rebase re-measured the stable step: split what is left of the span anew if needed.
+      const double rest_span = t - time_;
+      const long left = steps - k - 1;
+      if (left > 0 && h > dt_) {
+        const long more = std::max(1L, static_cast<long>(std::ceil(rest_span / dt_ - 1e-9)));
+        h = rest_span / more;
+        steps = k + 1 + more;
+      }
+    }
+  }
   time_ = t;  // no drift from summing steps
 }
 
@@ -110,6 +161,12 @@ void Simulator::step(double dt) {
   const bool fused_check = setup_.colliders.empty();
   Index first_bad = n;
   timed("elastic", [&] { forces_->compute(p_, p_.force); });
+  if (plasticity_)
+    timed("plasticity", [&] {
+      static const std::vector<Mat3> none;
+      plasticity_->update(p_, forces_->last_gradients(), dt,
+                          reference_ ? reference_->baseline() : none);
+    });
   if (contact_) timed("contact", [&] { contact_->add_forces(p_, dt, p_.force); });
   if (damping_) {
     timed("integrate", [&] {
@@ -148,6 +205,11 @@ void Simulator::step(double dt) {
     report_non_finite(first_bad);
   else
     check_finite();
+  if (reference_)
+    timed("reference_update", [&] {
+      const std::vector<std::uint8_t> due = reference_->due(p_);
+      if (!due.empty()) rebase_bodies(due);
+    });
 }
 
 // Watchdog, per substep: a NaN or inf stops the run naming the phyxel and the quantity.
@@ -187,6 +249,7 @@ std::size_t Simulator::state_bytes() const {
   b += capacity_bytes(nb_.offset, nb_.index, nb_.moment_inverse, nb_.weight_scale,
                       nb_.reverse_offset, nb_.reverse_source, nb_.reverse_weight);
   b += forces_->state_bytes();
+  b += capacity_bytes(p_.plastic_strain);
   if (damping_) b += damping_->state_bytes();
   return b;
 }

@@ -11,6 +11,8 @@
 #include "sim/body_contact.h"
 #include "sim/implicit_damping.h"
 #include "sim/internal_forces.h"
+#include "sim/plasticity.h"
+#include "sim/reference_update.h"
 #include "sim/simulation_setup.h"
 
 namespace pba {
@@ -43,6 +45,16 @@ class Simulator {
   const SimulationSetup& setup() const { return setup_; }
 
   std::vector<Mat3> deformation_gradients() const { return forces_->deformation_gradients(p_); }
+
+  // === Plasticity and flow (hooks for other stages, e.g. temperature)
+  // The plasticity stage, null unless a body is plastic; its limits() are per phyxel.
+  Plasticity* plasticity() { return plasticity_ ? &*plasticity_ : nullptr; }
+  // The reference-update stage, null until a body has flowed or can flow.
+  const ReferenceUpdate* reference_update() const { return reference_ ? &*reference_ : nullptr; }
+  // Makes the current configuration of the flagged bodies (one flag per body) their rest state
+  // now, then re-measures the stable step. rebase_phyxels rebases the bodies holding `ids`.
+  void rebase_bodies(const std::vector<std::uint8_t>& bodies);
+  void rebase_phyxels(const std::vector<std::uint32_t>& ids);
   EnergyReport energy() const;
   // Stage name -> seconds spent; only stages that exist appear.
   const std::map<std::string, double>& stage_seconds() const { return stage_seconds_; }
@@ -56,6 +68,7 @@ class Simulator {
   void check_finite() const;
   void report_non_finite(std::ptrdiff_t first_bad) const;  // throws unless first_bad == size
   void update_time_step(int power_iterations);
+  double wave_time_step() const;  // CFL from the wave speed and the current r_bar
   template <typename F>
   void timed(const char* stage, F&& f);
 
@@ -66,8 +79,16 @@ class Simulator {
   RestStateReport rest_report_;
   std::unique_ptr<InternalForces> forces_;
   std::optional<ImplicitDamping> damping_;
-  std::optional<BodyContact> contact_;  // only with two or more bodies
+  std::optional<BodyContact> contact_;  // two or more bodies, or a plastic one (self-contact)
   std::vector<double> contact_radius_;  // of each phyxel against colliders
+
+  // Plasticity and flow: constructed only with a plastic body / a flow threshold (or a rebase).
+  std::vector<MaterialParams> materials_;
+  std::vector<int> body_k_;
+  std::optional<Plasticity> plasticity_;
+  std::optional<ReferenceUpdate> reference_;
+  bool rebased_ = false;  // the rest state changed in this substep
+
   bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
   double undamped_time_ = 0;

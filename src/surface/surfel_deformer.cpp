@@ -66,6 +66,12 @@ SurfelDeformer::SurfelDeformer(const Phyxels& p, const std::vector<std::size_t>&
 
 void SurfelDeformer::deform(const Phyxels& p, const std::vector<Mat3>& gradients,
                             const Surfels& surfels, DeformedSurfels& out) const {
+  deform(p, p.rest, gradients, surfels, out);
+}
+
+void SurfelDeformer::deform(const Phyxels& p, const std::vector<Vec3>& rest,
+                            const std::vector<Mat3>& gradients, const Surfels& surfels,
+                            DeformedSurfels& out) const {
   const std::size_t n = surfels.size();
   PBA_CHECK_EQ(gradients.size(), p.size());
   out.center.resize(n);
@@ -78,9 +84,9 @@ void SurfelDeformer::deform(const Phyxels& p, const std::vector<Mat3>& gradients
     for (std::uint32_t k = offset_[s]; k < offset_[s + 1]; ++k) {
       const std::size_t j = phyxel_[k];
       const Mat3& fj = gradients[j];
-      const Vec3 uj = p.position[j] - p.rest[j];
+      const Vec3 uj = p.position[j] - rest[j];
       // First order: u_j + (F_j - I)(m_s - x_j), exact for affine motion.
-      u += weight_[k] * (uj + (fj - Mat3::Identity()) * (surfels.center[s] - p.rest[j]));
+      u += weight_[k] * (uj + (fj - Mat3::Identity()) * (surfels.center[s] - rest[j]));
       f += weight_[k] * fj;
     }
     out.center[s] = surfels.center[s] + u;

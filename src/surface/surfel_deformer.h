@@ -23,6 +23,10 @@ class SurfelDeformer {
   // `gradients` are the phyxels' deformation gradients F_j for the current positions.
   void deform(const Phyxels& p, const std::vector<Mat3>& gradients, const Surfels& surfels,
               DeformedSurfels& out) const;
+  // The same against the rest positions the weights were built on (`rest`, e.g. the original
+  // ones after a reference update) with `gradients` relative to them.
+  void deform(const Phyxels& p, const std::vector<Vec3>& rest, const std::vector<Mat3>& gradients,
+              const Surfels& surfels, DeformedSurfels& out) const;
 
  private:
   std::vector<std::uint32_t> offset_, phyxel_;

@@ -67,6 +67,9 @@ std::string dump(const JobSpec& job) {
     const auto& m = o.material;
     s << m.density << ' ' << m.young << ' ' << m.poisson << ' ' << m.volume_stiffness << ' '
       << m.damping << ' ' << m.hourglass << ' ' << o.pins.size();
+    if (m.plasticity)
+      s << " plastic " << m.plasticity->yield << ' ' << m.plasticity->creep << ' '
+        << m.plasticity->max << ' ' << m.plasticity->flow;
   }
   for (const auto& c : job.colliders) {
     s << "\ncollider " << static_cast<int>(c.type) << ' ';
@@ -113,7 +116,9 @@ TEST(JobFormatDoc, DocumentedDefaultsMatchJobSpec) {
   EXPECT_GE(written, 45);
   SCOPED_TRACE("job built from the docs:\n" + text);
   const JobSpec documented = parse_job(text, "docs.toml");
-  const JobSpec defaults = parse_job("[[object]]\n[[collider]]\n[[light]]\n", "defaults.toml");
+  // An empty plasticity table: the documented job has one (its keys are written out).
+  const JobSpec defaults = parse_job(
+      "[[object]]\n[object.material.plasticity]\n[[collider]]\n[[light]]\n", "defaults.toml");
   EXPECT_EQ(dump(documented), dump(defaults));
 }
 
@@ -128,6 +133,7 @@ TEST(JobFormatDoc, EveryKnownKeyIsDocumented) {
       {"simulation", "[simulation]\nzzzz = 1\n" + object},
       {"object", object + "zzzz = 1\n"},
       {"object.material", object + "[object.material]\nzzzz = 1\n"},
+      {"object.material.plasticity", object + "[object.material.plasticity]\nzzzz = 1\n"},
       {"object.pin", object + "[[object.pin]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nzzzz = 1\n"},
       {"collider", object + "[[collider]]\nzzzz = 1\n"},
       {"collider", object + "[[collider]]\ntype = \"box\"\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n"
@@ -160,7 +166,7 @@ TEST(JobFormatDoc, EveryKnownKeyIsDocumented) {
       if (section.empty()) {
         // Root keys are the tables themselves.
         EXPECT_TRUE(documented.count(key)) << "table [" << key << "] not documented";
-      } else if (key != "material" && key != "pin") {
+      } else if (key != "material" && key != "pin" && key != "plasticity") {
         EXPECT_TRUE(documented[section].count(key)) << section << "." << key << " not documented";
       }
     }

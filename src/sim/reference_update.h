@@ -1,0 +1,63 @@
+// Reference-frame update, "flow" (PAPER.md "Plasticity, flow, melting"): the deformed state of a
+// body becomes its rest state, x_i <- x_i + u_i, u_i <- 0, and everything that depends on the
+// rest state is rebuilt through rest_state.h (neighbours, r_bar, h, A^-1, weight scales,
+// reverse adjacency). Masses stay fixed; volumes follow the deformation (v_i <- det F_i v_i).
+//
+// Whole bodies are rebased, never single phyxels: a phyxel whose rest state moved while its
+// neighbours' did not sees u_j - u_i jump by the old displacement, a spurious strain as large as
+// the flow itself (docs/physics.md "Reference update"). A request for some phyxels (melting)
+// rebases the bodies that hold them.
+//
+// The elastic state survives the rebase: the material's stress-free shape, C_free = I + 2 eps_p
+// in the old frame, is pulled into the new one as eps_p' = 1/2 (F^-T C_free F^-1 - I) (for
+// eps_p = 0 minus the Euler-Almansi strain of F, rotation included). The body relaxes to
+// exactly the shape it would have relaxed to before the rebase: the elastic stress is neither
+// lost (eps_p' = 0) nor doubled, and not turned with the wrong rotation. That carried strain is not
+// new flow: the trigger measures the growth of eps_p since the last rebase, or a body would be
+// rebased every step.
+//
+// Surfels stay bound to the original rest positions: origin() and the accumulated gradient
+// G_i = d(rest)/d(origin) give F relative to the origin as F_i G_i (origin_gradients()).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/rest_state.h"
+
+namespace pba {
+
+class ReferenceUpdate {
+ public:
+  ReferenceUpdate(const Phyxels& p, const std::vector<MaterialParams>& materials,
+                  const std::vector<std::size_t>& body_begin);
+
+  // One flag per body: the plastic strain of one of its phyxels has grown by more than the
+  // body's flow threshold since the last rebase (|eps_p - eps_p,rebase|_F). Empty when none has.
+  std::vector<std::uint8_t> due(const Phyxels& p) const;
+  // Makes the current configuration of the flagged bodies their rest state. `f` are the
+  // deformation gradients at the current positions (all phyxels).
+  void rebase(Phyxels& p, Neighborhoods& nb, const std::vector<std::uint8_t>& bodies,
+              const std::vector<Mat3>& f, const std::vector<int>& body_k,
+              const RestStateSettings& s);
+
+  const std::vector<Vec3>& origin() const { return origin_; }
+  // eps_p right after the last rebase of each phyxel (empty until the first): the plasticity
+  // stage bounds the flow since then.
+  const std::vector<Mat3>& baseline() const { return baseline_; }
+  // F relative to the original rest state, F_i G_i, for each phyxel.
+  std::vector<Mat3> origin_gradients(const std::vector<Mat3>& f) const;
+  // Rebases so far, summed over bodies, and phyxels rebuilt.
+  std::size_t rebases() const { return rebases_; }
+  std::size_t phyxels_rebuilt() const { return rebuilt_; }
+
+ private:
+  std::vector<MaterialParams> materials_;
+  std::vector<std::size_t> body_begin_;
+  std::vector<Vec3> origin_;
+  std::vector<Mat3> origin_gradient_;  // G_i
+  std::vector<Mat3> baseline_;         // eps_p right after the last rebase (empty = zero)
+  std::size_t rebases_ = 0, rebuilt_ = 0;
+};
+
+}  // namespace pba
