@@ -77,12 +77,12 @@ void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force)
           auto lo = std::lower_bound(sorted_keys_.begin(), sorted_keys_.end(), key);
           for (auto it = lo; it != sorted_keys_.end() && *it == key; ++it) {
             const std::size_t j = order_[it - sorted_keys_.begin()];
-            if (j == static_cast<std::size_t>(i)) continue;
-            if (p.body[j] == p.body[i] && skip_same_body(p, i, j)) continue;
+            if (p.body[j] == p.body[i] && self_contact_.empty()) continue;
             const Vec3 d = p.position[i] - p.position[j];
             const double reach = radius_[i] + radius_[j];
             const double dist2 = d.squaredNorm();
             if (dist2 >= reach * reach || dist2 == 0) continue;
+            if (p.body[j] == p.body[i] && skip_same_body(p, i, j)) continue;
             const double dist = std::sqrt(dist2);
             const Vec3 nrm = d / dist;
             // Symmetric in i and j, so f_ij = -f_ji exactly.

@@ -58,7 +58,8 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   if (plastic) plasticity_.emplace(p_, materials);
   if (flow) reference_.emplace(p_, materials, body_begin_);
   if (setup_.bodies.size() > 1 || plastic)
-    contact_.emplace(p_, nb_, setup_.contact_friction, self_contact);
+    contact_.emplace(p_, nb_, setup_.contact_friction,
+                     plastic ? std::move(self_contact) : std::vector<std::uint8_t>{});
   contact_radius_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
   materials_ = std::move(materials);

@@ -53,3 +53,67 @@ TEST(BodyContact, CollidingCubesDoNotInterpenetrateAndConserveMomentum) {
 
 }  // namespace
 }  // namespace pba
+
+namespace pba {
+namespace {
+
+// A U-shaped body (two prongs joined at one end) whose prongs are thrown at each other, like
+// tweezers closing. The prongs are not rest neighbours, so only self-contact keeps them apart.
+struct Tweezers {
+  BodySetup body;
+  std::vector<std::size_t> lower, upper;  // tip phyxels of each prong
+};
+
+Tweezers tweezers(bool plastic) {
+  const double a = 0.01;
+  Tweezers t;
+  BodySetup& b = t.body;
+  b.name = "tweezers";
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 7; ++j)
+      for (int k = 0; k < 3; ++k) {
+        if (i < 8 && j >= 2 && j < 5) continue;  // the slot between the prongs
+        if (i < 5 && j < 2) t.lower.push_back(b.rest.size());
+        if (i < 5 && j >= 5) t.upper.push_back(b.rest.size());
+        b.rest.emplace_back((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
+        const double closing = i < 8 ? 0.8 * (8 - i) / 8.0 : 0.0;
+        b.velocity.emplace_back(0, j < 2 ? closing : j >= 5 ? -closing : 0.0, 0);
+      }
+  b.solid_volume = b.rest.size() * a * a * a;
+  b.material.young = 2e4;
+  b.material.damping = 0.002;
+  if (plastic) b.material.plasticity = {0.05, 10.0, 0.3, 0.0};
+  return t;
+}
+
+// Closest approach of the two prongs' tips over the run, and the largest momentum drift.
+std::pair<double, double> close_tweezers(bool plastic) {
+  Tweezers t = tweezers(plastic);
+  Simulator sim(test::single_body(t.body));
+  const Phyxels& p = sim.phyxels();
+  double closest = INFINITY, drift = 0;
+  for (int k = 1; k <= 40; ++k) {
+    sim.advance_to(0.002 * k);
+    Vec3 m = Vec3::Zero();
+    for (std::size_t i = 0; i < p.size(); ++i) m += p.mass[i] * p.velocity[i];
+    drift = std::max(drift, m.norm());
+    for (std::size_t i : t.lower)
+      for (std::size_t j : t.upper)
+        closest = std::min(closest, (p.position[i] - p.position[j]).norm());
+  }
+  return {closest, drift};
+}
+
+TEST(SelfContact, ClosingTweezersDoNotPassThroughThemselves) {
+  const double a = 0.01;
+  const auto [closest, drift] = close_tweezers(true);
+  // Stated depth: tips of the two prongs never come closer than half a spacing.
+  EXPECT_GT(closest, 0.5 * a);
+  // Momentum starts at zero (symmetric throw) and stays there up to round-off.
+  EXPECT_LT(drift, 1e-14);
+  // Control: an elastic body has no self-contact, and its prongs pass into each other.
+  EXPECT_LT(close_tweezers(false).first, 0.3 * a);
+}
+
+}  // namespace
+}  // namespace pba
