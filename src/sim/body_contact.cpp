@@ -68,37 +68,39 @@ void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force)
   for (Index i = 0; i < static_cast<Index>(n); ++i) {
     const Vec3 c = (p.position[i] / cell_).array().floor();
     Vec3 f = Vec3::Zero();
+    // z is the lowest field of the key, so the cells dz = -1, 0, 1 of one (dx, dy) column are
+    // one contiguous run of the sorted keys: one search per column, same visiting order.
     for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint64_t key =
-              pack(static_cast<std::int64_t>(c.x()) + dx, static_cast<std::int64_t>(c.y()) + dy,
-                   static_cast<std::int64_t>(c.z()) + dz);
-          auto lo = std::lower_bound(sorted_keys_.begin(), sorted_keys_.end(), key);
-          for (auto it = lo; it != sorted_keys_.end() && *it == key; ++it) {
-            const std::size_t j = order_[it - sorted_keys_.begin()];
-            if (p.body[j] == p.body[i] && self_contact_.empty()) continue;
-            const Vec3 d = p.position[i] - p.position[j];
-            const double reach = radius_[i] + radius_[j];
-            const double dist2 = d.squaredNorm();
-            if (dist2 >= reach * reach || dist2 == 0) continue;
-            if (p.body[j] == p.body[i] && skip_same_body(p, i, j)) continue;
-            const double dist = std::sqrt(dist2);
-            const Vec3 nrm = d / dist;
-            // Symmetric in i and j, so f_ij = -f_ji exactly.
-            const double m = std::min(p.mass[i], p.mass[j]);
-            const double k = m * 0.25 / (dt * dt);
-            const double c_damp = 0.5 * std::sqrt(k * m);
-            const Vec3 dv = p.velocity[i] - p.velocity[j];
-            const double vn = dv.dot(nrm);
-            const double fn = std::max(0.0, k * (reach - dist) - c_damp * vn);
-            const Vec3 vt = dv - vn * nrm;
-            const double vt_len = vt.norm();
-            Vec3 ft = Vec3::Zero();
-            if (vt_len > 0) ft = -std::min(friction_ * fn, c_damp * vt_len) * (vt / vt_len);
-            f += fn * nrm + ft;
-          }
+      for (int dy = -1; dy <= 1; ++dy) {
+        const std::int64_t cx = static_cast<std::int64_t>(c.x()) + dx;
+        const std::int64_t cy = static_cast<std::int64_t>(c.y()) + dy;
+        const std::int64_t cz = static_cast<std::int64_t>(c.z());
+        const std::uint64_t first = pack(cx, cy, cz - 1), last = pack(cx, cy, cz + 1);
+        auto lo = std::lower_bound(sorted_keys_.begin(), sorted_keys_.end(), first);
+        for (auto it = lo; it != sorted_keys_.end() && *it <= last; ++it) {
+          const std::size_t j = order_[it - sorted_keys_.begin()];
+          if (p.body[j] == p.body[i] && self_contact_.empty()) continue;
+          const Vec3 d = p.position[i] - p.position[j];
+          const double reach = radius_[i] + radius_[j];
+          const double dist2 = d.squaredNorm();
+          if (dist2 >= reach * reach || dist2 == 0) continue;
+          if (p.body[j] == p.body[i] && skip_same_body(p, i, j)) continue;
+          const double dist = std::sqrt(dist2);
+          const Vec3 nrm = d / dist;
+          // Symmetric in i and j, so f_ij = -f_ji exactly.
+          const double m = std::min(p.mass[i], p.mass[j]);
+          const double k = m * 0.25 / (dt * dt);
+          const double c_damp = 0.5 * std::sqrt(k * m);
+          const Vec3 dv = p.velocity[i] - p.velocity[j];
+          const double vn = dv.dot(nrm);
+          const double fn = std::max(0.0, k * (reach - dist) - c_damp * vn);
+          const Vec3 vt = dv - vn * nrm;
+          const double vt_len = vt.norm();
+          Vec3 ft = Vec3::Zero();
+          if (vt_len > 0) ft = -std::min(friction_ * fn, c_damp * vt_len) * (vt / vt_len);
+          f += fn * nrm + ft;
         }
+      }
     force[i] += f;
   }
 }
