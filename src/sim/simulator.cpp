@@ -103,7 +103,9 @@ void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
   for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
   if (contact_) contact_->update_radii(p_);
   dt_wave_ = wave_time_step();
-  update_time_step(4);  // warm-started, as at every frame
+  // The old iterate is a poor start for the new operator, and power iteration converges from
+  // below: measure longer than at a frame.
+  update_time_step(20);
   rebased_ = true;
 }
 
