@@ -52,10 +52,37 @@ void read_simulation(TableReader& r, SimulationSpec& s) {
       static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), at_least(0)));
   s.air_temperature = r.number("air_temperature", s.air_temperature, greater(0));
   s.contact_friction = r.number("contact_friction", s.contact_friction, at_least(0));
+  s.air_heat_transfer = r.number("air_heat_transfer", s.air_heat_transfer, at_least(0));
   r.finish();
 }
 
 // === [[object]]
+
+// [object.material.heat] and [object.material.melting]; melting without heat gets the heat
+// defaults (a melting object needs a temperature).
+void read_heat_tables(TableReader& r, MaterialSpec& m) {
+  if (const toml::table* t = r.table("heat")) {
+    TableReader hr(*t, r.path_of("heat"), r.file());
+    MaterialSpec::Heat h;
+    h.conductivity = hr.number("conductivity", h.conductivity, at_least(0));
+    h.heat_capacity = hr.number("heat_capacity", h.heat_capacity, greater(0));
+    h.temperature = hr.number("temperature", h.temperature, greater(0));
+    hr.finish();
+    m.heat = h;
+  }
+  if (const toml::table* t = r.table("melting")) {
+    TableReader mr(*t, r.path_of("melting"), r.file());
+    MaterialSpec::Melting g;
+    g.start = mr.number("start", g.start, greater(0));
+    g.end = mr.number("end", g.end, greater(g.start));
+    g.liquid_stiffness = mr.number("liquid_stiffness", g.liquid_stiffness, closed(0, 1));
+    g.viscosity = mr.number("viscosity", g.viscosity, at_least(0));
+    g.bulk_modulus = mr.number("bulk_modulus", g.bulk_modulus, at_least(0));
+    mr.finish();
+    m.melting = g;
+    if (!m.heat) m.heat = MaterialSpec::Heat{};
+  }
+}
 
 void read_material(TableReader& r, MaterialSpec& m) {
   m.density = r.number("density", m.density, greater(0));
@@ -64,6 +91,7 @@ void read_material(TableReader& r, MaterialSpec& m) {
   m.volume_stiffness = r.number("volume_stiffness", m.volume_stiffness, at_least(0));
   m.damping = r.number("damping", m.damping, at_least(0));
   m.hourglass = r.number("hourglass", m.hourglass, at_least(0));
+  read_heat_tables(r, m);
   r.finish();
 }
 
@@ -202,6 +230,7 @@ ColliderSpec read_collider(TableReader& r) {
   c.friction = r.number("friction", c.friction, at_least(0));
   c.restitution = r.number("restitution", c.restitution, closed(0, 1));
   c.temperature = r.optional_number("temperature", greater(0));
+  c.heat_transfer = r.number("heat_transfer", c.heat_transfer, at_least(0));
   r.finish(context);
   return c;
 }
@@ -248,7 +277,8 @@ void read_render(TableReader& r, RenderSpec& s) {
                     {{"surfels", RenderView::Surfels}, {"phyxels", RenderView::Phyxels}});
   s.phyxel_color = r.choice<std::string_view>(
       "phyxel_color", s.phyxel_color,
-      {{"object", "object"}, {"strain", "strain"}, {"detJ", "detJ"}, {"speed", "speed"}});
+      {{"object", "object"}, {"strain", "strain"}, {"detJ", "detJ"}, {"speed", "speed"},
+       {"temperature", "temperature"}});
   r.finish();
 }
 

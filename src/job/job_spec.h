@@ -18,7 +18,8 @@ struct SimulationSpec {
   double cfl = 0.5;        // fraction of the CFL limit, (0, 1]
   Vec3d gravity = {0.0, -9.81, 0.0};
   std::uint64_t seed = 7;
-  double air_temperature = 293.15;  // K (used once heat lands)
+  double air_temperature = 293.15;  // K, ambient temperature for heat exchange
+  double air_heat_transfer = 10.0;  // W/(m^2 K), exchange coefficient with the air, >= 0
   double contact_friction = 0.5;    // Coulomb coefficient between different objects, >= 0
 };
 
@@ -29,6 +30,22 @@ struct MaterialSpec {
   double volume_stiffness = 0.0;  // Pa (k_v), >= 0; 0 = off
   double damping = 0.02;          // s, strain-rate damping, >= 0
   double hourglass = 0.0;         // >= 0; 0 = off
+  // [object.material.heat]: present = the object has a temperature (the job then has heat).
+  struct Heat {
+    double conductivity = 0.25;   // W/(m K), >= 0
+    double heat_capacity = 2500;  // J/(kg K), > 0
+    double temperature = 293.15;  // K, initial, > 0
+  };
+  std::optional<Heat> heat;
+  // [object.material.melting]: present = the object melts across [start, end] (implies heat).
+  struct Melting {
+    double start = 323.15;          // K, > 0
+    double end = 333.15;            // K, > start
+    double liquid_stiffness = 0.0;  // fraction of young left in the liquid, [0, 1]
+    double viscosity = 10.0;        // Pa s, liquid, >= 0
+    double bulk_modulus = 0.0;      // Pa, liquid, >= 0; 0 = the solid's lambda + 2 mu / 3
+  };
+  std::optional<Melting> melting;
 };
 
 enum class ShapeKind { Box, Sphere, Cylinder, Torus, Capsule, Mesh };
@@ -74,7 +91,8 @@ struct ColliderSpec {
   double radius = 0.0;                // sphere, > 0
   double friction = 0.5;              // Coulomb coefficient, >= 0
   double restitution = 0.0;           // [0, 1]
-  std::optional<double> temperature;  // K; absent = no heat exchange (heat issue)
+  std::optional<double> temperature;  // K; absent = no heat exchange
+  double heat_transfer = 1000.0;      // W/(m^2 K), contact conductance with phyxels, >= 0
 };
 
 struct CameraSpec {
@@ -100,7 +118,7 @@ struct RenderSpec {
   bool ground = true;   // draw the first upward plane collider (or y = 0) as a ground
   bool shadows = true;  // shadow map from the first light
   RenderView view = RenderView::Surfels;
-  std::string phyxel_color = "object";  // phyxel view: object | strain | detJ | speed
+  std::string phyxel_color = "object";  // phyxel view: object | strain | detJ | speed | temperature
 };
 
 struct OutputSpec {

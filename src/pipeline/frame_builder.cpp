@@ -29,6 +29,15 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
   for (const Vec3d& c : object_colors)
     object_colors_.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]),
                                 static_cast<float>(c[2]));
+  // Temperature view: blue at the coldest temperature of the job (air, objects, colliders),
+  // red at the hottest.
+  const SimulationSetup& setup = sim.setup();
+  cold_ = hot_ = setup.air_temperature;
+  for (const BodySetup& b : setup.bodies)
+    if (b.thermal) cold_ = std::min(cold_, b.thermal->temperature), hot_ = std::max(hot_, b.thermal->temperature);
+  for (const ColliderHeat& c : setup.collider_heat)
+    cold_ = std::min(cold_, c.temperature), hot_ = std::max(hot_, c.temperature);
+  hot_ = std::max(hot_, cold_ + 1.0);
   if (render_.view == RenderView::Surfels)
     deformer_ = std::make_unique<SurfelDeformer>(sim.phyxels(), sim.body_begin(), surfels_);
 }
@@ -67,6 +76,8 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       c = diverging_color(0.5 + 2.5 * (gradients[i].determinant() - 1.0));
     else if (render_.phyxel_color == "speed")
       c = diverging_color(0.5 + 0.25 * p.velocity[i].norm());
+    else if (render_.phyxel_color == "temperature" && !p.temperature.empty())
+      c = diverging_color((p.temperature[i] - cold_) / (hot_ - cold_));
     frame.sphere_colors[i] = g(c);
   }
   append_static(frame);

@@ -26,6 +26,7 @@ class FrameBuilder {
   const Surfels& static_surfels_;
   RenderSpec render_;
   std::vector<Color> object_colors_;
+  double cold_ = 0, hot_ = 1;  // temperature colour range (K): the job's coldest and hottest
   std::unique_ptr<SurfelDeformer> deformer_;  // only for the surfel view
   DeformedSurfels deformed_;
 };

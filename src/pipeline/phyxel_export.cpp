@@ -21,13 +21,16 @@ std::string phyxel_frame_path(const std::string& dir, int frame) {
 void write_phyxel_ply(const std::string& path, const Phyxels& p,
                       const std::vector<Mat3>& gradients) {
   const std::string tmp = path + ".partial";
+  const bool heat = !p.temperature.empty();  // temperature only where the job has heat
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw InputError(path + ": cannot write phyxel export");
     out << "ply\nformat binary_little_endian 1.0\ncomment pba phyxels\nelement vertex " << p.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
            "property float vx\nproperty float vy\nproperty float vz\n"
-           "property float detJ\nproperty float strain\nproperty uchar body\nend_header\n";
+           "property float detJ\nproperty float strain\nproperty uchar body\n"
+        << (heat ? "property float temperature\nproperty float liquid_fraction\n" : "")
+        << "end_header\n";
     std::vector<char> buf;
     buf.reserve(p.size() * 33);
     auto put = [&](float v) {
@@ -40,6 +43,10 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
       put(static_cast<float>(gradients[i].determinant()));
       put(static_cast<float>(green_strain(gradients[i]).norm()));
       buf.push_back(static_cast<char>(p.body[i] & 0xff));
+      if (heat) {
+        put(static_cast<float>(p.temperature[i]));
+        put(static_cast<float>(p.liquid_fraction.empty() ? 0.0 : p.liquid_fraction[i]));
+      }
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     if (!out) throw InternalError(path + ": write failed (disk full?)");

@@ -115,6 +115,14 @@ void add_object(const JobSpec& job, std::size_t index, Scene& scene) {
   body.name = o.name;
   body.material = material(o.material);
   body.neighbors = o.neighbors;
+  if (o.material.heat) {
+    const MaterialSpec::Heat& h = *o.material.heat;
+    body.thermal = ThermalParams{h.conductivity, h.heat_capacity, h.temperature};
+  }
+  if (o.material.melting) {
+    const MaterialSpec::Melting& g = *o.material.melting;
+    body.melting = MeltingParams{g.start, g.end, g.liquid_stiffness, g.viscosity, g.bulk_modulus};
+  }
   body.solid_volume = solid->volume();
   const std::vector<Vec3> local = sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter,
                                                 object_seed(job.simulation.seed, index, 1));
@@ -217,9 +225,13 @@ Scene build_scene(const JobSpec& job) {
   scene.sim.time_step = job.simulation.time_step;
   scene.sim.cfl = job.simulation.cfl;
   scene.sim.contact_friction = job.simulation.contact_friction;
+  scene.sim.air_temperature = job.simulation.air_temperature;
+  scene.sim.air_heat_transfer = job.simulation.air_heat_transfer;
   for (std::size_t i = 0; i < job.objects.size(); ++i) add_object(job, i, scene);
   for (std::size_t k = 0; k < job.colliders.size(); ++k) {
     scene.sim.colliders.push_back(collider(job.colliders[k]));
+    if (const auto& t = job.colliders[k].temperature)
+      scene.sim.collider_heat.push_back({k, *t, job.colliders[k].heat_transfer});
     add_collider_surfels(job.colliders[k], object_seed(job.simulation.seed, k, 3),
                          scene.static_surfels);
   }

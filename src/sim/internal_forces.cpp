@@ -29,6 +29,11 @@ inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, c
   const double w = shape * nb.weight_scale[i];
   return {cur - f * rest, k * p.volume[i] * w / r2};
 }
+
+// Per-phyxel factor on E from melting (sim/heat.h); 1 without heat, which multiplies exactly.
+inline double stiffness_scale(const Phyxels& p, std::size_t i) {
+  return p.stiffness_scale.empty() ? 1.0 : p.stiffness_scale[i];
+}
 }  // namespace
 
 InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
@@ -82,11 +87,12 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     const Mat3 strain = green_strain(f);
     Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
     if (m.volume_stiffness > 0) piola += m.volume_stiffness * (f.determinant() - 1.0) * cofactor(f);
+    if (!p.stiffness_scale.empty()) piola *= p.stiffness_scale[i];  // melting (sim/heat.h)
     const Mat3 q = (p.volume[i] * piola) * nb_.moment_inverse[i];
     // Own force sum_j Pv d_ij = Q_i sum_j w~_ij x_ij (d_ii = -sum_j d_ij).
     Vec3 self = q * wx;
     if (m.hourglass > 0) {
-      const double k = m.hourglass * m.young;
+      const double k = m.hourglass * m.young * stiffness_scale(p, i);
       Mat3 hq = Mat3::Zero();
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
         const std::size_t j = nb_.index[e];
@@ -124,11 +130,12 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::spa
     const Mat3 fdot = mls_gradient(
         p, i, [&](std::size_t j) { return v[j]; }, &wx);
     const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
-    const Mat3 pv = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
+    Mat3 pv = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
+    if (!p.stiffness_scale.empty()) pv *= p.stiffness_scale[i];
     Mat3 q = pv * nb_.moment_inverse[i];
     Vec3 self = q * wx;
     if (m.hourglass > 0) {
-      const double k = m.damping * m.hourglass * m.young;
+      const double k = m.damping * m.hourglass * m.young * stiffness_scale(p, i);
       Mat3 hq = Mat3::Zero();
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
         const std::size_t j = nb_.index[e];
@@ -168,7 +175,8 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
       if (with_hourglass) {
         const MaterialParams& m = materials_[p.body[i]];
         if (m.hourglass > 0) {
-          const double k = (viscous ? m.damping : 1.0) * m.hourglass * m.young;
+          const double k =
+              (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
           const HourglassEdge h =
               hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
           f -= h.coeff * h.error;
@@ -191,8 +199,12 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
       const double dj = f.determinant() - 1.0;
       u.volume = p.volume[i] * 0.5 * m.volume_stiffness * dj * dj;
     }
+    if (!p.stiffness_scale.empty()) {
+      u.elastic *= p.stiffness_scale[i];
+      u.volume *= p.stiffness_scale[i];
+    }
     if (m.hourglass > 0) {
-      const double k = m.hourglass * m.young;
+      const double k = m.hourglass * m.young * stiffness_scale(p, i);
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
         const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e], p.position);
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();

@@ -69,6 +69,10 @@ struct Phyxels {
   std::vector<Vec3> position;  // x_i + u_i
   std::vector<Vec3> velocity;
   std::vector<Vec3> force;
+  // Heat and melting (empty unless the job has heat; see sim/heat.h).
+  std::vector<double> temperature;      // K
+  std::vector<double> liquid_fraction;  // 0 solid .. 1 liquid, from the melting range
+  std::vector<double> stiffness_scale;  // multiplies E (and k_v, hourglass) in InternalForces
 
   std::size_t size() const { return rest.size(); }
 };

@@ -2,12 +2,14 @@
 // pipeline fills it from a job; tests fill it directly.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/colliders.h"
 #include "sim/phyxels.h"
 #include "sim/rest_state.h"
+#include "sim/thermal_params.h"
 
 namespace pba {
 
@@ -19,6 +21,8 @@ struct BodySetup {
   double solid_volume = 0;           // m^3 of the sampled solid: masses sum to density * volume
   MaterialParams material;
   int neighbors = 16;
+  std::optional<ThermalParams> thermal;  // absent = no heat (insulated, fixed temperature)
+  std::optional<MeltingParams> melting;  // absent = never melts
 };
 
 struct SimulationSetup {
@@ -29,6 +33,10 @@ struct SimulationSetup {
   double cfl = 0.5;
   double contact_friction = 0.5;  // between different bodies
   RestStateSettings rest;
+  // Heat exchange (used only when a body has thermal parameters).
+  double air_temperature = 293.15;  // K
+  double air_heat_transfer = 10.0;  // W/(m^2 K)
+  std::vector<ColliderHeat> collider_heat;
 };
 
 }  // namespace pba

@@ -51,6 +51,13 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   if (setup_.bodies.size() > 1) contact_.emplace(p_, setup_.contact_friction);
   contact_radius_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
+  bool thermal = false;
+  for (const BodySetup& b : setup_.bodies) thermal |= b.thermal.has_value();
+  if (thermal) {
+    sph_.emplace(p_);
+    heat_.emplace(p_, setup_, contact_radius_);
+    if (heat_->melts()) fluid_.emplace(p_, *sph_, setup_);
+  }
 
   // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
   dt_cfl_ = INFINITY;
@@ -60,6 +67,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   }
   if (!std::isfinite(dt_cfl_) || dt_cfl_ <= 0)
     throw InputError("cannot choose a time step: phyxels have no neighbours");
+  if (fluid_) dt_cfl_ = std::min(dt_cfl_, setup_.cfl * fluid_->stable_step());
   dt_wave_ = dt_cfl_;
   update_time_step(40);
   for (const std::string& s : stage_names()) stage_seconds_[s] = 0.0;
@@ -67,6 +75,9 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
 
 std::vector<std::string> Simulator::stage_names() const {
   std::vector<std::string> s = {"elastic", "time_step"};
+  if (sph_) s.push_back("sph_neighbors");
+  if (heat_) s.push_back("heat");
+  if (fluid_) s.push_back("fluid");
   if (contact_) s.push_back("contact");
   if (damping_) s.push_back("damping");
   if (!setup_.colliders.empty()) s.push_back("colliders");
@@ -109,7 +120,10 @@ void Simulator::step(double dt) {
   const Vec3 g = setup_.gravity;
   const bool fused_check = setup_.colliders.empty();
   Index first_bad = n;
+  if (sph_) timed("sph_neighbors", [&] { sph_->rebuild(p_); });
+  if (heat_) timed("heat", [&] { heat_->step(p_, *sph_, dt); });
   timed("elastic", [&] { forces_->compute(p_, p_.force); });
+  if (fluid_) timed("fluid", [&] { fluid_->add_forces(p_, *sph_, p_.force); });
   if (contact_) timed("contact", [&] { contact_->add_forces(p_, dt, p_.force); });
   if (damping_) {
     timed("integrate", [&] {

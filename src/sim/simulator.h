@@ -9,9 +9,12 @@
 #include <string>
 
 #include "sim/body_contact.h"
+#include "sim/fluid_forces.h"
+#include "sim/heat.h"
 #include "sim/implicit_damping.h"
 #include "sim/internal_forces.h"
 #include "sim/simulation_setup.h"
+#include "sim/sph_neighbors.h"
 
 namespace pba {
 
@@ -41,6 +44,10 @@ class Simulator {
   const RestStateReport& rest_report() const { return rest_report_; }
   const std::vector<std::size_t>& body_begin() const { return body_begin_; }
   const SimulationSetup& setup() const { return setup_; }
+  // Heat and liquid stages: null unless the job has them.
+  const Heat* heat() const { return heat_ ? &*heat_ : nullptr; }
+  const FluidForces* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
+  const SphNeighbors* sph_neighbors() const { return sph_ ? &*sph_ : nullptr; }
 
   std::vector<Mat3> deformation_gradients() const { return forces_->deformation_gradients(p_); }
   EnergyReport energy() const;
@@ -67,6 +74,9 @@ class Simulator {
   std::unique_ptr<InternalForces> forces_;
   std::optional<ImplicitDamping> damping_;
   std::optional<BodyContact> contact_;  // only with two or more bodies
+  std::optional<SphNeighbors> sph_;     // heat and fluid: current-configuration neighbours
+  std::optional<Heat> heat_;            // only when a body has thermal parameters
+  std::optional<FluidForces> fluid_;    // only when a body melts
   std::vector<double> contact_radius_;  // of each phyxel against colliders
   bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;

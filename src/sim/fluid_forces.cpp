@@ -1,0 +1,95 @@
+#include "sim/fluid_forces.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/kernel.h"
+#include "util/error.h"
+
+namespace pba {
+
+namespace {
+using Index = std::ptrdiff_t;
+
+// Mueller et al. 2003: spiky gradient magnitude 45 / (pi h^6) (h - r)^2 and viscosity
+// Laplacian 45 / (pi h^6) (h - r).
+double spiky_slope(double r, double h) {
+  const double t = h - r;
+  return t > 0 ? 45.0 / (std::numbers::pi * std::pow(h, 6)) * t * t : 0.0;
+}
+double viscosity_laplacian(double r, double h) {
+  const double t = h - r;
+  return t > 0 ? 45.0 / (std::numbers::pi * std::pow(h, 6)) * t : 0.0;
+}
+}  // namespace
+
+FluidForces::FluidForces(const Phyxels& p, const SphNeighbors& nb, const SimulationSetup& setup) {
+  const std::size_t n = p.size();
+  bulk_.assign(n, 0.0);
+  viscosity_.assign(n, 0.0);
+  compute_density(p, nb, rest_density_);
+  stable_step_ = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const BodySetup& b = setup.bodies[p.body[i]];
+    if (!b.melting) continue;
+    const MaterialParams& m = b.material;
+    bulk_[i] = b.melting->bulk_modulus > 0 ? b.melting->bulk_modulus : m.lambda() + 2 * m.mu() / 3;
+    viscosity_[i] = b.melting->viscosity;
+    const double h = nb.support(i), rho = rest_density_[i];
+    stable_step_ = std::min(stable_step_, 0.4 * h / std::sqrt(bulk_[i] / rho));
+    if (viscosity_[i] > 0)
+      stable_step_ = std::min(stable_step_, 0.125 * rho * h * h / viscosity_[i]);
+  }
+  density_ = rest_density_;
+  pressure_.assign(n, 0.0);
+}
+
+void FluidForces::compute_density(const Phyxels& p, const SphNeighbors& nb,
+                                  std::vector<double>& out) {
+  const NeighborList& l = nb.list();
+  const Index n = static_cast<Index>(p.size());
+  out.resize(n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    double rho = p.mass[i] * poly6_kernel(0.0, nb.support(i));
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      const std::size_t j = l.index[e];
+      rho += p.mass[j] *
+             poly6_kernel((p.position[j] - p.position[i]).squaredNorm(), nb.pair_support(i, j));
+    }
+    out[i] = rho;
+  }
+}
+
+void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span<Vec3> force) {
+  const NeighborList& l = nb.list();
+  const Index n = static_cast<Index>(p.size());
+  compute_density(p, nb, density_);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i)
+    pressure_[i] = bulk_[i] * std::max(0.0, density_[i] / rest_density_[i] - 1.0);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    Vec3 f = Vec3::Zero();
+    const double pi_term = pressure_[i] / (density_[i] * density_[i]);
+    const double vi = p.mass[i] / density_[i];
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      const std::size_t j = l.index[e];
+      const double phi = 0.5 * (p.liquid_fraction[i] + p.liquid_fraction[j]);
+      if (phi <= 0) continue;
+      const Vec3 d = p.position[i] - p.position[j];
+      const double r = d.norm();
+      if (r <= 0) continue;
+      const double h = nb.pair_support(i, j);
+      const double pj_term = pressure_[j] / (density_[j] * density_[j]);
+      const double mm = p.mass[i] * p.mass[j];
+      f += (phi * mm * (pi_term + pj_term) * spiky_slope(r, h) / r) * d;
+      const double mu = 0.5 * (viscosity_[i] + viscosity_[j]);
+      const double vv = vi * (p.mass[j] / density_[j]);
+      f += (phi * mu * vv * viscosity_laplacian(r, h)) * Vec3(p.velocity[j] - p.velocity[i]);
+    }
+    force[i] += f;
+  }
+}
+
+}  // namespace pba

@@ -1,0 +1,47 @@
+// Forces of the liquid phase (Keiser et al. 2005, "A Unified Lagrangian Approach to
+// Solid-Fluid Animation", with the SPH kernels of Mueller et al. 2003): weakly compressible
+// pressure and viscosity between phyxel pairs of the current SPH neighbourhoods, weighted by
+// the pair's liquid fraction phi_ij = (phi_i + phi_j) / 2. Constructed only when a body melts.
+//
+//   rho_i = m_i w(0) + sum_j m_j w(r_ij)                        (poly6, H_ij)
+//   p_i   = K_i max(0, rho_i / rho0_i - 1)                       (rho0_i: rho_i at the start)
+//   f_i  += phi_ij m_i m_j (p_i / rho_i^2 + p_j / rho_j^2) s(r) x_ij / r        (spiky)
+//   f_i  += phi_ij mu_ij V_i V_j (v_j - v_i) l(r),  V = m / rho              (viscosity)
+// Every pair term is antisymmetric bit for bit, so linear momentum is conserved. The rest
+// density comes from the phyxel masses in the initial configuration, so the start is at
+// equilibrium; pressure is clamped at zero (no tensile instability, no artificial cohesion).
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "sim/simulation_setup.h"
+#include "sim/sph_neighbors.h"
+
+namespace pba {
+
+class FluidForces {
+ public:
+  FluidForces(const Phyxels& p, const SphNeighbors& nb, const SimulationSetup& setup);
+
+  // Adds the liquid forces to `force` (reads p.liquid_fraction).
+  void add_forces(const Phyxels& p, const SphNeighbors& nb, std::span<Vec3> force);
+
+  // Largest stable step: 0.4 H / c_s for pressure waves (c_s = sqrt(K / rho0)) and
+  // 0.125 rho0 H^2 / mu for viscosity, over the melting bodies.
+  double stable_step() const { return stable_step_; }
+  const std::vector<double>& density() const { return density_; }  // of the last add_forces
+  const std::vector<double>& rest_density() const { return rest_density_; }
+
+  // rho_i for the current positions (SPH sum over nb's lists).
+  static void compute_density(const Phyxels& p, const SphNeighbors& nb, std::vector<double>& out);
+
+ private:
+  std::vector<double> bulk_;       // K_i, Pa (0 for bodies that never melt)
+  std::vector<double> viscosity_;  // mu_i, Pa s
+  std::vector<double> rest_density_, density_, pressure_;
+  double stable_step_ = 0;
+};
+
+}  // namespace pba

@@ -1,0 +1,155 @@
+#include "sim/heat.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/deterministic_sum.h"
+#include "sim/kernel.h"
+#include "util/error.h"
+
+namespace pba {
+
+namespace {
+using Index = std::ptrdiff_t;
+
+// Substeps use this fraction of the explicit bound C_i / sum_j K_ij.
+constexpr double kDiffusionSafety = 0.5;
+// A phyxel touches a collider within this multiple of its contact radius (the collider stage
+// keeps it at one radius).
+constexpr double kTouch = 1.5;
+
+// -w'(r)/r of the poly6 kernel: 6 c (h^2 - r^2)^2 (positive, smooth at r = 0).
+double poly6_minus_derivative_over_r(double r2, double h) {
+  const double t = h * h - r2;
+  return t > 0 ? 6.0 * poly6_constant(h) * t * t : 0.0;
+}
+}  // namespace
+
+Heat::Heat(Phyxels& p, const SimulationSetup& setup, std::span<const double> contact_radius)
+    : air_temperature_(setup.air_temperature), air_heat_transfer_(setup.air_heat_transfer) {
+  for (const ColliderHeat& c : setup.collider_heat) {
+    if (c.collider >= setup.colliders.size()) throw InternalError("heat: collider out of range");
+    colliders_.push_back(setup.colliders[c.collider]);
+    collider_heat_.push_back(c);
+  }
+  const std::size_t n = p.size();
+  conductivity_.assign(n, 0.0);
+  capacity_.assign(n, 0.0);
+  p.temperature.assign(n, setup.air_temperature);
+  for (const BodySetup& b : setup.bodies) {
+    melting_.push_back(b.melting);
+    melts_ |= b.melting.has_value();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const BodySetup& b = setup.bodies[p.body[i]];
+    if (b.thermal) {
+      conductivity_[i] = b.thermal->conductivity;
+      capacity_[i] = p.mass[i] * b.thermal->heat_capacity;
+      p.temperature[i] = b.thermal->temperature;
+    }
+  }
+  touch_radius_.assign(contact_radius.begin(), contact_radius.end());
+  for (double& r : touch_radius_) r *= kTouch;
+  p.liquid_fraction.assign(n, 0.0);
+  p.stiffness_scale.assign(n, 1.0);
+  update_phase(p);
+}
+
+void Heat::step(Phyxels& p, const SphNeighbors& nb, double dt) {
+  diffuse(p, nb, dt);
+  exchange(p, nb, dt);
+  update_phase(p);
+}
+
+void Heat::diffuse(Phyxels& p, const SphNeighbors& nb, double dt) {
+  const NeighborList& l = nb.list();
+  const Index n = static_cast<Index>(p.size());
+  edge_k_.resize(l.edge_count());
+  flux_.resize(n);
+  // K_ij is written with commutative operations only, so it is bit-identical to K_ji.
+  double rate = 0;  // max_i sum_j K_ij / C_i
+#pragma omp parallel for schedule(static) reduction(max : rate)
+  for (Index i = 0; i < n; ++i) {
+    double sum = 0;
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      const std::size_t j = l.index[e];
+      const double ki = conductivity_[i], kj = conductivity_[j];
+      const double kij = ki + kj > 0 ? 2.0 * (ki * kj) / (ki + kj) : 0.0;
+      const double r2 = (p.position[j] - p.position[i]).squaredNorm();
+      const double k = (p.volume[i] * p.volume[j]) * 2.0 * kij *
+                       poly6_minus_derivative_over_r(r2, nb.pair_support(i, j));
+      edge_k_[e] = k;
+      sum += k;
+    }
+    if (capacity_[i] > 0) rate = std::max(rate, sum / capacity_[i]);
+  }
+  if (!(rate > 0)) return;
+  const long sub = std::max(1L, static_cast<long>(std::ceil(dt * rate / kDiffusionSafety)));
+  const double h = dt / static_cast<double>(sub);
+  for (long s = 0; s < sub; ++s) {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      double q = 0;
+      const double ti = p.temperature[i];
+      for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e)
+        q += edge_k_[e] * (p.temperature[l.index[e]] - ti);
+      flux_[i] = q;
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (capacity_[i] > 0) p.temperature[i] += h * flux_[i] / capacity_[i];
+  }
+  substeps_ += static_cast<std::size_t>(sub);
+}
+
+void Heat::exchange(Phyxels& p, const SphNeighbors& nb, double dt) {
+  const NeighborList& l = nb.list();
+  const Index n = static_cast<Index>(p.size());
+  const bool air = air_heat_transfer_ > 0;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (capacity_[i] <= 0) continue;
+    double t = p.temperature[i];
+    for (std::size_t c = 0; c < colliders_.size(); ++c) {
+      Vec3 outward;
+      if (colliders_[c].distance(p.position[i], &outward) > touch_radius_[i]) continue;
+      const double area = std::pow(p.volume[i], 2.0 / 3.0);
+      const double tc = collider_heat_[c].temperature;
+      t = tc + (t - tc) * std::exp(-collider_heat_[c].heat_transfer * area * dt / capacity_[i]);
+    }
+    if (air) {
+      // Colour-field gradient sum_j V_j grad w_ij = -sum_j V_j (-w'/r) (x_i - x_j).
+      Vec3 g = Vec3::Zero();
+      for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+        const std::size_t j = l.index[e];
+        const Vec3 d = p.position[i] - p.position[j];
+        g -=
+            p.volume[j] * poly6_minus_derivative_over_r(d.squaredNorm(), nb.pair_support(i, j)) * d;
+      }
+      const double area = p.volume[i] * g.norm();
+      const double ta = air_temperature_;
+      t = ta + (t - ta) * std::exp(-air_heat_transfer_ * area * dt / capacity_[i]);
+    }
+    p.temperature[i] = t;
+  }
+}
+
+void Heat::update_phase(Phyxels& p) const {
+  if (!melts_) return;
+  const Index n = static_cast<Index>(p.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const std::optional<MeltingParams>& m = melting_[p.body[i]];
+    if (!m) continue;
+    const double phi = m->liquid_fraction(p.temperature[i]);
+    p.liquid_fraction[i] = phi;
+    p.stiffness_scale[i] = 1.0 - phi * (1.0 - m->liquid_stiffness);
+  }
+}
+
+double Heat::heat_energy(const Phyxels& p) const {
+  return deterministic_sum<double>(p.size(),
+                                   [&](std::size_t i) { return capacity_[i] * p.temperature[i]; });
+}
+
+}  // namespace pba

@@ -1,0 +1,60 @@
+// Heat: per-phyxel temperature, SPH heat diffusion, exchange with hot or cold colliders and the
+// ambient air, and the melting state that follows the temperature (PAPER.md "Plasticity, flow,
+// melting"). Constructed only when a body has thermal parameters.
+//
+// Diffusion, in the conservative pairwise form of Cleary & Monaghan (1999):
+//   C_i dT_i/dt = sum_j K_ij (T_j - T_i),   C_i = m_i c_i,
+//   K_ij = V_i V_j 2 k_ij (-w'(r)/r),  k_ij = 2 k_i k_j / (k_i + k_j),  w = poly6 with H_ij,
+// so K_ij = K_ji and the heat i gains from j is exactly what j loses: an insulated body keeps
+// sum_i C_i T_i to round-off. Explicit steps are stable (and keep the maximum principle) for
+// dt <= C_i / sum_j K_ij, which is the dt <= C rho c h^2 / k limit of the brief in SPH form; the
+// stage substeps itself to half that bound, so it never limits the mechanical step.
+//
+// Exchange (operator split, integrated exactly, so unconditionally stable):
+//   collider: C_i dT_i/dt = H_c a_i (T_c - T_i) for phyxels touching it, a_i = V_i^(2/3);
+//   air:      C_i dT_i/dt = H_air a_i (T_air - T_i), a_i = V_i |sum_j V_j grad w_ij| (the SPH
+//             colour-field gradient: ~0 inside, the phyxel's share of the surface area at it).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "sim/simulation_setup.h"
+#include "sim/sph_neighbors.h"
+
+namespace pba {
+
+class Heat {
+ public:
+  // Fills p.temperature, p.liquid_fraction and p.stiffness_scale. `contact_radius` is each
+  // phyxel's radius against colliders: within 1.5 of it a phyxel touches the collider.
+  Heat(Phyxels& p, const SimulationSetup& setup, std::span<const double> contact_radius);
+
+  // Advances the temperatures over dt, then updates liquid fraction and stiffness scale.
+  void step(Phyxels& p, const SphNeighbors& nb, double dt);
+
+  // Diffusion only (no exchange), over dt, with substeps: the conservative core.
+  void diffuse(Phyxels& p, const SphNeighbors& nb, double dt);
+  // sum_i m_i c_i T_i (J, relative to 0 K) over phyxels with thermal parameters.
+  double heat_energy(const Phyxels& p) const;
+  bool melts() const { return melts_; }
+  std::size_t diffusion_substeps() const { return substeps_; }
+
+ private:
+  void exchange(Phyxels& p, const SphNeighbors& nb, double dt);
+  void update_phase(Phyxels& p) const;
+
+  std::vector<Collider> colliders_;          // those that exchange heat
+  std::vector<ColliderHeat> collider_heat_;  // matching colliders_
+  double air_temperature_ = 0, air_heat_transfer_ = 0;
+  std::vector<double> conductivity_;  // k_i, 0 for bodies without heat
+  std::vector<double> capacity_;      // C_i = m_i c_i, 0 = not thermal (temperature fixed)
+  std::vector<std::optional<MeltingParams>> melting_;  // per body
+  std::vector<double> touch_radius_;
+  bool melts_ = false;
+  std::vector<double> edge_k_;  // K_ij per edge of the current neighbour list
+  std::vector<double> flux_;    // sum_j K_ij (T_j - T_i) per phyxel
+  std::size_t substeps_ = 0;
+};
+
+}  // namespace pba

@@ -1,0 +1,131 @@
+// Melting: a block on a hot plate melts into a puddle (lower, wider, same volume, above the
+// ground, same mass); the liquid forces conserve momentum; results do not depend on threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+
+#include "sim/simulator.h"
+#include "test_bodies.h"
+
+namespace pba {
+namespace {
+
+constexpr double kSpacing = 0.01;
+
+// A soft 8 x 6 x 8 block resting on a plate at y = 0 held at 400 K; it melts across
+// [320, 330] K. Conductivity and contact conductance are far above wax so it melts in about a
+// second of simulated time.
+SimulationSetup block_on_hot_plate() {
+  BodySetup b = test::lattice_box(8, 6, 8, kSpacing, 0.1);
+  for (Vec3& x : b.rest) x.y() += 0.5 * kSpacing;  // centres one contact radius above the plate
+  b.material.young = 2e4;
+  b.material.poisson = 0.3;
+  b.material.damping = 0.01;
+  b.thermal = ThermalParams{300.0, 1000.0, 315.0};
+  b.melting = MeltingParams{320.0, 330.0, 0.0, 1.0, 0.0};
+  SimulationSetup s = test::single_body(b, Vec3(0, -9.81, 0));
+  Collider plate;  // plane y = 0
+  s.colliders.push_back(plate);
+  s.collider_heat.push_back({0, 400.0, 2e4});
+  return s;
+}
+
+struct Shape {
+  double top = -1e9, bottom = 1e9, width_x = 0, width_z = 0;
+};
+Shape shape_of(const Phyxels& p) {
+  Shape s;
+  double x0 = 1e9, x1 = -1e9, z0 = 1e9, z1 = -1e9;
+  for (const Vec3& x : p.position) {
+    s.top = std::max(s.top, x.y()), s.bottom = std::min(s.bottom, x.y());
+    x0 = std::min(x0, x.x()), x1 = std::max(x1, x.x());
+    z0 = std::min(z0, x.z()), z1 = std::max(z1, x.z());
+  }
+  s.width_x = x1 - x0, s.width_z = z1 - z0;
+  return s;
+}
+
+// Volume from the SPH density relative to the rest density: sum_i v_i rho0_i / rho_i. Each
+// phyxel's volume grows as its density falls, and phyxels at a free surface start with their
+// own (deficient) rest density, so the estimate is exact at the start.
+double sph_volume(const Simulator& sim) {
+  std::vector<double> rho;
+  FluidForces::compute_density(sim.phyxels(), *sim.sph_neighbors(), rho);
+  const auto& rho0 = sim.fluid()->rest_density();
+  double v = 0;
+  for (std::size_t i = 0; i < rho.size(); ++i) v += sim.phyxels().volume[i] * rho0[i] / rho[i];
+  return v;
+}
+
+TEST(Melting, BlockOnHotPlateSpreadsIntoPuddle) {
+  Simulator sim(block_on_hot_plate());
+  ASSERT_NE(sim.fluid(), nullptr);
+  const Phyxels& p = sim.phyxels();
+  double mass0 = 0;
+  for (double m : p.mass) mass0 += m;
+  const Shape s0 = shape_of(p);
+  const double v0 = sph_volume(sim);
+  double lowest = 1e9;
+  for (int frame = 1; frame <= 40; ++frame) {
+    sim.advance_to(frame * 0.05);
+    for (const Vec3& x : p.position) lowest = std::min(lowest, x.y());
+  }
+  const Shape s1 = shape_of(p);
+  double mass1 = 0, melted = 0;
+  for (double m : p.mass) mass1 += m;
+  for (double phi : p.liquid_fraction) melted += phi;
+  melted /= p.size();
+  const double v1 = sph_volume(sim);
+  RecordProperty("height_ratio", std::to_string((s1.top - s1.bottom) / (s0.top - s0.bottom)));
+  RecordProperty("width_ratio", std::to_string(s1.width_x / s0.width_x));
+  RecordProperty("volume_ratio", std::to_string(v1 / v0));
+  EXPECT_GT(melted, 0.9) << "mean liquid fraction";
+  EXPECT_LT(s1.top, s0.top - 0.3 * (s0.top - s0.bottom)) << "lower";
+  EXPECT_GT(s1.width_x, 1.3 * s0.width_x) << "wider in x";
+  EXPECT_GT(s1.width_z, 1.3 * s0.width_z) << "wider in z";
+  EXPECT_NEAR(v1 / v0, 1.0, 0.1) << "volume from SPH density";
+  EXPECT_GE(lowest, 0.0) << "a phyxel went below the plate";
+  EXPECT_EQ(mass1, mass0);
+}
+
+// A fully liquid blob with random velocities, no gravity or colliders: the pressure and
+// viscosity pairs cancel, so the total momentum stays put.
+TEST(Melting, LiquidForcesConserveMomentum) {
+  BodySetup b = test::lattice_box(6, 6, 6, kSpacing, 0.2);
+  b.thermal = ThermalParams{1.0, 1000.0, 340.0};
+  b.melting = MeltingParams{320.0, 330.0, 0.0, 5.0, 0.0};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (std::size_t i = 0; i < b.rest.size(); ++i) b.velocity.emplace_back(u(rng), u(rng), u(rng));
+  Simulator sim(test::single_body(b));
+  auto momentum = [&] {
+    Vec3 m = Vec3::Zero();
+    for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
+      m += sim.phyxels().mass[i] * sim.phyxels().velocity[i];
+    return m;
+  };
+  const Vec3 m0 = momentum();
+  sim.advance_to(0.2);
+  const double scale = 1e-3 * 0.2;  // total mass times the velocity scale
+  EXPECT_LT((momentum() - m0).norm(), 1e-12 * scale);
+  EXPECT_GT(sim.substeps(), 10u);
+}
+
+std::vector<Vec3> melt_with_threads(int threads) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Simulator sim(block_on_hot_plate());
+  sim.advance_to(0.3);
+  omp_set_num_threads(before);
+  return sim.phyxels().position;
+}
+
+TEST(Melting, BitIdenticalForOneAndTwoThreads) {
+  const std::vector<Vec3> a = melt_with_threads(1), b = melt_with_threads(2);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(a[i][c], b[i][c]) << "phyxel " << i;
+}
+
+}  // namespace
+}  // namespace pba
