@@ -275,10 +275,12 @@ void read_render(TableReader& r, RenderSpec& s) {
   s.shadows = r.boolean("shadows", s.shadows);
   s.view = r.choice("view", s.view,
                     {{"surfels", RenderView::Surfels}, {"phyxels", RenderView::Phyxels}});
-  s.phyxel_color = r.choice<std::string_view>(
-      "phyxel_color", s.phyxel_color,
-      {{"object", "object"}, {"strain", "strain"}, {"detJ", "detJ"}, {"speed", "speed"},
-       {"temperature", "temperature"}});
+  s.phyxel_color = r.choice<std::string_view>("phyxel_color", s.phyxel_color,
+                                              {{"object", "object"},
+                                               {"strain", "strain"},
+                                               {"detJ", "detJ"},
+                                               {"speed", "speed"},
+                                               {"temperature", "temperature"}});
   r.finish();
 }
 

@@ -34,7 +34,9 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
   const SimulationSetup& setup = sim.setup();
   cold_ = hot_ = setup.air_temperature;
   for (const BodySetup& b : setup.bodies)
-    if (b.thermal) cold_ = std::min(cold_, b.thermal->temperature), hot_ = std::max(hot_, b.thermal->temperature);
+    if (b.thermal)
+      cold_ = std::min(cold_, b.thermal->temperature),
+      hot_ = std::max(hot_, b.thermal->temperature);
   for (const ColliderHeat& c : setup.collider_heat)
     cold_ = std::min(cold_, c.temperature), hot_ = std::max(hot_, c.temperature);
   hot_ = std::max(hot_, cold_ + 1.0);

@@ -25,8 +25,11 @@ double poly6_minus_derivative_over_r(double r2, double h) {
 }
 }  // namespace
 
-Heat::Heat(Phyxels& p, const SimulationSetup& setup, std::span<const double> contact_radius)
-    : air_temperature_(setup.air_temperature), air_heat_transfer_(setup.air_heat_transfer) {
+Heat::Heat(Phyxels& p, const Neighborhoods& rest, const SimulationSetup& setup,
+           std::span<const double> contact_radius)
+    : rest_(rest),
+      air_temperature_(setup.air_temperature),
+      air_heat_transfer_(setup.air_heat_transfer) {
   for (const ColliderHeat& c : setup.collider_heat) {
     if (c.collider >= setup.colliders.size()) throw InternalError("heat: collider out of range");
     colliders_.push_back(setup.colliders[c.collider]);
@@ -134,16 +137,24 @@ void Heat::exchange(Phyxels& p, const SphNeighbors& nb, double dt) {
   }
 }
 
-void Heat::update_phase(Phyxels& p) const {
+void Heat::update_phase(Phyxels& p) {
   if (!melts_) return;
   const Index n = static_cast<Index>(p.size());
+  own_scale_.resize(n);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const std::optional<MeltingParams>& m = melting_[p.body[i]];
-    if (!m) continue;
-    const double phi = m->liquid_fraction(p.temperature[i]);
+    const double phi = m ? m->liquid_fraction(p.temperature[i]) : 0.0;
     p.liquid_fraction[i] = phi;
-    p.stiffness_scale[i] = 1.0 - phi * (1.0 - m->liquid_stiffness);
+    const double solid = (1.0 - phi) * (1.0 - phi) * (1.0 - phi);
+    own_scale_[i] = m ? m->liquid_stiffness + (1.0 - m->liquid_stiffness) * solid : 1.0;
+  }
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const std::uint32_t b = rest_.offset[i], e = rest_.offset[i + 1];
+    double sum = 0;
+    for (std::uint32_t k = b; k < e; ++k) sum += own_scale_[rest_.index[k]];
+    p.stiffness_scale[i] = own_scale_[i] * (e > b ? sum / (e - b) : 1.0);
   }
 }
 

@@ -28,10 +28,18 @@ class Heat {
  public:
   // Fills p.temperature, p.liquid_fraction and p.stiffness_scale. `contact_radius` is each
   // phyxel's radius against colliders: within 1.5 of it a phyxel touches the collider.
-  Heat(Phyxels& p, const SimulationSetup& setup, std::span<const double> contact_radius);
+  // `rest` are the elastic (rest-state) neighbourhoods the stiffness scale is averaged over.
+  Heat(Phyxels& p, const Neighborhoods& rest, const SimulationSetup& setup,
+       std::span<const double> contact_radius);
 
   // Advances the temperatures over dt, then updates liquid fraction and stiffness scale.
   void step(Phyxels& p, const SphNeighbors& nb, double dt);
+  // Liquid fraction phi_i from T_i; stiffness scale s_i = sigma_i * mean_j sigma_j over i's
+  // elastic neighbours, sigma = liquid_stiffness + (1 - liquid_stiffness) (1 - phi)^3. The mean
+  // matters: a phyxel's elastic energy ties it to its rest-state neighbours, so a solid phyxel
+  // whose neighbours have melted must lose its stiffness too, or it holds them (and itself) in
+  // the old shape, hovering above the puddle.
+  void update_phase(Phyxels& p);
 
   // Diffusion only (no exchange), over dt, with substeps: the conservative core.
   void diffuse(Phyxels& p, const SphNeighbors& nb, double dt);
@@ -42,7 +50,6 @@ class Heat {
 
  private:
   void exchange(Phyxels& p, const SphNeighbors& nb, double dt);
-  void update_phase(Phyxels& p) const;
 
   std::vector<Collider> colliders_;          // those that exchange heat
   std::vector<ColliderHeat> collider_heat_;  // matching colliders_
@@ -51,6 +58,8 @@ class Heat {
   std::vector<double> capacity_;      // C_i = m_i c_i, 0 = not thermal (temperature fixed)
   std::vector<std::optional<MeltingParams>> melting_;  // per body
   std::vector<double> touch_radius_;
+  const Neighborhoods& rest_;
+  std::vector<double> own_scale_;  // sigma_i
   bool melts_ = false;
   std::vector<double> edge_k_;  // K_ij per edge of the current neighbour list
   std::vector<double> flux_;    // sum_j K_ij (T_j - T_i) per phyxel

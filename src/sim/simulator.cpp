@@ -55,7 +55,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   for (const BodySetup& b : setup_.bodies) thermal |= b.thermal.has_value();
   if (thermal) {
     sph_.emplace(p_);
-    heat_.emplace(p_, setup_, contact_radius_);
+    heat_.emplace(p_, nb_, setup_, contact_radius_);
     if (heat_->melts()) fluid_.emplace(p_, *sph_, setup_);
   }
 
@@ -120,7 +120,7 @@ void Simulator::step(double dt) {
   const Vec3 g = setup_.gravity;
   const bool fused_check = setup_.colliders.empty();
   Index first_bad = n;
-  if (sph_) timed("sph_neighbors", [&] { sph_->rebuild(p_); });
+  if (sph_) timed("sph_neighbors", [&] { sph_->update(p_); });
   if (heat_) timed("heat", [&] { heat_->step(p_, *sph_, dt); });
   timed("elastic", [&] { forces_->compute(p_, p_.force); });
   if (fluid_) timed("fluid", [&] { fluid_->add_forces(p_, *sph_, p_.force); });

@@ -1,7 +1,10 @@
 // SPH neighbourhoods in the CURRENT configuration, shared by heat diffusion and the fluid
 // forces: each phyxel has a support H_i = kSupportPerSpacing * v_i^(1/3) (about 33 neighbours
 // on a lattice), a pair uses the symmetric support H_ij = (H_i + H_j) / 2, and the lists are
-// rebuilt from a spatial hash every step (phyxels of a liquid change neighbours as it flows).
+// kept as Verlet lists: built from a spatial hash with a skin and rebuilt only once some phyxel
+// has moved half the skin since the last build (phyxels of a liquid change neighbours as it
+// flows). The lists are a superset of the pairs within H_ij: every user evaluates kernels that
+// vanish outside H_ij.
 // Pairs of different bodies are included: touching bodies exchange heat and liquids mix.
 #pragma once
 
@@ -12,9 +15,12 @@ namespace pba {
 class SphNeighbors {
  public:
   static constexpr double kSupportPerSpacing = 2.0;
+  static constexpr double kSkin = 0.15;  // of the largest support
 
   explicit SphNeighbors(const Phyxels& p);
-  void rebuild(const Phyxels& p);
+  // Rebuilds the lists if a phyxel has moved more than half the skin since the last build.
+  void update(const Phyxels& p);
+  std::size_t rebuilds() const { return rebuilds_; }
 
   const NeighborList& list() const { return list_; }
   double support(std::size_t i) const { return support_[i]; }
@@ -26,7 +32,11 @@ class SphNeighbors {
 
  private:
   std::vector<double> support_;
-  double min_support_ = 0, max_support_ = 0;
+  void rebuild(const Phyxels& p);
+
+  double min_support_ = 0, max_support_ = 0, skin_ = 0;
+  std::vector<Vec3> built_at_;  // positions at the last build
+  std::size_t rebuilds_ = 0;
   SpatialHash hash_;
   NeighborList list_;
 };

@@ -57,7 +57,7 @@ std::string dump(const JobSpec& job) {
   auto v = [&](const Vec3d& x) { s << x[0] << ',' << x[1] << ',' << x[2] << ' '; };
   const auto& sim = job.simulation;
   s << sim.duration << ' ' << sim.time_step << ' ' << sim.cfl << ' ' << sim.seed << ' '
-    << sim.air_temperature << ' ';
+    << sim.air_temperature << ' ' << sim.air_heat_transfer << ' ';
   v(sim.gravity);
   for (const auto& o : job.objects) {
     s << "\nobject " << o.name << ' ' << static_cast<int>(o.shape) << ' ' << o.mesh << ' '
@@ -67,11 +67,19 @@ std::string dump(const JobSpec& job) {
     const auto& m = o.material;
     s << m.density << ' ' << m.young << ' ' << m.poisson << ' ' << m.volume_stiffness << ' '
       << m.damping << ' ' << m.hourglass << ' ' << o.pins.size();
+    if (m.heat)
+      s << " heat " << m.heat->conductivity << ' ' << m.heat->heat_capacity << ' '
+        << m.heat->temperature;
+    if (m.melting)
+      s << " melting " << m.melting->start << ' ' << m.melting->end << ' '
+        << m.melting->liquid_stiffness << ' ' << m.melting->viscosity << ' '
+        << m.melting->bulk_modulus;
   }
   for (const auto& c : job.colliders) {
     s << "\ncollider " << static_cast<int>(c.type) << ' ';
     v(c.point), v(c.normal), v(c.min), v(c.max), v(c.center);
-    s << c.radius << ' ' << c.friction << ' ' << c.restitution << ' ' << c.temperature.value_or(-1);
+    s << c.radius << ' ' << c.friction << ' ' << c.restitution << ' ' << c.temperature.value_or(-1)
+      << ' ' << c.heat_transfer;
   }
   s << "\ncamera ";
   v(job.camera.position), v(job.camera.target), v(job.camera.up);
@@ -113,7 +121,9 @@ TEST(JobFormatDoc, DocumentedDefaultsMatchJobSpec) {
   EXPECT_GE(written, 45);
   SCOPED_TRACE("job built from the docs:\n" + text);
   const JobSpec documented = parse_job(text, "docs.toml");
-  const JobSpec defaults = parse_job("[[object]]\n[[collider]]\n[[light]]\n", "defaults.toml");
+  const JobSpec defaults = parse_job(
+      "[[object]]\n[object.material.heat]\n[object.material.melting]\n[[collider]]\n[[light]]\n",
+      "defaults.toml");
   EXPECT_EQ(dump(documented), dump(defaults));
 }
 
@@ -128,6 +138,8 @@ TEST(JobFormatDoc, EveryKnownKeyIsDocumented) {
       {"simulation", "[simulation]\nzzzz = 1\n" + object},
       {"object", object + "zzzz = 1\n"},
       {"object.material", object + "[object.material]\nzzzz = 1\n"},
+      {"object.material.heat", object + "[object.material.heat]\nzzzz = 1\n"},
+      {"object.material.melting", object + "[object.material.melting]\nzzzz = 1\n"},
       {"object.pin", object + "[[object.pin]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nzzzz = 1\n"},
       {"collider", object + "[[collider]]\nzzzz = 1\n"},
       {"collider", object + "[[collider]]\ntype = \"box\"\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n"
@@ -160,7 +172,7 @@ TEST(JobFormatDoc, EveryKnownKeyIsDocumented) {
       if (section.empty()) {
         // Root keys are the tables themselves.
         EXPECT_TRUE(documented.count(key)) << "table [" << key << "] not documented";
-      } else if (key != "material" && key != "pin") {
+      } else if (key != "material" && key != "pin" && key != "heat" && key != "melting") {
         EXPECT_TRUE(documented[section].count(key)) << section << "." << key << " not documented";
       }
     }

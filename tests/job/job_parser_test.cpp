@@ -261,7 +261,7 @@ TEST(JobParser, UnknownKeysSuggestTheClosestKnownKey) {
   expect_error("[[object]]\n[[collider]]\ntype = \"sphere\"\nradius = 1\nnormal = [0, 1, 0]\n", 5,
                1,
                "collider[0].normal: unknown key for a sphere collider (known keys here: type, "
-               "center, radius, friction, restitution, temperature)");
+               "center, radius, friction, restitution, temperature, heat_transfer)");
 }
 
 TEST(JobParser, UnknownKeysAreReportedInFileOrder) {

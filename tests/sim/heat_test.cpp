@@ -52,7 +52,7 @@ TEST(Heat, BarWithHeldEndsConvergesToLinearProfile) {
   SimulationSetup s = sim.setup();
   s.air_heat_transfer = 0;
   std::vector<double> radius(p.size(), 0.5 * a);
-  Heat heat(p, s, radius);
+  Heat heat(p, sim.neighborhoods(), s, radius);
   // Heat capacity 1000 J/(kg K), k = 1: alpha = 1e-6, L^2 / alpha = 57600 s; 10 time constants
   // L^2 / (pi^2 alpha) are ~58000 s.
   std::vector<int> held(p.size(), 0);

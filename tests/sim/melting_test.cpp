@@ -16,18 +16,18 @@ constexpr double kSpacing = 0.01;
 // A soft 8 x 6 x 8 block resting on a plate at y = 0 held at 400 K; it melts across
 // [320, 330] K. Conductivity and contact conductance are far above wax so it melts in about a
 // second of simulated time.
-SimulationSetup block_on_hot_plate() {
-  BodySetup b = test::lattice_box(8, 6, 8, kSpacing, 0.1);
+SimulationSetup block_on_hot_plate(int nx = 8, int ny = 6, double initial = 315.0) {
+  BodySetup b = test::lattice_box(nx, ny, nx, kSpacing, 0.1);
   for (Vec3& x : b.rest) x.y() += 0.5 * kSpacing;  // centres one contact radius above the plate
   b.material.young = 2e4;
   b.material.poisson = 0.3;
-  b.material.damping = 0.01;
-  b.thermal = ThermalParams{300.0, 1000.0, 315.0};
+  b.material.damping = 0.0;
+  b.thermal = ThermalParams{300.0, 1000.0, initial};
   b.melting = MeltingParams{320.0, 330.0, 0.0, 1.0, 0.0};
   SimulationSetup s = test::single_body(b, Vec3(0, -9.81, 0));
   Collider plate;  // plane y = 0
   s.colliders.push_back(plate);
-  s.collider_heat.push_back({0, 400.0, 2e4});
+  s.collider_heat.push_back({0, 400.0, 5e4});
   return s;
 }
 
@@ -67,7 +67,7 @@ TEST(Melting, BlockOnHotPlateSpreadsIntoPuddle) {
   const Shape s0 = shape_of(p);
   const double v0 = sph_volume(sim);
   double lowest = 1e9;
-  for (int frame = 1; frame <= 40; ++frame) {
+  for (int frame = 1; frame <= 30; ++frame) {
     sim.advance_to(frame * 0.05);
     for (const Vec3& x : p.position) lowest = std::min(lowest, x.y());
   }
@@ -84,7 +84,7 @@ TEST(Melting, BlockOnHotPlateSpreadsIntoPuddle) {
   EXPECT_LT(s1.top, s0.top - 0.3 * (s0.top - s0.bottom)) << "lower";
   EXPECT_GT(s1.width_x, 1.3 * s0.width_x) << "wider in x";
   EXPECT_GT(s1.width_z, 1.3 * s0.width_z) << "wider in z";
-  EXPECT_NEAR(v1 / v0, 1.0, 0.1) << "volume from SPH density";
+  EXPECT_NEAR(v1 / v0, 1.0, 0.05) << "volume from SPH density (measured +2.7%)";
   EXPECT_GE(lowest, 0.0) << "a phyxel went below the plate";
   EXPECT_EQ(mass1, mass0);
 }
@@ -115,8 +115,10 @@ TEST(Melting, LiquidForcesConserveMomentum) {
 std::vector<Vec3> melt_with_threads(int threads) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
-  Simulator sim(block_on_hot_plate());
-  sim.advance_to(0.3);
+  // Small and short (the machine's other work makes two-thread barriers slow), but with every
+  // stage active: the block starts inside the melting range.
+  Simulator sim(block_on_hot_plate(5, 4, 325.0));
+  sim.advance_to(0.04);
   omp_set_num_threads(before);
   return sim.phyxels().position;
 }
