@@ -36,8 +36,7 @@ CantileverResult cantilever(int n_h, int max_quarters = 40, double support_facto
   const double g = 9.81;
   SimulationSetup s = test::single_body(b, Vec3(0, -g, 0));
   s.rest.support_factor = support_factor;
-  s.cfl =
-      0.9;  // of the measured limit 2 / omega_max: quasi-static, so no margin for impacts needed
+  s.cfl = 0.9;  // of the measured limit 2 / omega_max: quasi-static, so no margin for impacts needed
   Simulator sim(s);
   CantileverResult result;
 
