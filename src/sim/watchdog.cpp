@@ -36,9 +36,13 @@ void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& g
       << "); try a smaller cfl or time_step";
     throw SimulationError(m.str());
   }
+  const std::vector<double>& stiffness = sim.phyxels().stiffness_scale;
   for (std::size_t i = 0; i < gradients.size(); ++i) {
     const double det = gradients[i].determinant();
-    if (det > 0) {
+    // A (mostly) melted phyxel has no elastic shape left: its F against the old rest state
+    // means nothing.
+    const bool liquid = !stiffness.empty() && stiffness[i] < 0.5;
+    if (det > 0 || liquid) {
       inverted_since_[i] = -1;
       continue;
     }
