@@ -48,7 +48,18 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
   SplatFrame frame;
   const Phyxels& p = sim.phyxels();
   if (deformer_) {
-    deformer_->deform(p, gradients, surfels_, deformed_);
+    if (p.liquid_fraction.empty()) {
+      deformer_->deform(p, gradients, surfels_, deformed_);
+    } else {
+      // A liquid's F against its old rest shape is meaningless (it would fling surfels about):
+      // melted phyxels carry their surfels by displacement alone, F blended towards I.
+      liquid_gradients_ = gradients;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double phi = p.liquid_fraction[i];
+        if (phi > 0) liquid_gradients_[i] = (1 - phi) * gradients[i] + phi * Mat3::Identity();
+      }
+      deformer_->deform(p, liquid_gradients_, surfels_, deformed_);
+    }
     const std::size_t n = surfels_.size();
     frame.centers.resize(n);
     frame.axis_u.resize(n);

@@ -29,6 +29,7 @@ class FrameBuilder {
   double cold_ = 0, hot_ = 1;  // temperature colour range (K): the job's coldest and hottest
   std::unique_ptr<SurfelDeformer> deformer_;  // only for the surfel view
   DeformedSurfels deformed_;
+  std::vector<Mat3> liquid_gradients_;  // melting jobs: F blended towards I by liquid fraction
 };
 
 // Blue-white-red map of t in [0, 1] for scalar views.

@@ -13,13 +13,10 @@ using Index = std::ptrdiff_t;
 
 // Mueller et al. 2003: spiky gradient magnitude 45 / (pi h^6) (h - r)^2 and viscosity
 // Laplacian 45 / (pi h^6) (h - r).
-double spiky_slope(double r, double h) {
-  const double t = h - r;
-  return t > 0 ? 45.0 / (std::numbers::pi * std::pow(h, 6)) * t * t : 0.0;
-}
-double viscosity_laplacian(double r, double h) {
-  const double t = h - r;
-  return t > 0 ? 45.0 / (std::numbers::pi * std::pow(h, 6)) * t : 0.0;
+// Both share the factor 45 / (pi h^6) (no std::pow: this runs per pair and step).
+double kernel_factor(double h) {
+  const double h2 = h * h;
+  return 45.0 / (std::numbers::pi * (h2 * h2 * h2));
 }
 }  // namespace
 
@@ -81,12 +78,14 @@ void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span
       const double r = d.norm();
       if (r <= 0) continue;
       const double h = nb.pair_support(i, j);
+      if (r >= h) continue;  // the lists hold a skin beyond the support
+      const double c = kernel_factor(h), t = h - r;
       const double pj_term = pressure_[j] / (density_[j] * density_[j]);
       const double mm = p.mass[i] * p.mass[j];
-      f += (phi * mm * (pi_term + pj_term) * spiky_slope(r, h) / r) * d;
+      f += (phi * mm * (pi_term + pj_term) * (c * t * t) / r) * d;
       const double mu = 0.5 * (viscosity_[i] + viscosity_[j]);
       const double vv = vi * (p.mass[j] / density_[j]);
-      f += (phi * mu * vv * viscosity_laplacian(r, h)) * Vec3(p.velocity[j] - p.velocity[i]);
+      f += (phi * mu * vv * (c * t)) * Vec3(p.velocity[j] - p.velocity[i]);
     }
     force[i] += f;
   }

@@ -116,7 +116,7 @@ void Heat::exchange(Phyxels& p, const SphNeighbors& nb, double dt) {
     for (std::size_t c = 0; c < colliders_.size(); ++c) {
       Vec3 outward;
       if (colliders_[c].distance(p.position[i], &outward) > touch_radius_[i]) continue;
-      const double area = std::pow(p.volume[i], 2.0 / 3.0);
+      const double area = std::cbrt(p.volume[i]) * std::cbrt(p.volume[i]);
       const double tc = collider_heat_[c].temperature;
       t = tc + (t - tc) * std::exp(-collider_heat_[c].heat_transfer * area * dt / capacity_[i]);
     }
@@ -146,7 +146,8 @@ void Heat::update_phase(Phyxels& p) {
     const std::optional<MeltingParams>& m = melting_[p.body[i]];
     // Melting is one-way: a cooled liquid would otherwise stiffen towards its old rest shape
     // (re-solidifying needs the reference update to rebase it first).
-    const double phi = m ? std::max(p.liquid_fraction[i], m->liquid_fraction(p.temperature[i])) : 0.0;
+    const double phi =
+        m ? std::max(p.liquid_fraction[i], m->liquid_fraction(p.temperature[i])) : 0.0;
     p.liquid_fraction[i] = phi;
     const double solid = (1.0 - phi) * (1.0 - phi) * (1.0 - phi);
     own_scale_[i] = m ? m->liquid_stiffness + (1.0 - m->liquid_stiffness) * solid : 1.0;
