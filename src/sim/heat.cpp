@@ -27,9 +27,9 @@ double poly6_minus_derivative_over_r(double r2, double h) {
 
 Heat::Heat(Phyxels& p, const Neighborhoods& rest, const SimulationSetup& setup,
            std::span<const double> contact_radius)
-    : rest_(rest),
-      air_temperature_(setup.air_temperature),
-      air_heat_transfer_(setup.air_heat_transfer) {
+    : air_temperature_(setup.air_temperature),
+      air_heat_transfer_(setup.air_heat_transfer),
+      rest_(rest) {
   for (const ColliderHeat& c : setup.collider_heat) {
     if (c.collider >= setup.colliders.size()) throw InternalError("heat: collider out of range");
     colliders_.push_back(setup.colliders[c.collider]);
