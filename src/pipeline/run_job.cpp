@@ -227,7 +227,11 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   };
   double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
 
+  // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
+  // with the default team (all cores, spinning against llvmpipe) whatever --threads says.
+  const int sim_team = omp_get_max_threads();
   std::thread simulate([&] {
+    omp_set_num_threads(sim_team);
     try {
       for (int k = 0; k < last; ++k) {
         check_interrupt();
