@@ -54,6 +54,7 @@ void read_simulation(TableReader& r, SimulationSpec& s) {
       static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), at_least(0)));
   s.air_temperature = r.number("air_temperature", s.air_temperature, greater(0));
   s.contact_friction = r.number("contact_friction", s.contact_friction, at_least(0));
+  s.air_heat_transfer = r.number("air_heat_transfer", s.air_heat_transfer, at_least(0));
   r.finish();
 }
 
@@ -73,6 +74,32 @@ PlasticitySpec read_plasticity(TableReader& r) {
   return p;
 }
 
+// [object.material.heat] and [object.material.melting]; melting without heat gets the heat
+// defaults (a melting object needs a temperature).
+void read_heat_tables(TableReader& r, MaterialSpec& m) {
+  if (const toml::table* t = r.table("heat")) {
+    TableReader hr(*t, r.path_of("heat"), r.file());
+    MaterialSpec::Heat h;
+    h.conductivity = hr.number("conductivity", h.conductivity, at_least(0));
+    h.heat_capacity = hr.number("heat_capacity", h.heat_capacity, greater(0));
+    h.temperature = hr.number("temperature", h.temperature, greater(0));
+    hr.finish();
+    m.heat = h;
+  }
+  if (const toml::table* t = r.table("melting")) {
+    TableReader mr(*t, r.path_of("melting"), r.file());
+    MaterialSpec::Melting g;
+    g.start = mr.number("start", g.start, greater(0));
+    g.end = mr.number("end", g.end, greater(g.start));
+    g.liquid_stiffness = mr.number("liquid_stiffness", g.liquid_stiffness, closed(0, 1));
+    g.viscosity = mr.number("viscosity", g.viscosity, at_least(0));
+    g.bulk_modulus = mr.number("bulk_modulus", g.bulk_modulus, at_least(0));
+    mr.finish();
+    m.melting = g;
+    if (!m.heat) m.heat = MaterialSpec::Heat{};
+  }
+}
+
 void read_material(TableReader& r, MaterialSpec& m) {
   m.density = r.number("density", m.density, greater(0));
   m.young = r.number("young", m.young, greater(0));
@@ -84,6 +111,7 @@ void read_material(TableReader& r, MaterialSpec& m) {
     TableReader pr(*t, r.path_of("plasticity"), r.file());
     m.plasticity = read_plasticity(pr);
   }
+  read_heat_tables(r, m);
   r.finish();
 }
 
@@ -179,8 +207,9 @@ ObjectSpec read_object(TableReader& r, std::size_t index, const fs::path& job_di
   o.phyxel_spacing = r.number("phyxel_spacing", o.phyxel_spacing, greater(0));
   o.neighbors = static_cast<int>(r.integer("neighbors", o.neighbors, closed(6, 64)));
   o.surfel_spacing = r.number("surfel_spacing", o.surfel_spacing, at_least(0));
-  o.surface = r.choice("surface", o.surface,
-                       {{"displacement", SurfaceKind::Displacement}, {"multi", SurfaceKind::Multi}});
+  o.surface =
+      r.choice("surface", o.surface,
+               {{"displacement", SurfaceKind::Displacement}, {"multi", SurfaceKind::Multi}});
   o.color = r.vec3("color", o.color, closed(0, 1));
   if (const toml::table* m = r.table("material")) {
     TableReader mr(*m, r.path_of("material"), r.file());
@@ -226,6 +255,7 @@ ColliderSpec read_collider(TableReader& r) {
   c.friction = r.number("friction", c.friction, at_least(0));
   c.restitution = r.number("restitution", c.restitution, closed(0, 1));
   c.temperature = r.optional_number("temperature", greater(0));
+  c.heat_transfer = r.number("heat_transfer", c.heat_transfer, at_least(0));
   r.finish(context);
   return c;
 }
@@ -275,7 +305,8 @@ void read_render(TableReader& r, RenderSpec& s) {
                                                {"strain", "strain"},
                                                {"detJ", "detJ"},
                                                {"speed", "speed"},
-                                               {"plastic", "plastic"}});
+                                               {"plastic", "plastic"},
+                                               {"temperature", "temperature"}});
   r.finish();
 }
 

@@ -36,6 +36,17 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
   for (const Vec3d& c : object_colors)
     object_colors_.emplace_back(static_cast<float>(c[0]), static_cast<float>(c[1]),
                                 static_cast<float>(c[2]));
+  // Temperature view: blue at the coldest temperature of the job (air, objects, colliders),
+  // red at the hottest.
+  const SimulationSetup& setup = sim.setup();
+  cold_ = hot_ = setup.air_temperature;
+  for (const BodySetup& b : setup.bodies)
+    if (b.thermal)
+      cold_ = std::min(cold_, b.thermal->temperature),
+      hot_ = std::max(hot_, b.thermal->temperature);
+  for (const ColliderHeat& c : setup.collider_heat)
+    cold_ = std::min(cold_, c.temperature), hot_ = std::max(hot_, c.temperature);
+  hot_ = std::max(hot_, cold_ + 1.0);
   if (render_.view != RenderView::Surfels) return;
   const auto multi = [&](std::size_t b) { return b < multi_surface.size() && multi_surface[b]; };
   if (std::any_of(multi_surface.begin(), multi_surface.end(), [](auto m) { return m != 0; })) {
@@ -58,11 +69,22 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
   SplatFrame frame;
   const Phyxels& p = sim.phyxels();
   if (deformer_) {
+    const std::vector<Mat3>* f = &gradients;
+    if (!p.liquid_fraction.empty()) {
+      // A liquid's F against its old rest shape is meaningless (it would fling surfels about):
+      // melted phyxels carry their surfels by displacement alone, F blended towards I.
+      liquid_gradients_ = gradients;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double phi = p.liquid_fraction[i];
+        if (phi > 0) liquid_gradients_[i] = (1 - phi) * gradients[i] + phi * Mat3::Identity();
+      }
+      f = &liquid_gradients_;
+    }
     // After a reference update the surfels still hang on the original rest state.
     if (const ReferenceUpdate* ref = sim.reference_update())
-      deformer_->deform(p, ref->origin(), ref->origin_gradients(gradients), *surfels_, deformed_);
+      deformer_->deform(p, ref->origin(), ref->origin_gradients(*f), *surfels_, deformed_);
     else
-      deformer_->deform(p, gradients, *surfels_, deformed_);
+      deformer_->deform(p, *f, *surfels_, deformed_);
     const std::size_t n = surfels_->size();
     frame.centers.resize(n);
     frame.axis_u.resize(n);
@@ -104,6 +126,8 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       c = diverging_color(0.5 + 2.5 * p.plastic_strain[i].norm());
     else if (render_.phyxel_color == "speed")
       c = diverging_color(0.5 + 0.25 * p.velocity[i].norm());
+    else if (render_.phyxel_color == "temperature" && !p.temperature.empty())
+      c = diverging_color((p.temperature[i] - cold_) / (hot_ - cold_));
     frame.sphere_colors[i] = g(c);
   }
   append_static(frame);

@@ -32,9 +32,11 @@ class FrameBuilder {
   const Surfels& static_surfels_;
   RenderSpec render_;
   std::vector<Color> object_colors_;
+  double cold_ = 0, hot_ = 1;  // temperature colour range (K): the job's coldest and hottest
   std::unique_ptr<SurfelDeformer> deformer_;  // only for the surfel view
   DeformedSurfels deformed_;
   std::unique_ptr<MultiSurface> multi_;  // only if an object chose surface = "multi"
+  std::vector<Mat3> liquid_gradients_;   // melting jobs: F blended towards I by liquid fraction
 };
 
 // Each object's colour, in job order (FrameBuilder's `object_colors`).

@@ -23,6 +23,7 @@ std::string phyxel_frame_path(const std::string& dir, int frame) {
 void write_phyxel_ply(const std::string& path, const Phyxels& p,
                       const std::vector<Mat3>& gradients) {
   const std::string tmp = path + ".partial";
+  const bool heat = !p.temperature.empty();  // temperature only where the job has heat
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw InputError(path + ": cannot write phyxel export: " + std::strerror(errno));
@@ -32,6 +33,7 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
            "property float detJ\nproperty float strain\nproperty uchar body\n";
     const bool plastic = !p.plastic_strain.empty();
     if (plastic) out << "property float plastic\n";
+    if (heat) out << "property float temperature\nproperty float liquid_fraction\n";
     out << "end_header\n";
     std::vector<char> buf;
     buf.reserve(p.size() * 33);
@@ -46,6 +48,10 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
       put(static_cast<float>(green_strain(gradients[i]).norm()));
       buf.push_back(static_cast<char>(p.body[i] & 0xff));
       if (plastic) put(static_cast<float>(p.plastic_strain[i].norm()));
+      if (heat) {
+        put(static_cast<float>(p.temperature[i]));
+        put(static_cast<float>(p.liquid_fraction.empty() ? 0.0 : p.liquid_fraction[i]));
+      }
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     out.close();  // a full disk often shows only when the buffer is flushed

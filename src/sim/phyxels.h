@@ -89,6 +89,10 @@ struct Phyxels {
   std::vector<Vec3> force;
   // Plastic Green strain eps_p (stress comes from eps - eps_p); empty unless a body is plastic.
   std::vector<Mat3> plastic_strain;
+  // Heat and melting (empty unless the job has heat; see sim/heat.h).
+  std::vector<double> temperature;      // K
+  std::vector<double> liquid_fraction;  // 0 solid .. 1 liquid, from the melting range
+  std::vector<double> stiffness_scale;  // multiplies E (and k_v, hourglass) in InternalForces
 
   std::size_t size() const { return rest.size(); }
 };

@@ -10,11 +10,14 @@
 #include <string>
 
 #include "sim/body_contact.h"
+#include "sim/fluid_forces.h"
+#include "sim/heat.h"
 #include "sim/implicit_damping.h"
 #include "sim/internal_forces.h"
 #include "sim/plasticity.h"
 #include "sim/reference_update.h"
 #include "sim/simulation_setup.h"
+#include "sim/sph_neighbors.h"
 
 namespace pba {
 
@@ -46,6 +49,10 @@ class Simulator {
   const RestStateReport& rest_report() const { return rest_report_; }
   const std::vector<std::size_t>& body_begin() const { return body_begin_; }
   const SimulationSetup& setup() const { return setup_; }
+  // Heat and liquid stages: null unless the job has them.
+  const Heat* heat() const { return heat_ ? &*heat_ : nullptr; }
+  const FluidForces* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
+  const SphNeighbors* sph_neighbors() const { return sph_ ? &*sph_ : nullptr; }
 
   std::vector<Mat3> deformation_gradients() const { return forces_->deformation_gradients(p_); }
 
@@ -83,6 +90,9 @@ class Simulator {
   std::unique_ptr<InternalForces> forces_;
   std::optional<ImplicitDamping> damping_;
   std::optional<BodyContact> contact_;  // two or more bodies, or a plastic one (self-contact)
+  std::optional<SphNeighbors> sph_;     // heat and fluid: current-configuration neighbours
+  std::optional<Heat> heat_;            // only when a body has thermal parameters
+  std::optional<FluidForces> fluid_;    // only when a body melts
   std::vector<double> contact_radius_;  // of each phyxel against colliders
 
   // Plasticity and flow: constructed only with a plastic body / a flow threshold (or a rebase).

@@ -57,7 +57,7 @@ std::string dump(const JobSpec& job) {
   auto v = [&](const Vec3d& x) { s << x[0] << ',' << x[1] << ',' << x[2] << ' '; };
   const auto& sim = job.simulation;
   s << sim.duration << ' ' << sim.time_step << ' ' << sim.cfl << ' ' << sim.seed << ' '
-    << sim.air_temperature << ' ';
+    << sim.air_temperature << ' ' << sim.air_heat_transfer << ' ';
   v(sim.gravity);
   for (const auto& o : job.objects) {
     s << "\nobject " << o.name << ' ' << static_cast<int>(o.shape) << ' ' << o.mesh << ' '
@@ -70,11 +70,19 @@ std::string dump(const JobSpec& job) {
     if (m.plasticity)
       s << " plastic " << m.plasticity->yield << ' ' << m.plasticity->creep << ' '
         << m.plasticity->max << ' ' << m.plasticity->flow;
+    if (m.heat)
+      s << " heat " << m.heat->conductivity << ' ' << m.heat->heat_capacity << ' '
+        << m.heat->temperature;
+    if (m.melting)
+      s << " melting " << m.melting->start << ' ' << m.melting->end << ' '
+        << m.melting->liquid_stiffness << ' ' << m.melting->viscosity << ' '
+        << m.melting->bulk_modulus;
   }
   for (const auto& c : job.colliders) {
     s << "\ncollider " << static_cast<int>(c.type) << ' ';
     v(c.point), v(c.normal), v(c.min), v(c.max), v(c.center);
-    s << c.radius << ' ' << c.friction << ' ' << c.restitution << ' ' << c.temperature.value_or(-1);
+    s << c.radius << ' ' << c.friction << ' ' << c.restitution << ' ' << c.temperature.value_or(-1)
+      << ' ' << c.heat_transfer;
   }
   s << "\ncamera ";
   v(job.camera.position), v(job.camera.target), v(job.camera.up);
@@ -116,9 +124,11 @@ TEST(JobFormatDoc, DocumentedDefaultsMatchJobSpec) {
   EXPECT_GE(written, 45);
   SCOPED_TRACE("job built from the docs:\n" + text);
   const JobSpec documented = parse_job(text, "docs.toml");
-  // An empty plasticity table: the documented job has one (its keys are written out).
+  // Empty plasticity, heat and melting tables: the documented job has them (keys written out).
   const JobSpec defaults = parse_job(
-      "[[object]]\n[object.material.plasticity]\n[[collider]]\n[[light]]\n", "defaults.toml");
+      "[[object]]\n[object.material.plasticity]\n[object.material.heat]\n"
+      "[object.material.melting]\n[[collider]]\n[[light]]\n",
+      "defaults.toml");
   EXPECT_EQ(dump(documented), dump(defaults));
 }
 
@@ -134,6 +144,8 @@ TEST(JobFormatDoc, EveryKnownKeyIsDocumented) {
       {"object", object + "zzzz = 1\n"},
       {"object.material", object + "[object.material]\nzzzz = 1\n"},
       {"object.material.plasticity", object + "[object.material.plasticity]\nzzzz = 1\n"},
+      {"object.material.heat", object + "[object.material.heat]\nzzzz = 1\n"},
+      {"object.material.melting", object + "[object.material.melting]\nzzzz = 1\n"},
       {"object.pin", object + "[[object.pin]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nzzzz = 1\n"},
       {"collider", object + "[[collider]]\nzzzz = 1\n"},
       {"collider", object + "[[collider]]\ntype = \"box\"\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n"
@@ -166,7 +178,8 @@ TEST(JobFormatDoc, EveryKnownKeyIsDocumented) {
       if (section.empty()) {
         // Root keys are the tables themselves.
         EXPECT_TRUE(documented.count(key)) << "table [" << key << "] not documented";
-      } else if (key != "material" && key != "pin" && key != "plasticity") {
+      } else if (key != "material" && key != "pin" && key != "plasticity" && key != "heat" &&
+                 key != "melting") {
         EXPECT_TRUE(documented[section].count(key)) << section << "." << key << " not documented";
       }
     }
