@@ -127,15 +127,17 @@ TEST(Interrupt, SigintInsideALongFrameStopsPngRenderBetweenSubsteps) {
   e2e::Child child({"render", job, "--png-dir", png.string(), "--quiet", "--threads", "1"},
                    tmp.path());
   // Frame 0 (the rest state) is written at once; then frame 1 takes seconds.
-  while (child.elapsed() < 60 && child.running() && e2e::list_dir(png).empty())
+  // (Generous: sampling and GL start-up are slow under ThreadSanitizer on a loaded machine.)
+  while (child.elapsed() < 300 && child.running() && e2e::list_dir(png).empty())
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(child.running()) << e2e::describe(child.wait());
-  ASSERT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png") << "frame 1 came too soon";
+  ASSERT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png")
+      << "expected exactly frame 0 after " << child.elapsed() << " s";
 
   const double sent = child.elapsed();
   child.signal(SIGINT);
-  const e2e::ProcessResult r = child.wait(sent + 60);
+  const e2e::ProcessResult r = child.wait(sent + 120);
   // Stopping only at the end of the frame would take seconds.
   EXPECT_LE(r.seconds - sent, 2.0) << "pba did not stop inside the frame";
   EXPECT_EQ(r.exit_code, 128 + SIGINT) << e2e::describe(r);

@@ -20,9 +20,25 @@ namespace fs = std::filesystem;
 
 const std::string kSphere = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
 
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kThreadSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr bool kThreadSanitizer = true;
+#else
+constexpr bool kThreadSanitizer = false;
+#endif
+#else
+constexpr bool kThreadSanitizer = false;
+#endif
+
 class FullDisk : public ::testing::Test {
  protected:
   void SetUp() override {
+    if (kThreadSanitizer)
+      GTEST_SKIP()
+          << "the ThreadSanitizer runtime dies of SIGBUS at start-up under a small "
+             "RLIMIT_FSIZE (it maps files of its own); the ASan and normal builds run this";
     out_ = tmp_.path() / "out";
     capture_ = tmp_.path() / "capture";
     fs::create_directories(out_);
