@@ -48,7 +48,7 @@ std::string index_path(std::string_view name, std::size_t i) {
 void read_simulation(TableReader& r, SimulationSpec& s) {
   s.duration = r.number("duration", s.duration, greater(0));
   s.time_step = r.number("time_step", s.time_step, at_least(0));
-  s.cfl = r.number("cfl", s.cfl, open_closed(0, 1));
+  s.cfl = r.number("cfl", s.cfl, open_closed(0, 0.9));
   s.gravity = r.vec3("gravity", s.gravity);
   s.seed =
       static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), at_least(0)));

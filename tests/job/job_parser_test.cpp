@@ -230,8 +230,8 @@ TEST(JobParser, OutOfRangeMessagesPointAtTheValue) {
                "object[0].material.hourglass: expected a number >= 0, got -1");
   expect_error("[[object]]\nsurfel_spacing = -0.1\n", 2, 18,
                "object[0].surfel_spacing: expected a number >= 0, got -0.1");
-  expect_error("[simulation]\ncfl = 1.01\n[[object]]\n", 2, 7,
-               "simulation.cfl: expected a number in (0, 1], got 1.01");
+  expect_error("[simulation]\ncfl = 0.95\n[[object]]\n", 2, 7,
+               "simulation.cfl: expected a number in (0, 0.9], got 0.95");
   expect_error("[simulation]\nair_temperature = 0\n[[object]]\n", 2, 19,
                "simulation.air_temperature: expected a number > 0, got 0");
   expect_error("[[object]]\n[[object]]\nneighbors = 65\n", 3, 13,
@@ -361,7 +361,7 @@ TEST(JobParser, RelativeJobPathAnchorsRelativeMesh) {
 TEST(JobParser, ComplexJobValues) {
   const JobSpec job = load_job(kJobs + "/good/mesh_tetra.toml");
   EXPECT_EQ(job.simulation.seed, 0u);
-  EXPECT_EQ(job.simulation.cfl, 1.0);
+  EXPECT_EQ(job.simulation.cfl, 0.9);
   EXPECT_EQ(job.objects[1].name, "object1");
   EXPECT_EQ(job.objects[1].shape, ShapeKind::Torus);
   ASSERT_EQ(job.objects[1].pins.size(), 2u);
