@@ -35,10 +35,11 @@ int main(int argc, char** argv) {
         std::printf(" %s %.0f", stage.c_str(), 1e9 * sec / ps);
         total += sec;
       }
-      std::printf("  | total %.0f ns (%.2f M phyxel-steps/s); heat substeps %zu, list rebuilds %zu, "
-                  "damping CG iterations %zu\n",
-                  1e9 * total / ps, ps / total / 1e6, sim.heat()->diffusion_substeps(),
-                  sim.sph_neighbors()->rebuilds(), sim.damping_iterations());
+      std::printf(
+          "  | total %.0f ns (%.2f M phyxel-steps/s); heat substeps %zu, list rebuilds %zu, "
+          "damping CG iterations %zu\n",
+          1e9 * total / ps, ps / total / 1e6, sim.heat()->diffusion_substeps(),
+          sim.sph_neighbors()->rebuilds(), sim.damping_iterations());
     }
   }
   return 0;

@@ -34,11 +34,11 @@ class Heat {
 
   // Advances the temperatures over dt, then updates liquid fraction and stiffness scale.
   void step(Phyxels& p, const SphNeighbors& nb, double dt);
-  // Liquid fraction phi_i from T_i (never decreasing: see heat.cpp); stiffness scale s_i = sigma_i * mean_j sigma_j over i's
-  // elastic neighbours, sigma = liquid_stiffness + (1 - liquid_stiffness) (1 - phi)^3. The mean
-  // matters: a phyxel's elastic energy ties it to its rest-state neighbours, so a solid phyxel
-  // whose neighbours have melted must lose its stiffness too, or it holds them (and itself) in
-  // the old shape, hovering above the puddle.
+  // Liquid fraction phi_i from T_i (never decreasing: see heat.cpp); stiffness scale s_i = sigma_i
+  // * mean_j sigma_j over i's elastic neighbours, sigma = liquid_stiffness + (1 - liquid_stiffness)
+  // (1 - phi)^3. The mean matters: a phyxel's elastic energy ties it to its rest-state neighbours,
+  // so a solid phyxel whose neighbours have melted must lose its stiffness too, or it holds them
+  // (and itself) in the old shape, hovering above the puddle.
   void update_phase(Phyxels& p);
 
   // Diffusion only (no exchange), over dt, with substeps: the conservative core.
