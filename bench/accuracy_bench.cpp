@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/sim/static_cantilever.h"
 #include "sim/simulator.h"
 
 namespace pba {
@@ -86,42 +87,12 @@ Row cantilever(const Settings& s) {
   const MaterialParams m = b.material;
   const double g = 9.81;
   Simulator sim(setup_for(std::move(b), s, Vec3(0, -g, 0)));
-  const double inertia = std::pow(h_beam, 4) / 12, area = h_beam * h_beam;
-  const double omega1 =
-      1.8751 * 1.8751 / (length * length) * std::sqrt(m.young * inertia / (m.density * area));
-  const double dt = sim.time_step();
-  const double keep = std::exp(-1.6 * omega1 * dt);
-  const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
-  std::vector<std::size_t> tip;
-  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
-    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
-  const auto deflection = [&] {
-    double u = 0;
-    for (std::size_t i : tip) u += sim.phyxels().rest[i].y() - sim.phyxels().position[i].y();
-    return u / tip.size();
-  };
+  const beam::StaticTip tip = beam::relax_to_static_tip(sim, m, h_beam, length, a, 60);
   Row r;
-  double last = 0;
-  r.ok = false;
-  for (int c = 1; c <= 60; ++c) {
-    for (long k = 0; k < chunk; ++k) {
-      sim.step(dt);
-      for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
-    }
-    const double now = deflection();
-    const bool settled = c >= 6 && std::abs(now - last) < 1e-4 * std::abs(now);
-    last = now;
-    if (settled) {
-      r.ok = true;
-      break;
-    }
-  }
-  double x = 0;
-  for (std::size_t i : tip) x += sim.phyxels().rest[i].x() / tip.size();
-  const double q = m.density * g * area, l = length;
-  const double kappa = 10 * (1 + m.poisson) / (12 + 11 * m.poisson);  // Cowper, square
-  r.reference_eb = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * m.young * inertia);
-  r.reference = r.reference_eb + q * (l * x - 0.5 * x * x) / (kappa * m.mu() * area);
+  r.ok = tip.quarters > 0;
+  const double last = tip.deflection;
+  r.reference_eb = beam::cantilever_deflection(m, h_beam, g, tip.x, length, false);
+  r.reference = beam::cantilever_deflection(m, h_beam, g, tip.x, length);
   r.case_name = "cantilever";
   r.s = s;
   r.spacing = a;

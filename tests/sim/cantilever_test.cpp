@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/simulator.h"
+#include "static_cantilever.h"
 #include "test_bodies.h"
 
 namespace pba {
@@ -40,60 +41,16 @@ CantileverResult cantilever(int n_h, int max_quarters = 40, double support_facto
   s.rest.support_factor = support_factor;
   s.cfl = 0.9;  // of the measured limit 2 / omega_max: quasi-static, no margin for impacts
   Simulator sim(s);
-  CantileverResult result;
-
-  // Dynamic relaxation: mass-proportional velocity damping v *= exp(-c dt), c = 1.6 omega_1 of
-  // beam theory, about critical (c = 2 omega) for the ~20% softer discrete beam; it changes only
-  // the path, not the static equilibrium. Run until the tip moves less than 1e-4 of its
-  // deflection over a quarter period.
   const MaterialParams& m = b.material;
-  const double inertia = std::pow(h_beam, 4) / 12, area = h_beam * h_beam;
-  const double omega1 =
-      1.8751 * 1.8751 / (length * length) * std::sqrt(m.young * inertia / (m.density * area));
-  const double dt = sim.time_step();
-  const double keep = std::exp(-1.6 * omega1 * dt);
-  const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
-  std::vector<std::size_t> tip;
-  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
-    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
-  const auto tip_deflection = [&] {
-    double u = 0;
-    for (std::size_t i : tip) u += sim.phyxels().rest[i].y() - sim.phyxels().position[i].y();
-    return u / tip.size();
-  };
-  double last = 0;
-  for (int c = 1; c <= max_quarters; ++c) {
-    for (long k = 0; k < chunk; ++k) {
-      sim.step(dt);
-      for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
-    }
-    const double now = tip_deflection();
-    const bool settled = c >= 6 && std::abs(now - last) < 1e-4 * std::abs(now);
-    last = now;
-    if (settled) {
-      result.quarters = c;
-      break;
-    }
-  }
-
-  // Tip: the last layer of phyxels; theory evaluated at their mean rest x.
-  const Phyxels& p = sim.phyxels();
-  double tip_x = 0;
-  for (std::size_t i : tip) tip_x += p.rest[i].x() / tip.size();
-  const double q = m.density * g * area;  // load per length
-  const double shear = m.mu(), nu = m.poisson;
-  const double kappa = 10 * (1 + nu) / (12 + 11 * nu);  // Cowper, square section
-  const auto timoshenko = [&](double x, double l) {
-    const double bending = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * m.young * inertia);
-    return bending + q * (l * x - 0.5 * x * x) / (kappa * shear * area);
-  };
-  CantileverResult& r = result;
-  r.simulated = last;
-  r.theory = timoshenko(tip_x, length);
+  const beam::StaticTip tip = beam::relax_to_static_tip(sim, m, h_beam, length, a, max_quarters);
+  CantileverResult r;
+  r.quarters = tip.quarters;
+  r.simulated = tip.deflection;
+  r.theory = beam::cantilever_deflection(m, h_beam, g, tip.x, length);
   r.error = r.simulated / r.theory - 1;
-  r.theory_at_clamp_plane = timoshenko(tip_x + a, length + a);
+  r.theory_at_clamp_plane = beam::cantilever_deflection(m, h_beam, g, tip.x + a, length + a);
   r.error_at_clamp_plane = r.simulated / r.theory_at_clamp_plane - 1;
-  r.phyxels = p.size();
+  r.phyxels = sim.phyxels().size();
   r.neighbours = sim.rest_report().neighbors_mean;
   return r;
 }
