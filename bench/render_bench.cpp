@@ -2,10 +2,17 @@
 // overlap), with ground and shadow map. Reports ms per frame and per pass (glFinish after
 // each pass when per_pass = 1; frame_ms without it is the real frame time). llvmpipe's
 // thread count is LP_NUM_THREADS from the environment.
+//
+// `render_bench --frames N SPLATS SHADOWS` instead renders N frames of one case after the
+// warm-up and prints the process CPU time per frame: run it under
+// `perf stat -e instructions` with N = 0 and N = 20 and the difference is the instructions
+// of 20 frames, which the load of other processes does not change.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <glm/glm.hpp>
 #include <string>
 
@@ -35,6 +42,39 @@ pba::SplatFrame bumpy_sphere(int n) {
   return f;
 }
 
+pba::Camera bench_camera() {
+  pba::Camera camera;
+  camera.position = {0, 1.6f, 3.6f};
+  camera.target = {0, 1.0f, 0};
+  return camera;
+}
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+int fixed_frames(int frames, int splats, bool shadows) {
+  pba::RenderSettings settings;
+  settings.shadows = shadows;
+  pba::SplatRenderer renderer(settings);
+  const pba::SplatFrame frame = bumpy_sphere(splats);
+  const pba::Camera camera = bench_camera();
+  renderer.render(frame, camera);  // warm-up: shader JIT, buffer allocation
+  const double c0 = process_cpu_seconds();
+  double wall = 0;
+  for (int k = 0; k < frames; ++k) {
+    renderer.render(frame, camera);
+    wall += renderer.last_pass_ms().total;
+  }
+  const double cpu = process_cpu_seconds() - c0;
+  std::printf("%d frames of %d splats, shadows %d: %.1f ms wall, %.1f ms process CPU per frame\n",
+              frames, splats, shadows ? 1 : 0, frames ? wall / frames : 0.0,
+              frames ? 1e3 * cpu / frames : 0.0);
+  return 0;
+}
+
 void BM_SplatFrame(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   pba::RenderSettings settings;  // 1280×720, ground, shadows, default key light
@@ -42,9 +82,7 @@ void BM_SplatFrame(benchmark::State& state) {
   settings.time_passes = state.range(2) != 0;
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(n);
-  pba::Camera camera;
-  camera.position = {0, 1.6f, 3.6f};
-  camera.target = {0, 1.0f, 0};
+  const pba::Camera camera = bench_camera();
   renderer.render(frame, camera);  // warm-up: shader JIT, buffer allocation
 
   pba::PassTimes sum;
@@ -90,4 +128,12 @@ BENCHMARK(BM_SplatFrame)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 5 && std::string(argv[1]) == "--frames")
+    return fixed_frames(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]) != 0);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

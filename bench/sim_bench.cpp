@@ -1,6 +1,7 @@
 // Throughput of Simulator::step in phyxel-steps per second on jittered-lattice boxes of ~1k,
 // ~10k and ~100k phyxels (16-neighbour r_bar, elastic + volume term, no colliders), with 1 and 2
-// OpenMP threads; plus damping on (implicit CG, mean iterations per step) and hourglass on.
+// OpenMP threads; plus damping on (implicit CG, mean iterations per step), hourglass on, and
+// both (what every job in render_jobs/ uses: damping 0.0005-0.004 s, hourglass 0.1).
 // Besides Google Benchmark's output it prints a plain table and writes bench_sim.csv in the
 // working directory, with the simulator's state bytes per phyxel and the mean neighbour count.
 // With --benchmark_repetitions=N the table shows the best of the N runs.
@@ -23,11 +24,15 @@ namespace {
 
 using pba::Vec3;
 
-enum class Variant { Elastic, Damping, Hourglass };
+enum class Variant { Elastic, Damping, Hourglass, DampingHourglass };
 const char* variant_name(Variant v) {
-  return v == Variant::Elastic   ? "elastic+volume"
-         : v == Variant::Damping ? "+damping"
-                                 : "+hourglass";
+  return v == Variant::Elastic     ? "elastic+volume"
+         : v == Variant::Damping   ? "+damping"
+         : v == Variant::Hourglass ? "+hourglass"
+                                   : "+damping+hg";
+}
+bool damped(Variant v) {
+  return v == Variant::Damping || v == Variant::DampingHourglass;
 }
 
 // A jittered cubic lattice (spacing 1 cm) with a smooth initial velocity field, so the body
@@ -53,6 +58,7 @@ pba::SimulationSetup box_setup(int nx, int ny, int nz, Variant v) {
   b.material.volume_stiffness = 1e5;
   if (v == Variant::Damping) b.material.damping = 0.01;
   if (v == Variant::Hourglass) b.material.hourglass = 0.1;
+  if (v == Variant::DampingHourglass) b.material.damping = 0.002, b.material.hourglass = 0.1;
   b.neighbors = 16;
   pba::SimulationSetup s;
   s.bodies.push_back(std::move(b));
@@ -104,8 +110,7 @@ void step_bench(benchmark::State& state, const std::string& name, int size, Vari
   state.counters["threads"] = threads;
   state.counters["bytes/phyxel"] = double(sim.state_bytes()) / double(n);
   state.counters["neighbours"] = sim.rest_report().neighbors_mean;
-  if (v == Variant::Damping)
-    state.counters["cg/step"] = double(sim.damping_iterations() - iter0) / steps;
+  if (damped(v)) state.counters["cg/step"] = double(sim.damping_iterations() - iter0) / steps;
 
   Row r;
   r.size = kSizes[size].label;
@@ -114,7 +119,7 @@ void step_bench(benchmark::State& state, const std::string& name, int size, Vari
   r.phyxels = n;
   r.bytes_per_phyxel = double(sim.state_bytes()) / double(n);
   r.neighbors = sim.rest_report().neighbors_mean;
-  r.cg_per_step = v == Variant::Damping ? double(sim.damping_iterations() - iter0) / steps : 0;
+  r.cg_per_step = damped(v) ? double(sim.damping_iterations() - iter0) / steps : 0;
   r.steps_per_s = g_rows[name].steps_per_s;  // filled by the reporter, best over repetitions
   g_rows[name] = r;
 }
@@ -152,7 +157,7 @@ void register_all() {
           ->Unit(benchmark::kNanosecond)
           ->MinTime(0.5);
     }
-  for (Variant v : {Variant::Damping, Variant::Hourglass})
+  for (Variant v : {Variant::Damping, Variant::Hourglass, Variant::DampingHourglass})
     for (int t : {1, 2}) {
       const std::string name =
           std::string("step/10k/") + variant_name(v) + "/threads:" + std::to_string(t);
@@ -176,6 +181,7 @@ void write_table() {
                  "mean_neighbours\n");
   for (const std::string& name : g_order) {
     const Row& r = g_rows[name];
+    if (r.phyxels == 0) continue;  // left out by --benchmark_filter
     std::printf("%-6s %-15s %7d %8zu %14.3f %8.2f %12.0f %10.2f\n", r.size.c_str(),
                 r.variant.c_str(), r.threads, r.phyxels, r.steps_per_s * 1e-6, r.cg_per_step,
                 r.bytes_per_phyxel, r.neighbors);
