@@ -5,12 +5,19 @@
 // Besides Google Benchmark's output it prints a plain table and writes bench_sim.csv in the
 // working directory, with the simulator's state bytes per phyxel and the mean neighbour count.
 // With --benchmark_repetitions=N the table shows the best of the N runs.
+//
+// `sim_bench --steps N SIZE VARIANT` (SIZE 0/1/2 = 1k/10k/100k, VARIANT 0-3 = elastic+volume,
+// +damping, +hourglass, +damping+hg) builds one simulator, takes N steps and prints the CPU
+// time per step: under `valgrind --tool=cachegrind --cache-sim=no` with N = 0 and N = 5 the
+// difference of the instruction counts is that of 5 steps, whatever else loads the machine.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -193,9 +200,24 @@ void write_table() {
   if (csv) std::fclose(csv);
 }
 
+int fixed_steps(int steps, int size, int variant) {
+  pba::Simulator& sim = simulator(size, static_cast<Variant>(variant));
+  const double dt = sim.time_step();
+  const std::clock_t c0 = std::clock();
+  for (int k = 0; k < steps; ++k) sim.step(dt);
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  std::printf("%d steps, %zu phyxels, %s: %.3f ms CPU per step, %.2f CG iterations per step\n",
+              steps, sim.phyxels().size(), variant_name(static_cast<Variant>(variant)),
+              steps ? 1e3 * cpu / steps : 0.0,
+              steps ? double(sim.damping_iterations()) / steps : 0.0);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 5 && std::string(argv[1]) == "--steps")
+    return fixed_steps(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]));
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
