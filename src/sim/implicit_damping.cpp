@@ -1,5 +1,7 @@
 #include "sim/implicit_damping.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "sim/capacity.h"
@@ -12,9 +14,22 @@ using Index = std::ptrdiff_t;
 double dot(const Phyxels& p, std::span<const Vec3> a, std::span<const Vec3> b) {
   return deterministic_sum<double>(p.size(), [&](std::size_t i) { return a[i].dot(b[i]); });
 }
+
+// Mass-weighted sums of one body over a range of phyxels, for removing a velocity field's
+// rigid part.
+struct RigidSums {
+  double m = 0;
+  Vec3 mx = Vec3::Zero(), mv = Vec3::Zero(), mxv = Vec3::Zero();
+  Mat3 mxx = Mat3::Zero();
+  RigidSums& operator+=(const RigidSums& o) {
+    m += o.m, mx += o.mx, mv += o.mv, mxv += o.mxv, mxx += o.mxx;
+    return *this;
+  }
+};
 }  // namespace
 
-ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_iterations)
+ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_iterations,
+                                 bool warm_start)
     : tolerance_(tolerance),
       total_mass_(deterministic_sum<double>(p.size(), [&](std::size_t i) { return p.mass[i]; })),
       max_iterations_(max_iterations),
@@ -22,7 +37,16 @@ ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_ite
       z_(p.size()),
       d_(p.size()),
       ad_(p.size()),
-      tmp_(p.size()) {}
+      tmp_(p.size()),
+      delta_(p.size(), Vec3::Zero()),
+      y_(p.size(), Vec3::Zero()),
+      warm_start_(warm_start) {
+  std::size_t bodies = 0;
+  for (std::uint16_t b : p.body) bodies = std::max<std::size_t>(bodies, b + 1u);
+  body_pinned_.assign(bodies, 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.pinned[i]) body_pinned_[p.body[i]] = 1;
+}
 
 // out = (M + dt K_v) x, zero at pinned phyxels (their velocity is prescribed).
 void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, double dt,
@@ -33,25 +57,103 @@ void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, d
     out[i] = p.pinned[i] ? Vec3::Zero() : Vec3(p.mass[i] * x[i] - dt * tmp_[i]);
 }
 
+// Removes from delta_ the rigid motion of every body without pins, mass weighted about its
+// current centre of mass (afterwards sum m delta = 0 and sum m (x - c) x delta = 0), and the
+// same motion times M from y_: A maps rigid motion to M times it (it has no strain rate).
+void ImplicitDamping::remove_rigid_part(const Phyxels& p) {
+  constexpr std::size_t kBlock = 1024;
+  const std::size_t n = p.size(), bodies = body_pinned_.size();
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<RigidSums> partial(blocks * bodies);
+#pragma omp parallel for schedule(static)
+  for (Index b = 0; b < static_cast<Index>(blocks); ++b) {
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      RigidSums& s = partial[b * bodies + p.body[i]];
+      const double m = p.mass[i];
+      const Vec3& x = p.position[i];
+      s.m += m;
+      s.mx += m * x;
+      s.mv += m * delta_[i];
+      s.mxv += m * x.cross(delta_[i]);
+      s.mxx.noalias() += (m * x) * x.transpose();
+    }
+  }
+  std::vector<Vec3> lin(bodies, Vec3::Zero()), ang(bodies, Vec3::Zero()), centre(bodies);
+  for (std::size_t body = 0; body < bodies; ++body) {
+    RigidSums s;
+    for (std::size_t b = 0; b < blocks; ++b) s += partial[b * bodies + body];
+    if (body_pinned_[body] || !(s.m > 0)) continue;
+    const Vec3 c = s.mx / s.m;
+    const Vec3 l = s.mxv - c.cross(s.mv);  // angular momentum of m delta about c
+    const Mat3 cov = s.mxx - s.m * c * c.transpose();
+    const Mat3 inertia = cov.trace() * Mat3::Identity() - cov;
+    // Pseudo-inverse: a flat or thin body has (near) zero inertia about some axis.
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia);
+    const double top = eig.eigenvalues().maxCoeff();
+    Vec3 inv = Vec3::Zero();
+    for (int k = 0; k < 3; ++k)
+      if (eig.eigenvalues()[k] > 1e-12 * top) inv[k] = 1.0 / eig.eigenvalues()[k];
+    lin[body] = s.mv / s.m;
+    ang[body] = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * l;
+    centre[body] = c;
+  }
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < static_cast<Index>(n); ++i) {
+    const std::size_t body = p.body[i];
+    if (body_pinned_[body] || p.pinned[i]) continue;
+    const Vec3 rigid = lin[body] + ang[body].cross(p.position[i] - centre[body]);
+    delta_[i] -= rigid;
+    y_[i] -= p.mass[i] * rigid;
+  }
+}
+
+double ImplicitDamping::norm(const Phyxels& p, std::span<const Vec3> r) const {
+  return std::sqrt(deterministic_sum<double>(
+      p.size(), [&](std::size_t i) { return r[i].squaredNorm() / p.mass[i]; }));
+}
+
+// Warm start: the first guess is the last solve's correction delta (its rigid part removed,
+// so CG's conservation of momentum and angular momentum still holds exactly). The stopping
+// test stays relative to the cold residual r_c = dt f_visc(v*) = r_0 + A delta_0, estimated
+// as r_0 + y with y = A delta carried along by the iterations (y += alpha A d), and computed
+// exactly (one more operator application) every kExactReference solves, which also resets y.
 DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, double dt,
                                     std::span<Vec3> v) {
+  constexpr int kExactReference = 8;
   const Index n = static_cast<Index>(p.size());
-  // r = b - A v* = dt f_visc(v*)
+  const bool warm = warm_start_ && solves_ > 0;
+  const bool exact = !warm || solves_ % kExactReference == 0;
+  if (warm) {
+    remove_rigid_part(p);
+    if (exact) {
+      forces.viscous(p, v, tmp_);  // the cold residual, into y for now
+#pragma omp parallel for schedule(static)
+      for (Index i = 0; i < n; ++i) y_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i]);
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (!p.pinned[i]) v[i] += delta_[i];
+  }
+  // r = b - A v0 = dt f_visc(v0) - M (v0 - v*)
   forces.viscous(p, v, tmp_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
-    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i]);
+    if (!warm || p.pinned[i]) delta_[i].setZero();
+    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i] - p.mass[i] * delta_[i]);
+    if (!warm) y_[i].setZero();
+    if (warm && exact) y_[i] -= r_[i];  // A delta_0 = r_c - r_0
+    tmp_[i] = r_[i] + y_[i];            // r_c (estimated unless exact)
     z_[i] = r_[i] / p.mass[i];
     d_[i] = z_[i];
   }
   double rz = dot(p, r_, z_);
-  // Converge the damping correction (v - v*) to `tolerance` of its first estimate, with a floor
+  // Converge the damping correction (v - v*) to `tolerance` of the cold residual, with a floor
   // of 1e-6 m/s so a body at rest does not chase round-off. CG keeps sum m v and sum x x m v
   // unchanged at every iteration (the residual carries no net force or torque), so stopping
   // early never breaks momentum conservation.
-  const double r0 = std::sqrt(std::max(rz, 0.0));
   DampingSolve out;
-  const double goal = std::max(tolerance_ * r0, 1e-6 * std::sqrt(total_mass_));
+  const double goal = std::max(tolerance_ * norm(p, tmp_), 1e-6 * std::sqrt(total_mass_));
   while (std::sqrt(std::max(rz, 0.0)) > goal && out.iterations < max_iterations_) {
     apply_operator(forces, p, dt, d_, ad_);
     const double dad = dot(p, d_, ad_);
@@ -60,6 +162,8 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       v[i] += alpha * d_[i];
+      delta_[i] += alpha * d_[i];
+      y_[i] += alpha * ad_[i];
       r_[i] -= alpha * ad_[i];
       z_[i] = r_[i] / p.mass[i];
     }
@@ -70,11 +174,12 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
     for (Index i = 0; i < n; ++i) d_[i] = z_[i] + beta * d_[i];
     ++out.iterations;
   }
+  ++solves_;
   return out;
 }
 
 std::size_t ImplicitDamping::state_bytes() const {
-  return capacity_bytes(r_, z_, d_, ad_, tmp_);
+  return capacity_bytes(r_, z_, d_, ad_, tmp_, delta_, y_);
 }
 
 }  // namespace pba

@@ -17,17 +17,26 @@ struct DampingSolve {
 
 class ImplicitDamping {
  public:
-  explicit ImplicitDamping(const Phyxels& p, double tolerance = 1e-2, int max_iterations = 200);
+  // warm_start: start from the last solve's correction (see apply); false = from v*.
+  explicit ImplicitDamping(const Phyxels& p, double tolerance = 1e-2, int max_iterations = 200,
+                           bool warm_start = true);
   DampingSolve apply(InternalForces& forces, const Phyxels& p, double dt, std::span<Vec3> velocity);
   std::size_t state_bytes() const;  // capacity of the CG vectors
 
  private:
   void apply_operator(InternalForces& forces, const Phyxels& p, double dt, std::span<const Vec3> x,
                       std::span<Vec3> out);
+  void remove_rigid_part(const Phyxels& p);
+  double norm(const Phyxels& p, std::span<const Vec3> r) const;  // sqrt(r^T M^-1 r)
   double tolerance_;
   double total_mass_;  // masses are fixed for the whole run
   int max_iterations_;
   std::vector<Vec3> r_, z_, d_, ad_, tmp_;
+  std::vector<Vec3> delta_;  // v - v* of the last solve: the next one's first guess
+  std::vector<Vec3> y_;      // A delta_ (estimated between exact references)
+  std::vector<std::uint8_t> body_pinned_;
+  bool warm_start_;
+  std::size_t solves_ = 0;
 };
 
 }  // namespace pba
