@@ -204,12 +204,16 @@ int fixed_steps(int steps, int size, int variant) {
   pba::Simulator& sim = simulator(size, static_cast<Variant>(variant));
   const double dt = sim.time_step();
   const std::clock_t c0 = std::clock();
+  const double w0 = omp_get_wtime();
   for (int k = 0; k < steps; ++k) sim.step(dt);
-  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-  std::printf("%d steps, %zu phyxels, %s: %.3f ms CPU per step, %.2f CG iterations per step\n",
-              steps, sim.phyxels().size(), variant_name(static_cast<Variant>(variant)),
-              steps ? 1e3 * cpu / steps : 0.0,
-              steps ? double(sim.damping_iterations()) / steps : 0.0);
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC, wall = omp_get_wtime() - w0;
+  std::printf(
+      "%d steps, %zu phyxels, %s, %d threads: %.3f ms wall, %.3f ms CPU per step (%.2f M "
+      "phyxel-steps/s), %.2f CG iterations per step\n",
+      steps, sim.phyxels().size(), variant_name(static_cast<Variant>(variant)),
+      omp_get_max_threads(), steps ? 1e3 * wall / steps : 0.0, steps ? 1e3 * cpu / steps : 0.0,
+      wall > 0 ? 1e-6 * steps * double(sim.phyxels().size()) / wall : 0.0,
+      steps ? double(sim.damping_iterations()) / steps : 0.0);
   return 0;
 }
 
