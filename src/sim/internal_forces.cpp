@@ -49,6 +49,33 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
   q_.assign(p.size(), Mat3::Zero());
   self_.assign(p.size(), Vec3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
+  if (!p.mirror.empty()) {
+    is_ghost_.assign(p.size(), 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.mirror[i] != kNoMirror) {
+        ghosts_.push_back(static_cast<std::uint32_t>(i));
+        partner_.push_back(p.mirror[i]);
+        is_ghost_[i] = 1;
+      }
+  }
+}
+
+std::span<const Vec3> InternalForces::with_ghosts(const Phyxels& p, std::span<const Vec3> field,
+                                                  bool positions, std::vector<Vec3>& out) const {
+  if (ghosts_.empty()) return field;
+  out.assign(field.begin(), field.end());
+  for (std::size_t k = 0; k < ghosts_.size(); ++k) {
+    const std::size_t g = ghosts_[k], m = partner_[k];
+    out[g] = positions ? Vec3(p.rest[g] - (field[m] - p.rest[m])) : Vec3(-field[m]);
+  }
+  return out;
+}
+
+void InternalForces::fold_ghost_forces(std::span<Vec3> force) const {
+  for (std::size_t k = 0; k < ghosts_.size(); ++k) {
+    force[partner_[k]] -= force[ghosts_[k]];
+    force[ghosts_[k]].setZero();
+  }
 }
 
 // sum_j (a_j - a_i) d_ij^T = [sum_j w~_ij (a_j - a_i) x_ij^T] M_i: one 3x3 product per phyxel
@@ -94,17 +121,23 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
 
 // F_i = I + sum_j (u_j - u_i) d_ij^T (displacement form: stays I in directions a regularised
 // A^-1 cannot resolve).
-Mat3 InternalForces::gradient(const Phyxels& p, std::size_t i) const {
-  const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
+Mat3 InternalForces::gradient(const Phyxels& p, std::span<const Vec3> position,
+                              std::size_t i) const {
+  const auto u = [&](std::size_t j) { return Vec3(position[j] - p.rest[j]); };
   return Mat3::Identity() + mls_gradient(p, i, u, nullptr, nullptr);
 }
 
 void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
+  const std::span<const Vec3> position = with_ghosts(p, p.position, true, mirrored_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
-    const auto u = [&](std::size_t j) { return Vec3(p.position[j] - p.rest[j]); };
+    if (!is_ghost_.empty() && is_ghost_[i]) {
+      skip_row(i);
+      continue;
+    }
+    const auto u = [&](std::size_t j) { return Vec3(position[j] - p.rest[j]); };
     Vec3 wx;
     Vec6 wq;
     const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx, &wq);
@@ -121,7 +154,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       Mat3 hq = Mat3::Zero();
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
         const std::size_t j = nb_.index[e];
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, j, p.position);
+        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, j, position);
         const Vec3 g = h.coeff * h.error;
         hq.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
         self += g;
@@ -144,19 +177,25 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     }
     self_[i] = self;
   }
-  gather(p, force, has_hourglass_ ? std::span<const Vec3>(p.position) : std::span<const Vec3>(), f_,
-         false);
+  gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_, false);
+  fold_ghost_forces(force);
 }
 
 // Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
 // no MLS strain, so the hourglass penalty gets the same viscous counterpart (the rate of its
 // bond error), or zig-zag motion excited by contacts would ring undamped.
-void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::span<Vec3> force) {
+void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
+                             std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
   if (has_hourglass_) fdot_.resize(p.size());
+  const std::span<const Vec3> v = with_ghosts(p, velocity, false, mirrored_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
+    if (!is_ghost_.empty() && is_ghost_[i]) {
+      skip_row(i);
+      continue;
+    }
     const Mat3& f = f_[i];
     Vec3 wx;
     Vec6 wq;
@@ -192,6 +231,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::spa
     self_[i] = self;
   }
   gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_, true);
+  fold_ghost_forces(force);
 }
 
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
@@ -213,7 +253,7 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
       f -= q_[i] * (w * x);
       if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
         f -= r_[quad] * (w * quadratic_monomials(x));
-      if (with_hourglass) {
+      if (with_hourglass && (is_ghost_.empty() || !is_ghost_[i])) {
         const MaterialParams& m = materials_[p.body[i]];
         if (m.hourglass > 0) {
           const double k =
@@ -229,9 +269,12 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
 }
 
 EnergyParts InternalForces::energy(const Phyxels& p) const {
+  std::vector<Vec3> scratch;
+  const std::span<const Vec3> position = with_ghosts(p, p.position, true, scratch);
   return deterministic_sum<EnergyParts>(p.size(), [&](std::size_t i) {
     const MaterialParams& m = materials_[p.body[i]];
-    const Mat3 f = gradient(p, i);
+    if (!is_ghost_.empty() && is_ghost_[i]) return EnergyParts{};
+    const Mat3 f = gradient(p, position, i);
     Mat3 strain = green_strain(f);
     if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];
     EnergyParts u;
@@ -248,7 +291,7 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young * stiffness_scale(p, i);
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e], p.position);
+        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e], position);
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
       }
     }
@@ -258,13 +301,16 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
 
 std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const {
   std::vector<Mat3> out(p.size());
+  std::vector<Vec3> scratch;
+  const std::span<const Vec3> position = with_ghosts(p, p.position, true, scratch);
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i) out[i] = gradient(p, i);
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i) out[i] = gradient(p, position, i);
   return out;
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_, r_);
+  return capacity_bytes(f_, q_, self_, r_) +
+         capacity_bytes(ghosts_, partner_, is_ghost_, mirrored_);
 }
 
 }  // namespace pba

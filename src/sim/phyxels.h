@@ -74,6 +74,8 @@ struct Neighborhoods {
   }
 };
 
+inline constexpr std::uint32_t kNoMirror = 0xFFFFFFFFu;
+
 struct Phyxels {
   // Rest state.
   std::vector<Vec3> rest;            // x_i
@@ -83,6 +85,9 @@ struct Phyxels {
   std::vector<double> mean_spacing;  // r_bar_i
   std::vector<std::uint16_t> body;   // object index
   std::vector<std::uint8_t> pinned;  // 1 = held at its rest position
+  // Clamp ghosts (sim/clamp_mirror.h): for a pinned phyxel, the free phyxel whose displacement it
+  // takes, negated, in the elastic forces; kNoMirror = none. Empty = no ghosts at all.
+  std::vector<std::uint32_t> mirror;
   // Dynamic state.
   std::vector<Vec3> position;  // x_i + u_i
   std::vector<Vec3> velocity;

@@ -40,10 +40,18 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
       p_.pinned.push_back(pin);
       has_pins_ |= pin;
     }
+    if (!body.mirror.empty()) {  // clamp ghosts, as global indices
+      p_.mirror.resize(p_.rest.size() - n, kNoMirror);
+      for (std::size_t k = 0; k < n; ++k)
+        p_.mirror.push_back(!body.pinned.empty() && body.pinned[k] && body.mirror[k] != kNoMirror
+                                ? static_cast<std::uint32_t>(p_.rest.size() - n + body.mirror[k])
+                                : kNoMirror);
+    }
     body_begin_.push_back(p_.rest.size());
     body_k.push_back(body.neighbors);
     materials.push_back(body.material);
   }
+  if (!p_.mirror.empty()) p_.mirror.resize(p_.size(), kNoMirror);
   p_.force.assign(p_.size(), Vec3::Zero());
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
   forces_ = std::make_unique<InternalForces>(p_, nb_, materials);

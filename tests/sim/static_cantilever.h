@@ -5,9 +5,33 @@
 #include <cmath>
 #include <vector>
 
+#include "sim/clamp_mirror.h"
 #include "sim/simulator.h"
 
 namespace pba::beam {
+
+// How the root is held: pinned phyxels at rest behind the wall face x = 0, or the same phyxels
+// as clamp ghosts mirroring the beam through that face (sim/clamp_mirror.h, docs/physics.md).
+enum class Clamp { Pinned, Mirrored };
+
+// Cubic lattice of cell centres, spacing a: `free_layers` layers along x in front of the wall
+// face x = 0 and `clamp_layers` pinned ones behind it, n_h x n_h through the section (y and z
+// from `y0`). Lattice volumes; material left to the caller.
+inline BodySetup clamped_beam(int free_layers, int clamp_layers, int n_h, double a, Clamp clamp,
+                              double y0 = 0) {
+  BodySetup b;
+  b.name = "beam";
+  const int nx = free_layers + clamp_layers;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < n_h; ++j)
+      for (int k = 0; k < n_h; ++k)
+        b.rest.emplace_back((i + 0.5 - clamp_layers) * a, y0 + (j + 0.5) * a, y0 + (k + 0.5) * a);
+  b.solid_volume = nx * n_h * n_h * a * a * a;
+  for (const Vec3& x : b.rest) b.pinned.push_back(x.x() < 0);
+  if (clamp == Clamp::Mirrored)
+    b.mirror = clamp_mirrors(b.rest, b.pinned, Vec3::Zero(), Vec3::UnitX(), 0.25 * a);
+  return b;
+}
 
 struct StaticTip {
   double deflection = 0;  // m, downwards, mean over the last layer of phyxels

@@ -1,0 +1,135 @@
+// Clamp ghosts (sim/clamp_mirror.h): partners, exactness for fields that vanish on the clamp
+// plane, forces as minus the gradient of the energy with u_ghost = -u_partner, determinism.
+#include "sim/clamp_mirror.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+
+#include "sim/internal_forces.h"
+#include "sim/simulator.h"
+#include "static_cantilever.h"
+#include "test_bodies.h"
+
+namespace pba {
+namespace {
+
+// A short jittered-free beam, 3 pinned layers behind x = 0, 7 free ones, 4 x 3 section.
+BodySetup small_beam(beam::Clamp clamp, double kv = 0, double hourglass = 0) {
+  BodySetup b = beam::clamped_beam(7, 3, 3, 0.1, clamp);
+  b.material.density = 1000;
+  b.material.young = 1e5;
+  b.material.poisson = 0.3;
+  b.material.volume_stiffness = kv;
+  b.material.hourglass = hourglass;
+  return b;
+}
+
+TEST(ClampMirror, PartnersAreReflectionsThroughThePlane) {
+  const BodySetup b = small_beam(beam::Clamp::Mirrored);
+  int ghosts = 0;
+  for (std::size_t g = 0; g < b.rest.size(); ++g) {
+    if (!b.pinned[g]) {
+      EXPECT_EQ(b.mirror[g], kNoMirror);
+      continue;
+    }
+    ASSERT_NE(b.mirror[g], kNoMirror) << "pinned phyxel " << g;
+    const Vec3 image = b.rest[b.mirror[g]];
+    EXPECT_FALSE(b.pinned[b.mirror[g]]);
+    EXPECT_NEAR(image.x(), -b.rest[g].x(), 1e-12);
+    EXPECT_NEAR(image.y(), b.rest[g].y(), 1e-12);
+    EXPECT_NEAR(image.z(), b.rest[g].z(), 1e-12);
+    ++ghosts;
+  }
+  EXPECT_EQ(ghosts, 3 * 3 * 3);
+}
+
+// u = x g (any vector g) vanishes on the plane; its odd reflection is the same affine field, so
+// every free phyxel's F is exact, the ones whose neighbourhood reaches into the wall included.
+// Pinned phyxels held at rest put a kink there instead (the old clamp): F is wrong near it.
+TEST(ClampMirror, AffineFieldVanishingOnThePlaneIsExact) {
+  const Vec3 g(0.03, -0.05, 0.02);
+  const Mat3 expected = Mat3::Identity() + g * Vec3::UnitX().transpose();
+  double worst[2] = {0, 0};
+  for (beam::Clamp clamp : {beam::Clamp::Mirrored, beam::Clamp::Pinned}) {
+    Simulator sim(test::single_body(small_beam(clamp)));
+    Phyxels& p = sim.mutable_phyxels();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.pinned[i]) p.position[i] = p.rest[i] + p.rest[i].x() * g;
+    InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+    const std::vector<Mat3> f = forces.deformation_gradients(p);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.pinned[i])
+        worst[clamp == beam::Clamp::Pinned] =
+            std::max(worst[clamp == beam::Clamp::Pinned], (f[i] - expected).norm());
+  }
+  EXPECT_LT(worst[0], 1e-10);
+  EXPECT_GT(worst[1], 0.2 * g.norm());
+}
+
+class ClampMirrorForces : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+// The energy counts only the free phyxels' rows; a free phyxel's displacement moves its ghost
+// too, so its force has the ghost's folded in. Finite differences of the energy check both.
+TEST_P(ClampMirrorForces, ForcesAreMinusEnergyGradient) {
+  const auto [kv, hg] = GetParam();
+  Simulator sim(test::single_body(small_beam(beam::Clamp::Mirrored, kv, hg)));
+  Phyxels& p = sim.mutable_phyxels();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 0.02);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.pinned[i])
+      p.position[i] =
+          p.rest[i] +
+          Vec3(0.1 * p.rest[i].x() * p.rest[i].y(), -0.2 * p.rest[i].x() * p.rest[i].x(), 0) +
+          Vec3(noise(rng), noise(rng), noise(rng));
+  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  std::vector<Vec3> f(p.size());
+  forces.compute(p, f);
+  double fscale = 0;
+  for (const Vec3& v : f) fscale = std::max(fscale, v.norm());
+  const double eps = 1e-6;
+  double worst = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.pinned[i]) {
+      EXPECT_EQ(f[i], Vec3::Zero());
+      continue;
+    }
+    if (p.rest[i].x() > 0.35) continue;  // the ones near the clamp
+    for (int c = 0; c < 3; ++c) {
+      const double x0 = p.position[i][c];
+      p.position[i][c] = x0 + eps;
+      const double up = forces.energy(p).total();
+      p.position[i][c] = x0 - eps;
+      const double down = forces.energy(p).total();
+      p.position[i][c] = x0;
+      worst = std::max(worst, std::abs(-(up - down) / (2 * eps) - f[i][c]) / fscale);
+    }
+  }
+  EXPECT_LE(worst, 1e-6) << "k_v " << kv << ", hourglass " << hg;
+}
+
+INSTANTIATE_TEST_SUITE_P(Terms, ClampMirrorForces,
+                         ::testing::Values(std::make_tuple(0.0, 0.0), std::make_tuple(2e5, 0.3)));
+
+std::vector<Vec3> clamped_run(int threads) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  BodySetup b = small_beam(beam::Clamp::Mirrored, 1e5, 0.1);
+  b.material.damping = 0.01;
+  Simulator sim(test::single_body(b, Vec3(0, -9.81, 0)));
+  sim.advance_to(0.1);
+  omp_set_num_threads(before);
+  return sim.phyxels().position;
+}
+
+TEST(ClampMirror, BitIdenticalForOneAndTwoThreads) {
+  const std::vector<Vec3> a = clamped_run(1), b = clamped_run(2);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(a[i][c], b[i][c]) << "phyxel " << i;
+}
+
+}  // namespace
+}  // namespace pba
