@@ -33,6 +33,7 @@ struct Settings {
   double cfl = 0.9;             // fraction of the step limit (the quasi-static cantilever)
   double volume_stiffness = 0;  // times E
   double hourglass = 0;
+  beam::Clamp clamp = beam::Clamp::Mirrored;  // how the root is held (sim/clamp_mirror.h)
 };
 
 struct Row {
@@ -47,19 +48,6 @@ struct Row {
   bool ok = true;
 };
 
-// A cubic lattice of nx x ny x nz cell centres of spacing a, x from -clamp * a.
-BodySetup beam_lattice(int nx, int ny, int nz, double a, int clamp_layers) {
-  BodySetup b;
-  b.name = "beam";
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k)
-        b.rest.emplace_back((i + 0.5 - clamp_layers) * a, (j + 0.5) * a, (k + 0.5) * a);
-  b.solid_volume = nx * ny * nz * a * a * a;
-  for (const Vec3& x : b.rest) b.pinned.push_back(x.x() < 0);
-  return b;
-}
-
 SimulationSetup setup_for(BodySetup b, const Settings& s, Vec3 gravity) {
   b.neighbors = s.neighbors;
   b.material.volume_stiffness = s.volume_stiffness * b.material.young;
@@ -73,14 +61,14 @@ SimulationSetup setup_for(BodySetup b, const Settings& s, Vec3 gravity) {
 }
 
 // Static cantilever (as tests/sim/cantilever_test.cpp): free length L = 8 H, square H x H
-// section, E = 1e8, nu = 0.3, rho = 1000, 3 pinned layers behind the root; settled by dynamic
+// section, E = 1e8, nu = 0.3, rho = 1000, 3 clamp layers behind the root (mirrored ghosts or
+// pinned at rest, Settings::clamp); settled by dynamic
 // relaxation (velocity damping about critical for the first mode) until the tip moves less
 // than 1e-4 of its deflection per quarter period.
 Row cantilever(const Settings& s) {
   const auto t0 = Clock::now();
   const double h_beam = 0.05, length = 8 * h_beam, a = h_beam / s.n_h;
-  const int clamp = 3;
-  BodySetup b = beam_lattice(8 * s.n_h + clamp, s.n_h, s.n_h, a, clamp);
+  BodySetup b = beam::clamped_beam(8 * s.n_h, 3, s.n_h, a, s.clamp);
   b.material.young = 1e8;
   b.material.poisson = 0.3;
   b.material.density = 1000;
@@ -107,8 +95,9 @@ Row cantilever(const Settings& s) {
 }
 
 // Oscillating plate (Gray, Monaghan & Swift 2001; peers.md 2.2) in 3D: free length L = 0.2,
-// thickness H = 0.02, width H (square section), rho = 1000, E = 2e6, nu = 0.3975, clamped L/4
-// deep; initial velocity of the first bending mode, kL = 1.875,
+// thickness H = 0.02, width H (square section), rho = 1000, E = 2e6, nu = 0.3975, clamped by 3
+// layers (the paper's L/4 deep clamp: layers beyond the kernel support change nothing);
+// initial velocity of the first bending mode, kL = 1.875,
 //   v_y = V_f c0 [M (cos kx - cosh kx) - N (sin kx - sinh kx)] / Q,
 // with V_f = 0.005 (tip amplitude about 3% of L: small deflection, unlike the 2001 paper's
 // 0.05). No gravity. The period is measured from the tip's zero crossings over 2.5 periods.
@@ -118,10 +107,8 @@ Row cantilever(const Settings& s) {
 Row plate(const Settings& s) {
   const auto t0 = Clock::now();
   const double length = 0.2, h = 0.02, a = h / s.n_h;
-  const int clamp = static_cast<int>(std::lround(0.25 * length / a));
-  const int nx = static_cast<int>(std::lround(length / a)) + clamp;
-  BodySetup b = beam_lattice(nx, s.n_h, s.n_h, a, clamp);
-  for (Vec3& x : b.rest) x.y() -= 0.5 * h;  // centre line at y = 0
+  const int free_layers = static_cast<int>(std::lround(length / a));
+  BodySetup b = beam::clamped_beam(free_layers, 3, s.n_h, a, s.clamp, -0.5 * h);  // centre y = 0
   b.material.young = 2e6;
   b.material.poisson = 0.3975;
   b.material.density = 1000;
@@ -245,7 +232,8 @@ int main(int argc, char** argv) {
                "hourglass,phyxels,neighbors_mean,substeps,wall_s,simulated,reference,error,"
                "reference_eb,error_eb,settled\n");
 
-  const std::vector<int> spacings = quick ? std::vector<int>{3, 4, 6} : std::vector<int>{4, 6, 8};
+  const std::vector<int> spacings =
+      quick ? std::vector<int>{3, 4, 6} : std::vector<int>{4, 6, 8, 10};
   std::vector<Row> rows;
   auto run = [&](Row (*f)(const Settings&), const Settings& s, const char* sweep, double value) {
     Row r = f(s);
@@ -264,10 +252,9 @@ int main(int argc, char** argv) {
       cant.push_back(run(cantilever, s, "spacing", n));
     }
   if (only.empty() || only == "plate")
-    for (int n : quick ? std::vector<int>{3, 4} : std::vector<int>{3, 4, 6}) {
+    for (int n : quick ? std::vector<int>{3, 4} : std::vector<int>{4, 6, 8}) {
       Settings s;
-      s.n_h = n;
-      s.cfl = 0.5;  // dynamic: the job default
+      s.n_h = n;  // cfl 0.9: the period does not depend on it (the cfl sweep below)
       plt.push_back(run(plate, s, "spacing", n));
     }
 
@@ -283,11 +270,14 @@ int main(int argc, char** argv) {
       }
     };
     sweep(
+        "clamp_pinned", [](Settings& s, double) { s.clamp = beam::Clamp::Pinned; },
+        std::vector<double>{1});
+    sweep(
         "neighbors", [](Settings& s, double v) { s.neighbors = static_cast<int>(v); },
         quick ? std::vector<double>{10, 24} : std::vector<double>{10, 16, 24, 32});
     sweep(
         "support_factor", [](Settings& s, double v) { s.support_factor = v; },
-        quick ? std::vector<double>{1.25, 2.0} : std::vector<double>{1.25, 1.5, 2.0, 2.5});
+        quick ? std::vector<double>{1.25, 2.0} : std::vector<double>{1.25, 1.5, 2.0});
     sweep(
         "cfl", [](Settings& s, double v) { s.cfl = v; },
         quick ? std::vector<double>{0.5} : std::vector<double>{0.25, 0.5, 0.9});
@@ -297,14 +287,19 @@ int main(int argc, char** argv) {
     sweep(
         "hourglass", [](Settings& s, double v) { s.hourglass = v; },
         quick ? std::vector<double>{0.1} : std::vector<double>{0.02, 0.1, 0.5});
-    // The time step on the plate, where it matters (dynamics).
-    if (!quick)
-      for (double f : {0.25, 0.9}) {
+    // The time step on the plate, where it matters (dynamics), and its clamp.
+    if (!quick) {
+      for (double f : {0.25, 0.5}) {
         Settings s;
         s.n_h = 4;
         s.cfl = f;
         run(plate, s, "cfl", f);
       }
+      Settings s;
+      s.n_h = 4;
+      s.clamp = beam::Clamp::Pinned;
+      run(plate, s, "clamp_pinned", 1);
+    }
   }
   std::fclose(csv);
   if (cant.size() >= 2)

@@ -1,13 +1,16 @@
 // Quick accuracy probe for the simulator's gradient/rest-state choices (not a benchmark of
 // record; bench/accuracy is): a square beam of side H = 0.05 m, n_h phyxels through H, on an
 // unjittered lattice.
-//   static  : clamped cantilever (free length 8 H, 3 pinned layers behind the root) under
-//             gravity, settled by dynamic relaxation; tip deflection against Timoshenko.
+//   static  : clamped cantilever (free length 8 H, 3 clamp layers behind the root) under
+//             gravity, settled by dynamic relaxation (tests/sim/static_cantilever.h, the same
+//             relaxation as the test and bench/accuracy); tip deflection against Timoshenko.
 //   clamped : the same beam without gravity, plucked in its first bending mode; period against
 //             a Timoshenko-beam finite-element reference (shear and rotary inertia included).
 //   free    : a free-free beam of length 8 H (no clamp at all): isolates bulk and surface errors
 //             from the clamp's.
 // Usage: bench_beam_probe MODE N_H [support_factor] [second_order 0|1]
+// Environment: PROBE_CLAMP=pinned (pinned phyxels at rest instead of mirrored ghosts),
+// PROBE_EIGEN_RATIO, PROBE_MAX_STIFFNESS, PROBE_MIN_BIAS (second-order row thresholds).
 // Prints one line: mode n_h phyxels neighbours steps wall_s simulated reference error.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/sim/static_cantilever.h"
 #include "../tests/sim/timoshenko_beam.h"
 #include "sim/simulator.h"
 
@@ -34,19 +38,11 @@ struct Beam {
 
 Beam make_beam(int n_h, bool clamped, double support_factor, bool second_order, bool gravity) {
   const double a = kH / n_h;
-  const int clamp_layers = clamped ? 3 : 0, n_x = 8 * n_h + clamp_layers;
-  const char* pin_env = std::getenv("PROBE_PIN_X");  // pin x < PROBE_PIN_X spacings (default 0)
-  const double pin_x = pin_env ? std::atof(pin_env) : 0.0;
-  pba::BodySetup b;
-  b.name = "beam";
-  for (int i = 0; i < n_x; ++i)
-    for (int j = 0; j < n_h; ++j)
-      for (int k = 0; k < n_h; ++k) {
-        b.rest.emplace_back((i + 0.5 - clamp_layers) * a, (j + 0.5) * a - 0.5 * kH,
-                            (k + 0.5) * a - 0.5 * kH);
-        b.pinned.push_back(b.rest.back().x() < pin_x * a);
-      }
-  b.solid_volume = n_x * n_h * n_h * a * a * a;
+  const char* clamp_env = std::getenv("PROBE_CLAMP");
+  const pba::beam::Clamp clamp = clamp_env && std::string(clamp_env) == "pinned"
+                                     ? pba::beam::Clamp::Pinned
+                                     : pba::beam::Clamp::Mirrored;
+  pba::BodySetup b = pba::beam::clamped_beam(8 * n_h, clamped ? 3 : 0, n_h, a, clamp, -0.5 * kH);
   b.material.young = kE;
   b.material.poisson = kNu;
   b.material.density = kRho;
@@ -80,7 +76,7 @@ int main(int argc, char** argv) {
   const std::string mode = argv[1];
   const int n_h = std::atoi(argv[2]);
   const double support = argc > 3 ? std::atof(argv[3]) : 1.5;
-  const bool second = argc > 4 ? std::atoi(argv[4]) != 0 : false;
+  const bool second = argc > 4 ? std::atoi(argv[4]) != 0 : true;
   const bool clamped = mode != "free";
   Beam beam = make_beam(n_h, clamped, support, second, mode == "static");
   const double t0 = now();
@@ -97,34 +93,17 @@ int main(int argc, char** argv) {
     for (std::size_t i : tip) u += sim.phyxels().position[i].y() - sim.phyxels().rest[i].y();
     return u / tip.size();
   };
-  double tip_x = 0;
-  for (std::size_t i : tip) tip_x += sim.phyxels().rest[i].x() / tip.size();
   const double dt = sim.time_step();
-  const double inertia = std::pow(kH, 4) / 12, area = kH * kH;
   double simulated = 0, reference = 0;
   long steps = 0;
 
   if (mode == "static") {
-    const double omega1 =
-        1.8751 * 1.8751 / (length * length) * std::sqrt(kE * inertia / (kRho * area));
-    const double keep = std::exp(-1.6 * omega1 * dt);
-    const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
-    double last = 0;
-    for (int c = 1; c <= 60; ++c) {
-      for (long k = 0; k < chunk; ++k, ++steps) {
-        sim.step(dt);
-        for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
-      }
-      const double u = -tip_y();
-      const bool settled = c >= 6 && std::abs(u - last) < 1e-4 * std::abs(u);
-      last = u;
-      if (settled) break;
-    }
-    const double q = kRho * 9.81 * area, g = kE / (2 * (1 + kNu));
-    const double kappa = 10 * (1 + kNu) / (12 + 11 * kNu), x = tip_x, l = length;
-    simulated = last;
-    reference = q * x * x * (6 * l * l - 4 * l * x + x * x) / (24 * kE * inertia) +
-                q * (l * x - 0.5 * x * x) / (kappa * g * area);
+    pba::MaterialParams m;
+    m.young = kE, m.poisson = kNu, m.density = kRho;
+    const pba::beam::StaticTip r = pba::beam::relax_to_static_tip(sim, m, kH, length, a, 60);
+    simulated = r.deflection;
+    reference = pba::beam::cantilever_deflection(m, kH, 9.81, r.x, length);
+    steps = static_cast<long>(sim.substeps());
   } else {
     // Pluck: velocity along the reference mode shape, amplitude 1e-3 L.
     std::vector<double> xs;
