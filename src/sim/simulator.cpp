@@ -41,6 +41,13 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
       has_pins_ |= pin;
     }
     if (!body.mirror.empty()) {  // clamp ghosts, as global indices
+      for (std::size_t k = 0; k < n && body.mirror.size() == n; ++k)
+        if (body.mirror[k] != kNoMirror &&
+            (body.mirror[k] >= n || (!body.pinned.empty() && body.pinned[body.mirror[k]])))
+          throw InputError("object '" + body.name + "': clamp ghost " + std::to_string(k) +
+                           " mirrors a pinned or missing phyxel");
+      if (body.mirror.size() != n)
+        throw InputError("object '" + body.name + "': clamp mirror list of the wrong size");
       p_.mirror.resize(p_.rest.size() - n, kNoMirror);
       for (std::size_t k = 0; k < n; ++k)
         p_.mirror.push_back(!body.pinned.empty() && body.pinned[k] && body.mirror[k] != kNoMirror
