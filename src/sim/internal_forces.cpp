@@ -49,32 +49,36 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
   q_.assign(p.size(), Mat3::Zero());
   self_.assign(p.size(), Vec3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
-  if (!p.mirror.empty()) {
+  if (!p.ghosts.empty()) {
     is_ghost_.assign(p.size(), 0);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.mirror[i] != kNoMirror) {
-        ghosts_.push_back(static_cast<std::uint32_t>(i));
-        partner_.push_back(p.mirror[i]);
-        is_ghost_[i] = 1;
-      }
+    for (std::uint32_t g : p.ghosts.ghost) is_ghost_[g] = 1;
   }
 }
 
 std::span<const Vec3> InternalForces::with_ghosts(const Phyxels& p, std::span<const Vec3> field,
                                                   bool positions, std::vector<Vec3>& out) const {
-  if (ghosts_.empty()) return field;
+  const ClampGhosts& c = p.ghosts;
+  if (c.empty()) return field;
   out.assign(field.begin(), field.end());
-  for (std::size_t k = 0; k < ghosts_.size(); ++k) {
-    const std::size_t g = ghosts_[k], m = partner_[k];
-    out[g] = positions ? Vec3(p.rest[g] - (field[m] - p.rest[m])) : Vec3(-field[m]);
+  for (std::size_t k = 0; k < c.ghost.size(); ++k) {
+    Vec3 image = Vec3::Zero();  // displacement (or velocity) at the mirror image
+    for (std::uint32_t e = c.offset[k]; e < c.offset[k + 1]; ++e) {
+      const std::size_t s = c.source[e];
+      image += c.weight[e] * (positions ? Vec3(field[s] - p.rest[s]) : field[s]);
+    }
+    const std::size_t g = c.ghost[k];
+    out[g] = positions ? Vec3(p.rest[g] - image) : Vec3(-image);
   }
   return out;
 }
 
-void InternalForces::fold_ghost_forces(std::span<Vec3> force) const {
-  for (std::size_t k = 0; k < ghosts_.size(); ++k) {
-    force[partner_[k]] -= force[ghosts_[k]];
-    force[ghosts_[k]].setZero();
+void InternalForces::fold_ghost_forces(const Phyxels& p, std::span<Vec3> force) const {
+  const ClampGhosts& c = p.ghosts;
+  for (std::size_t k = 0; k < c.ghost.size(); ++k) {
+    const Vec3 f = force[c.ghost[k]];
+    for (std::uint32_t e = c.offset[k]; e < c.offset[k + 1]; ++e)
+      force[c.source[e]] -= c.weight[e] * f;
+    force[c.ghost[k]].setZero();
   }
 }
 
@@ -178,7 +182,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     self_[i] = self;
   }
   gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_, false);
-  fold_ghost_forces(force);
+  fold_ghost_forces(p, force);
 }
 
 // Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
@@ -231,7 +235,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     self_[i] = self;
   }
   gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_, true);
-  fold_ghost_forces(force);
+  fold_ghost_forces(p, force);
 }
 
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
@@ -309,8 +313,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_, r_) +
-         capacity_bytes(ghosts_, partner_, is_ghost_, mirrored_);
+  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_);
 }
 
 }  // namespace pba

@@ -53,12 +53,14 @@ class InternalForces {
   template <typename Field>
   Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx, Vec6* wq) const;
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
-  // Clamp ghosts (Phyxels::mirror): `field` (positions, or velocities) with each ghost set to
-  // its partner's negated displacement (or velocity), in `out`; `field` itself without ghosts.
+  // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
+  // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
+  // ghosts.
   std::span<const Vec3> with_ghosts(const Phyxels& p, std::span<const Vec3> field, bool positions,
                                     std::vector<Vec3>& out) const;
-  // Chain rule of u_ghost = -u_partner: the partner gets minus the ghost's force.
-  void fold_ghost_forces(std::span<Vec3> force) const;
+  // Chain rule of u_ghost = -sum_e w_e u_source(e): each source gets -w_e times the ghost's
+  // force (serial: several ghosts share sources).
+  void fold_ghost_forces(const Phyxels& p, std::span<Vec3> force) const;
   // A ghost's row: no stress, no own force (F = I for the plasticity stage).
   void skip_row(std::size_t i) {
     f_[i] = Mat3::Identity();
@@ -82,7 +84,6 @@ class InternalForces {
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
   std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
-  std::vector<std::uint32_t> ghosts_, partner_;
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;
 };

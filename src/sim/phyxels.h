@@ -74,7 +74,14 @@ struct Neighborhoods {
   }
 };
 
-inline constexpr std::uint32_t kNoMirror = 0xFFFFFFFFu;
+// Clamp ghosts (sim/clamp_mirror.h): ghost[k], a pinned phyxel, takes in the elastic forces the
+// displacement u = -sum_e weight[e] u[source[e]] over e in [offset[k], offset[k+1]): minus the
+// displacement at its mirror image, interpolated from free phyxels. Empty = none.
+struct ClampGhosts {
+  std::vector<std::uint32_t> ghost, offset{0}, source;
+  std::vector<double> weight;
+  bool empty() const { return ghost.empty(); }
+};
 
 struct Phyxels {
   // Rest state.
@@ -85,9 +92,7 @@ struct Phyxels {
   std::vector<double> mean_spacing;  // r_bar_i
   std::vector<std::uint16_t> body;   // object index
   std::vector<std::uint8_t> pinned;  // 1 = held at its rest position
-  // Clamp ghosts (sim/clamp_mirror.h): for a pinned phyxel, the free phyxel whose displacement it
-  // takes, negated, in the elastic forces; kNoMirror = none. Empty = no ghosts at all.
-  std::vector<std::uint32_t> mirror;
+  ClampGhosts ghosts;                // global indices
   // Dynamic state.
   std::vector<Vec3> position;  // x_i + u_i
   std::vector<Vec3> velocity;

@@ -23,9 +23,7 @@ struct BodySetup {
   int neighbors = 16;
   std::optional<ThermalParams> thermal;  // absent = no heat (insulated, fixed temperature)
   std::optional<MeltingParams> melting;  // absent = never melts
-  // Clamp ghosts: per phyxel, the body-local index of the free phyxel a pinned one mirrors
-  // (sim/clamp_mirror.h), or kNoMirror; empty = none.
-  std::vector<std::uint32_t> mirror;
+  ClampGhosts ghosts;                    // body-local indices (sim/clamp_mirror.h); empty = none
 };
 
 struct SimulationSetup {

@@ -40,25 +40,31 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
       p_.pinned.push_back(pin);
       has_pins_ |= pin;
     }
-    if (!body.mirror.empty()) {  // clamp ghosts, as global indices
-      for (std::size_t k = 0; k < n && body.mirror.size() == n; ++k)
-        if (body.mirror[k] != kNoMirror &&
-            (body.mirror[k] >= n || (!body.pinned.empty() && body.pinned[body.mirror[k]])))
-          throw InputError("object '" + body.name + "': clamp ghost " + std::to_string(k) +
-                           " mirrors a pinned or missing phyxel");
-      if (body.mirror.size() != n)
-        throw InputError("object '" + body.name + "': clamp mirror list of the wrong size");
-      p_.mirror.resize(p_.rest.size() - n, kNoMirror);
-      for (std::size_t k = 0; k < n; ++k)
-        p_.mirror.push_back(!body.pinned.empty() && body.pinned[k] && body.mirror[k] != kNoMirror
-                                ? static_cast<std::uint32_t>(p_.rest.size() - n + body.mirror[k])
-                                : kNoMirror);
+    if (!body.ghosts.empty()) {  // clamp ghosts, as global indices
+      const ClampGhosts& c = body.ghosts;
+      const std::uint32_t first = static_cast<std::uint32_t>(p_.rest.size() - n);
+      const bool sizes = c.offset.size() == c.ghost.size() + 1 && c.offset.front() == 0 &&
+                         c.offset.back() == c.source.size() && c.weight.size() == c.source.size();
+      bool valid = sizes;
+      for (std::size_t k = 0; valid && k < c.ghost.size(); ++k)
+        valid = c.ghost[k] < n && !body.pinned.empty() && body.pinned[c.ghost[k]];
+      for (std::size_t e = 0; valid && e < c.source.size(); ++e)
+        valid = c.source[e] < n && !body.pinned[c.source[e]];
+      if (!valid)
+        throw InputError("object '" + body.name +
+                         "': clamp ghosts must be pinned phyxels interpolating free ones");
+      ClampGhosts& g = p_.ghosts;
+      for (std::size_t k = 0; k < c.ghost.size(); ++k) {
+        g.ghost.push_back(first + c.ghost[k]);
+        for (std::uint32_t e = c.offset[k]; e < c.offset[k + 1]; ++e)
+          g.source.push_back(first + c.source[e]), g.weight.push_back(c.weight[e]);
+        g.offset.push_back(static_cast<std::uint32_t>(g.source.size()));
+      }
     }
     body_begin_.push_back(p_.rest.size());
     body_k.push_back(body.neighbors);
     materials.push_back(body.material);
   }
-  if (!p_.mirror.empty()) p_.mirror.resize(p_.size(), kNoMirror);
   p_.force.assign(p_.size(), Vec3::Zero());
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
   forces_ = std::make_unique<InternalForces>(p_, nb_, materials);

@@ -29,7 +29,7 @@ inline BodySetup clamped_beam(int free_layers, int clamp_layers, int n_h, double
   b.solid_volume = nx * n_h * n_h * a * a * a;
   for (const Vec3& x : b.rest) b.pinned.push_back(x.x() < 0);
   if (clamp == Clamp::Mirrored)
-    b.mirror = clamp_mirrors(b.rest, b.pinned, Vec3::Zero(), Vec3::UnitX(), 0.25 * a);
+    b.ghosts = clamp_ghosts(b.rest, b.pinned, Vec3::Zero(), Vec3::UnitX(), a);
   return b;
 }
 
