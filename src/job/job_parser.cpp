@@ -128,6 +128,14 @@ PinSpec read_pin(TableReader& r) {
   p.min = r.required_vec3("min");
   p.max = r.required_vec3("max");
   check_ordered(r, p.min, p.max, "max");
+  p.mirror = std::string(r.choice<std::string_view>("mirror", p.mirror,
+                                                    {{"none", "none"},
+                                                     {"+x", "+x"},
+                                                     {"-x", "-x"},
+                                                     {"+y", "+y"},
+                                                     {"-y", "-y"},
+                                                     {"+z", "+z"},
+                                                     {"-z", "-z"}}));
   r.finish();
   return p;
 }

@@ -65,6 +65,9 @@ enum class ShapeKind { Box, Sphere, Cylinder, Torus, Capsule, Mesh };
 struct PinSpec {
   Vec3d min = {0, 0, 0};
   Vec3d max = {0, 0, 0};
+  // "none", or the box face that is the clamp plane by its outward normal ("+x" ... "-z"): the
+  // pinned phyxels become clamp ghosts mirroring the body through it (docs/physics.md).
+  std::string mirror = "none";
 };
 
 // How an object's surface follows its phyxels (docs/physics.md): by the displacement field

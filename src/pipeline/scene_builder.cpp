@@ -10,6 +10,7 @@
 #include "geometry/solid.h"
 #include "geometry/volume_sampler.h"
 #include "pipeline/resource_estimate.h"
+#include "sim/clamp_mirror.h"
 #include "util/error.h"
 
 namespace pba {
@@ -22,6 +23,39 @@ constexpr double kPhyxelJitter = 0.1;
 
 Vec3 vec(const Vec3d& a) {
   return Vec3(a[0], a[1], a[2]);
+}
+
+// Clamp ghosts of the pins with a mirror face (docs/physics.md "The clamp"): the pinned phyxels
+// of that box mirror the body through the face.
+void add_clamp_ghosts(const ObjectSpec& o, BodySetup& body) {
+  std::vector<std::uint8_t> taken(body.rest.size(), 0);
+  for (std::size_t k = 0; k < o.pins.size(); ++k) {
+    const PinSpec& pin = o.pins[k];
+    if (pin.mirror == "none") continue;
+    const Vec3 lo = vec(pin.min), hi = vec(pin.max);
+    const int axis = pin.mirror[1] - 'x';
+    const double sign = pin.mirror[0] == '+' ? 1.0 : -1.0;
+    Vec3 normal = Vec3::Zero(), point = 0.5 * (lo + hi);
+    normal[axis] = sign;
+    point[axis] = sign > 0 ? hi[axis] : lo[axis];
+    const ClampGhosts g = clamp_ghosts(body.rest, body.pinned, point, normal, o.phyxel_spacing);
+    std::size_t added = 0;
+    for (std::size_t i = 0; i < g.ghost.size(); ++i) {
+      const Vec3& x = body.rest[g.ghost[i]];
+      if (taken[g.ghost[i]] || !(x.array() >= lo.array()).all() || !(x.array() <= hi.array()).all())
+        continue;
+      taken[g.ghost[i]] = 1, ++added;
+      body.ghosts.ghost.push_back(g.ghost[i]);
+      for (std::uint32_t e = g.offset[i]; e < g.offset[i + 1]; ++e)
+        body.ghosts.source.push_back(g.source[e]), body.ghosts.weight.push_back(g.weight[e]);
+      body.ghosts.offset.push_back(static_cast<std::uint32_t>(body.ghosts.source.size()));
+    }
+    if (added == 0)
+      throw InputError(o.loc, "object '" + o.name + "': pin[" + std::to_string(k) +
+                                  "].mirror: no phyxel of the box has free phyxels around its "
+                                  "image through the " +
+                                  pin.mirror + " face (is the body on that side of the box?)");
+  }
 }
 glm::vec3 gvec(const Vec3d& a) {
   return glm::vec3(static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]));
@@ -195,6 +229,7 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
                                   "] box holds no phyxels of the object");
     summary.pinned += held;
   }
+  add_clamp_ghosts(o, body);
 
   const double spacing = surfel_spacing(o);
   const std::vector<SurfacePoint> samples =

@@ -104,8 +104,10 @@ std::string dump(const JobSpec& job) {
 
 TEST(JobFormatDoc, DocumentedDefaultsMatchJobSpec) {
   // A job that writes every documented default explicitly must equal one that writes none.
-  // Skipped: defaults that are not literals (name), or keys of another shape or collider type.
-  const std::set<std::string> skip = {"object.name", "object.scale", "collider.center"};
+  // Skipped: defaults that are not literals (name), or keys of another shape or collider type,
+  // or of a pin (a pin needs its box).
+  const std::set<std::string> skip = {"object.name", "object.scale", "collider.center",
+                                      "object.pin.mirror"};
   const std::regex literal("^`(.+)`$");
   std::string text;
   int written = 0;
