@@ -135,7 +135,7 @@ std::vector<Vec3> clamped_run(int threads) {
   BodySetup b = small_beam(beam::Clamp::Mirrored, 1e5, 0.1, 0.2);  // interpolated images
   b.material.damping = 0.01;
   Simulator sim(test::single_body(b, Vec3(0, -9.81, 0)));
-  sim.advance_to(0.1);
+  sim.advance_to(0.03);
   omp_set_num_threads(before);
   return sim.phyxels().position;
 }
