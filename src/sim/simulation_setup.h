@@ -23,6 +23,7 @@ struct BodySetup {
   int neighbors = 16;
   std::optional<ThermalParams> thermal;  // absent = no heat (insulated, fixed temperature)
   std::optional<MeltingParams> melting;  // absent = never melts
+  ClampGhosts ghosts;                    // body-local indices (sim/clamp_mirror.h); empty = none
 };
 
 struct SimulationSetup {
