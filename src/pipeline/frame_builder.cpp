@@ -80,11 +80,15 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       }
       f = &liquid_gradients_;
     }
-    // After a reference update the surfels still hang on the original rest state.
-    if (const ReferenceUpdate* ref = sim.reference_update())
-      deformer_->deform(p, ref->origin(), ref->origin_gradients(*f), *surfels_, deformed_);
-    else
-      deformer_->deform(p, *f, *surfels_, deformed_);
+    // After a reference update the surfels still hang on the original rest state (the multi
+    // surface's anchors too).
+    const ReferenceUpdate* ref = sim.reference_update();
+    if (ref) {
+      origin_gradients_ = ref->origin_gradients(*f);
+      f = &origin_gradients_;
+    }
+    const std::vector<Vec3>& rest = ref ? ref->origin() : p.rest;
+    deformer_->deform(p, rest, *f, *surfels_, deformed_);
     const std::size_t n = surfels_->size();
     frame.centers.resize(n);
     frame.axis_u.resize(n);
@@ -97,7 +101,7 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       frame.colors[s] = g(surfels_->color[s]);
     }
     if (multi_) {
-      multi_->update(p, gradients);
+      multi_->update(p, rest, *f);
       const Surfels& m = multi_->surfels();
       for (std::size_t s = 0; s < m.size(); ++s) {
         frame.centers.push_back(g(m.center[s]));

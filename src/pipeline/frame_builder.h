@@ -37,6 +37,7 @@ class FrameBuilder {
   DeformedSurfels deformed_;
   std::unique_ptr<MultiSurface> multi_;  // only if an object chose surface = "multi"
   std::vector<Mat3> liquid_gradients_;   // melting jobs: F blended towards I by liquid fraction
+  std::vector<Mat3> origin_gradients_;   // after a reference update: F relative to the origin
 };
 
 // Each object's colour, in job order (FrameBuilder's `object_colors`).

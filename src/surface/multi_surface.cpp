@@ -21,6 +21,9 @@ double smoothstep(double lo, double hi, double x) {
   return t * t * (3 - 2 * t);
 }
 
+// Growth of a surfel's kernel sum over its own at binding that marks it as carried inside.
+constexpr double kInsideGrowth = 1.3;
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -104,6 +107,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   field_.set_surface_radius(r);
 
   shape0_ = neighborhood_shapes(field_.hash(), shape_radius_);
+  boundary0_ = boundaryness(shape0_);
 
   // Rest anchors: the rest surfels themselves, weights as in SurfelDeformer.
   const std::size_t n = surfels_.size();
@@ -114,10 +118,12 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   row_weight_.assign(n * kRow, 0.0);
   row_count_.assign(n, 0);
   implicit_left_.assign(n, 0);
+  phi_ref_.assign(n, 0.0);
+  weight_ref_.assign(n, 0.0);
   const PointHash rest_hash(rest_pos, std::max(support_max_, 1e-9));
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s)
-    bind(p, s, rest_hash, true, nullptr);
+    bind(p, p.rest, s, rest_hash, true, nullptr);
 }
 
 std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodShape>& shapes) const {
@@ -128,8 +134,8 @@ std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodSha
   return b;
 }
 
-void MultiSurface::bind(const Phyxels& p, std::size_t s, const PointHash& hash, bool rest,
-                        const std::vector<Mat3>* f) {
+void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::size_t s,
+                        const PointHash& hash, bool rest, const std::vector<Mat3>* f) {
   // Poly6 of the phyxel's support, the strongest kRow of the surfel's own body (in index
   // order), as SurfelDeformer does.
   const Vec3 x = surfels_.center[s];
@@ -165,6 +171,9 @@ void MultiSurface::bind(const Phyxels& p, std::size_t s, const PointHash& hash, 
     row_phyxel_[s * kRow + k] = row[k].first;
     row_weight_[s * kRow + k] = row[k].second / sum;
   }
+  const FieldSample here = field_.evaluate(x);
+  phi_ref_[s] = here.defined ? here.value : 0.0;
+  weight_ref_[s] = here.weight;
   if (rest) return;
   // Anchor: invert x = sum_j w_j (x_j + F_j (m - X_j)) for m, and the axes by F_s^-1.
   Mat3 fs = Mat3::Zero();
@@ -173,8 +182,8 @@ void MultiSurface::bind(const Phyxels& p, std::size_t s, const PointHash& hash, 
     const double w = row_weight_[s * kRow + k];
     const std::uint32_t j = row[k].first;
     fs += w * (*f)[j];
-    c += w * (p.position[j] - (*f)[j] * p.rest[j]);
-    u += w * (p.position[j] - p.rest[j]);
+    c += w * (p.position[j] - (*f)[j] * rest_pos[j]);
+    u += w * (p.position[j] - rest_pos[j]);
   }
   if (std::abs(fs.determinant()) > 1e-6) {
     const Mat3 inv = fs.inverse();
@@ -188,8 +197,10 @@ void MultiSurface::bind(const Phyxels& p, std::size_t s, const PointHash& hash, 
   }
 }
 
-void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) {
+void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
+                          const std::vector<Mat3>& gradients) {
   PBA_CHECK_EQ(gradients.size(), p.size());
+  PBA_CHECK_EQ(rest.size(), p.size());
   stats_ = {};
   const std::size_t m = members_.size();
 
@@ -207,8 +218,8 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
       const std::uint32_t j = row_phyxel_[s * kRow + k];
       const double w = row_weight_[s * kRow + k];
       const Mat3& fj = gradients[j];
-      const Vec3 uj = p.position[j] - p.rest[j];
-      u += w * (uj + (fj - Mat3::Identity()) * (anchor_[s] - p.rest[j]));
+      const Vec3 uj = p.position[j] - rest[j];
+      u += w * (uj + (fj - Mat3::Identity()) * (anchor_[s] - rest[j]));
       fs += w * fj;
     }
     surfels_.center[s] = anchor_[s] + u;
@@ -228,22 +239,30 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
-    double tau = 0;
-    for (int k = 0; k < row_count_[s]; ++k)
-      tau += row_weight_[s * kRow + k] * change[local_[row_phyxel_[s * kRow + k]]];
+    double tau = 0, liquid = 0;
+    for (int k = 0; k < row_count_[s]; ++k) {
+      const std::uint32_t j = row_phyxel_[s * kRow + k];
+      const double w = row_weight_[s * kRow + k];
+      tau += w * change[local_[j]];
+      if (!p.liquid_fraction.empty()) liquid += w * p.liquid_fraction[j];
+    }
     const Vec3 xd = surfels_.center[s];
     const FieldSample f = field_.evaluate(xd);
     const double h = field_.max_kernel_radius();
+    const double moved = std::abs(f.value - phi_ref_[s]);
     const double measured = std::max(
-        smoothstep(settings_.change_low, settings_.change_high, tau),
-        f.defined
-            ? smoothstep(settings_.distance_low * h, settings_.distance_high * h, std::abs(f.value))
-            : 1.0);
+        {smoothstep(settings_.change_low, settings_.change_high, tau),
+         smoothstep(settings_.liquid_low, settings_.liquid_high, liquid),
+         f.defined ? smoothstep(settings_.distance_low * h, settings_.distance_high * h, moved)
+                   : 1.0});
     blended_now[s] = measured >= 0.5;  // clearly changed: stays implicit for a while
     const double a = implicit_left_[s] > 0 ? 1.0 : measured;
     // Left inside merged material, or beyond the reach of every phyxel: the fill step
     // restores the surface where it is missing.
-    if (!f.defined || f.weight > ctx_.inside_weight[surfels_.body[s]]) {
+    // (A surfel of a concave rest region, a neck, starts above the inside level: it counts as
+    // inside only once its kernel sum has grown well beyond its own.)
+    if (!f.defined ||
+        f.weight > std::max(ctx_.inside_weight[surfels_.body[s]], kInsideGrowth * weight_ref_[s])) {
       drop[s] = 1;
       continue;
     }
@@ -289,6 +308,11 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   for (std::size_t l = 0; l < m; ++l) {
     if (boundary[l] < 0.5 || shapes[l].outward.squaredNorm() == 0) continue;
     const std::uint32_t j = members_[l];
+    // Only where surface is new: a phyxel that became boundary (a tear, a split) or melted.
+    // At the rest boundary the displaced surfels are the surface, even where phi = 0 of the
+    // coarse cloud lies off it.
+    const bool melted = !p.liquid_fraction.empty() && p.liquid_fraction[j] > settings_.liquid_low;
+    if (boundary0_[l] >= 0.5 && !melted) continue;
     const double r = settings_.kernel_factor * p.mean_spacing[j];
     seeds.push_back(
         {now[l] + 0.25 * r * shapes[l].outward, 0.5 * r, static_cast<std::uint16_t>(p.body[j])});
@@ -304,6 +328,7 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
   std::vector<std::uint32_t> rp(out * kRow, 0);
   std::vector<double> rw(out * kRow, 0.0);
   std::vector<std::uint8_t> rc(out, 0), left(out, 0);
+  std::vector<double> phi_ref(out, 0.0), weight_ref(out, 0.0);
   for (std::size_t s = 0; s < out; ++s) {
     if (origin[s] < 0) {  // new: stays implicit if seeded or split from an implicit surfel
       const std::int32_t parent = -2 - origin[s];
@@ -316,15 +341,17 @@ void MultiSurface::update(const Phyxels& p, const std::vector<Mat3>& gradients) 
                              : static_cast<std::uint8_t>(std::max(0, implicit_left_[o] - 1));
     if (touched[s]) continue;
     anchor[s] = anchor_[o], au[s] = anchor_u_[o], av[s] = anchor_v_[o], rc[s] = row_count_[o];
+    phi_ref[s] = phi_ref_[o], weight_ref[s] = weight_ref_[o];
     std::copy_n(row_phyxel_.begin() + o * kRow, kRow, rp.begin() + s * kRow);
     std::copy_n(row_weight_.begin() + o * kRow, kRow, rw.begin() + s * kRow);
   }
   anchor_ = std::move(anchor), anchor_u_ = std::move(au), anchor_v_ = std::move(av);
   row_phyxel_ = std::move(rp), row_weight_ = std::move(rw), row_count_ = std::move(rc);
   implicit_left_ = std::move(left);
+  phi_ref_ = std::move(phi_ref), weight_ref_ = std::move(weight_ref);
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s)
-    if (touched[s] || origin[s] < 0) bind(p, s, field_.hash(), false, &gradients);
+    if (touched[s] || origin[s] < 0) bind(p, rest, s, field_.hash(), false, &gradients);
   stats_.displacement_s += since(t);
 }
 

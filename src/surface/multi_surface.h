@@ -36,7 +36,13 @@ struct MultiSurfaceSettings {
   double change_low = 0.18, change_high = 0.35;
   // A displaced surfel farther than these (times the kernel radius) from the implicit surface
   // has left it (a tear the phyxel measure misses): the blend weight rises to 1 between them.
+  // The distance is measured from where the surfel lay at binding (its phi then): the rest
+  // surface of thin or detailed parts (ears, a neck) is not phi = 0 of a coarse phyxel cloud.
   double distance_low = 0.25, distance_high = 0.5;
+  // Liquid fraction (weighted over a surfel's phyxels) where the blend weight starts to rise
+  // and reaches 1: molten material has no memory of its rest shape, so its surface is the
+  // implicit one.
+  double liquid_low = 0.2, liquid_high = 0.6;
   // Output frames a surfel stays on the implicit surface (projected, relaxed, re-estimated)
   // after the last frame that blended it: lets a torn or parted region settle into a clean
   // surface before the displacement field takes over again.
@@ -61,8 +67,13 @@ class MultiSurface {
   MultiSurface(const Phyxels& p, const std::vector<std::size_t>& body_begin, const Surfels& rest,
                const std::vector<std::uint8_t>& selected, MultiSurfaceSettings settings = {});
 
-  // `gradients` are the deformation gradients F_j of all phyxels for the current positions.
-  void update(const Phyxels& p, const std::vector<Mat3>& gradients);
+  // `gradients` are the deformation gradients F_j of all phyxels for the current positions,
+  // relative to `rest` (the rest positions the surfels were bound to: p.rest, or the origin of
+  // a reference update with its origin gradients).
+  void update(const Phyxels& p, std::span<const Vec3> rest, const std::vector<Mat3>& gradients);
+  void update(const Phyxels& p, const std::vector<Mat3>& gradients) {
+    update(p, p.rest, gradients);
+  }
 
   const Surfels& surfels() const { return surfels_; }
   const ImplicitSurface& field() const { return field_; }
@@ -73,8 +84,8 @@ class MultiSurface {
  private:
   // Weights and rest anchor of surfel s at centre x: from the rest positions (at the start)
   // or from the current ones (re-anchoring), with the current gradients `f`.
-  void bind(const Phyxels& p, std::size_t s, const PointHash& hash, bool rest,
-            const std::vector<Mat3>* f);
+  void bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::size_t s, const PointHash& hash,
+            bool rest, const std::vector<Mat3>* f);
   std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
 
   MultiSurfaceSettings settings_;
@@ -94,6 +105,10 @@ class MultiSurface {
   std::vector<double> row_weight_;
   std::vector<std::uint8_t> row_count_;
   std::vector<std::uint8_t> implicit_left_;  // per surfel: frames left on the implicit surface
+  // Per surfel at binding: phi and the kernel sum at its centre (the reference of the distance
+  // cue and of the inside test, which fire on their change only).
+  std::vector<double> phi_ref_, weight_ref_;
+  std::vector<double> boundary0_;  // per member: boundary-ness at the start
   SurfaceUpdateStats stats_;
 };
 
