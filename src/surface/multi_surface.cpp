@@ -21,6 +21,30 @@ double smoothstep(double lo, double hi, double x) {
   return t * t * (3 - 2 * t);
 }
 
+// Squared singular values (smallest, largest) of the map from the tangent axes (a, b) to
+// (fa, fb): the eigenvalues of G0^-1 G with the Gram matrices G0 of (a, b) and G of (fa, fb).
+std::pair<double, double> tangent_stretch(const Vec3& a, const Vec3& b, const Vec3& fa,
+                                          const Vec3& fb) {
+  const double g00 = a.dot(a), g01 = a.dot(b), g11 = b.dot(b);
+  const double h00 = fa.dot(fa), h01 = fa.dot(fb), h11 = fb.dot(fb);
+  const double det0 = g00 * g11 - g01 * g01;
+  if (!(det0 > 0)) return {1.0, 1.0};
+  // M = G0^-1 G; its trace and determinant.
+  const double tr = (g11 * h00 - 2 * g01 * h01 + g00 * h11) / det0;
+  const double det = (h00 * h11 - h01 * h01) / det0;
+  const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+  return {0.5 * tr - disc, 0.5 * tr + disc};
+}
+
+// Relative stretch (per length) after which a displaced surfel is checked again for gaps
+// around it and for crowding; and the change of the topology measure (max over a surfel's
+// phyxels) below which, with no other cue, a displaced surfel is not looked at at all.
+constexpr double kStretchStep = 1.1;
+constexpr double kQuietChange = 0.09;
+
+// Corrections of the per-phyxel surface radius at the start (see the constructor).
+constexpr int kCalibrationSteps = 3;
+
 // Growth of a surfel's kernel sum over its own at binding that marks it as carried inside.
 constexpr double kInsideGrowth = 1.3;
 
@@ -105,9 +129,48 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   std::vector<double> r(members_.size());
   for (std::size_t l = 0; l < members_.size(); ++l) r[l] = radius_of_body[p.body[members_[l]]];
   field_.set_surface_radius(r);
+  // Local calibration: a few smoothed corrections r_j += mean of phi at the rest surfels within
+  // h_j, so that phi = 0 runs through the rest surface locally, not only on average. Then the
+  // implicit and the displaced surfels meet without a step where the implicit surface takes
+  // over part of an object (a step casts shadow bands under grazing light).
+  if (!surfels_.center.empty()) {
+    const PointHash rest_surfels(surfels_.center, std::max(field_.max_kernel_radius(), 1e-9));
+    std::vector<double> residual(surfels_.size());
+    for (int it = 0; it < kCalibrationSteps; ++it) {
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(surfels_.size()); ++s) {
+        const FieldSample f = field_.evaluate(surfels_.center[s]);
+        residual[s] = f.defined ? f.value : 0.0;
+      }
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t l = 0; l < static_cast<std::ptrdiff_t>(members_.size()); ++l) {
+        const double h = settings_.kernel_factor * p.mean_spacing[members_[l]], h2 = h * h;
+        double sum = 0, weight = 0;
+        rest_surfels.for_each_within(now[l], h, [&](std::uint32_t s, double d2) {
+          const double q = 1 - d2 / h2, w = q * q * q;
+          sum += w * residual[s];
+          weight += w;
+        });
+        const double body_r = radius_of_body[p.body[members_[l]]];
+        if (weight > 0) r[l] = std::clamp(r[l] + sum / weight, 0.25 * body_r, 2.0 * body_r);
+      }
+      field_.set_surface_radius(r);
+    }
+  }
 
   shape0_ = neighborhood_shapes(field_.hash(), shape_radius_);
   boundary0_ = boundaryness(shape0_);
+  // Boundary phyxels whose seed the rest surfels do not cover (phi = 0 of the coarse cloud
+  // lies off the rest surface there: a neck, an ear): never seeded while unchanged.
+  seed_exempt_.assign(members_.size(), 0);
+  {
+    const PointHash rest_surfels(surfels_.center, std::max(support_max_, 1e-9));
+    for (std::size_t l = 0; l < members_.size(); ++l) {
+      if (boundary0_[l] < 0.5 || shape0_[l].outward.squaredNorm() == 0) continue;
+      const double rk = settings_.kernel_factor * p.mean_spacing[members_[l]];
+      seed_exempt_[l] = !rest_surfels.any_within(now[l] + 0.25 * rk * shape0_[l].outward, 0.5 * rk);
+    }
+  }
 
   // Rest anchors: the rest surfels themselves, weights as in SurfelDeformer.
   const std::size_t n = surfels_.size();
@@ -120,6 +183,8 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   implicit_left_.assign(n, 0);
   phi_ref_.assign(n, 0.0);
   weight_ref_.assign(n, 0.0);
+  checked_min_.assign(n, 1.0);
+  checked_max_.assign(n, 1.0);
   const PointHash rest_hash(rest_pos, std::max(support_max_, 1e-9));
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s)
@@ -140,6 +205,26 @@ void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::s
   // order), as SurfelDeformer does.
   const Vec3 x = surfels_.center[s];
   std::vector<std::pair<std::uint32_t, double>> row;
+  if (!rest) {
+    // A surfel made on the implicit surface where bodies touch may lie on the other body: it
+    // belongs to the body of its strongest phyxel (or it would be carried off with the wrong
+    // one when they part, a stray splat in the air).
+    double best = 0;
+    std::uint16_t body = surfels_.body[s];
+    hash.for_each_within(x, support_max_, [&](std::uint32_t l, double d2) {
+      const std::uint32_t j = members_[l];
+      const double w = poly6_kernel(d2, p.support[j]);
+      if (w > best || (w == best && w > 0 && p.body[j] < body))
+        best = w, body = static_cast<std::uint16_t>(p.body[j]);
+    });
+    if (best <= 0) {  // beyond every support: removed at the next update
+      row_count_[s] = 0;
+      anchor_[s] = x, anchor_u_[s] = surfels_.axis_u[s], anchor_v_[s] = surfels_.axis_v[s];
+      return;
+    }
+    if (body != surfels_.body[s])
+      surfels_.body[s] = body, surfels_.color[s] = ctx_.mean_color[body];
+  }
   hash.for_each_within(x, support_max_, [&](std::uint32_t l, double d2) {
     const std::uint32_t j = members_[l];
     if (p.body[j] != surfels_.body[s]) return;
@@ -210,6 +295,8 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   std::vector<Vec3> now(m);
   for (std::size_t l = 0; l < m; ++l) now[l] = p.position[members_[l]];
   const std::size_t n = surfels_.size();
+  stretch_min_.resize(n);
+  stretch_max_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
     Vec3 u = Vec3::Zero();
@@ -225,6 +312,8 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     surfels_.center[s] = anchor_[s] + u;
     surfels_.axis_u[s] = fs * anchor_u_[s];
     surfels_.axis_v[s] = fs * anchor_v_[s];
+    std::tie(stretch_min_[s], stretch_max_[s]) =
+        tangent_stretch(anchor_u_[s], anchor_v_[s], surfels_.axis_u[s], surfels_.axis_v[s]);
   }
   stats_.displacement_s = since(t);
 
@@ -239,13 +328,26 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
-    double tau = 0, liquid = 0;
+    double tau = 0, liquid = 0, change_max = 0;
     for (int k = 0; k < row_count_[s]; ++k) {
       const std::uint32_t j = row_phyxel_[s * kRow + k];
       const double w = row_weight_[s * kRow + k];
       tau += w * change[local_[j]];
+      change_max = std::max(change_max, change[local_[j]]);
       if (!p.liquid_fraction.empty()) liquid += w * p.liquid_fraction[j];
     }
+    if (row_count_[s] == 0) {  // bound to no phyxel: off the material
+      drop[s] = 1;
+      continue;
+    }
+    const double step2 = kStretchStep * kStretchStep;
+    const bool stretched =
+        stretch_max_[s] > step2 * checked_max_[s] || stretch_min_[s] * step2 < checked_min_[s];
+    if (stretched) touched[s] = kChanged;
+    // Far from any change (no phyxel of the surfel changed its neighbourhood, nothing melted,
+    // not on the implicit surface lately) the displaced surfel is kept as it is.
+    if (change_max < kQuietChange && liquid < 0.5 * settings_.liquid_low && implicit_left_[s] == 0)
+      continue;
     const Vec3 xd = surfels_.center[s];
     const FieldSample f = field_.evaluate(xd);
     const double h = field_.max_kernel_radius();
@@ -273,7 +375,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
       drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
       continue;
     }
-    touched[s] = 1;
+    touched[s] = kMoved;
     surfels_.center[s] = (1 - a) * xd + a * xp;
     const Vec3 nd = surfel_normal(surfels_, s), np = at.outward;
     const Vec3 nb = ((1 - a) * nd + a * np).normalized();
@@ -284,7 +386,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   std::size_t k = 0;
   for (std::size_t s = 0; s < n; ++s) {
     stats_.removed_inside += drop[s];
-    stats_.blended += touched[s];
+    stats_.blended += touched[s] == kMoved;
     if (drop[s]) continue;
     surfels_.center[k] = surfels_.center[s];
     surfels_.axis_u[k] = surfels_.axis_u[s];
@@ -312,7 +414,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     // At the rest boundary the displaced surfels are the surface, even where phi = 0 of the
     // coarse cloud lies off it.
     const bool melted = !p.liquid_fraction.empty() && p.liquid_fraction[j] > settings_.liquid_low;
-    if (boundary0_[l] >= 0.5 && !melted) continue;
+    if (seed_exempt_[l] && change[l] < settings_.change_low && !melted) continue;
     const double r = settings_.kernel_factor * p.mean_spacing[j];
     seeds.push_back(
         {now[l] + 0.25 * r * shapes[l].outward, 0.5 * r, static_cast<std::uint16_t>(p.body[j])});
@@ -321,37 +423,56 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
       resample_surfels(surfels_, touched, origin, field_, ctx_, seeds, settings_.resample);
   stats_.resampling_s = since(t);
 
-  // Carry the anchors of untouched surfels; re-anchor moved and new ones.
+  // Carry the anchors of untouched surfels; re-anchor moved and new ones. In place: kept
+  // surfels keep their order and only move down (origin[s] >= s, increasing), new ones are
+  // at the end.
   t = Clock::now();
   const std::size_t out = surfels_.size();
-  std::vector<Vec3> anchor(out), au(out), av(out);
-  std::vector<std::uint32_t> rp(out * kRow, 0);
-  std::vector<double> rw(out * kRow, 0.0);
-  std::vector<std::uint8_t> rc(out, 0), left(out, 0);
-  std::vector<double> phi_ref(out, 0.0), weight_ref(out, 0.0);
+  left_scratch_.resize(out);
   for (std::size_t s = 0; s < out; ++s) {
     if (origin[s] < 0) {  // new: stays implicit if seeded or split from an implicit surfel
       const std::int32_t parent = -2 - origin[s];
       const bool implicit = parent < 0 || blended_now[parent] || implicit_left_[parent] > 0;
-      left[s] = implicit ? static_cast<std::uint8_t>(settings_.implicit_frames) : 0;
-      continue;
-    }
-    const std::size_t o = static_cast<std::size_t>(origin[s]);
-    left[s] = blended_now[o] ? static_cast<std::uint8_t>(settings_.implicit_frames)
+      left_scratch_[s] = implicit ? static_cast<std::uint8_t>(settings_.implicit_frames) : 0;
+    } else {
+      const std::size_t o = static_cast<std::size_t>(origin[s]);
+      left_scratch_[s] = blended_now[o]
+                             ? static_cast<std::uint8_t>(settings_.implicit_frames)
                              : static_cast<std::uint8_t>(std::max(0, implicit_left_[o] - 1));
-    if (touched[s]) continue;
-    anchor[s] = anchor_[o], au[s] = anchor_u_[o], av[s] = anchor_v_[o], rc[s] = row_count_[o];
-    phi_ref[s] = phi_ref_[o], weight_ref[s] = weight_ref_[o];
-    std::copy_n(row_phyxel_.begin() + o * kRow, kRow, rp.begin() + s * kRow);
-    std::copy_n(row_weight_.begin() + o * kRow, kRow, rw.begin() + s * kRow);
+    }
   }
-  anchor_ = std::move(anchor), anchor_u_ = std::move(au), anchor_v_ = std::move(av);
-  row_phyxel_ = std::move(rp), row_weight_ = std::move(rw), row_count_ = std::move(rc);
-  implicit_left_ = std::move(left);
-  phi_ref_ = std::move(phi_ref), weight_ref_ = std::move(weight_ref);
+  std::swap(implicit_left_, left_scratch_);
+  for (std::size_t s = 0; s < out && origin[s] >= 0; ++s) {
+    const std::size_t o = static_cast<std::size_t>(origin[s]);
+    PBA_CHECK(o >= s);
+    if (touched[s] == kChanged) {  // checked now: the next check waits for more stretch
+      checked_min_[o] = stretch_min_[o];
+      checked_max_[o] = stretch_max_[o];
+    }
+    if (o == s) continue;
+    anchor_[s] = anchor_[o], anchor_u_[s] = anchor_u_[o], anchor_v_[s] = anchor_v_[o];
+    row_count_[s] = row_count_[o];
+    phi_ref_[s] = phi_ref_[o], weight_ref_[s] = weight_ref_[o];
+    checked_min_[s] = checked_min_[o], checked_max_[s] = checked_max_[o];
+    std::copy_n(row_phyxel_.begin() + o * kRow, kRow, row_phyxel_.begin() + s * kRow);
+    std::copy_n(row_weight_.begin() + o * kRow, kRow, row_weight_.begin() + s * kRow);
+  }
+  for (auto* v : {&anchor_, &anchor_u_, &anchor_v_}) v->resize(out);
+  row_phyxel_.resize(out * kRow);
+  row_weight_.resize(out * kRow);
+  row_count_.resize(out);
+  for (auto* v : {&phi_ref_, &weight_ref_, &checked_min_, &checked_max_}) v->resize(out);
 #pragma omp parallel for schedule(dynamic, 64)
-  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s)
-    if (touched[s] || origin[s] < 0) bind(p, rest, s, field_.hash(), false, &gradients);
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s) {
+    if (touched[s] != kMoved && origin[s] >= 0) continue;
+    bind(p, rest, s, field_.hash(), false, &gradients);
+    // Its stretch as bound: the gradient it is anchored with maps the anchor axes onto its own.
+    Mat3 fs = Mat3::Zero();
+    for (int r = 0; r < row_count_[s]; ++r)
+      fs += row_weight_[s * kRow + r] * gradients[row_phyxel_[s * kRow + r]];
+    std::tie(checked_min_[s], checked_max_[s]) =
+        tangent_stretch(anchor_u_[s], anchor_v_[s], fs * anchor_u_[s], fs * anchor_v_[s]);
+  }
   stats_.displacement_s += since(t);
 }
 

@@ -108,7 +108,14 @@ class MultiSurface {
   // Per surfel at binding: phi and the kernel sum at its centre (the reference of the distance
   // cue and of the inside test, which fire on their change only).
   std::vector<double> phi_ref_, weight_ref_;
-  std::vector<double> boundary0_;  // per member: boundary-ness at the start
+  std::vector<double> boundary0_;          // per member: boundary-ness at the start
+  std::vector<std::uint8_t> seed_exempt_;  // per member: see the constructor
+  // Per surfel: the squared smallest and largest stretch of its tangent plane (current axes
+  // against the anchor axes) when it was last checked for gaps and crowding; it is checked
+  // again once it has stretched or compressed by another `kStretchStep`.
+  std::vector<double> checked_min_, checked_max_;
+  std::vector<double> stretch_min_, stretch_max_;  // this frame's values (scratch)
+  std::vector<std::uint8_t> left_scratch_;
   SurfaceUpdateStats stats_;
 };
 

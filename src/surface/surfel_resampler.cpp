@@ -75,18 +75,23 @@ void append(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int
   s.axis_v.push_back(v);
   s.color.push_back(c);
   s.body.push_back(body);
-  touched.push_back(1);
+  touched.push_back(kMoved);
   origin.push_back(parent_origin >= 0 ? -2 - parent_origin : -1);
 }
 
 std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
                            std::vector<std::int32_t>& origin, const ResampleContext& ctx,
                            const ResampleSettings& set) {
+  // Only moved or changed surfels can be crowded out: one that is closer than `crowded` to an
+  // untouched surfel or to a lower-numbered kept candidate is removed.
   const std::size_t n = s.size();
+  if (std::none_of(touched.begin(), touched.end(), [](std::uint8_t t) { return t != kUntouched; }))
+    return 0;
   const PointHash hash(s.center, max_spacing(ctx));
   std::vector<std::uint8_t> candidate(n, 0);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+    if (touched[i] == kUntouched) continue;
     const double r = set.crowded * ctx.spacing[s.body[i]];
     hash.for_each_within(s.center[i], r, [&](std::uint32_t j, double) {
       if (j != static_cast<std::uint32_t>(i)) candidate[i] = 1;
@@ -98,8 +103,9 @@ std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
     if (!candidate[i]) continue;
     const double r = set.crowded * ctx.spacing[s.body[i]];
     bool crowded = false;
-    hash.for_each_within(
-        s.center[i], r, [&](std::uint32_t j, double) { crowded = crowded || (j < i && !drop[j]); });
+    hash.for_each_within(s.center[i], r, [&](std::uint32_t j, double) {
+      crowded = crowded || (!drop[j] && (j < i || touched[j] == kUntouched));
+    });
     drop[i] = crowded;
     dropped += crowded;
   }
@@ -131,12 +137,18 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
                const std::vector<SurfaceSeed>& seeds, const ResampleSettings& set,
                ResampleStats& stats) {
   const double cell = max_spacing(ctx);
-  std::vector<std::uint32_t> sources(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) sources[i] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> sources;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (touched[i] != kUntouched) sources.push_back(static_cast<std::uint32_t>(i));
   const int m = set.ring_points;
+  // One hash of the surfels there were, and a grid of all those added since (far fewer).
+  if (sources.empty() && seeds.empty()) return;
+  const PointHash hash(s.center, cell);
+  GrowingGrid accepted(cell);
+  const auto covered = [&](const Vec3& x, double r) {
+    return hash.any_within(x, r) || accepted.any_within(x, r);
+  };
   for (int pass = 0; pass < set.fill_passes && (!sources.empty() || pass == 0); ++pass) {
-    const PointHash hash(s.center, cell);
-    GrowingGrid accepted(cell);
     const std::size_t before = s.size();
     // Seeds at uncovered boundary phyxels (first pass only).
     if (pass == 0) {
@@ -176,9 +188,9 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
       for (int a = 0; a < m; ++a) {
         const double th = 2 * std::numbers::pi * a / m;
         const Vec3 start = s.center[i] + set.ring * sp * (std::cos(th) * t1 + std::sin(th) * t2);
-        if (hash.any_within(start, set.accept * sp)) continue;
+        if (covered(start, set.accept * sp)) continue;
         Candidate c = project_candidate(field, start, sp, ctx.inside_weight[s.body[i]]);
-        if (c.valid && hash.any_within(c.x, set.accept * sp)) c = {};
+        if (c.valid && covered(c.x, set.accept * sp)) c = {};
         ring[k * m + a] = c;
       }
     }
@@ -211,7 +223,7 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
     std::vector<Vec3> moved = s.center;
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
-      if (!touched[i]) continue;
+      if (touched[i] != kMoved) continue;
       const double sp = ctx.spacing[s.body[i]], reach = 1.5 * sp;
       Vec3 push = Vec3::Zero();
       hash.for_each_within(s.center[i], reach, [&](std::uint32_t j, double d2) {
@@ -241,7 +253,7 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
   const PointHash hash(s.center, max_spacing(ctx));
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
-    if (!touched[i]) continue;
+    if (touched[i] != kMoved) continue;
     const double sp = ctx.spacing[s.body[i]];
     const Vec3 x = s.center[i];
     Vec3 m1 = Vec3::Zero();
@@ -287,8 +299,10 @@ ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touc
   if (surfels.size() == 0 && seeds.empty()) return stats;
   stats.crowded = remove_crowded(surfels, touched, origin, ctx, s);
   fill_gaps(surfels, touched, origin, field, ctx, seeds, s, stats);
-  relax(surfels, touched, field, ctx, s);
-  reestimate(surfels, touched, field, ctx, s);
+  if (std::any_of(touched.begin(), touched.end(), [](std::uint8_t t) { return t == kMoved; })) {
+    relax(surfels, touched, field, ctx, s);
+    reestimate(surfels, touched, field, ctx, s);
+  }
   return stats;
 }
 

@@ -50,8 +50,17 @@ struct SurfaceSeed {
   std::uint16_t body;
 };
 
-// `touched[s]` = 1 for surfels the implicit surface moved (they are relaxed and get new
-// normals and radii); grows with the surfels (new ones are touched). `origin` is any per-surfel
+// Per-surfel state for the resampler. Only moved and changed surfels (and the new ones) are
+// tested for crowding and gaps: far from a change the displaced surfels are kept as they are,
+// which keeps the cost proportional to the changed area, not to the whole surface.
+enum SurfelState : std::uint8_t {
+  kUntouched = 0,  // follows the displacement field, its neighbourhood unchanged
+  kMoved = 1,      // moved by the implicit surface: relaxed, new normal and radius
+  kChanged = 2,    // displaced, but stretched or compressed since it was last checked
+};
+
+// `touched[s]` is the SurfelState of each surfel; grows with the surfels (new ones are kMoved);
+// `origin` is any per-surfel
 // index (>= 0) the caller wants to follow through removal; a new surfel gets -2 - origin of
 // the surfel it was split from (if that had one), else -1.
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
