@@ -5,7 +5,7 @@
 namespace pba {
 
 namespace {
-constexpr int kNewtonSteps = 8;
+constexpr int kNewtonSteps = 20;
 constexpr double kTolerance = 1e-4;  // of the kernel radius
 }  // namespace
 
@@ -17,11 +17,24 @@ ImplicitSurface::ImplicitSurface(std::vector<double> kernel_radius,
 
 void ImplicitSurface::update(std::span<const Vec3> positions) {
   hash_.build(positions, h_max_);
+  const std::size_t n = positions.size();
+  self_sum_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+    double w_sum = 0;
+    hash_.for_each_within(positions[i], h_max_, [&](std::uint32_t j, double d2) {
+      const double h2 = kernel_radius_[j] * kernel_radius_[j];
+      if (d2 >= h2) return;
+      const double t = 1.0 - d2 / h2;
+      w_sum += t * t * t;
+    });
+    self_sum_[i] = w_sum;
+  }
 }
 
 FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
   // xbar = S / W and rbar = R / W; their gradients from dS = sum x_j grad w_j^T, dW, dR.
-  double w_sum = 0, r_sum = 0;
+  double w_sum = 0, r_sum = 0, interior = 0;
   Vec3 s_sum = Vec3::Zero(), dw_sum = Vec3::Zero(), dr_sum = Vec3::Zero();
   Mat3 ds_sum = Mat3::Zero();
   hash_.for_each_within(x, h_max_, [&](std::uint32_t j, double d2) {
@@ -32,6 +45,7 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
     const Vec3& xj = hash_.point(j);
     const Vec3 dw = (-6.0 * t * t / h2) * (x - xj);
     w_sum += w;
+    interior = std::max(interior, self_sum_[j]);
     s_sum += w * xj;
     r_sum += w * surface_radius_[j];
     dw_sum += dw;
@@ -41,6 +55,7 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
   FieldSample f;
   f.weight = w_sum;
   if (w_sum <= 1e-12) return f;
+  f.fill = w_sum / interior;
   const Vec3 xbar = s_sum / w_sum;
   const double rbar = r_sum / w_sum;
   const Vec3 d = x - xbar;

@@ -21,6 +21,10 @@ struct FieldSample {
   // (where xbar moves faster than x, in sparse or concave regions): used to orient normals.
   Vec3 outward = Vec3::Zero();
   double weight = 0;  // kernel sum sum_j w_j: about half the interior value on the surface
+  // weight / (largest kernel sum at the position of a point within reach): about 1 inside and
+  // half that on the surface whatever the local density (a compressed puddle, a stretched
+  // sheet): what decides "inside".
+  double fill = 0;
 };
 
 class ImplicitSurface {
@@ -42,6 +46,7 @@ class ImplicitSurface {
 
  private:
   std::vector<double> kernel_radius_, surface_radius_;
+  std::vector<double> self_sum_;  // per point: the kernel sum at its own position
   double h_max_ = 0;
   PointHash hash_;
 };

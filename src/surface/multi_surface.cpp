@@ -97,6 +97,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   ctx_.spacing.assign(bodies, 0.0);
   ctx_.mean_color.assign(bodies, Color(0.5f, 0.5f, 0.5f));
   ctx_.inside_weight.assign(bodies, INFINITY);
+  ctx_.inside_fill.assign(bodies, INFINITY);
   std::vector<double> radius_of_body(bodies, 0.0);
   for (std::size_t b = 0; b < bodies; ++b) {
     if (b >= selected.size() || !selected[b]) continue;
@@ -107,22 +108,30 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     if (pts.size() < 2) continue;
     ctx_.mean_color[b] = sum / static_cast<float>(pts.size());
     PointIndex index(pts);
-    std::vector<double> nn(pts.size()), dist(pts.size()), w_surface(pts.size());
+    std::vector<double> nn(pts.size()), dist(pts.size()), w_surface(pts.size()),
+        f_surface(pts.size());
     for (std::size_t k = 0; k < pts.size(); ++k) {
       nn[k] = index.nearest_distances(pts[k], 1, k).front();
       const FieldSample f = field_.evaluate(pts[k]);  // radius 0: value = |x - xbar|
       dist[k] = f.defined ? f.value : 0.0;
       w_surface[k] = f.weight;
+      f_surface[k] = f.fill;
     }
     ctx_.spacing[b] = median(nn);
     radius_of_body[b] = median(dist);
     // Interior kernel sum: the upper decile over the body's phyxels (the deep ones).
-    std::vector<double> w_inside;
-    for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j)
-      w_inside.push_back(field_.evaluate(p.position[j]).weight);
+    std::vector<double> w_inside, f_inside;
+    for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j) {
+      const FieldSample f = field_.evaluate(p.position[j]);
+      w_inside.push_back(f.weight);
+      f_inside.push_back(f.fill);
+    }
     std::sort(w_inside.begin(), w_inside.end());
+    std::sort(f_inside.begin(), f_inside.end());
     const double wi = w_inside[w_inside.size() * 9 / 10], ws = median(w_surface);
     ctx_.inside_weight[b] = ws + settings_.inside_fraction * (wi - ws);
+    const double fi = f_inside[f_inside.size() * 9 / 10], fs = median(f_surface);
+    ctx_.inside_fill[b] = fs + settings_.inside_fraction * (fi - fs);
   }
   for (double& sp : ctx_.spacing)
     if (sp <= 0) sp = *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end());
@@ -258,7 +267,7 @@ void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::s
   }
   const FieldSample here = field_.evaluate(x);
   phi_ref_[s] = here.defined ? here.value : 0.0;
-  weight_ref_[s] = here.weight;
+  weight_ref_[s] = here.fill;
   if (rest) return;
   // Anchor: invert x = sum_j w_j (x_j + F_j (m - X_j)) for m, and the axes by F_s^-1.
   Mat3 fs = Mat3::Zero();
@@ -352,11 +361,15 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     const FieldSample f = field_.evaluate(xd);
     const double h = field_.max_kernel_radius();
     const double moved = std::abs(f.value - phi_ref_[s]);
+    // A displaced splat turned against the outside of the material (a slumped, partly molten
+    // region carries rest normals): the displacement field is broken there.
+    const double facing = f.defined ? surfel_normal(surfels_, s).dot(f.outward) : 1.0;
     const double measured = std::max(
         {smoothstep(settings_.change_low, settings_.change_high, tau),
          smoothstep(settings_.liquid_low, settings_.liquid_high, liquid),
          f.defined ? smoothstep(settings_.distance_low * h, settings_.distance_high * h, moved)
-                   : 1.0});
+                   : 1.0,
+         facing < settings_.facing_low ? 1.0 : 0.0});
     blended_now[s] = measured >= 0.5;  // clearly changed: stays implicit for a while
     const double a = implicit_left_[s] > 0 ? 1.0 : measured;
     // Left inside merged material, or beyond the reach of every phyxel: the fill step
@@ -364,14 +377,14 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     // (A surfel of a concave rest region, a neck, starts above the inside level: it counts as
     // inside only once its kernel sum has grown well beyond its own.)
     if (!f.defined ||
-        f.weight > std::max(ctx_.inside_weight[surfels_.body[s]], kInsideGrowth * weight_ref_[s])) {
+        (ctx_.inside(f, surfels_.body[s]) && f.fill > kInsideGrowth * weight_ref_[s])) {
       drop[s] = 1;
       continue;
     }
     if (a <= 0) continue;
     Vec3 xp = xd;
     FieldSample at;
-    if (!field_.project(xp, &at) || at.weight > ctx_.inside_weight[surfels_.body[s]]) {
+    if (!field_.project(xp, &at) || ctx_.inside(at, surfels_.body[s])) {
       drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
       continue;
     }

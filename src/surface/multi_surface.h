@@ -43,6 +43,9 @@ struct MultiSurfaceSettings {
   // and reaches 1: molten material has no memory of its rest shape, so its surface is the
   // implicit one.
   double liquid_low = 0.2, liquid_high = 0.6;
+  // A displaced surfel whose normal makes less than this cosine with the outward direction of
+  // the implicit surface (x - xbar) takes the implicit surface.
+  double facing_low = 0.0;
   // Output frames a surfel stays on the implicit surface (projected, relaxed, re-estimated)
   // after the last frame that blended it: lets a torn or parted region settle into a clean
   // surface before the displacement field takes over again.
@@ -50,7 +53,7 @@ struct MultiSurfaceSettings {
   // A point whose kernel sum exceeds surface + fraction * (interior - surface) (values at the
   // rest surfels and deep rest phyxels) lies inside material: a displaced surfel there is
   // removed (a merge carried it inside), a projection that ends there is rejected.
-  double inside_fraction = 0.6;
+  double inside_fraction = 0.8;
   ResampleSettings resample;
 };
 

@@ -120,11 +120,11 @@ struct Candidate {
 
 // Projects `start` onto the surface; valid if it moved at most `reach` and lies on it.
 Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, double reach,
-                            double inside_weight) {
+                            const ResampleContext& ctx, std::uint16_t body) {
   Candidate c;
   Vec3 x = start;
   FieldSample f;
-  if (!field.project(x, &f) || (x - start).norm() > reach || f.weight > inside_weight) return c;
+  if (!field.project(x, &f) || (x - start).norm() > reach || ctx.inside(f, body)) return c;
   c.valid = true;
   c.x = x;
   c.normal = f.outward;
@@ -157,8 +157,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
       for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(seeds.size()); ++k) {
         const SurfaceSeed& sd = seeds[k];
         if (hash.any_within(sd.start, sd.cover_radius)) continue;
-        seeded[k] =
-            project_candidate(field, sd.start, 2 * sd.cover_radius, ctx.inside_weight[sd.body]);
+        seeded[k] = project_candidate(field, sd.start, 2 * sd.cover_radius, ctx, sd.body);
         if (seeded[k].valid && hash.any_within(seeded[k].x, sd.cover_radius)) seeded[k] = {};
       }
       for (std::size_t k = 0; k < seeds.size(); ++k) {
@@ -189,7 +188,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
         const double th = 2 * std::numbers::pi * a / m;
         const Vec3 start = s.center[i] + set.ring * sp * (std::cos(th) * t1 + std::sin(th) * t2);
         if (covered(start, set.accept * sp)) continue;
-        Candidate c = project_candidate(field, start, sp, ctx.inside_weight[s.body[i]]);
+        Candidate c = project_candidate(field, start, sp, ctx, s.body[i]);
         if (c.valid && covered(c.x, set.accept * sp)) c = {};
         ring[k * m + a] = c;
       }
@@ -238,8 +237,7 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
       if (len > cap) push *= cap / len;
       Vec3 x = s.center[i] + push;
       FieldSample f;
-      if (field.project(x, &f) && (x - s.center[i]).norm() < sp &&
-          f.weight <= ctx.inside_weight[s.body[i]])
+      if (field.project(x, &f) && (x - s.center[i]).norm() < sp && !ctx.inside(f, s.body[i]))
         moved[i] = x;
     }
     s.center = std::move(moved);

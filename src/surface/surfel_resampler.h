@@ -37,9 +37,14 @@ struct ResampleStats {
 struct ResampleContext {
   std::vector<double> spacing;    // per body: target surfel spacing (m)
   std::vector<Color> mean_color;  // per body: colour for surfels with no parent nearby
-  // Per body: kernel sum (FieldSample::weight) above which a point lies inside material, not
-  // on its surface (the smoothed distance also vanishes on spurious sheets just inside).
-  std::vector<double> inside_weight;
+  // Per body: kernel sum (FieldSample::weight) and relative kernel sum (FieldSample::fill)
+  // above both of which a point lies inside material, not on its surface (the smoothed
+  // distance also vanishes on spurious sheets just inside). Both: the kernel sum alone rises
+  // on the surface of compressed material (a puddle), the relative one on thin sheets.
+  std::vector<double> inside_weight, inside_fill;
+  bool inside(const FieldSample& f, std::size_t body) const {
+    return f.weight > inside_weight[body] && f.fill > inside_fill[body];
+  }
 };
 
 // Where a boundary phyxel may need surface: a start point for the projection, the radius
