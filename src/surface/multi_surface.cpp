@@ -361,15 +361,16 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     const FieldSample f = field_.evaluate(xd);
     const double h = field_.max_kernel_radius();
     const double moved = std::abs(f.value - phi_ref_[s]);
-    // A displaced splat turned against the outside of the material (a slumped, partly molten
-    // region carries rest normals): the displacement field is broken there.
+    // A displaced splat of partly molten material turned against the outside (a slumped
+    // region carries rest normals): the displacement field is broken there. (Not on solid
+    // parts: on a thin ear x - xbar is no guide to the outside.)
     const double facing = f.defined ? surfel_normal(surfels_, s).dot(f.outward) : 1.0;
     const double measured = std::max(
         {smoothstep(settings_.change_low, settings_.change_high, tau),
          smoothstep(settings_.liquid_low, settings_.liquid_high, liquid),
          f.defined ? smoothstep(settings_.distance_low * h, settings_.distance_high * h, moved)
                    : 1.0,
-         facing < settings_.facing_low ? 1.0 : 0.0});
+         liquid > 0 && facing < settings_.facing_low ? 1.0 : 0.0});
     blended_now[s] = measured >= 0.5;  // clearly changed: stays implicit for a while
     const double a = implicit_left_[s] > 0 ? 1.0 : measured;
     // Left inside merged material, or beyond the reach of every phyxel: the fill step
