@@ -50,9 +50,10 @@ struct MultiSurfaceSettings {
   // after the last frame that blended it: lets a torn or parted region settle into a clean
   // surface before the displacement field takes over again.
   int implicit_frames = 10;
-  // A point whose kernel sum exceeds surface + fraction * (interior - surface) (values at the
-  // rest surfels and deep rest phyxels) lies inside material: a displaced surfel there is
-  // removed (a merge carried it inside), a projection that ends there is rejected.
+  // A point whose kernel sum and relative kernel sum (FieldSample::fill) both exceed
+  // surface + fraction * (interior - surface) (values at the rest surfels and deep rest
+  // phyxels) lies inside material: a displaced surfel there is removed (a merge carried it
+  // inside), a projection that ends there is rejected.
   double inside_fraction = 0.8;
   ResampleSettings resample;
 };
