@@ -37,9 +37,14 @@ struct ResampleStats {
 struct ResampleContext {
   std::vector<double> spacing;    // per body: target surfel spacing (m)
   std::vector<Color> mean_color;  // per body: colour for surfels with no parent nearby
-  // Per body: kernel sum (FieldSample::weight) above which a point lies inside material, not
-  // on its surface (the smoothed distance also vanishes on spurious sheets just inside).
-  std::vector<double> inside_weight;
+  // Per body: kernel sum (FieldSample::weight) and relative kernel sum (FieldSample::fill)
+  // above both of which a point lies inside material, not on its surface (the smoothed
+  // distance also vanishes on spurious sheets just inside). Both: the kernel sum alone rises
+  // on the surface of compressed material (a puddle), the relative one on thin sheets.
+  std::vector<double> inside_weight, inside_fill;
+  bool inside(const FieldSample& f, std::size_t body) const {
+    return f.weight > inside_weight[body] && f.fill > inside_fill[body];
+  }
 };
 
 // Where a boundary phyxel may need surface: a start point for the projection, the radius
@@ -50,8 +55,17 @@ struct SurfaceSeed {
   std::uint16_t body;
 };
 
-// `touched[s]` = 1 for surfels the implicit surface moved (they are relaxed and get new
-// normals and radii); grows with the surfels (new ones are touched). `origin` is any per-surfel
+// Per-surfel state for the resampler. Only moved and changed surfels (and the new ones) are
+// tested for crowding and gaps: far from a change the displaced surfels are kept as they are,
+// which keeps the cost proportional to the changed area, not to the whole surface.
+enum SurfelState : std::uint8_t {
+  kUntouched = 0,  // follows the displacement field, its neighbourhood unchanged
+  kMoved = 1,      // moved by the implicit surface: relaxed, new normal and radius
+  kChanged = 2,    // displaced, but stretched or compressed since it was last checked
+};
+
+// `touched[s]` is the SurfelState of each surfel; grows with the surfels (new ones are kMoved);
+// `origin` is any per-surfel
 // index (>= 0) the caller wants to follow through removal; a new surfel gets -2 - origin of
 // the surfel it was split from (if that had one), else -1.
 ResampleStats resample_surfels(Surfels& surfels, std::vector<std::uint8_t>& touched,
