@@ -58,6 +58,8 @@ void fill_sim_stats(const Simulator& sim, const Scene& scene, RunStats& s) {
   s.substeps = sim.substeps();
   s.time_step = sim.time_step();
   for (const auto& [k, v] : sim.stage_seconds()) s.stages[k] = v;
+  if (const ReferenceUpdate* ref = sim.reference_update())
+    s.rebases = static_cast<long>(ref->rebases());
 }
 
 // The first error of any stage, kept with the stage's name; the others stop.

@@ -17,6 +17,7 @@ struct HourglassEdge {
   Vec3 error;
   double coeff;
 };
+constexpr double kMinHourglassBond = 0.3;
 // `field` is the positions (elastic term) or the velocities with f = dF/dt (its viscous
 // counterpart: the error is linear in the displacements, so its rate has the same form).
 // `shape` is w~_ij when the caller has it (the gather), else negative.
@@ -28,7 +29,18 @@ inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, c
   const double r2 = rest.squaredNorm();
   if (shape < 0) shape = Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]);
   const double w = shape * nb.weight_scale[i];
-  return {cur - f * rest, k * p.volume[i] * w / r2};
+  // Bonds shorter than kMinHourglassBond r_bar weigh as if that long: after reference updates
+  // two phyxels can come to rest almost on top of each other, and 1 / |X|^2 made that bond
+  // stiffer without bound (omega_max 45x in plastic_bar). Never binds on the initial lattices
+  // (jitter <= 0.3 keeps every pair >= 0.4 spacings = 0.32 r_bar apart).
+  const double floor =
+      kMinHourglassBond * kMinHourglassBond * p.mean_spacing[i] * p.mean_spacing[i];
+  return {cur - f * rest, k * p.volume[i] * w / std::max(r2, floor)};
+}
+
+// J_r of the volume term after reference updates (Phyxels::rest_jacobian); 1 before any.
+inline double rest_jacobian(const Phyxels& p, std::size_t i) {
+  return p.rest_jacobian.empty() ? 1.0 : p.rest_jacobian[i];
 }
 
 // Per-phyxel factor on E from melting (sim/heat.h); 1 without heat, which multiplies exactly.
@@ -101,6 +113,8 @@ Mat3 InternalForces::gradient(const Phyxels& p, std::size_t i) const {
 
 void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
+  // A reference update (sim/reference_update.h) may change the number of second-order rows.
+  if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
@@ -111,7 +125,8 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     Mat3 strain = green_strain(f);
     if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];  // elastic part (plasticity.h)
     Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
-    if (m.volume_stiffness > 0) piola += m.volume_stiffness * (f.determinant() - 1.0) * cofactor(f);
+    if (m.volume_stiffness > 0)
+      piola += m.volume_stiffness * (f.determinant() * rest_jacobian(p, i) - 1.0) * cofactor(f);
     if (!p.stiffness_scale.empty()) piola *= p.stiffness_scale[i];  // melting (sim/heat.h)
     const Mat3 q = (p.volume[i] * piola) * nb_.moment_inverse[i];
     // Own force sum_j Pv d_ij = Q_i sum_j w~_ij x_ij (d_ii = -sum_j d_ij).
@@ -153,6 +168,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
 // bond error), or zig-zag motion excited by contacts would ring undamped.
 void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> v, std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
+  if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
   if (has_hourglass_) fdot_.resize(p.size());
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
@@ -238,8 +254,10 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
     u.elastic =
         p.volume[i] * strain_energy_density(strain, hooke_stress(strain, m.lambda(), m.mu()));
     if (m.volume_stiffness > 0) {
-      const double dj = f.determinant() - 1.0;
-      u.volume = p.volume[i] * 0.5 * m.volume_stiffness * dj * dj;
+      // Per volume of the stress-free state v_i / J_r: U = v/J_r k_v/2 (J J_r - 1)^2.
+      const double jr = rest_jacobian(p, i);
+      const double dj = f.determinant() * jr - 1.0;
+      u.volume = p.volume[i] / jr * 0.5 * m.volume_stiffness * dj * dj;
     }
     if (!p.stiffness_scale.empty()) {
       u.elastic *= p.stiffness_scale[i];

@@ -89,6 +89,10 @@ struct Phyxels {
   std::vector<Vec3> force;
   // Plastic Green strain eps_p (stress comes from eps - eps_p); empty unless a body is plastic.
   std::vector<Mat3> plastic_strain;
+  // det of the deformation from the volume term's stress-free state to the rest state: a
+  // reference update multiplies it by det F, so the volume term keeps the compression it
+  // stored (sim/reference_update.h). Empty = 1 (no rebase yet).
+  std::vector<double> rest_jacobian;
   // Heat and melting (empty unless the job has heat; see sim/heat.h).
   std::vector<double> temperature;      // K
   std::vector<double> liquid_fraction;  // 0 solid .. 1 liquid, from the melting range

@@ -1,6 +1,10 @@
 #include "sim/reference_update.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "sim/continuum.h"
+#include "sim/deterministic_sum.h"
 
 namespace pba {
 
@@ -9,9 +13,16 @@ ReferenceUpdate::ReferenceUpdate(const Phyxels& p, const std::vector<MaterialPar
     : materials_(materials),
       body_begin_(body_begin),
       origin_(p.rest),
-      origin_gradient_(p.size(), Mat3::Identity()) {}
+      origin_gradient_(p.size(), Mat3::Identity()),
+      volume0_(p.volume),
+      last_rebase_(body_begin.size() - 1, -INFINITY) {}
 
-std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p) const {
+double ReferenceUpdate::min_interval(std::size_t body) const {
+  const PlasticityParams& m = materials_[body].plasticity;
+  return m.creep > 0 ? 1.0 / m.creep : 0.0;
+}
+
+std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p, double time) const {
   std::vector<std::uint8_t> flags;
   if (p.plastic_strain.empty()) return flags;
   bool any = false;
@@ -19,6 +30,7 @@ std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p) const {
   for (std::size_t b = 0; b < f.size(); ++b) {
     const double flow = materials_[b].plasticity.flow;
     if (flow <= 0) continue;
+    if (time < last_rebase_[b] + min_interval(b)) continue;
     const double flow2 = flow * flow;
     const std::ptrdiff_t first = body_begin_[b], last = body_begin_[b + 1];
     int hit = 0;
@@ -35,36 +47,95 @@ std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p) const {
   return flags;
 }
 
+// StVK energy density of the elastic strain e: mu |e|^2 + lambda/2 tr(e)^2.
+static double stvk_density(const Mat3& e, const MaterialParams& m) {
+  return strain_energy_density(e, hooke_stress(e, m.lambda(), m.mu()));
+}
+
 void ReferenceUpdate::rebase(Phyxels& p, Neighborhoods& nb, const std::vector<std::uint8_t>& bodies,
                              const std::vector<Mat3>& f, const std::vector<int>& body_k,
-                             const RestStateSettings& s) {
+                             const RestStateSettings& s, double time) {
   if (p.plastic_strain.empty()) p.plastic_strain.assign(p.size(), Mat3::Zero());
   if (baseline_.empty()) baseline_.assign(p.size(), Mat3::Zero());
+  if (p.rest_jacobian.empty()) p.rest_jacobian.assign(p.size(), 1.0);
+  const std::size_t first_record = records_.size();
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (!bodies[b]) continue;
+    const MaterialParams& m = materials_[b];
     const std::ptrdiff_t first = body_begin_[b], last = body_begin_[b + 1];
-#pragma omp parallel for schedule(static)
+    double elastic_before = 0, carried_max = 0, det_min = INFINITY, det_max = -INFINITY;
+    std::size_t bounded = 0;
+    std::vector<double> energy_before(last - first), energy_after(last - first);
+#pragma omp parallel for schedule(static) reduction(max : elastic_before, carried_max, det_max) \
+    reduction(min : det_min) reduction(+ : bounded)
     for (std::ptrdiff_t i = first; i < last; ++i) {
       const Mat3& fi = f[i];
       const double det = fi.determinant();
+      const Mat3 elastic = green_strain(fi) - p.plastic_strain[i];
+      elastic_before = std::max(elastic_before, elastic.norm());
       // The stress-free shape C_free = I + 2 eps_p (old frame) seen from the current one:
-      // F^-T C_free F^-1 (for eps_p = 0 this is the Euler-Almansi strain, with F's rotation).
-      Mat3 carried = p.plastic_strain[i];
+      // F^-T C_free F^-1 (for eps_p = 0 this is the Euler-Almansi strain, with F's rotation),
+      // i.e. the elastic strain pushed forward, -F^-T eps_e F^-1.
+      Mat3 carried = -elastic;
+      double volume = p.volume[i];
       if (det > 1e-6) {
         const Mat3 inv = fi.inverse();
-        const Mat3 c_free = Mat3::Identity() + 2.0 * p.plastic_strain[i];
-        carried = 0.5 * (inv.transpose() * c_free * inv - Mat3::Identity());
-        p.volume[i] *= det;
+        carried = -(inv.transpose() * elastic * inv);
+        volume *= det;
+        p.rest_jacobian[i] *= det;  // the volume term remembers the compression (rest_jacobian)
       }
+      // The push-forward is exact for the body's relaxed shape, but in compression, and where F
+      // is noisy and near singular, it amplifies the strain (by F^-1 twice): the elastic energy
+      // would grow through the rebase and the next rebase would amplify it again. Bound it by
+      // the energy before, v_new psi(eps_p') <= v psi(eps_e).
+      const double before = p.volume[i] * stvk_density(elastic, m);
+      const double after = volume * stvk_density(carried, m);
+      if (after > before) {
+        carried *= after > 0 ? std::sqrt(before / after) : 0.0;
+        ++bounded;
+      }
+      energy_before[i - first] = before;
+      energy_after[i - first] = volume * stvk_density(carried, m);
+      p.volume[i] = volume;
       p.plastic_strain[i] = carried;
       baseline_[i] = carried;
       origin_gradient_[i] = fi * origin_gradient_[i];
       p.rest[i] = p.position[i];
+      carried_max = std::max(carried_max, carried.norm());
+      det_min = std::min(det_min, det), det_max = std::max(det_max, det);
     }
+    RebaseRecord r;
+    r.time = time;
+    r.body = b;
+    r.elastic_before = elastic_before;
+    r.carried = carried_max;
+    r.bounded = bounded;
+    r.energy_before = deterministic_sum<double>(energy_before.size(),
+                                                [&](std::size_t k) { return energy_before[k]; });
+    r.energy_after = deterministic_sum<double>(energy_after.size(),
+                                               [&](std::size_t k) { return energy_after[k]; });
+    r.det_min = det_min, r.det_max = det_max;
+    records_.push_back(r);
+    last_rebase_[b] = time;
     ++rebases_;
     rebuilt_ += last - first;
   }
-  rebuild_rest_state(p, nb, body_begin_, body_k, s, bodies);
+  const RestStateReport report = rebuild_rest_state(p, nb, body_begin_, body_k, s, bodies);
+  for (std::size_t k = first_record; k < records_.size(); ++k) {
+    RebaseRecord& r = records_[k];
+    const std::size_t first = body_begin_[r.body], last = body_begin_[r.body + 1];
+    r.support_min = *std::min_element(p.support.begin() + first, p.support.begin() + last);
+    r.support_max = *std::max_element(p.support.begin() + first, p.support.begin() + last);
+    r.neighbors_min = report.neighbors_min, r.neighbors_max = report.neighbors_max;
+    double nearest = INFINITY, vmin = INFINITY, vmax = 0;
+    for (std::size_t i = first; i < last; ++i) {
+      for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e)
+        nearest = std::min(nearest, (p.rest[nb.index[e]] - p.rest[i]).norm());
+      vmin = std::min(vmin, p.volume[i] / volume0_[i]),
+      vmax = std::max(vmax, p.volume[i] / volume0_[i]);
+    }
+    r.nearest_min = nearest, r.volume_min = vmin, r.volume_max = vmax;
+  }
 }
 
 std::vector<Mat3> ReferenceUpdate::origin_gradients(const std::vector<Mat3>& f) const {

@@ -27,6 +27,22 @@
 
 namespace pba {
 
+// What one rebase of one body did (diagnostics: --stats, benchmarks, tests).
+struct RebaseRecord {
+  double time = 0;  // simulated time of the rebase
+  std::size_t body = 0;
+  double elastic_before = 0;  // max_i |eps_i - eps_p,i|_F before the rebase
+  double carried = 0;         // max_i |eps_p,i|_F after (the carried elastic strain)
+  std::size_t bounded = 0;    // phyxels whose carried strain the energy bound scaled down
+  double energy_before = 0, energy_after = 0;  // StVK elastic energy of the body (J)
+  double det_min = 0, det_max = 0;             // of F_i at the rebase
+  double support_min = 0, support_max = 0;     // h_i after
+  std::size_t neighbors_min = 0, neighbors_max = 0;
+  double nearest_min = 0;                 // shortest rest-state edge |x_j - x_i| after
+  double volume_min = 0, volume_max = 0;  // v_i after, relative to v_i at the start
+  double omega_max = 0;                   // measured after the rebase (set by the simulator), rad/s
+};
+
 class ReferenceUpdate {
  public:
   ReferenceUpdate(const Phyxels& p, const std::vector<MaterialParams>& materials,
@@ -34,12 +50,17 @@ class ReferenceUpdate {
 
   // One flag per body: the plastic strain of one of its phyxels has grown by more than the
   // body's flow threshold since the last rebase (|eps_p - eps_p,rebase|_F). Empty when none has.
-  std::vector<std::uint8_t> due(const Phyxels& p) const;
+  // A body is not rebased again within min_interval() of its last rebase.
+  std::vector<std::uint8_t> due(const Phyxels& p, double time) const;
+  // 1 / creep: the time in which the excess over yield relaxes by 1/e. Rebasing more often
+  // gains no shape (the flow since the last rebase stays bounded by max meanwhile) and bakes
+  // the particle-level noise of each F into the rest state again.
+  double min_interval(std::size_t body) const;
   // Makes the current configuration of the flagged bodies their rest state. `f` are the
   // deformation gradients at the current positions (all phyxels).
   void rebase(Phyxels& p, Neighborhoods& nb, const std::vector<std::uint8_t>& bodies,
               const std::vector<Mat3>& f, const std::vector<int>& body_k,
-              const RestStateSettings& s);
+              const RestStateSettings& s, double time);
 
   const std::vector<Vec3>& origin() const { return origin_; }
   // eps_p right after the last rebase of each phyxel (empty until the first): the plasticity
@@ -50,6 +71,9 @@ class ReferenceUpdate {
   // Rebases so far, summed over bodies, and phyxels rebuilt.
   std::size_t rebases() const { return rebases_; }
   std::size_t phyxels_rebuilt() const { return rebuilt_; }
+  // One record per rebased body, in order.
+  const std::vector<RebaseRecord>& records() const { return records_; }
+  std::vector<RebaseRecord>& mutable_records() { return records_; }
 
  private:
   std::vector<MaterialParams> materials_;
@@ -57,7 +81,10 @@ class ReferenceUpdate {
   std::vector<Vec3> origin_;
   std::vector<Mat3> origin_gradient_;  // G_i
   std::vector<Mat3> baseline_;         // eps_p right after the last rebase (empty = zero)
+  std::vector<double> volume0_;        // v_i at the start (diagnostics)
+  std::vector<double> last_rebase_;    // time of each body's last rebase
   std::size_t rebases_ = 0, rebuilt_ = 0;
+  std::vector<RebaseRecord> records_;
 };
 
 }  // namespace pba

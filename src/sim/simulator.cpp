@@ -108,7 +108,8 @@ std::vector<std::string> Simulator::stage_names() const {
 void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
   if (!reference_) reference_.emplace(p_, materials_, body_begin_);
   const std::vector<Mat3> f = forces_->deformation_gradients(p_);
-  reference_->rebase(p_, nb_, bodies, f, body_k_, setup_.rest);
+  const std::size_t first_record = reference_->records().size();
+  reference_->rebase(p_, nb_, bodies, f, body_k_, setup_.rest, time_);
   // What depends on r_bar: contact radii, the wave-speed limit, and the measured stable step
   // (the new rest state may be stiffer, e.g. compressed).
   for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
@@ -117,6 +118,8 @@ void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
   // The old iterate is a poor start for the new operator, and power iteration converges from
   // below: measure longer than at a frame.
   update_time_step(20);
+  for (std::size_t k = first_record; k < reference_->records().size(); ++k)
+    reference_->mutable_records()[k].omega_max = omega_max_;
   rebased_ = true;
 }
 
@@ -225,7 +228,7 @@ void Simulator::step(double dt) {
     check_finite();
   if (reference_)
     timed("reference_update", [&] {
-      const std::vector<std::uint8_t> due = reference_->due(p_);
+      const std::vector<std::uint8_t> due = reference_->due(p_, time_);
       if (!due.empty()) rebase_bodies(due);
     });
 }
@@ -270,7 +273,7 @@ std::size_t Simulator::state_bytes() const {
   b += capacity_bytes(nb_.offset, nb_.index, nb_.moment_inverse, nb_.weight_scale,
                       nb_.reverse_offset, nb_.reverse_source, nb_.reverse_weight);
   b += forces_->state_bytes();
-  b += capacity_bytes(p_.plastic_strain);
+  b += capacity_bytes(p_.plastic_strain, p_.rest_jacobian);
   if (damping_) b += damping_->state_bytes();
   return b;
 }

@@ -84,11 +84,12 @@ TEST(ReferenceUpdate, RebaseCarriesTheElasticStrainAndItsRotation) {
 
 // A plastic bar with max = 0.04 stretched hard: without flow the permanent set is bounded by
 // max; with flow = 0.02 the body is rebased as it yields and ends longer than max allows.
+// (creep 150/s: rebases are at least 1/creep apart, and the stretch is over in ~50 ms.)
 // Mass is unchanged and the settled volume is within 2 % of the initial one (deviatoric flow).
 TEST(ReferenceUpdate, FlowingBarDeformsBeyondMaxAndKeepsMassAndVolume) {
   auto run = [](double flow, double* volume_error, std::size_t* rebases) {
     BodySetup b = bar(10, 0.005);
-    b.material.plasticity = {0.005, 60.0, 0.04, flow};
+    b.material.plasticity = {0.005, 150.0, 0.04, flow};
     const double half = 0.05;
     for (const Vec3& x : b.rest) b.velocity.emplace_back(2.0 * (x.x() - half) / half, 0, 0);
     Simulator sim(test::single_body(b));
@@ -119,6 +120,78 @@ TEST(ReferenceUpdate, FlowingBarDeformsBeyondMaxAndKeepsMassAndVolume) {
   EXPECT_GT(rebases, 0u);
   EXPECT_GT(flowing, bounded + 0.03) << "bounded " << bounded << " flowing " << flowing;
   EXPECT_LT(volume_error, 0.02);
+}
+
+// A plastic block thrown onto the ground at 4 m/s flows on impact and is rebased again and again
+// (flow 0.05, hourglass control on). Each rebase bakes the particle noise of F into the rest
+// state; before the fix (carried strain pushed forward with F^-1 without bound, hourglass bonds
+// weighted 1/|X|^2, rebases every few substeps) the same run rebased 364 times, omega_max grew
+// 34x (so the step shrank 34x) and the carried strain reached 540. Stated bounds: omega_max
+// within 2x of the start, no rebase adds elastic energy, rebases at least 1/creep apart.
+TEST(ReferenceUpdate, RepeatedFlowKeepsTheStableStepAndNeverAddsElasticEnergy) {
+  BodySetup b = test::lattice_box(8, 4, 4, kSpacing, 0.1, 5);
+  b.material.young = 2e4;
+  b.material.damping = 0.0005;
+  b.material.hourglass = 0.1;
+  b.material.volume_stiffness = 2e3;
+  const double creep = 60.0;
+  b.material.plasticity = {0.004, creep, 0.3, 0.05};
+  for (Vec3& x : b.rest) x.y() += 0.005;
+  for (std::size_t i = 0; i < b.rest.size(); ++i) b.velocity.emplace_back(0, -4.0, 0);
+  SimulationSetup s = test::single_body(b, Vec3(0, -9.81, 0));
+  s.colliders.push_back(Collider{});  // ground plane y = 0
+  Simulator sim(s);
+  const double omega0 = sim.omega_max();
+  double omega = omega0;
+  for (int k = 1; k <= 10; ++k) {
+    sim.advance_to(0.02 * k);
+    omega = std::max(omega, sim.omega_max());
+  }
+  ASSERT_NE(sim.reference_update(), nullptr);
+  const std::vector<RebaseRecord>& rec = sim.reference_update()->records();
+  EXPECT_GE(rec.size(), 5u) << "it was made to flow repeatedly";
+  for (std::size_t k = 0; k < rec.size(); ++k) {
+    omega = std::max(omega, rec[k].omega_max);
+    EXPECT_LE(rec[k].energy_after, rec[k].energy_before * (1 + 1e-12)) << "rebase " << k;
+    if (k > 0) {
+      EXPECT_GE(rec[k].time - rec[k - 1].time, 1.0 / creep - 1e-12);
+    }
+  }
+  EXPECT_LT(omega, 2.0 * omega0) << "omega_max grew from " << omega0;
+}
+
+// A box squeezed to 90 % in every direction and rebased while squeezed keeps its stored
+// compression: the volume term's energy is the same just after the rebase (its stress-free
+// volume is remembered in rest_jacobian, not reset to the squeezed one), and released, the box
+// returns to its original volume within 1 %. (Before, the volume term restarted from the
+// squeezed state and only the weak shear/Lame part pushed back.)
+TEST(ReferenceUpdate, VolumeTermKeepsItsCompressionThroughARebase) {
+  BodySetup b = test::lattice_box(6, 6, 6, kSpacing, 0.1, 3);
+  b.material.young = 2e3;
+  b.material.volume_stiffness = 1e5;
+  b.material.damping = 0.01;
+  Simulator sim(test::single_body(b));
+  Phyxels& p = sim.mutable_phyxels();
+  const Vec3 centre(0.03, 0.03, 0.03);
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] = centre + 0.9 * (p.rest[i] - centre);
+  const double v0 = deformed_volume(sim);
+  const EnergyReport before = sim.energy();
+  sim.rebase_bodies({1});
+  const EnergyReport after = sim.energy();
+  EXPECT_NEAR(after.internal.volume, before.internal.volume, 1e-9 * before.internal.volume);
+  EXPECT_LE(after.internal.elastic, before.internal.elastic * (1 + 1e-12));
+  // Current volume sum_i v_i det F_i (v_i now the squeezed rest volume) against the original
+  // sum_i v_i / J_r,i (J_r = 0.729), averaged over 0.1..0.3 s.
+  auto volume = [&] { return deformed_volume(sim); };
+  double v_start = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) v_start += p.volume[i] / p.rest_jacobian[i];
+  double v = 0;
+  for (int k = 1; k <= 300; ++k) {
+    sim.advance_to(0.001 * k);
+    if (k > 100) v += volume() / 200;
+  }
+  EXPECT_NEAR(v0 / v_start, 0.729, 0.01);  // it was squeezed
+  EXPECT_NEAR(v / v_start, 1.0, 0.01);
 }
 
 }  // namespace
