@@ -23,12 +23,15 @@ BodyContact::BodyContact(const Phyxels& p, const Neighborhoods& nb, double frict
 }
 
 void BodyContact::update_radii(const Phyxels& p) {
-  radius_.resize(p.size());
+  std::vector<double> r(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) r[i] = contact_radius(p, i);
+  update_radii(r);
+}
+
+void BodyContact::update_radii(std::span<const double> radius) {
+  radius_.assign(radius.begin(), radius.end());
   double rmax = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    radius_[i] = contact_radius(p, i);
-    rmax = std::max(rmax, radius_[i]);
-  }
+  for (double r : radius_) rmax = std::max(rmax, r);
   cell_ = 2 * rmax;
 }
 

@@ -28,8 +28,10 @@ class BodyContact {
   // reference update's new neighbours are seen.
   BodyContact(const Phyxels& p, const Neighborhoods& nb, double friction,
               std::vector<std::uint8_t> self_contact = {});
-  // Re-reads the contact radii (r_bar changed in a reference update).
+  // Sets the contact radii (contact_radius() of each phyxel, or after a reference update the
+  // simulator's, which follow the phyxel volumes).
   void update_radii(const Phyxels& p);
+  void update_radii(std::span<const double> radius);
   // Adds contact forces for the current positions and velocities at step dt.
   void add_forces(const Phyxels& p, double dt, std::span<Vec3> force);
 

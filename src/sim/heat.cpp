@@ -144,10 +144,9 @@ void Heat::update_phase(Phyxels& p) {
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const std::optional<MeltingParams>& m = melting_[p.body[i]];
-    // Melting is one-way: a cooled liquid would otherwise stiffen towards its old rest shape
-    // (re-solidifying needs the reference update to rebase it first).
-    const double phi =
-        m ? std::max(p.liquid_fraction[i], m->liquid_fraction(p.temperature[i])) : 0.0;
+    // Reversible: a melting body is rebased while its liquid flows (sim/reference_update.h), so
+    // a liquid that cools solidifies in the shape it has flowed into, not its old one.
+    const double phi = m ? m->liquid_fraction(p.temperature[i]) : 0.0;
     p.liquid_fraction[i] = phi;
     const double solid = (1.0 - phi) * (1.0 - phi) * (1.0 - phi);
     own_scale_[i] = m ? m->liquid_stiffness + (1.0 - m->liquid_stiffness) * solid : 1.0;

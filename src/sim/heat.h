@@ -34,7 +34,7 @@ class Heat {
 
   // Advances the temperatures over dt, then updates liquid fraction and stiffness scale.
   void step(Phyxels& p, const SphNeighbors& nb, double dt);
-  // Liquid fraction phi_i from T_i (never decreasing: see heat.cpp); stiffness scale s_i = sigma_i
+  // Liquid fraction phi_i from T_i (reversible: see heat.cpp); stiffness scale s_i = sigma_i
   // * mean_j sigma_j over i's elastic neighbours, sigma = liquid_stiffness + (1 - liquid_stiffness)
   // (1 - phi)^3. The mean matters: a phyxel's elastic energy ties it to its rest-state neighbours,
   // so a solid phyxel whose neighbours have melted must lose its stiffness too, or it holds them
@@ -46,6 +46,9 @@ class Heat {
   // sum_i m_i c_i T_i (J, relative to 0 K) over phyxels with thermal parameters.
   double heat_energy(const Phyxels& p) const;
   bool melts() const { return melts_; }
+  // Changes the temperature of the k-th heat-exchanging collider (SimulationSetup::collider_heat
+  // order), e.g. a plate switched off.
+  void set_collider_temperature(std::size_t k, double t) { collider_heat_.at(k).temperature = t; }
   std::size_t diffusion_substeps() const { return substeps_; }
 
  private:

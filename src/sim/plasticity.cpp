@@ -19,6 +19,15 @@ Plasticity::Plasticity(Phyxels& p, const std::vector<MaterialParams>& materials)
     limits_.max[i] = on ? m.max : 0.0;
   }
   if (p.plastic_strain.size() != n) p.plastic_strain.assign(n, Mat3::Zero());
+  solid_yield_ = limits_.yield;
+}
+
+void Plasticity::follow_melting(const Phyxels& p) {
+  if (p.liquid_fraction.empty()) return;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    limits_.yield[i] = (1.0 - p.liquid_fraction[i]) * solid_yield_[i];
 }
 
 Mat3 Plasticity::flow(const Mat3& strain, const Mat3& plastic, double yield, double creep,

@@ -40,6 +40,10 @@ class Plasticity {
   void update(Phyxels& p, const std::vector<Mat3>& f, double dt,
               const std::vector<Mat3>& baseline = {}) const;
 
+  // Plastic limits follow the melting state: yield_i = (1 - phi_i) yield_solid,i (a liquid has no
+  // yield stress: all its deviatoric strain flows at the creep rate). Reads p.liquid_fraction.
+  void follow_melting(const Phyxels& p);
+
   Limits& limits() { return limits_; }
   const Limits& limits() const { return limits_; }
 
@@ -49,6 +53,7 @@ class Plasticity {
 
  private:
   Limits limits_;
+  std::vector<double> solid_yield_;  // the material's yield, before melting
 };
 
 }  // namespace pba

@@ -9,9 +9,11 @@
 namespace pba {
 
 ReferenceUpdate::ReferenceUpdate(const Phyxels& p, const std::vector<MaterialParams>& materials,
-                                 const std::vector<std::size_t>& body_begin)
+                                 const std::vector<std::size_t>& body_begin,
+                                 std::vector<std::uint8_t> melts)
     : materials_(materials),
       body_begin_(body_begin),
+      melts_(std::move(melts)),
       origin_(p.rest),
       origin_gradient_(p.size(), Mat3::Identity()),
       volume0_(p.volume),
@@ -19,31 +21,45 @@ ReferenceUpdate::ReferenceUpdate(const Phyxels& p, const std::vector<MaterialPar
 
 double ReferenceUpdate::min_interval(std::size_t body) const {
   const PlasticityParams& m = materials_[body].plasticity;
-  return m.creep > 0 ? 1.0 / m.creep : 0.0;
+  return m.creep > 0 ? 1.0 / m.creep : melts(body) ? kMeltInterval : 0.0;
 }
 
-std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p, double time) const {
+std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p, const std::vector<Mat3>& f,
+                                               double time) const {
   std::vector<std::uint8_t> flags;
-  if (p.plastic_strain.empty()) return flags;
+  const bool plastic = !p.plastic_strain.empty(), liquid = !p.liquid_fraction.empty();
+  if (!plastic && !liquid) return flags;
   bool any = false;
-  std::vector<std::uint8_t> f(body_begin_.size() - 1, 0);
-  for (std::size_t b = 0; b < f.size(); ++b) {
-    const double flow = materials_[b].plasticity.flow;
-    if (flow <= 0) continue;
+  std::vector<std::uint8_t> hits(body_begin_.size() - 1, 0);
+  for (std::size_t b = 0; b < hits.size(); ++b) {
+    const double flow = plastic ? materials_[b].plasticity.flow : 0.0;
+    const bool melting = liquid && melts(b);
+    if (flow <= 0 && !melting) continue;
     if (time < last_rebase_[b] + min_interval(b)) continue;
-    const double flow2 = flow * flow;
+    const double flow2 = flow * flow, melt2 = kMeltFlow * kMeltFlow;
     const std::ptrdiff_t first = body_begin_[b], last = body_begin_[b + 1];
     int hit = 0;
 #pragma omp parallel for schedule(static) reduction(max : hit)
     for (std::ptrdiff_t i = first; i < last; ++i) {
-      const Mat3 grown =
-          baseline_.empty() ? p.plastic_strain[i] : p.plastic_strain[i] - baseline_[i];
-      if (grown.squaredNorm() > flow2) hit = 1;
+      if (flow > 0) {
+        const Mat3 grown =
+            baseline_.empty() ? p.plastic_strain[i] : p.plastic_strain[i] - baseline_[i];
+        if (grown.squaredNorm() > flow2) hit = 1;
+      }
+      // Melted phyxels have (almost) no elastic stiffness and flow freely: their strain
+      // against the rest shape, weighted by the liquid fraction, is what a cooled liquid would
+      // spring back by.
+      if (melting && p.liquid_fraction[i] > 0) {
+        Mat3 e = green_strain(f[i]);
+        if (plastic) e -= p.plastic_strain[i];
+        const double phi = p.liquid_fraction[i];
+        if (phi * phi * e.squaredNorm() > melt2) hit = 1;
+      }
     }
-    f[b] = static_cast<std::uint8_t>(hit);
+    hits[b] = static_cast<std::uint8_t>(hit);
     any |= hit != 0;
   }
-  if (any) flags = std::move(f);
+  if (any) flags = std::move(hits);
   return flags;
 }
 
@@ -78,12 +94,23 @@ void ReferenceUpdate::rebase(Phyxels& p, Neighborhoods& nb, const std::vector<st
       // i.e. the elastic strain pushed forward, -F^-T eps_e F^-1.
       Mat3 carried = -elastic;
       double volume = p.volume[i];
+      // A liquid keeps no shape: its current state becomes stress-free in proportion to its
+      // liquid fraction (strain and volume memory). A phyxel that has begun to melt keeps its
+      // volume m / rho: det F of a flowing liquid is noise, and summed over the ~100 rebases of
+      // a melt it grew the volumes by 5 %.
+      const double solid = p.liquid_fraction.empty() ? 1.0 : 1.0 - p.liquid_fraction[i];
       if (det > 1e-6) {
         const Mat3 inv = fi.inverse();
         carried = -(inv.transpose() * elastic * inv);
-        volume *= det;
-        p.rest_jacobian[i] *= det;  // the volume term remembers the compression (rest_jacobian)
+        const double jr = p.rest_jacobian[i] * det;  // the volume term remembers compression
+        if (solid == 1.0) {
+          volume *= det;
+          p.rest_jacobian[i] = jr;
+        } else {
+          p.rest_jacobian[i] = std::pow(jr, solid);
+        }
       }
+      if (solid != 1.0) carried *= solid;
       // The push-forward is exact for the body's relaxed shape, but in compression, and where F
       // is noisy and near singular, it amplifies the strain (by F^-1 twice): the elastic energy
       // would grow through the rebase and the next rebase would amplify it again. Bound it by
@@ -99,7 +126,11 @@ void ReferenceUpdate::rebase(Phyxels& p, Neighborhoods& nb, const std::vector<st
       p.volume[i] = volume;
       p.plastic_strain[i] = carried;
       baseline_[i] = carried;
-      origin_gradient_[i] = fi * origin_gradient_[i];
+      // The surfels' gradient: melted phyxels carry them by displacement alone (as the frame
+      // builder does with F), so G follows the solid part of F only.
+      origin_gradient_[i] =
+          (solid == 1.0 ? fi : Mat3(solid * fi + (1 - solid) * Mat3::Identity())) *
+          origin_gradient_[i];
       p.rest[i] = p.position[i];
       carried_max = std::max(carried_max, carried.norm());
       det_min = std::min(det_min, det), det_max = std::max(det_max, det);

@@ -45,17 +45,26 @@ struct RebaseRecord {
 
 class ReferenceUpdate {
  public:
+  // `melts` has one flag per body (empty = none): such a body is also rebased while its melted
+  // phyxels flow, so that a liquid that cools solidifies in the shape it flowed into.
   ReferenceUpdate(const Phyxels& p, const std::vector<MaterialParams>& materials,
-                  const std::vector<std::size_t>& body_begin);
+                  const std::vector<std::size_t>& body_begin, std::vector<std::uint8_t> melts = {});
+
+  // Melting trigger: a phyxel's elastic strain times its liquid fraction beyond kMeltFlow;
+  // bodies without creep are rebased at most every kMeltInterval.
+  static constexpr double kMeltFlow = 0.1;
+  static constexpr double kMeltInterval = 0.01;  // s
 
   // One flag per body: the plastic strain of one of its phyxels has grown by more than the
-  // body's flow threshold since the last rebase (|eps_p - eps_p,rebase|_F). Empty when none has.
-  // A body is not rebased again within min_interval() of its last rebase.
-  std::vector<std::uint8_t> due(const Phyxels& p, double time) const;
+  // body's flow threshold since the last rebase (|eps_p - eps_p,rebase|_F), or (melting bodies)
+  // a melted phyxel has flowed: phi |eps - eps_p|_F > kMeltFlow, with `f` the current F_i.
+  // Empty when none is due. A body is not rebased again within min_interval() of its last rebase.
+  std::vector<std::uint8_t> due(const Phyxels& p, const std::vector<Mat3>& f, double time) const;
   // 1 / creep: the time in which the excess over yield relaxes by 1/e. Rebasing more often
   // gains no shape (the flow since the last rebase stays bounded by max meanwhile) and bakes
   // the particle-level noise of each F into the rest state again.
   double min_interval(std::size_t body) const;
+  bool melts(std::size_t body) const { return body < melts_.size() && melts_[body]; }
   // Makes the current configuration of the flagged bodies their rest state. `f` are the
   // deformation gradients at the current positions (all phyxels).
   void rebase(Phyxels& p, Neighborhoods& nb, const std::vector<std::uint8_t>& bodies,
@@ -78,6 +87,7 @@ class ReferenceUpdate {
  private:
   std::vector<MaterialParams> materials_;
   std::vector<std::size_t> body_begin_;
+  std::vector<std::uint8_t> melts_;
   std::vector<Vec3> origin_;
   std::vector<Mat3> origin_gradient_;  // G_i
   std::vector<Mat3> baseline_;         // eps_p right after the last rebase (empty = zero)

@@ -56,7 +56,10 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     self_contact.push_back(m.plasticity.enabled());
   }
   if (plastic) plasticity_.emplace(p_, materials);
-  if (flow) reference_.emplace(p_, materials, body_begin_);
+  // Melting bodies are rebased as their liquid flows (sim/reference_update.h).
+  bool melting = false;
+  for (const BodySetup& b : setup_.bodies) melting |= b.melting.has_value();
+  if (flow || melting) reference_.emplace(p_, materials, body_begin_, melting_bodies());
   if (setup_.bodies.size() > 1 || plastic)
     contact_.emplace(p_, nb_, setup_.contact_friction,
                      plastic ? std::move(self_contact) : std::vector<std::uint8_t>{});
@@ -105,15 +108,24 @@ std::vector<std::string> Simulator::stage_names() const {
   return s;
 }
 
+std::vector<std::uint8_t> Simulator::melting_bodies() const {
+  std::vector<std::uint8_t> melts;
+  for (const BodySetup& b : setup_.bodies) melts.push_back(b.melting.has_value());
+  return melts;
+}
+
 void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
-  if (!reference_) reference_.emplace(p_, materials_, body_begin_);
+  if (!reference_) reference_.emplace(p_, materials_, body_begin_, melting_bodies());
   const std::vector<Mat3> f = forces_->deformation_gradients(p_);
   const std::size_t first_record = reference_->records().size();
+  const std::vector<double> volume = p_.volume;
   reference_->rebase(p_, nb_, bodies, f, body_k_, setup_.rest, time_);
-  // What depends on r_bar: contact radii, the wave-speed limit, and the measured stable step
-  // (the new rest state may be stiffer, e.g. compressed).
-  for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
-  if (contact_) contact_->update_radii(p_);
+  // Contact radii follow the phyxel's volume (not the new r_bar: the 16 nearest of a phyxel in
+  // a flattened sheet or puddle lie farther away, and the puddle would float on the plate);
+  // then the wave-speed limit and the measured stable step (the new rest state may be stiffer).
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.volume[i] != volume[i]) contact_radius_[i] *= std::cbrt(p_.volume[i] / volume[i]);
+  if (contact_) contact_->update_radii(contact_radius_);
   dt_wave_ = wave_time_step();
   // The old iterate is a poor start for the new operator, and power iteration converges from
   // below: measure longer than at a frame.
@@ -140,7 +152,15 @@ void Simulator::timed(const char* stage, F&& f) {
 // the current deformation: large stretch or compression stiffens the material, and a step that
 // was stable at rest is not stable there.
 void Simulator::update_time_step(int iterations) {
+  // Melting is reversible (sim/heat.h): a liquid that cools regains its stiffness within a
+  // frame, so the step is measured on the solid operator (stiffness scale 1).
+  std::vector<double> scale;
+  if (!p_.stiffness_scale.empty()) {
+    scale.assign(p_.size(), 1.0);
+    std::swap(scale, p_.stiffness_scale);
+  }
   const double lambda = max_stiffness_eigenvalue(*forces_, p_, power_direction_, iterations);
+  if (!scale.empty()) std::swap(scale, p_.stiffness_scale);
   omega_max_ = std::sqrt(std::max(0.0, lambda));
   dt_cfl_ = dt_wave_;
   if (omega_max_ > 0) dt_cfl_ = std::min(dt_cfl_, setup_.cfl * 2.0 / omega_max_);
@@ -180,6 +200,8 @@ void Simulator::step(double dt) {
   Index first_bad = n;
   if (sph_) timed("sph_neighbors", [&] { sph_->update(p_); });
   if (heat_) timed("heat", [&] { heat_->step(p_, *sph_, dt); });
+  if (plasticity_ && heat_ && heat_->melts())
+    timed("plasticity", [&] { plasticity_->follow_melting(p_); });
   timed("elastic", [&] { forces_->compute(p_, p_.force); });
   if (fluid_) timed("fluid", [&] { fluid_->add_forces(p_, *sph_, p_.force); });
   if (plasticity_)
@@ -228,7 +250,7 @@ void Simulator::step(double dt) {
     check_finite();
   if (reference_)
     timed("reference_update", [&] {
-      const std::vector<std::uint8_t> due = reference_->due(p_, time_);
+      const std::vector<std::uint8_t> due = reference_->due(p_, forces_->last_gradients(), time_);
       if (!due.empty()) rebase_bodies(due);
     });
 }

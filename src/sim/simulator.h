@@ -51,6 +51,7 @@ class Simulator {
   const SimulationSetup& setup() const { return setup_; }
   // Heat and liquid stages: null unless the job has them.
   const Heat* heat() const { return heat_ ? &*heat_ : nullptr; }
+  Heat* mutable_heat() { return heat_ ? &*heat_ : nullptr; }  // tests: change a plate
   const FluidForces* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
   const SphNeighbors* sph_neighbors() const { return sph_ ? &*sph_ : nullptr; }
 
@@ -79,6 +80,7 @@ class Simulator {
   void report_non_finite(std::ptrdiff_t first_bad) const;  // throws unless first_bad == size
   void update_time_step(int power_iterations);
   double wave_time_step() const;  // CFL from the wave speed and the current r_bar
+  std::vector<std::uint8_t> melting_bodies() const;  // one flag per body
   template <typename F>
   void timed(const char* stage, F&& f);
 

@@ -129,5 +129,64 @@ TEST(Melting, BitIdenticalForOneAndTwoThreads) {
     for (int c = 0; c < 3; ++c) ASSERT_EQ(a[i][c], b[i][c]) << "phyxel " << i;
 }
 
+// A liquid block (345 K, above the melting range) spreads on a plate held at 345 K for 0.3 s;
+// then the plate is turned cold (250 K) and the puddle freezes. Melting bodies are rebased while
+// their liquid flows, so the frozen puddle stays a puddle: its height stays within 1.2x of the
+// melted height (without the rebases it sprang back up to 1.1-2.1x the block's height, 6-11x
+// the puddle's; before melting was made reversible, the liquid never froze at all).
+TEST(Melting, PuddleThatCoolsStaysAPuddle) {
+  BodySetup b = test::lattice_box(6, 4, 6, kSpacing, 0.1);
+  for (Vec3& x : b.rest) x.y() += 0.5 * kSpacing;
+  b.material.young = 2e4;
+  b.material.damping = 0.0;
+  b.thermal = ThermalParams{300.0, 1000.0, 345.0};
+  b.melting = MeltingParams{320.0, 330.0, 0.0, 1.0, 0.0};
+  SimulationSetup s = test::single_body(b, Vec3(0, -9.81, 0));
+  s.colliders.push_back(Collider{});  // plane y = 0
+  s.collider_heat.push_back({0, 345.0, 1e5});
+  Simulator sim(s);
+  const Phyxels& p = sim.phyxels();
+  const Shape s0 = shape_of(p);
+  const double h0 = s0.top - s0.bottom;
+  sim.advance_to(0.3);
+  const Shape melted = shape_of(p);
+  const double hm = melted.top - melted.bottom;
+  double liquid = 0;
+  for (double phi : p.liquid_fraction) liquid += phi / p.size();
+  EXPECT_GT(liquid, 0.99);
+  EXPECT_LT(hm, 0.5 * h0) << "it spread";
+  sim.mutable_heat()->set_collider_temperature(0, 250.0);
+  double highest = hm, lowest = 1e9;
+  for (int k = 1; k <= 6; ++k) {
+    sim.advance_to(0.3 + 0.05 * k);
+    const Shape sk = shape_of(p);
+    highest = std::max(highest, sk.top - sk.bottom);
+    lowest = std::min(lowest, sk.bottom);
+  }
+  double frozen = 0;
+  for (double phi : p.liquid_fraction) frozen = std::max(frozen, phi);
+  EXPECT_EQ(frozen, 0.0) << "every phyxel solid again";
+  EXPECT_LT(highest, 1.2 * hm) << "melted height " << hm << ", block " << h0;
+  EXPECT_GT(shape_of(p).width_x, 1.5 * s0.width_x);
+  EXPECT_GE(lowest, 0.0);
+  EXPECT_GT(sim.reference_update()->rebases(), 0u);
+}
+
+// Plastic limits follow the melting state: yield falls linearly to 0 across the melting range.
+TEST(Melting, YieldFollowsTheLiquidFraction) {
+  BodySetup b = test::lattice_box(4, 4, 4, kSpacing, 0.1);
+  b.material.plasticity = {0.02, 30.0, 0.3, 0.0};
+  b.thermal = ThermalParams{1e-3, 1000.0, 325.0};  // halfway through [320, 330]
+  b.melting = MeltingParams{320.0, 330.0, 0.0, 1.0, 0.0};
+  Simulator sim(test::single_body(b));
+  sim.step(sim.time_step());
+  ASSERT_NE(sim.plasticity(), nullptr);
+  for (std::size_t i = 0; i < sim.phyxels().size(); ++i) {
+    const double phi = sim.phyxels().liquid_fraction[i];
+    ASSERT_NEAR(phi, 0.5, 1e-3);
+    EXPECT_DOUBLE_EQ(sim.plasticity()->limits().yield[i], (1 - phi) * 0.02);
+  }
+}
+
 }  // namespace
 }  // namespace pba
