@@ -2,7 +2,9 @@
 // elastic force pass, on a jittered-lattice box (16^3 = 4096 phyxels, 1 cm spacing) thrown into
 // a stretching motion so that it yields. Variants: elastic only; plastic (no flow); plastic with
 // flow (reference updates); two elastic boxes in contact. Also the cost of one rebase of the
-// whole body, and how often the flow variant rebased. Plain main: prints a table.
+// whole body, how often the flow variant rebased, and how often the contact stage rebuilt its
+// candidate lists (c.lists) and how many candidate pairs they hold at the end. Plain main:
+// prints a table.
 //   build/bench/stage_bench [steps] [threads]
 #include <omp.h>
 
@@ -82,8 +84,9 @@ int main(int argc, char** argv) {
   const int threads = argc > 2 ? std::atoi(argv[2]) : 1;
   omp_set_num_threads(threads);
   std::printf("stage cost in ns per phyxel-step, %d steps, %d thread(s)\n", steps, threads);
-  std::printf("%-20s %7s %9s %9s %9s %9s %9s %9s %8s\n", "variant", "phyxels", "elastic", "plastic",
-              "contact", "refupd", "damping", "total", "rebases");
+  std::printf("%-20s %7s %9s %9s %9s %9s %9s %9s %8s %9s %10s\n", "variant", "phyxels", "elastic",
+              "plastic", "contact", "refupd", "damping", "total", "rebases", "c.lists",
+              "candidates");
   for (Variant v : {Variant::Elastic, Variant::Plastic, Variant::Flow, Variant::Contact}) {
     pba::Simulator sim(setup(v));
     const double dt = sim.time_step();
@@ -97,10 +100,12 @@ int main(int argc, char** argv) {
       return it == sim.stage_seconds().end() ? 0.0 : it->second / ps * 1e9;
     };
     const auto* ref = sim.reference_update();
-    std::printf("%-20s %7zu %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %8zu\n", name(v),
+    const auto* contact = sim.contact();
+    std::printf("%-20s %7zu %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %8zu %9zu %10zu\n", name(v),
                 sim.phyxels().size(), stage("elastic"), stage("plasticity"), stage("contact"),
                 stage("reference_update"), stage("damping"), total / ps * 1e9,
-                ref ? ref->rebases() : std::size_t{0});
+                ref ? ref->rebases() : std::size_t{0}, contact ? contact->rebuilds() : 0,
+                contact ? contact->candidate_count() : 0);
     if (v == Variant::Flow) {
       // One forced rebase of the whole body: rest state, reverse adjacency, stable step.
       const auto r0 = std::chrono::steady_clock::now();

@@ -8,12 +8,6 @@ namespace pba {
 
 namespace {
 using Index = std::ptrdiff_t;
-constexpr std::int64_t kBias = 1 << 20;  // cell coordinates fit 21 bits each
-
-std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return (static_cast<std::uint64_t>(x + kBias) << 42) |
-         (static_cast<std::uint64_t>(y + kBias) << 21) | static_cast<std::uint64_t>(z + kBias);
-}
 }  // namespace
 
 BodyContact::BodyContact(const Phyxels& p, const Neighborhoods& nb, double friction,
@@ -32,7 +26,8 @@ void BodyContact::update_radii(std::span<const double> radius) {
   radius_.assign(radius.begin(), radius.end());
   double rmax = 0;
   for (double r : radius_) rmax = std::max(rmax, r);
-  cell_ = 2 * rmax;
+  skin_ = kSkin * 2 * rmax;
+  stale_ = true;  // also called after a reference update: new rest neighbours
 }
 
 bool BodyContact::skip_same_body(const Phyxels& p, std::size_t i, std::size_t j) const {
@@ -46,64 +41,82 @@ bool BodyContact::skip_same_body(const Phyxels& p, std::size_t i, std::size_t j)
   return holds(i, j) || holds(j, i);
 }
 
-void BodyContact::build_hash(const Phyxels& p) {
-  const std::size_t n = p.size();
-  key_.resize(n);
+// Candidates: pairs closer than r_i + r_j + skin that may touch (symmetric in i and j). The
+// distance is tested before the (costlier) rest-neighbour test; two passes, count then fill,
+// so each phyxel writes only its own row, ascending.
+void BodyContact::rebuild(const Phyxels& p) {
+  const Index n = static_cast<Index>(p.size());
+  double rmax = 0;
+  for (double r : radius_) rmax = std::max(rmax, r);
+  hash_.build(p.position, 2 * rmax + skin_);
+  std::vector<std::uint32_t> count(n);
+  NeighborList& c = candidates_;
+  auto rows = [&](bool fill) {
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < static_cast<Index>(n); ++i) {
-    const Vec3 c = (p.position[i] / cell_).array().floor();
-    key_[i] = pack(static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
-                   static_cast<std::int64_t>(c.z()));
-  }
-  order_.resize(n);
-  std::iota(order_.begin(), order_.end(), 0u);
-  std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return key_[a] != key_[b] ? key_[a] < key_[b] : a < b;
-  });
-  sorted_keys_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) sorted_keys_[k] = key_[order_[k]];
+    for (Index i = 0; i < n; ++i) {
+      const Vec3 xi = p.position[i];
+      std::uint32_t k = 0;
+      std::uint32_t* row = fill ? c.index.data() + c.offset[i] : nullptr;
+      hash_.for_each_candidate(xi, [&](std::size_t j) {
+        if (static_cast<Index>(j) == i) return;
+        if (p.body[i] == p.body[j] && self_contact_.empty()) return;
+        const double reach = radius_[i] + radius_[j] + skin_;
+        if ((p.position[j] - xi).squaredNorm() >= reach * reach) return;
+        if (p.body[i] == p.body[j] && skip_same_body(p, i, j)) return;
+        if (fill) row[k] = static_cast<std::uint32_t>(j);
+        ++k;
+      });
+      if (fill)
+        std::sort(row, row + k);
+      else
+        count[i] = k;
+    }
+  };
+  rows(false);
+  c.offset.assign(n + 1, 0);
+  for (Index i = 0; i < n; ++i) c.offset[i + 1] = c.offset[i] + count[i];
+  c.index.resize(c.offset[n]);
+  rows(true);
+  built_at_ = p.position;
+  stale_ = false;
+  ++rebuilds_;
 }
 
 void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force) {
-  build_hash(p);
-  const std::size_t n = p.size();
+  const Index n = static_cast<Index>(p.size());
+  if (!stale_) {
+    double moved2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+    for (Index i = 0; i < n; ++i)
+      moved2 = std::max(moved2, (p.position[i] - built_at_[i]).squaredNorm());
+    stale_ = 4 * moved2 >= skin_ * skin_;
+  }
+  if (stale_) rebuild(p);
+  const NeighborList& c = candidates_;
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < static_cast<Index>(n); ++i) {
-    const Vec3 c = (p.position[i] / cell_).array().floor();
+  for (Index i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero();
-    // z is the lowest field of the key, so the cells dz = -1, 0, 1 of one (dx, dy) column are
-    // one contiguous run of the sorted keys: one search per column, same visiting order.
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy) {
-        const std::int64_t cx = static_cast<std::int64_t>(c.x()) + dx;
-        const std::int64_t cy = static_cast<std::int64_t>(c.y()) + dy;
-        const std::int64_t cz = static_cast<std::int64_t>(c.z());
-        const std::uint64_t first = pack(cx, cy, cz - 1), last = pack(cx, cy, cz + 1);
-        auto lo = std::lower_bound(sorted_keys_.begin(), sorted_keys_.end(), first);
-        for (auto it = lo; it != sorted_keys_.end() && *it <= last; ++it) {
-          const std::size_t j = order_[it - sorted_keys_.begin()];
-          if (p.body[j] == p.body[i] && self_contact_.empty()) continue;
-          const Vec3 d = p.position[i] - p.position[j];
-          const double reach = radius_[i] + radius_[j];
-          const double dist2 = d.squaredNorm();
-          if (dist2 >= reach * reach || dist2 == 0) continue;
-          if (p.body[j] == p.body[i] && skip_same_body(p, i, j)) continue;
-          const double dist = std::sqrt(dist2);
-          const Vec3 nrm = d / dist;
-          // Symmetric in i and j, so f_ij = -f_ji exactly.
-          const double m = std::min(p.mass[i], p.mass[j]);
-          const double k = m * 0.25 / (dt * dt);
-          const double c_damp = 0.5 * std::sqrt(k * m);
-          const Vec3 dv = p.velocity[i] - p.velocity[j];
-          const double vn = dv.dot(nrm);
-          const double fn = std::max(0.0, k * (reach - dist) - c_damp * vn);
-          const Vec3 vt = dv - vn * nrm;
-          const double vt_len = vt.norm();
-          Vec3 ft = Vec3::Zero();
-          if (vt_len > 0) ft = -std::min(friction_ * fn, c_damp * vt_len) * (vt / vt_len);
-          f += fn * nrm + ft;
-        }
-      }
+    for (std::uint32_t e = c.offset[i]; e < c.offset[i + 1]; ++e) {
+      const std::size_t j = c.index[e];
+      const Vec3 d = p.position[i] - p.position[j];
+      const double reach = radius_[i] + radius_[j];
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= reach * reach || dist2 == 0) continue;
+      const double dist = std::sqrt(dist2);
+      const Vec3 nrm = d / dist;
+      // Symmetric in i and j, so f_ij = -f_ji exactly.
+      const double m = std::min(p.mass[i], p.mass[j]);
+      const double k = m * 0.25 / (dt * dt);
+      const double c_damp = 0.5 * std::sqrt(k * m);
+      const Vec3 dv = p.velocity[i] - p.velocity[j];
+      const double vn = dv.dot(nrm);
+      const double fn = std::max(0.0, k * (reach - dist) - c_damp * vn);
+      const Vec3 vt = dv - vn * nrm;
+      const double vt_len = vt.norm();
+      Vec3 ft = Vec3::Zero();
+      if (vt_len > 0) ft = -std::min(friction_ * fn, c_damp * vt_len) * (vt / vt_len);
+      f += fn * nrm + ft;
+    }
     force[i] += f;
   }
 }

@@ -1,6 +1,10 @@
 // Contact between different bodies at phyxel level: pairs of phyxels of different objects closer
 // than the sum of their contact radii (half their spacing) repel with a damped penalty spring and
-// Coulomb friction. Pairs are found with a spatial hash rebuilt every substep. Each phyxel sums
+// Coulomb friction. Candidate pairs are kept as Verlet lists: built from a spatial hash with a
+// skin of half the largest contact distance, and rebuilt only once some phyxel has moved half
+// the skin since (or the radii or rest neighbours changed), so a body at rest costs one
+// distance per candidate, and a plastic body's candidate list, which skips rest neighbours, is
+// almost empty until it folds onto itself. Each phyxel sums
 // its own pairs in a fixed order (gathered, not scattered), and f_ij = -f_ji to the bit, so
 // momentum is conserved exactly. The spring is as stiff as the time step allows
 // (omega dt = 0.5), so contact never limits the step.
@@ -14,6 +18,7 @@
 #include <vector>
 
 #include "sim/phyxels.h"
+#include "sim/spatial_hash.h"
 
 namespace pba {
 
@@ -35,19 +40,26 @@ class BodyContact {
   // Adds contact forces for the current positions and velocities at step dt.
   void add_forces(const Phyxels& p, double dt, std::span<Vec3> force);
 
+  // Skin of the candidate lists, as a fraction of the largest contact distance 2 r_max.
+  static constexpr double kSkin = 0.5;
+  std::size_t rebuilds() const { return rebuilds_; }
+  std::size_t candidate_count() const { return candidates_.edge_count(); }
+
  private:
-  void build_hash(const Phyxels& p);
+  void rebuild(const Phyxels& p);
   // Same-body pair that the contact skips: no self-contact for the body, or rest neighbours.
   bool skip_same_body(const Phyxels& p, std::size_t i, std::size_t j) const;
 
   const Neighborhoods& nb_;
   std::vector<std::uint8_t> self_contact_;
   double friction_;
-  double cell_ = 0;                   // hash cell size: the largest contact distance
-  std::vector<double> radius_;        // contact radius per phyxel
-  std::vector<std::uint64_t> key_;    // cell key per phyxel
-  std::vector<std::uint32_t> order_;  // phyxels sorted by (cell key, index)
-  std::vector<std::uint64_t> sorted_keys_;
+  double skin_ = 0;             // added to every pair's reach in the lists
+  std::vector<double> radius_;  // contact radius per phyxel
+  bool stale_ = true;           // radii or rest neighbours changed since the last build
+  std::vector<Vec3> built_at_;  // positions at the last build
+  std::size_t rebuilds_ = 0;
+  SpatialHash hash_;
+  NeighborList candidates_;  // pairs within reach + skin at the last build, ascending
 };
 
 }  // namespace pba

@@ -54,6 +54,7 @@ class Simulator {
   Heat* mutable_heat() { return heat_ ? &*heat_ : nullptr; }  // tests: change a plate
   const FluidForces* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
   const SphNeighbors* sph_neighbors() const { return sph_ ? &*sph_ : nullptr; }
+  const BodyContact* contact() const { return contact_ ? &*contact_ : nullptr; }
 
   std::vector<Mat3> deformation_gradients() const { return forces_->deformation_gradients(p_); }
 

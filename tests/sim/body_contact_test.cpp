@@ -3,6 +3,7 @@
 #include "sim/body_contact.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "sim/simulator.h"
 #include "test_bodies.h"
@@ -113,6 +114,55 @@ TEST(SelfContact, ClosingTweezersDoNotPassThroughThemselves) {
   EXPECT_LT(drift, 1e-14);
   // Control: an elastic body has no self-contact, and its prongs pass into each other.
   EXPECT_LT(close_tweezers(false).first, 0.3 * a);
+}
+
+
+// The Verlet candidate lists miss no pair: at every substep of the tweezers closing (self-
+// contact) the forces of the persistent contact stage, which rebuilds its lists only after
+// half a skin of motion, equal bit for bit those of a fresh stage built at that instant.
+// Rebuilds are rare (the lists skip rest neighbours, so they are short), and the result is the
+// same for one and two threads.
+std::vector<Vec3> tweezers_with_lists(int threads, std::size_t* rebuilds, std::size_t* steps,
+                                      std::size_t* touching = nullptr) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Simulator sim(test::single_body(tweezers(true).body));
+  const Phyxels& p = sim.phyxels();
+  BodyContact persistent(p, sim.neighborhoods(), 0.5, {1});
+  const double dt = sim.time_step();
+  std::size_t n = 0;
+  for (; sim.time() < 0.06; ++n) {
+    if (threads > 1) {  // the comparison runs on one thread; here only the result counts
+      sim.step(dt);
+      continue;
+    }
+    std::vector<Vec3> a(p.size(), Vec3::Zero()), b(p.size(), Vec3::Zero());
+    persistent.add_forces(p, dt, a);
+    BodyContact fresh(p, sim.neighborhoods(), 0.5, {1});
+    fresh.add_forces(p, dt, b);
+    bool touch = false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      touch |= a[i] != Vec3::Zero();
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(a[i][c], b[i][c]) << "phyxel " << i << " step " << n;
+    }
+    if (touching) *touching += touch;
+    sim.step(dt);
+  }
+  omp_set_num_threads(before);
+  if (rebuilds) *rebuilds = persistent.rebuilds();
+  if (steps) *steps = n;
+  return sim.phyxels().position;
+}
+
+TEST(SelfContact, VerletListsMissNoPairAndDoNotDependOnThreads) {
+  std::size_t rebuilds = 0, steps = 0, touching = 0;
+  const std::vector<Vec3> one = tweezers_with_lists(1, &rebuilds, &steps, &touching);
+  EXPECT_GT(touching, steps / 4) << "the prongs touched";
+  EXPECT_LT(rebuilds, steps / 4) << rebuilds << " rebuilds in " << steps << " steps";
+  std::printf("%zu rebuilds in %zu steps, touching in %zu\n", rebuilds, steps, touching);
+  const std::vector<Vec3> two = tweezers_with_lists(2, nullptr, nullptr);
+  for (std::size_t i = 0; i < one.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(one[i][c], two[i][c]) << "phyxel " << i;
 }
 
 }  // namespace
