@@ -53,7 +53,7 @@ class ReferenceUpdate {
   // Melting trigger: a phyxel's elastic strain times its liquid fraction beyond kMeltFlow;
   // bodies without creep are rebased at most every kMeltInterval.
   static constexpr double kMeltFlow = 0.1;
-  static constexpr double kMeltInterval = 0.01;  // s
+  static constexpr double kMeltInterval = 0.025;  // s
 
   // One flag per body: the plastic strain of one of its phyxels has grown by more than the
   // body's flow threshold since the last rebase (|eps_p - eps_p,rebase|_F), or (melting bodies)

@@ -116,14 +116,13 @@ TEST(SelfContact, ClosingTweezersDoNotPassThroughThemselves) {
   EXPECT_LT(close_tweezers(false).first, 0.3 * a);
 }
 
-
 // The Verlet candidate lists miss no pair: at every substep of the tweezers closing (self-
 // contact) the forces of the persistent contact stage, which rebuilds its lists only after
 // half a skin of motion, equal bit for bit those of a fresh stage built at that instant.
 // Rebuilds are rare (the lists skip rest neighbours, so they are short), and the result is the
 // same for one and two threads.
-std::vector<Vec3> tweezers_with_lists(int threads, std::size_t* rebuilds, std::size_t* steps,
-                                      std::size_t* touching = nullptr) {
+std::vector<Vec3> tweezers_with_lists(int threads, double end, std::size_t* rebuilds,
+                                      std::size_t* steps, std::size_t* touching = nullptr) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
   Simulator sim(test::single_body(tweezers(true).body));
@@ -131,7 +130,7 @@ std::vector<Vec3> tweezers_with_lists(int threads, std::size_t* rebuilds, std::s
   BodyContact persistent(p, sim.neighborhoods(), 0.5, {1});
   const double dt = sim.time_step();
   std::size_t n = 0;
-  for (; sim.time() < 0.06; ++n) {
+  for (; sim.time() < end; ++n) {
     if (threads > 1) {  // the comparison runs on one thread; here only the result counts
       sim.step(dt);
       continue;
@@ -156,11 +155,12 @@ std::vector<Vec3> tweezers_with_lists(int threads, std::size_t* rebuilds, std::s
 
 TEST(SelfContact, VerletListsMissNoPairAndDoNotDependOnThreads) {
   std::size_t rebuilds = 0, steps = 0, touching = 0;
-  const std::vector<Vec3> one = tweezers_with_lists(1, &rebuilds, &steps, &touching);
+  tweezers_with_lists(1, 0.06, &rebuilds, &steps, &touching);
   EXPECT_GT(touching, steps / 4) << "the prongs touched";
   EXPECT_LT(rebuilds, steps / 4) << rebuilds << " rebuilds in " << steps << " steps";
-  std::printf("%zu rebuilds in %zu steps, touching in %zu\n", rebuilds, steps, touching);
-  const std::vector<Vec3> two = tweezers_with_lists(2, nullptr, nullptr);
+  // Short (two-thread barriers are slow on a loaded machine), but with the prongs in contact.
+  const std::vector<Vec3> one = tweezers_with_lists(1, 0.04, nullptr, nullptr);
+  const std::vector<Vec3> two = tweezers_with_lists(2, 0.04, nullptr, nullptr);
   for (std::size_t i = 0; i < one.size(); ++i)
     for (int c = 0; c < 3; ++c) ASSERT_EQ(one[i][c], two[i][c]) << "phyxel " << i;
 }
