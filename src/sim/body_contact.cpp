@@ -42,41 +42,20 @@ bool BodyContact::skip_same_body(const Phyxels& p, std::size_t i, std::size_t j)
 }
 
 // Candidates: pairs closer than r_i + r_j + skin that may touch (symmetric in i and j). The
-// distance is tested before the (costlier) rest-neighbour test; two passes, count then fill,
-// so each phyxel writes only its own row, ascending.
+// distance is tested before the (costlier) rest-neighbour test.
 void BodyContact::rebuild(const Phyxels& p) {
-  const Index n = static_cast<Index>(p.size());
   double rmax = 0;
   for (double r : radius_) rmax = std::max(rmax, r);
   hash_.build(p.position, 2 * rmax + skin_);
-  std::vector<std::uint32_t> count(n);
-  NeighborList& c = candidates_;
-  auto rows = [&](bool fill) {
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      const Vec3 xi = p.position[i];
-      std::uint32_t k = 0;
-      std::uint32_t* row = fill ? c.index.data() + c.offset[i] : nullptr;
-      hash_.for_each_candidate(xi, [&](std::size_t j) {
-        if (static_cast<Index>(j) == i) return;
-        if (p.body[i] == p.body[j] && self_contact_.empty()) return;
+  hash_.pair_lists(
+      p.position,
+      [&](std::size_t i, std::size_t j) {
+        if (p.body[i] == p.body[j] && self_contact_.empty()) return false;
         const double reach = radius_[i] + radius_[j] + skin_;
-        if ((p.position[j] - xi).squaredNorm() >= reach * reach) return;
-        if (p.body[i] == p.body[j] && skip_same_body(p, i, j)) return;
-        if (fill) row[k] = static_cast<std::uint32_t>(j);
-        ++k;
-      });
-      if (fill)
-        std::sort(row, row + k);
-      else
-        count[i] = k;
-    }
-  };
-  rows(false);
-  c.offset.assign(n + 1, 0);
-  for (Index i = 0; i < n; ++i) c.offset[i + 1] = c.offset[i] + count[i];
-  c.index.resize(c.offset[n]);
-  rows(true);
+        if ((p.position[j] - p.position[i]).squaredNorm() >= reach * reach) return false;
+        return p.body[i] != p.body[j] || !skip_same_body(p, i, j);
+      },
+      candidates_);
   built_at_ = p.position;
   stale_ = false;
   ++rebuilds_;

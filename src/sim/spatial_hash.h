@@ -38,6 +38,11 @@ class SpatialHash {
   template <typename Support>
   void neighbor_lists(std::span<const Vec3> points, Support&& support, NeighborList& out) const;
 
+  // Indices j != i among the candidates of points[i] for which keep(i, j) holds, ascending.
+  // Two passes (count, then fill) so each point writes only its own row.
+  template <typename Keep>
+  void pair_lists(std::span<const Vec3> points, Keep&& keep, NeighborList& out) const;
+
   double cell() const { return cell_; }
 
  private:
@@ -68,20 +73,27 @@ void SpatialHash::for_each_candidate(const Vec3& x, Visit&& visit) const {
 template <typename Support>
 void SpatialHash::neighbor_lists(std::span<const Vec3> points, Support&& support,
                                  NeighborList& out) const {
+  pair_lists(
+      points,
+      [&](std::size_t i, std::size_t j) {
+        const double h = support(i, j);
+        return (points[j] - points[i]).squaredNorm() < h * h;
+      },
+      out);
+}
+
+template <typename Keep>
+void SpatialHash::pair_lists(std::span<const Vec3> points, Keep&& keep, NeighborList& out) const {
   using Index = std::ptrdiff_t;
   const Index n = static_cast<Index>(points.size());
-  // Two passes (count, then fill) so each phyxel writes only its own row.
   std::vector<std::uint32_t> count(n);
   auto rows = [&](bool fill) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-      const Vec3 xi = points[i];
       std::uint32_t c = 0;
       std::uint32_t* row = fill ? out.index.data() + out.offset[i] : nullptr;
-      for_each_candidate(xi, [&](std::size_t j) {
-        if (static_cast<Index>(j) == i) return;
-        const double h = support(static_cast<std::size_t>(i), j);
-        if ((points[j] - xi).squaredNorm() >= h * h) return;
+      for_each_candidate(points[i], [&](std::size_t j) {
+        if (static_cast<Index>(j) == i || !keep(static_cast<std::size_t>(i), j)) return;
         if (fill) row[c] = static_cast<std::uint32_t>(j);
         ++c;
       });
