@@ -38,6 +38,25 @@ inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, c
   return {cur - f * rest, k * p.volume[i] * w / std::max(r2, floor)};
 }
 
+// The hourglass terms of row i: the direct forces sum_j c e_ij on i and their moment
+// M = -sum_j c e_ij X_ij^T, through which the penalty depends on F_i (and so on the d_ij).
+struct HourglassRow {
+  Vec3 sum = Vec3::Zero();
+  Mat3 moment = Mat3::Zero();
+};
+inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
+                                  double k, std::size_t i, std::span<const Vec3> field) {
+  HourglassRow row;
+  for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+    const std::size_t j = nb.index[e];
+    const HourglassEdge h = hourglass_edge(p, nb, f, k, i, j, field);
+    const Vec3 g = h.coeff * h.error;
+    row.moment.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
+    row.sum += g;
+  }
+  return row;
+}
+
 // J_r of the volume term after reference updates (Phyxels::rest_jacobian); 1 before any.
 inline double rest_jacobian(const Phyxels& p, std::size_t i) {
   return p.rest_jacobian.empty() ? 1.0 : p.rest_jacobian[i];
@@ -170,14 +189,9 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     Vec3 self = q * wx;
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young * stiffness_scale(p, i);
-      Mat3 hq = Mat3::Zero();
-      for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const std::size_t j = nb_.index[e];
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, j, position);
-        const Vec3 g = h.coeff * h.error;
-        hq.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
-        self += g;
-      }
+      const HourglassRow row = hourglass_row(p, nb_, f, k, i, position);
+      const Mat3& hq = row.moment;
+      self += row.sum;
       // The hourglass term's dependence on F enters through d_ij like the elastic one.
       const Mat3 hqm = hq * nb_.moment_inverse[i];
       self += hqm * wx;
@@ -229,14 +243,9 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     Mat3 dudf = pv;  // all of dU_i/dF_i (viscous), for the second-order part
     if (m.hourglass > 0) {
       const double k = m.damping * m.hourglass * m.young * stiffness_scale(p, i);
-      Mat3 hq = Mat3::Zero();
-      for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const std::size_t j = nb_.index[e];
-        const HourglassEdge h = hourglass_edge(p, nb_, fdot, k, i, j, v);
-        const Vec3 g = h.coeff * h.error;
-        hq.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
-        self += g;
-      }
+      const HourglassRow row = hourglass_row(p, nb_, fdot, k, i, v);
+      const Mat3& hq = row.moment;
+      self += row.sum;
       const Mat3 hqm = hq * nb_.moment_inverse[i];
       self += hqm * wx;
       q += hqm;
