@@ -135,6 +135,14 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   }
   for (double& sp : ctx_.spacing)
     if (sp <= 0) sp = *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end());
+  rest_ = surfels_;
+  rest_normal_.resize(rest_.size());
+  for (std::size_t s = 0; s < rest_.size(); ++s) rest_normal_[s] = surfel_normal(rest_, s);
+  if (!ctx_.spacing.empty())
+    rest_hash_.build(
+        rest_.center,
+        std::max(settings_.rest_reach * *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end()),
+                 1e-9));
   std::vector<double> r(members_.size());
   for (std::size_t l = 0; l < members_.size(); ++l) r[l] = radius_of_body[p.body[members_[l]]];
   field_.set_surface_radius(r);
@@ -192,6 +200,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   implicit_left_.assign(n, 0);
   phi_ref_.assign(n, 0.0);
   weight_ref_.assign(n, 0.0);
+  anchor_state_.assign(n, kOnRest);
   checked_min_.assign(n, 1.0);
   checked_max_.assign(n, 1.0);
   const PointHash rest_hash(rest_pos, std::max(support_max_, 1e-9));
@@ -215,6 +224,7 @@ void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::s
   const Vec3 x = surfels_.center[s];
   std::vector<std::pair<std::uint32_t, double>> row;
   if (!rest) {
+    anchor_state_[s] = kOffRest;
     // A surfel made on the implicit surface where bodies touch may lie on the other body: it
     // belongs to the body of its strongest phyxel (or it would be carried off with the wrong
     // one when they part, a stray splat in the air).
@@ -291,6 +301,57 @@ void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::s
   }
 }
 
+bool MultiSurface::project_to_rest(const Vec3& a, std::uint16_t body, double radius, Vec3* x,
+                                   Vec3* n) const {
+  // Three steps onto the plane of the weighted centroid and normal of the nearby rest
+  // surfels: the first over `radius` (to find the surface), then over 1.5 spacings (a wide
+  // neighbourhood's centroid lies inside a curved surface by about r^2 / 2R).
+  Vec3 y = a, normal = Vec3::Zero();
+  bool found = false;
+  for (int it = 0; it < 3; ++it) {
+    const double r = it == 0 ? radius : std::min(radius, 1.5 * ctx_.spacing[body]), r2 = r * r;
+    double w_sum = 0;
+    Vec3 c = Vec3::Zero(), nm = Vec3::Zero();
+    rest_hash_.for_each_within(y, r, [&](std::uint32_t j, double d2) {
+      if (rest_.body[j] != body) return;
+      const double q = 1 - d2 / r2, w = q * q * q;
+      w_sum += w;
+      c += w * rest_.center[j];
+      nm += w * rest_normal_[j];
+    });
+    if (w_sum <= 0 || nm.squaredNorm() == 0) {
+      if (it == 0) return false;
+      break;
+    }
+    c /= w_sum;
+    normal = nm.normalized();
+    y -= (y - c).dot(normal) * normal;
+    found = true;
+  }
+  *x = y;
+  *n = normal;
+  return found;
+}
+
+void MultiSurface::displace(const Phyxels& p, std::span<const Vec3> rest,
+                            const std::vector<Mat3>& gradients, std::size_t s) {
+  Vec3 u = Vec3::Zero();
+  Mat3 fs = Mat3::Zero();
+  for (int k = 0; k < row_count_[s]; ++k) {
+    const std::uint32_t j = row_phyxel_[s * kRow + k];
+    const double w = row_weight_[s * kRow + k];
+    const Mat3& fj = gradients[j];
+    const Vec3 uj = p.position[j] - rest[j];
+    u += w * (uj + (fj - Mat3::Identity()) * (anchor_[s] - rest[j]));
+    fs += w * fj;
+  }
+  surfels_.center[s] = anchor_[s] + u;
+  surfels_.axis_u[s] = fs * anchor_u_[s];
+  surfels_.axis_v[s] = fs * anchor_v_[s];
+  std::tie(stretch_min_[s], stretch_max_[s]) =
+      tangent_stretch(anchor_u_[s], anchor_v_[s], surfels_.axis_u[s], surfels_.axis_v[s]);
+}
+
 void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
                           const std::vector<Mat3>& gradients) {
   PBA_CHECK_EQ(gradients.size(), p.size());
@@ -307,23 +368,8 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   stretch_min_.resize(n);
   stretch_max_.resize(n);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
-    Vec3 u = Vec3::Zero();
-    Mat3 fs = Mat3::Zero();
-    for (int k = 0; k < row_count_[s]; ++k) {
-      const std::uint32_t j = row_phyxel_[s * kRow + k];
-      const double w = row_weight_[s * kRow + k];
-      const Mat3& fj = gradients[j];
-      const Vec3 uj = p.position[j] - rest[j];
-      u += w * (uj + (fj - Mat3::Identity()) * (anchor_[s] - rest[j]));
-      fs += w * fj;
-    }
-    surfels_.center[s] = anchor_[s] + u;
-    surfels_.axis_u[s] = fs * anchor_u_[s];
-    surfels_.axis_v[s] = fs * anchor_v_[s];
-    std::tie(stretch_min_[s], stretch_max_[s]) =
-        tangent_stretch(anchor_u_[s], anchor_v_[s], surfels_.axis_u[s], surfels_.axis_v[s]);
-  }
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s)
+    displace(p, rest, gradients, s);
   stats_.displacement_s = since(t);
 
   // 2. Implicit surface and topological change at the phyxels; projection and blend.
@@ -348,6 +394,34 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     if (row_count_[s] == 0) {  // bound to no phyxel: off the material
       drop[s] = 1;
       continue;
+    }
+    // Back at rest after a re-anchoring (a contact over): the anchor returns to the rest
+    // surface, a few frames at `rest_rate`, the last step whole.
+    if (anchor_state_[s] == kOffRest && implicit_left_[s] == 0 && liquid == 0 &&
+        tau < settings_.change_low) {
+      const std::uint16_t body = surfels_.body[s];
+      const double sp = ctx_.spacing[body], reach = settings_.rest_reach * sp;
+      Vec3 x, nr;
+      if (!project_to_rest(anchor_[s], body, reach, &x, &nr) || (x - anchor_[s]).norm() > reach) {
+        anchor_state_[s] = kNoRest;  // no rest counterpart (a tear, a lasting merge)
+      } else {
+        const Vec3 d = x - anchor_[s];
+        const bool done = d.norm() <= 0.25 * sp;
+        const double t = done ? 1.0 : settings_.rest_rate;
+        const Vec3 na = anchor_u_[s].cross(anchor_v_[s]);
+        const double r = std::sqrt(anchor_u_[s].norm() * anchor_v_[s].norm());
+        Vec3 nb = na.squaredNorm() > 0 ? Vec3((1 - t) * na.normalized() + t * nr) : nr;
+        if (nb.squaredNorm() < 1e-12) nb = nr;
+        anchor_[s] += t * d;
+        tangent_axes(nb.normalized(), r, &anchor_u_[s], &anchor_v_[s]);
+        if (done) anchor_state_[s] = kOnRest;
+        displace(p, rest, gradients, s);
+        // Its new place is where it is bound (the reference of the distance and inside cues).
+        const FieldSample here = field_.evaluate(surfels_.center[s]);
+        phi_ref_[s] = here.defined ? here.value : 0.0;
+        weight_ref_[s] = here.fill;
+        touched[s] = kChanged;  // checked for crowding against its neighbours
+      }
     }
     const double step2 = kStretchStep * kStretchStep;
     const bool stretched =
@@ -467,6 +541,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     anchor_[s] = anchor_[o], anchor_u_[s] = anchor_u_[o], anchor_v_[s] = anchor_v_[o];
     row_count_[s] = row_count_[o];
     phi_ref_[s] = phi_ref_[o], weight_ref_[s] = weight_ref_[o];
+    anchor_state_[s] = anchor_state_[o];
     checked_min_[s] = checked_min_[o], checked_max_[s] = checked_max_[o];
     std::copy_n(row_phyxel_.begin() + o * kRow, kRow, row_phyxel_.begin() + s * kRow);
     std::copy_n(row_weight_.begin() + o * kRow, kRow, row_weight_.begin() + s * kRow);
@@ -476,6 +551,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   row_weight_.resize(out * kRow);
   row_count_.resize(out);
   for (auto* v : {&phi_ref_, &weight_ref_, &checked_min_, &checked_max_}) v->resize(out);
+  anchor_state_.resize(out);
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(out); ++s) {
     if (touched[s] != kMoved && origin[s] >= 0) continue;

@@ -50,6 +50,15 @@ struct MultiSurfaceSettings {
   // after the last frame that blended it: lets a torn or parted region settle into a clean
   // surface before the displacement field takes over again.
   int implicit_frames = 10;
+  // A re-anchored surfel whose region is back at rest (its phyxels' neighbourhoods within
+  // change_low of their rest shape, nothing molten) has its anchor moved back onto the rest
+  // surface: the implicit surface only stood in while the topology differed, and its offset
+  // from the elastic body's surface (millimetres) would otherwise stay frozen into the anchors
+  // as a step (a shadow band under grazing light, blobs_merge.toml). Anchors farther than
+  // `rest_reach` (times the body's surfel spacing) from the rest surface are left (a tear or
+  // a lasting merge has no rest counterpart); each frame moves `rest_rate` of the way.
+  double rest_reach = 3.0;
+  double rest_rate = 0.5;
   // A point whose kernel sum and relative kernel sum (FieldSample::fill) both exceed
   // surface + fraction * (interior - surface) (values at the rest surfels and deep rest
   // phyxels) lies inside material: a displaced surfel there is removed (a merge carried it
@@ -91,6 +100,12 @@ class MultiSurface {
   void bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::size_t s, const PointHash& hash,
             bool rest, const std::vector<Mat3>* f);
   std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
+  // Projection of the rest-space point `a` (body `body`) onto the rest surfels' surface
+  // (weighted centroid and normal of those within `radius`): false where none is near.
+  bool project_to_rest(const Vec3& a, std::uint16_t body, double radius, Vec3* x, Vec3* n) const;
+  // Displaced centre, axes and tangent stretch of surfel s from its anchor.
+  void displace(const Phyxels& p, std::span<const Vec3> rest, const std::vector<Mat3>& gradients,
+                std::size_t s);
 
   MultiSurfaceSettings settings_;
   std::vector<std::uint32_t> members_;     // global indices of the phyxels used, ascending
@@ -112,7 +127,15 @@ class MultiSurface {
   // Per surfel at binding: phi and the kernel sum at its centre (the reference of the distance
   // cue and of the inside test, which fire on their change only).
   std::vector<double> phi_ref_, weight_ref_;
-  std::vector<double> boundary0_;          // per member: boundary-ness at the start
+  std::vector<double> boundary0_;  // per member: boundary-ness at the start
+  // The rest surfels (rest positions and normals, and a hash over them): the surface anchors
+  // return to once the topology is back at rest.
+  Surfels rest_;
+  std::vector<Vec3> rest_normal_;
+  PointHash rest_hash_;
+  // Per surfel: whether its anchor lies on the rest surface.
+  enum AnchorState : std::uint8_t { kOffRest = 0, kOnRest = 1, kNoRest = 2 };
+  std::vector<std::uint8_t> anchor_state_;
   std::vector<std::uint8_t> seed_exempt_;  // per member: see the constructor
   // Per surfel: the squared smallest and largest stretch of its tangent plane (current axes
   // against the anchor axes) when it was last checked for gaps and crowding; it is checked
