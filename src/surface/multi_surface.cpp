@@ -379,7 +379,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   const std::vector<double> boundary = boundaryness(shapes);
   std::vector<double> change(m);
   for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
-  std::vector<std::uint8_t> drop(n, 0), touched(n, 0), blended_now(n, 0);
+  std::vector<std::uint8_t> drop(n, 0), touched(n, 0), blended_now(n, 0), projected(n, 0);
   std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
@@ -463,7 +463,11 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
       drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
       continue;
     }
-    touched[s] = kMoved;
+    // A partial blend (the edge of a changed region) is made from the displaced position every
+    // frame, not accumulated through re-anchoring (repeated, any weight converges to the
+    // implicit surface and the blend zone shrinks to a step): the surfel keeps its anchor.
+    touched[s] = a < 1 ? kChanged : kMoved;
+    projected[s] = 1;
     surfels_.center[s] = (1 - a) * xd + a * xp;
     const Vec3 nd = surfel_normal(surfels_, s), np = at.outward;
     const Vec3 nb = ((1 - a) * nd + a * np).normalized();
@@ -474,7 +478,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   std::size_t k = 0;
   for (std::size_t s = 0; s < n; ++s) {
     stats_.removed_inside += drop[s];
-    stats_.blended += touched[s] == kMoved;
+    stats_.blended += projected[s];
     if (drop[s]) continue;
     surfels_.center[k] = surfels_.center[s];
     surfels_.axis_u[k] = surfels_.axis_u[s];
