@@ -45,6 +45,10 @@ constexpr double kQuietChange = 0.09;
 // Corrections of the per-phyxel surface radius at the start (see the constructor).
 constexpr int kCalibrationSteps = 3;
 
+// Fraction of the relative kernel sum at the rest surface below which phi = 0 is a spurious
+// sheet at the edge of the kernels' reach (ResampleContext::stray_fill).
+constexpr double kStrayFill = 0.3;
+
 // Growth of a surfel's kernel sum over its own at binding that marks it as carried inside.
 constexpr double kInsideGrowth = 1.3;
 
@@ -98,6 +102,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   ctx_.mean_color.assign(bodies, Color(0.5f, 0.5f, 0.5f));
   ctx_.inside_weight.assign(bodies, INFINITY);
   ctx_.inside_fill.assign(bodies, INFINITY);
+  ctx_.stray_fill.assign(bodies, 0.0);
   std::vector<double> radius_of_body(bodies, 0.0);
   for (std::size_t b = 0; b < bodies; ++b) {
     if (b >= selected.size() || !selected[b]) continue;
@@ -132,6 +137,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     ctx_.inside_weight[b] = ws + settings_.inside_fraction * (wi - ws);
     const double fi = f_inside[f_inside.size() * 9 / 10], fs = median(f_surface);
     ctx_.inside_fill[b] = fs + settings_.inside_fraction * (fi - fs);
+    ctx_.stray_fill[b] = kStrayFill * fs;
   }
   for (double& sp : ctx_.spacing)
     if (sp <= 0) sp = *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end());
@@ -459,7 +465,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     if (a <= 0) continue;
     Vec3 xp = xd;
     FieldSample at;
-    if (!field_.project(xp, &at) || ctx_.inside(at, surfels_.body[s])) {
+    if (!field_.project(xp, &at) || ctx_.off_surface(at, surfels_.body[s])) {
       drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
       continue;
     }

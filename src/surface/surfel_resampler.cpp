@@ -124,7 +124,7 @@ Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, dou
   Candidate c;
   Vec3 x = start;
   FieldSample f;
-  if (!field.project(x, &f) || (x - start).norm() > reach || ctx.inside(f, body)) return c;
+  if (!field.project(x, &f) || (x - start).norm() > reach || ctx.off_surface(f, body)) return c;
   c.valid = true;
   c.x = x;
   c.normal = f.outward;
@@ -237,7 +237,7 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
       if (len > cap) push *= cap / len;
       Vec3 x = s.center[i] + push;
       FieldSample f;
-      if (field.project(x, &f) && (x - s.center[i]).norm() < sp && !ctx.inside(f, s.body[i]))
+      if (field.project(x, &f) && (x - s.center[i]).norm() < sp && !ctx.off_surface(f, s.body[i]))
         moved[i] = x;
     }
     s.center = std::move(moved);

@@ -45,6 +45,14 @@ struct ResampleContext {
   bool inside(const FieldSample& f, std::size_t body) const {
     return f.weight > inside_weight[body] && f.fill > inside_fill[body];
   }
+  // Per body: relative kernel sum below which a point of phi = 0 is a spurious sheet at the
+  // edge of the kernels' reach, not surface (phi = 0 also runs through the gap under two
+  // bodies that touch, where only a few phyxels are in reach: splats on the ground).
+  std::vector<double> stray_fill;
+  // A projection that ends here is not on the surface.
+  bool off_surface(const FieldSample& f, std::size_t body) const {
+    return inside(f, body) || (body < stray_fill.size() && f.fill < stray_fill[body]);
+  }
 };
 
 // Where a boundary phyxel may need surface: a start point for the projection, the radius
