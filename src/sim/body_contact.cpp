@@ -48,7 +48,6 @@ void BodyContact::rebuild(const Phyxels& p) {
   for (double r : radius_) rmax = std::max(rmax, r);
   hash_.build(p.position, 2 * rmax + skin_);
   hash_.pair_lists(
-      p.position,
       [&](std::size_t i, std::size_t j) {
         if (p.body[i] == p.body[j] && self_contact_.empty()) return false;
         const double reach = radius_[i] + radius_[j] + skin_;

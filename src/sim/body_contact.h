@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "sim/phyxels.h"
-#include "sim/spatial_hash.h"
+#include "sim/point_hash.h"
 
 namespace pba {
 
@@ -58,7 +58,7 @@ class BodyContact {
   bool stale_ = true;           // radii or rest neighbours changed since the last build
   std::vector<Vec3> built_at_;  // positions at the last build
   std::size_t rebuilds_ = 0;
-  SpatialHash hash_;
+  PointHash hash_;
   NeighborList candidates_;  // pairs within reach + skin at the last build, ascending
 };
 

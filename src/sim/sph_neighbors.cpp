@@ -30,8 +30,8 @@ void SphNeighbors::update(const Phyxels& p) {
 
 void SphNeighbors::rebuild(const Phyxels& p) {
   hash_.build(p.position, max_support_ + skin_);
-  hash_.neighbor_lists(
-      p.position, [&](std::size_t i, std::size_t j) { return pair_support(i, j) + skin_; }, list_);
+  hash_.neighbor_lists([&](std::size_t i, std::size_t j) { return pair_support(i, j) + skin_; },
+                       list_);
   built_at_ = p.position;
   ++rebuilds_;
 }

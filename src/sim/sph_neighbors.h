@@ -8,7 +8,7 @@
 // Pairs of different bodies are included: touching bodies exchange heat and liquids mix.
 #pragma once
 
-#include "sim/spatial_hash.h"
+#include "sim/point_hash.h"
 
 namespace pba {
 
@@ -37,7 +37,7 @@ class SphNeighbors {
   double min_support_ = 0, max_support_ = 0, skin_ = 0;
   std::vector<Vec3> built_at_;  // positions at the last build
   std::size_t rebuilds_ = 0;
-  SpatialHash hash_;
+  PointHash hash_;
   NeighborList list_;
 };
 

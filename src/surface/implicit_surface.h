@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "surface/point_hash.h"
+#include "sim/point_hash.h"
 
 namespace pba {
 

@@ -413,12 +413,12 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
       } else {
         const Vec3 d = x - anchor_[s];
         const bool done = d.norm() <= 0.25 * sp;
-        const double t = done ? 1.0 : settings_.rest_rate;
+        const double step = done ? 1.0 : settings_.rest_rate;
         const Vec3 na = anchor_u_[s].cross(anchor_v_[s]);
         const double r = std::sqrt(anchor_u_[s].norm() * anchor_v_[s].norm());
-        Vec3 nb = na.squaredNorm() > 0 ? Vec3((1 - t) * na.normalized() + t * nr) : nr;
+        Vec3 nb = na.squaredNorm() > 0 ? Vec3((1 - step) * na.normalized() + step * nr) : nr;
         if (nb.squaredNorm() < 1e-12) nb = nr;
-        anchor_[s] += t * d;
+        anchor_[s] += step * d;
         tangent_axes(nb.normalized(), r, &anchor_u_[s], &anchor_v_[s]);
         if (done) anchor_state_[s] = kOnRest;
         displace(p, rest, gradients, s);

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <vector>
 
-#include "surface/point_hash.h"
+#include "sim/point_hash.h"
 
 namespace pba {
 

@@ -10,8 +10,8 @@
 #include "job/job_parser.h"
 #include "pipeline/scene_builder.h"
 #include "render/splat_frame.h"
+#include "sim/point_hash.h"
 #include "sim/simulator.h"
-#include "surface/point_hash.h"
 #include "surface/surfels.h"
 
 namespace pba::test {

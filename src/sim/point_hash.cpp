@@ -1,7 +1,9 @@
-#include "surface/point_hash.h"
+#include "sim/point_hash.h"
 
 #include <algorithm>
 #include <bit>
+
+#include "util/error.h"
 
 namespace pba {
 
@@ -16,6 +18,7 @@ std::uint64_t mix(std::uint64_t k) {
 }  // namespace
 
 void PointHash::build(std::span<const Vec3> points, double cell) {
+  if (!(cell > 0)) throw InternalError("point hash: cell size must be > 0");
   points_.assign(points.begin(), points.end());
   cell_ = cell;
   inv_cell_ = 1.0 / cell;

@@ -1,5 +1,5 @@
 // The spatial hash finds exactly the pairs a brute-force search finds, in ascending order.
-#include "sim/spatial_hash.h"
+#include "sim/point_hash.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 namespace pba {
 namespace {
 
-TEST(SpatialHash, NeighbourListsMatchBruteForceAndAscend) {
+TEST(PointHash, NeighbourListsMatchBruteForceAndAscend) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   std::vector<Vec3> x(600);
@@ -16,10 +16,10 @@ TEST(SpatialHash, NeighbourListsMatchBruteForceAndAscend) {
   std::vector<double> h(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) h[i] = 0.05 + 0.05 * (i % 3);
   auto reach = [&](std::size_t i, std::size_t j) { return 0.5 * (h[i] + h[j]); };
-  SpatialHash hash;
+  PointHash hash;
   hash.build(x, 0.15);
   NeighborList l;
-  hash.neighbor_lists(x, reach, l);
+  hash.neighbor_lists(reach, l);
   ASSERT_EQ(l.size(), x.size());
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
