@@ -63,6 +63,18 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
         std::make_unique<MultiSurface>(sim.phyxels(), sim.body_begin(), surfels, multi_surface);
   }
   deformer_ = std::make_unique<SurfelDeformer>(sim.phyxels(), sim.body_begin(), *surfels_);
+  // Bodies that flow without melting keep the original rows to fit F against the origin
+  // (surface/origin_gradient.h). Melting bodies keep F G: their liquid flows far from the
+  // original neighbourhoods, and G follows only the solid part of F.
+  if (sim.reference_update()) {
+    bool any = false;
+    for (const BodySetup& b : setup.bodies) {
+      const bool flows = b.material.plasticity.enabled() && b.material.plasticity.flow > 0;
+      fit_bodies_.push_back(flows && !b.melting);
+      any |= fit_bodies_.back() != 0;
+    }
+    if (any) origin_fit_ = std::make_unique<OriginGradient>(sim.phyxels(), sim.neighborhoods());
+  }
 }
 
 SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gradients) {
@@ -86,6 +98,10 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
     if (ref) {
       origin_gradients_ = ref->origin_gradients(*f);
       f = &origin_gradients_;
+      if (origin_fit_) {
+        origin_fit_->compute(p, fit_bodies_, origin_gradients_, fitted_gradients_);
+        f = &fitted_gradients_;
+      }
     }
     const std::vector<Vec3>& rest = ref ? ref->origin() : p.rest;
     deformer_->deform(p, rest, *f, *surfels_, deformed_);

@@ -9,6 +9,7 @@
 #include "render/splat_frame.h"
 #include "sim/simulator.h"
 #include "surface/multi_surface.h"
+#include "surface/origin_gradient.h"
 #include "surface/surfel_deformer.h"
 
 namespace pba {
@@ -38,6 +39,10 @@ class FrameBuilder {
   std::unique_ptr<MultiSurface> multi_;  // only if an object chose surface = "multi"
   std::vector<Mat3> liquid_gradients_;   // melting jobs: F blended towards I by liquid fraction
   std::vector<Mat3> origin_gradients_;   // after a reference update: F relative to the origin
+  // Flowing (plastic, non-melting) bodies: F against the origin measured directly, not F G.
+  std::unique_ptr<OriginGradient> origin_fit_;
+  std::vector<std::uint8_t> fit_bodies_;  // one flag per body: rebased and fitted directly
+  std::vector<Mat3> fitted_gradients_;
 };
 
 // Each object's colour, in job order (FrameBuilder's `object_colors`).
