@@ -22,11 +22,13 @@ class OriginGradient {
   // F_i = I + sum_j (u_j - u_i) d_ij^T with u = position - origin, for the phyxels of the bodies
   // flagged in `bodies` (one flag per body); the others get `fallback[i]`.
   void compute(const Phyxels& p, const std::vector<std::uint8_t>& bodies,
-               const std::vector<Mat3>& fallback, std::vector<Mat3>& out) const;
+               const std::vector<Mat3>& fallback, std::vector<Mat3>& out);
 
  private:
   std::vector<Vec3> origin_;
   std::vector<std::uint32_t> offset_, index_;
+  std::vector<double> weight_, self_weight_;  // kernel w~_ij of the rows, and w~_ii
+  std::vector<Mat3> scratch_;                 // unsmoothed F
   std::vector<Vec3> d_;  // d_ij of the original rows (sim/phyxels.h), second order included
 };
 

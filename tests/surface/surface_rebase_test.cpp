@@ -4,7 +4,10 @@
 // they followed F G, a product of one noisy MLS fit per rebase, and crumpled where it bent.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "pipeline/frame_builder.h"
 #include "surface_test_util.h"
@@ -88,7 +91,16 @@ TEST(SurfaceRebase, BentBarStaysSmoothThroughManyRebases) {
   ASSERT_EQ(sim.reference_update()->rebases(), static_cast<std::size_t>(steps));
   // The last rebase left the noise of step `steps` in the rest state: the bar is at rest there.
   const std::vector<Mat3> f = sim.deformation_gradients();
-  const SurfaceError e = error(builder.build(sim, f), scene.surfels, r_final);
+  const SplatFrame frame = builder.build(sim, f);
+  const SurfaceError e = error(frame, scene.surfels, r_final);
+  // The fit gathers per phyxel: any thread count gives the same frame, bit for bit.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(3);
+  const SplatFrame frame3 = builder.build(sim, f);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(frame.centers, frame3.centers);
+  EXPECT_EQ(frame.axis_u, frame3.axis_u);
+  EXPECT_EQ(frame.axis_v, frame3.axis_v);
 
   // The same state with the surfels carried by F G (the method before).
   DeformedSurfels old;
@@ -108,11 +120,11 @@ TEST(SurfaceRebase, BentBarStaysSmoothThroughManyRebases) {
       e.position_max, e.position_rms, e.angle_max, e.angle_rms, o.position_max, o.position_rms,
       o.angle_max, o.angle_rms);
   // The noise of the last step alone (0.15 spacings) moves surfels by about that much. Measured
-  // with the direct fit: 2.9e-3 m, normals 0.12 rad max, 0.040 rms; with F G 6.2e-3 m, 0.38 rad
+  // with the direct fit: 2.2e-3 m, normals 0.094 rad max, 0.029 rms; with F G 6.2e-3 m, 0.38 rad
   // max, 0.081 rms (the error grows with the number of rebases).
-  EXPECT_LT(e.position_max, 0.4 * spacing);
-  EXPECT_LT(e.angle_max, 0.2);
-  EXPECT_LT(e.angle_rms, 0.06);
+  EXPECT_LT(e.position_max, 0.35 * spacing);
+  EXPECT_LT(e.angle_max, 0.15);
+  EXPECT_LT(e.angle_rms, 0.045);
 }
 
 }  // namespace
