@@ -9,9 +9,9 @@ OriginGradient::OriginGradient(const Phyxels& p, const Neighborhoods& nb)
     : origin_(p.rest),
       offset_(nb.offset),
       index_(nb.index),
-      d_(nb.index.size()),
       weight_(nb.index.size()),
-      self_weight_(p.size()) {
+      self_weight_(p.size()),
+      d_(nb.index.size()) {
   PBA_CHECK_EQ(offset_.size(), p.size() + 1);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(p.size()); ++i)

@@ -1,7 +1,7 @@
 // Deformation gradients of the current positions against the original rest state, measured
 // directly over the original MLS rows. After reference updates the surfels stay bound to the
 // original rest state; the simulator's F G (sim/reference_update.h) is a product of one noisy
-// MLS fit per rebase, and that product drifts away from the actual map origin -> now: the
+// MLS fit per rebase, and that product drifts away from the actual map from the origin: the
 // first-order surfel term (F G - I)(m_s - x_j) then crumples the surface where the body bent.
 // A fit of the current displacement against the original neighbourhoods has only the noise of
 // the current positions, and is exact for any affine motion, however many rebases came before.
