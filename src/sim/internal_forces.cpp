@@ -49,7 +49,7 @@ inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, con
   HourglassRow row;
   for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
     const std::size_t j = nb.index[e];
-    const HourglassEdge h = hourglass_edge(p, nb, f, k, i, j, field);
+    const HourglassEdge h = hourglass_edge(p, nb, f, k, i, j, field, nb.weight[e]);
     const Vec3 g = h.coeff * h.error;
     row.moment.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
     row.sum += g;
@@ -120,7 +120,6 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
                                   Vec6* wq) const {
   const Vec3 xi = p.rest[i];
   const Vec3 ai = a(i);
-  const double h2 = p.support[i] * p.support[i];
   const std::uint32_t quad = nb_.quadratic_row[i];
   Mat3 g = Mat3::Zero();
   Vec3 s = Vec3::Zero();
@@ -128,7 +127,7 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
     for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
       const std::size_t j = nb_.index[e];
       const Vec3 x = p.rest[j] - xi;
-      const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
+      const double w = nb_.weight[e];
       g.noalias() += (w * (a(j) - ai)) * x.transpose();
       s += w * x;
     }
@@ -141,7 +140,7 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
   for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
     const std::size_t j = nb_.index[e];
     const Vec3 x = p.rest[j] - xi;
-    const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
+    const double w = nb_.weight[e];
     const Vec3 da = w * (a(j) - ai);
     const Vec6 q = quadratic_monomials(x);
     g.noalias() += da * x.transpose();
@@ -278,7 +277,7 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
     for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
       const std::size_t i = nb_.reverse_source[r];
       const Vec3 x = xj - p.rest[i];
-      const double w = nb_.reverse_weight[r];
+      const double w = nb_.weight[nb_.reverse_edge[r]];
       f -= q_[i] * (w * x);
       if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
         f -= r_[quad] * (w * quadratic_monomials(x));
@@ -322,7 +321,8 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young * stiffness_scale(p, i);
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e], position);
+        const HourglassEdge h =
+            hourglass_edge(p, nb_, f, k, i, nb_.index[e], position, nb_.weight[e]);
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
       }
     }

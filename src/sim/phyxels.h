@@ -47,6 +47,7 @@ struct MaterialParams {
 struct Neighborhoods {
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;   // neighbour j of each edge
+  std::vector<double> weight;         // w~_ij of each edge (constant between reference updates)
   std::vector<Mat3> moment_inverse;   // M_i = (sum_j x_ij x_ij^T w~_ij)^-1 (regularised)
   std::vector<double> weight_scale;   // 1 / sum_j w~_ij: w~_ij times this is the hourglass weight
   // Second-order rows (one-sided neighbourhoods, docs/physics.md): d_ij gains N_i q(x_ij) w~_ij,
@@ -57,8 +58,7 @@ struct Neighborhoods {
   // Reverse adjacency for gathering: the phyxels i whose rows hold j, ascending.
   std::vector<std::uint32_t> reverse_offset;  // size n + 1
   std::vector<std::uint32_t> reverse_source;  // i for each reverse entry
-  std::vector<double> reverse_weight;         // w~_ij for each reverse entry (saves the gather
-                                              // the kernel evaluation)
+  std::vector<std::uint32_t> reverse_edge;    // the forward edge i -> j (its `weight`)
 
   std::size_t edge_count() const { return index.size(); }
   // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).

@@ -75,22 +75,27 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   for (std::size_t i = 0; i < n; ++i) nb.offset[i + 1] = nb.offset[i] + rows[i].j.size();
   const std::size_t edges = nb.offset[n];
   nb.index.resize(edges);
+  nb.weight.resize(edges);
   nb.moment_inverse.resize(n);
   nb.weight_scale.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
     const Row& row = rows[i];
-    if (row.kept) {
-      std::copy(row.j.begin(), row.j.end(), nb.index.begin() + nb.offset[i]);
-      nb.moment_inverse[i] = row.kept_moment_inverse;
-      nb.weight_scale[i] = row.kept_weight_scale;
-      continue;
-    }
+    // The force pass reads w~_ij instead of re-deriving it every step (kept rows too: their
+    // edges move in the arrays).
     const double h2 = p.support[i] * p.support[i];
     double wsum = 0;
     for (std::size_t k = 0; k < row.j.size(); ++k) {
+      const double w =
+          Neighborhoods::kernel_shape((p.rest[row.j[k]] - p.rest[i]).squaredNorm(), h2);
       nb.index[nb.offset[i] + k] = row.j[k];
-      wsum += Neighborhoods::kernel_shape((p.rest[row.j[k]] - p.rest[i]).squaredNorm(), h2);
+      nb.weight[nb.offset[i] + k] = w;
+      wsum += w;
+    }
+    if (row.kept) {
+      nb.moment_inverse[i] = row.kept_moment_inverse;
+      nb.weight_scale[i] = row.kept_weight_scale;
+      continue;
     }
     // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
     nb.moment_inverse[i] =
@@ -113,13 +118,12 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   for (std::size_t j = 0; j < n; ++j) nb.reverse_offset[j + 1] += nb.reverse_offset[j];
   nb.reverse_source.resize(edges);
   std::vector<std::uint32_t> fill(nb.reverse_offset.begin(), nb.reverse_offset.end() - 1);
-  nb.reverse_weight.resize(edges);
+  nb.reverse_edge.resize(edges);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
       const std::uint32_t j = nb.index[e], r = fill[j]++;
       nb.reverse_source[r] = static_cast<std::uint32_t>(i);
-      nb.reverse_weight[r] = Neighborhoods::kernel_shape((p.rest[j] - p.rest[i]).squaredNorm(),
-                                                         p.support[i] * p.support[i]);
+      nb.reverse_edge[r] = e;
     }
 
   std::size_t total = 0;
