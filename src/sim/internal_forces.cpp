@@ -268,32 +268,40 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field,
                             const std::vector<Mat3>& hourglass_f, bool viscous) const {
-  const bool with_hourglass = !hourglass_field.empty();
   const Index n = static_cast<Index>(p.size());
+  // One loop per case, so the common one (no hourglass term) has no per-entry tests left.
+  const auto run = [&]<bool kHourglass>() {
 #pragma omp parallel for schedule(static)
-  for (Index j = 0; j < n; ++j) {
-    Vec3 f = self_[j];
-    const Vec3 xj = p.rest[j];
-    for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
-      const std::size_t i = nb_.reverse_source[r];
-      const Vec3 x = xj - p.rest[i];
-      const double w = nb_.weight[nb_.reverse_edge[r]];
-      f -= q_[i] * (w * x);
-      if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
-        f -= r_[quad] * (w * quadratic_monomials(x));
-      if (with_hourglass && (is_ghost_.empty() || !is_ghost_[i])) {
-        const MaterialParams& m = materials_[p.body[i]];
-        if (m.hourglass > 0) {
-          const double k =
-              (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
-          const HourglassEdge h =
-              hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
-          f -= h.coeff * h.error;
+    for (Index j = 0; j < n; ++j) {
+      Vec3 f = self_[j];
+      const Vec3 xj = p.rest[j];
+      for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
+        const std::size_t i = nb_.reverse_source[r];
+        const Vec3 x = xj - p.rest[i];
+        const double w = nb_.weight[nb_.reverse_edge[r]];
+        f -= q_[i] * (w * x);
+        if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+          f -= r_[quad] * (w * quadratic_monomials(x));
+        if constexpr (kHourglass) {
+          if (is_ghost_.empty() || !is_ghost_[i]) {
+            const MaterialParams& m = materials_[p.body[i]];
+            if (m.hourglass > 0) {
+              const double k =
+                  (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
+              const HourglassEdge h =
+                  hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
+              f -= h.coeff * h.error;
+            }
+          }
         }
       }
+      force[j] = f;
     }
-    force[j] = f;
-  }
+  };
+  if (hourglass_field.empty())
+    run.template operator()<false>();
+  else
+    run.template operator()<true>();
 }
 
 EnergyParts InternalForces::energy(const Phyxels& p) const {
