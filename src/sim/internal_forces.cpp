@@ -166,6 +166,10 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   // A reference update (sim/reference_update.h) may change the number of second-order rows.
   if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, mirrored_);
+  // u_j once per phyxel, not once per edge (the same subtraction, so the same bits).
+  displacement_.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) displacement_[i] = position[i] - p.rest[i];
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
@@ -173,7 +177,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       skip_row(i);
       continue;
     }
-    const auto u = [&](std::size_t j) { return Vec3(position[j] - p.rest[j]); };
+    const auto u = [&](std::size_t j) { return displacement_[j]; };
     Vec3 wx;
     Vec6 wq;
     const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx, &wq);
@@ -348,7 +352,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_);
+  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_, displacement_);
 }
 
 }  // namespace pba

@@ -82,7 +82,8 @@ class InternalForces {
                             // the last compute()
   std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
-  std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
+  std::vector<Vec3> displacement_;  // u_j = x_j - rest_j of the current compute()
+  std::vector<Mat36> r_;            // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;
