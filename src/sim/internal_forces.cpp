@@ -49,7 +49,7 @@ inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, con
   HourglassRow row;
   for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
     const std::size_t j = nb.index[e];
-    const HourglassEdge h = hourglass_edge(p, nb, f, k, i, j, field);
+    const HourglassEdge h = hourglass_edge(p, nb, f, k, i, j, field, nb.weight[e]);
     const Vec3 g = h.coeff * h.error;
     row.moment.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
     row.sum += g;
@@ -120,7 +120,6 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
                                   Vec6* wq) const {
   const Vec3 xi = p.rest[i];
   const Vec3 ai = a(i);
-  const double h2 = p.support[i] * p.support[i];
   const std::uint32_t quad = nb_.quadratic_row[i];
   Mat3 g = Mat3::Zero();
   Vec3 s = Vec3::Zero();
@@ -128,7 +127,7 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
     for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
       const std::size_t j = nb_.index[e];
       const Vec3 x = p.rest[j] - xi;
-      const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
+      const double w = nb_.weight[e];
       g.noalias() += (w * (a(j) - ai)) * x.transpose();
       s += w * x;
     }
@@ -141,7 +140,7 @@ Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Ve
   for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
     const std::size_t j = nb_.index[e];
     const Vec3 x = p.rest[j] - xi;
-    const double w = Neighborhoods::kernel_shape(x.squaredNorm(), h2);
+    const double w = nb_.weight[e];
     const Vec3 da = w * (a(j) - ai);
     const Vec6 q = quadratic_monomials(x);
     g.noalias() += da * x.transpose();
@@ -167,6 +166,10 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   // A reference update (sim/reference_update.h) may change the number of second-order rows.
   if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, mirrored_);
+  // u_j once per phyxel, not once per edge (the same subtraction, so the same bits).
+  displacement_.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) displacement_[i] = position[i] - p.rest[i];
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
@@ -174,7 +177,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       skip_row(i);
       continue;
     }
-    const auto u = [&](std::size_t j) { return Vec3(position[j] - p.rest[j]); };
+    const auto u = [&](std::size_t j) { return displacement_[j]; };
     Vec3 wx;
     Vec6 wq;
     const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx, &wq);
@@ -269,32 +272,40 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field,
                             const std::vector<Mat3>& hourglass_f, bool viscous) const {
-  const bool with_hourglass = !hourglass_field.empty();
   const Index n = static_cast<Index>(p.size());
+  // One loop per case, so the common one (no hourglass term) has no per-entry tests left.
+  const auto run = [&]<bool kHourglass>() {
 #pragma omp parallel for schedule(static)
-  for (Index j = 0; j < n; ++j) {
-    Vec3 f = self_[j];
-    const Vec3 xj = p.rest[j];
-    for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
-      const std::size_t i = nb_.reverse_source[r];
-      const Vec3 x = xj - p.rest[i];
-      const double w = nb_.reverse_weight[r];
-      f -= q_[i] * (w * x);
-      if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
-        f -= r_[quad] * (w * quadratic_monomials(x));
-      if (with_hourglass && (is_ghost_.empty() || !is_ghost_[i])) {
-        const MaterialParams& m = materials_[p.body[i]];
-        if (m.hourglass > 0) {
-          const double k =
-              (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
-          const HourglassEdge h =
-              hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
-          f -= h.coeff * h.error;
+    for (Index j = 0; j < n; ++j) {
+      Vec3 f = self_[j];
+      const Vec3 xj = p.rest[j];
+      for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
+        const std::size_t i = nb_.reverse_source[r];
+        const Vec3 x = xj - p.rest[i];
+        const double w = nb_.weight[nb_.reverse_edge[r]];
+        f -= q_[i] * (w * x);
+        if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+          f -= r_[quad] * (w * quadratic_monomials(x));
+        if constexpr (kHourglass) {
+          if (is_ghost_.empty() || !is_ghost_[i]) {
+            const MaterialParams& m = materials_[p.body[i]];
+            if (m.hourglass > 0) {
+              const double k =
+                  (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
+              const HourglassEdge h =
+                  hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
+              f -= h.coeff * h.error;
+            }
+          }
         }
       }
+      force[j] = f;
     }
-    force[j] = f;
-  }
+  };
+  if (hourglass_field.empty())
+    run.template operator()<false>();
+  else
+    run.template operator()<true>();
 }
 
 EnergyParts InternalForces::energy(const Phyxels& p) const {
@@ -322,7 +333,8 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young * stiffness_scale(p, i);
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h = hourglass_edge(p, nb_, f, k, i, nb_.index[e], position);
+        const HourglassEdge h =
+            hourglass_edge(p, nb_, f, k, i, nb_.index[e], position, nb_.weight[e]);
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
       }
     }
@@ -340,7 +352,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_);
+  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_, displacement_);
 }
 
 }  // namespace pba
