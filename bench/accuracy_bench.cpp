@@ -132,14 +132,8 @@ Row plate(const Settings& s) {
   const double kappa = 10 * (1 + m.poisson) / (12 + 11 * m.poisson);
   const double omega_t =
       omega_eb / std::sqrt(1 + inertia / area * k * k * (1 + m.young / (kappa * m.mu())));
-  std::vector<std::size_t> tip;
-  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
-    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
-  const auto tip_y = [&] {
-    double u = 0;
-    for (std::size_t i : tip) u += sim.phyxels().position[i].y() - sim.phyxels().rest[i].y();
-    return u / tip.size();
-  };
+  const pba::beam::TipProbe tip(sim.phyxels(), length, a);
+  const auto tip_y = [&] { return tip.displacement_y(); };
   // Sample the tip 200 times per period (advance_to keeps the substeps equal).
   const double period_t = 2 * M_PI / omega_t, sample = period_t / 200;
   std::vector<double> crossings;

@@ -85,14 +85,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
       if (sim.phyxels().pinned[i]) sim.mutable_phyxels().volume[i] = 0;
   const double length = beam.length, a = kH / n_h;
-  std::vector<std::size_t> tip;
-  for (std::size_t i = 0; i < sim.phyxels().size(); ++i)
-    if (sim.phyxels().rest[i].x() > length - a) tip.push_back(i);
-  const auto tip_y = [&] {
-    double u = 0;
-    for (std::size_t i : tip) u += sim.phyxels().position[i].y() - sim.phyxels().rest[i].y();
-    return u / tip.size();
-  };
+  const pba::beam::TipProbe tip(sim.phyxels(), length, a);
+  const auto tip_y = [&] { return tip.displacement_y(); };
   const double dt = sim.time_step();
   double simulated = 0, reference = 0;
   long steps = 0;
@@ -113,7 +107,7 @@ int main(int argc, char** argv) {
     const double omega = ref.omega;
     const std::vector<double>& w = ref.w;
     double wmax = 0;
-    for (std::size_t i : tip) wmax += w[i] / tip.size();
+    for (std::size_t i : tip.index) wmax += w[i] / tip.index.size();
     pba::Phyxels& p = sim.mutable_phyxels();
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!p.pinned[i]) p.velocity[i] = Vec3(0, 1e-3 * length * omega * w[i] / wmax, 0);

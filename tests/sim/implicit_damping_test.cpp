@@ -20,16 +20,8 @@ struct DampedRun {
   Vec3 momentum0, momentum, angular0, angular;
 };
 
-Vec3 momentum(const Phyxels& p) {
-  Vec3 s = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.velocity[i];
-  return s;
-}
-Vec3 angular_momentum(const Phyxels& p) {
-  Vec3 s = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.position[i].cross(p.velocity[i]);
-  return s;
-}
+using test::angular_momentum;
+using test::momentum;
 
 // A 7 x 5 x 4 box (hourglass control on, like every render job, unless `hourglass` is 0)
 // vibrating in its bending mode while it spins and drifts; symplectic Euler with the damping

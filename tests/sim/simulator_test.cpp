@@ -10,16 +10,8 @@
 namespace pba {
 namespace {
 
-Vec3 momentum(const Phyxels& p) {
-  Vec3 s = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.velocity[i];
-  return s;
-}
-Vec3 angular_momentum(const Phyxels& p) {
-  Vec3 s = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.position[i].cross(p.velocity[i]);
-  return s;
-}
+using test::angular_momentum;
+using test::momentum;
 Vec3 centre_of_mass(const Phyxels& p) {
   Vec3 s = Vec3::Zero();
   double m = 0;

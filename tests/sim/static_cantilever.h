@@ -39,6 +39,24 @@ struct StaticTip {
   int quarters = 0;       // quarter periods until settled; 0 = did not settle
 };
 
+// The phyxels within one spacing of the free end, and their mean vertical displacement
+// (positive up): the tip probe of the static and the vibration studies.
+struct TipProbe {
+  TipProbe(const Phyxels& p, double length, double spacing) : p_(p) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.rest[i].x() > length - spacing) index.push_back(i);
+  }
+  double displacement_y() const {
+    double u = 0;
+    for (std::size_t i : index) u += p_.position[i].y() - p_.rest[i].y();
+    return u / index.size();
+  }
+  std::vector<std::size_t> index;
+
+ private:
+  const Phyxels& p_;
+};
+
 // Dynamic relaxation of a beam of free length `length` along x, square `side` x `side`
 // section, root at x = 0: mass-proportional velocity damping v *= exp(-c dt), c = 1.6 omega_1 of
 // beam theory, about critical (c = 2 omega) for the somewhat softer discrete beam; it changes
@@ -53,21 +71,14 @@ inline StaticTip relax_to_static_tip(Simulator& sim, const MaterialParams& m, do
   const double keep = std::exp(-1.6 * omega1 * dt);
   const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
   const Phyxels& p = sim.phyxels();
-  std::vector<std::size_t> tip;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.rest[i].x() > length - spacing) tip.push_back(i);
-  const auto deflection = [&] {
-    double u = 0;
-    for (std::size_t i : tip) u += p.rest[i].y() - p.position[i].y();
-    return u / tip.size();
-  };
+  const TipProbe tip(p, length, spacing);
   StaticTip r;
   for (int c = 1; c <= max_quarters; ++c) {
     for (long k = 0; k < chunk; ++k) {
       sim.step(dt);
       for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
     }
-    const double now = deflection();
+    const double now = -tip.displacement_y();
     const bool settled = c >= 6 && std::abs(now - r.deflection) < 1e-4 * std::abs(now);
     r.deflection = now;
     if (settled) {
@@ -75,7 +86,7 @@ inline StaticTip relax_to_static_tip(Simulator& sim, const MaterialParams& m, do
       break;
     }
   }
-  for (std::size_t i : tip) r.x += p.rest[i].x() / tip.size();
+  for (std::size_t i : tip.index) r.x += p.rest[i].x() / tip.index.size();
   return r;
 }
 

@@ -7,6 +7,18 @@
 
 namespace pba::test {
 
+// Total linear and angular momentum (about the origin) of the phyxels.
+inline Vec3 momentum(const Phyxels& p) {
+  Vec3 s = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.velocity[i];
+  return s;
+}
+inline Vec3 angular_momentum(const Phyxels& p) {
+  Vec3 s = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.position[i].cross(p.velocity[i]);
+  return s;
+}
+
 // A jittered cubic lattice filling [0, nx*a] x [0, ny*a] x [0, nz*a] (cell centres).
 inline BodySetup lattice_box(int nx, int ny, int nz, double a, double jitter, unsigned seed = 1) {
   BodySetup b;
