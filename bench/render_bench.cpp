@@ -6,7 +6,8 @@
 // `render_bench --frames N SPLATS SHADOWS` instead renders N frames of one case after the
 // warm-up and prints the process CPU time per frame: run it under
 // `perf stat -e instructions` with N = 0 and N = 20 and the difference is the instructions
-// of 20 frames, which the load of other processes does not change.
+// of 20 frames, which the load of other processes does not change. A fifth argument PNG
+// writes the last frame there (to compare images before and after a renderer change).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -17,6 +18,7 @@
 #include <string>
 
 #include "render/splat_renderer.h"
+#include "video/png_io.h"
 
 namespace {
 
@@ -55,23 +57,24 @@ double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-int fixed_frames(int frames, int splats, bool shadows) {
+int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   pba::RenderSettings settings;
   settings.shadows = shadows;
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(splats);
   const pba::Camera camera = bench_camera();
-  renderer.render(frame, camera);  // warm-up: shader JIT, buffer allocation
+  pba::Image image = renderer.render(frame, camera);  // warm-up: shader JIT, buffers
   const double c0 = process_cpu_seconds();
   double wall = 0;
   for (int k = 0; k < frames; ++k) {
-    renderer.render(frame, camera);
+    image = renderer.render(frame, camera);
     wall += renderer.last_pass_ms().total;
   }
   const double cpu = process_cpu_seconds() - c0;
   std::printf("%d frames of %d splats, shadows %d: %.1f ms wall, %.1f ms process CPU per frame\n",
               frames, splats, shadows ? 1 : 0, frames ? wall / frames : 0.0,
               frames ? 1e3 * cpu / frames : 0.0);
+  if (png) pba::write_png(png, image);
   return 0;
 }
 
@@ -129,8 +132,9 @@ BENCHMARK(BM_SplatFrame)
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 5 && std::string(argv[1]) == "--frames")
-    return fixed_frames(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]) != 0);
+  if ((argc == 5 || argc == 6) && std::string(argv[1]) == "--frames")
+    return fixed_frames(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]) != 0,
+                        argc == 6 ? argv[5] : nullptr);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -2,7 +2,8 @@
 // Splats as quads lying in the splat plane (BHZK05 object-space quads): corner
 // c + s·u + t·v with (s, t) ∈ {±1}². Vertex 4i + k is corner k of splat i; the splat's data
 // is pulled from storage buffers (an indexed draw of 2 triangles per splat). Used by the
-// visibility, attribute and shadow passes.
+// visibility, attribute and shadow passes for the splats too large on screen or too close to
+// the image border to be drawn as points (splat_point.vert.glsl, splat_culling.h).
 
 layout(std430, binding = 0) readonly buffer Centers { float centers[]; };
 layout(std430, binding = 1) readonly buffer AxesU { float axes_u[]; };
@@ -15,7 +16,6 @@ uniform bool u_ortho;           // orthographic projection (the shadow pass)
 uniform vec2 u_viewport;        // pixels
 uniform float u_prefilter_px;   // screen-space prefilter radius R_f in pixels
 uniform float u_depth_offset;   // visibility pass: push back by this many splat radii
-uniform bool u_cull_backfaces;
 uniform vec4 u_frustum[6];      // eye-space planes, normals pointing inside
 
 out vec2 v_st;                // splat parameters; the ellipse is |st| <= 1
@@ -51,7 +51,7 @@ void main() {
   vec3 n = cross(u, v);
   float n_len = length(n);
   vec3 to_eye = u_ortho ? vec3(0.0, 0.0, 1.0) : -c;
-  if (n_len <= 0.0 || (u_cull_backfaces && dot(n, to_eye) <= 0.0)) {
+  if (n_len <= 0.0 || dot(n, to_eye) <= 0.0) {
     cull();
     return;
   }

@@ -1,25 +1,41 @@
-// Back-face culling of splats on the CPU, before upload. llvmpipe's vertex stage runs in
-// one thread at a fixed cost per vertex, culled or not, so dropping the half of a closed
-// surface that faces away (one dot product per splat) saves that half of the vertex work.
-// The vertex shader still culls too; order is kept, so results stay deterministic.
+// Splat selection on the CPU, before upload. llvmpipe's vertex stage runs in one thread at a
+// fixed cost per vertex, culled or not, so dropping the half of a closed surface that faces
+// away (one dot product per splat) saves that half of the vertex work. The splats that stay
+// are split by their size on screen: small ones away from the image border are drawn as one
+// point each (splat_point.vert.glsl; a third of the cost of a quad in llvmpipe), the rest as
+// quads (splat.vert.glsl). The vertex shaders still cull too; order is kept within each
+// group, so results stay deterministic.
 #pragma once
 
 #include <glm/vec3.hpp>
 #include <vector>
 
 #include "render/splat_frame.h"
+#include "render/view_setup.h"
 
 namespace pba {
 
 struct SplatArrays {
   std::vector<glm::vec3> centers, axis_u, axis_v, colors;
   size_t size() const { return centers.size(); }
+  void clear();
+  void push_back(const SplatFrame& frame, size_t i);
 };
 
-// The splats of `frame` whose normal cross(u, v) faces the viewer, in their original order:
-// a perspective eye at `eye`, or (orthographic) a viewer looking along `view_direction`.
-void keep_front_facing_perspective(const SplatFrame& frame, const glm::vec3& eye, SplatArrays& out);
-void keep_front_facing_orthographic(const SplatFrame& frame, const glm::vec3& view_direction,
-                                    SplatArrays& out);
+struct SplatSelection {
+  SplatArrays points, quads;
+};
+
+// Largest splat radius, in pixels, drawn as a point: the affine image of a splat is exact to
+// a small fraction of a pixel below it, and the point size stays far under llvmpipe's 255.
+constexpr float kMaxPointRadiusPx = 24.0f;
+
+// The splats of `frame` whose normal cross(u, v) faces the viewer of `view`, in their original
+// order, split into points and quads: a perspective eye at `eye`, or (orthographic) a viewer
+// looking along `view_direction`. `prefilter_px` is the screen-space prefilter radius.
+void select_front_facing_perspective(const SplatFrame& frame, const glm::vec3& eye,
+                                     const View& view, float prefilter_px, SplatSelection& out);
+void select_front_facing_orthographic(const SplatFrame& frame, const glm::vec3& view_direction,
+                                      const View& view, float prefilter_px, SplatSelection& out);
 
 }  // namespace pba

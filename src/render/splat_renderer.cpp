@@ -62,6 +62,7 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
 
 struct SplatRenderer::Gl {
   GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, shade = 0;
+  GLuint point_visibility = 0, point_attribute = 0;  // the same passes for splats as points
   GLuint splat_vao = 0, shade_vao = 0;
   std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
@@ -71,7 +72,7 @@ struct SplatRenderer::Gl {
   GLuint output = 0, output_fbo = 0;
   GLuint shadow_map = 0, shadow_fbo = 0;
   std::vector<std::uint8_t> pixels;
-  SplatArrays front_facing;  // scratch: the splats one view draws
+  SplatSelection selected;  // scratch: the splats one view draws, as points and as quads
 };
 
 SplatRenderer::SplatRenderer(const RenderSettings& settings)
@@ -92,10 +93,16 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
 
   Gl& g = *gl_;
   const std::string& dir = s.shader_dir;
-  g.splat_visibility = gl::make_program(dir, {{GL_VERTEX_SHADER, "splat.vert.glsl"},
-                                              {GL_FRAGMENT_SHADER, "splat_visibility.frag.glsl"}});
-  g.splat_attribute = gl::make_program(dir, {{GL_VERTEX_SHADER, "splat.vert.glsl"},
-                                             {GL_FRAGMENT_SHADER, "splat_attribute.frag.glsl"}});
+  auto splat_program = [&](const char* vertex, const char* fragment, const char* defines) {
+    return gl::make_program(dir, {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}},
+                            defines);
+  };
+  const char* quads = "#define PBA_POINTS 0\n";
+  const char* points = "#define PBA_POINTS 1\n";
+  g.splat_visibility = splat_program("splat.vert.glsl", "splat_visibility.frag.glsl", quads);
+  g.splat_attribute = splat_program("splat.vert.glsl", "splat_attribute.frag.glsl", quads);
+  g.point_visibility = splat_program("splat_point.vert.glsl", "splat_visibility.frag.glsl", points);
+  g.point_attribute = splat_program("splat_point.vert.glsl", "splat_attribute.frag.glsl", points);
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
   const std::string shade_defines = "#define PBA_LIGHT_COUNT " +
@@ -159,7 +166,9 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
   // Constant uniforms.
-  for (GLuint p : {g.splat_visibility, g.splat_attribute}) set(p, "u_prefilter_px", kPrefilterPx);
+  for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute})
+    set(p, "u_prefilter_px", kPrefilterPx);
+  glEnable(GL_PROGRAM_POINT_SIZE);
   set(g.shade, "u_color_sum", 0);
   set(g.shade, "u_normal_sum", 1);
   set(g.shade, "u_shadow_map", 2);
@@ -181,7 +190,9 @@ SplatRenderer::~SplatRenderer() {
     return;  // nothing can be freed without the context; it goes with it
   }
   Gl& g = *gl_;
-  for (GLuint p : {g.splat_visibility, g.splat_attribute, g.sphere, g.shade}) glDeleteProgram(p);
+  for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute,
+                   g.sphere, g.shade})
+    glDeleteProgram(p);
   const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
   glDeleteVertexArrays(2, vaos);
   glDeleteBuffers(4, g.splat_vbo.data());
@@ -205,16 +216,23 @@ std::string SplatRenderer::gl_description() const {
 
 namespace {
 
-// Uploads one array into storage buffer `binding` (never empty: GL wants storage behind it).
+// Uploads `first` followed by `second` into storage buffer `binding` (never empty: GL wants
+// storage behind it).
 template <typename T>
-void upload(GLuint buffer, GLuint binding, const std::vector<T>& data) {
+void upload(GLuint buffer, GLuint binding, const std::vector<T>& first,
+            const std::vector<T>& second = {}) {
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffer);
   // Orphan and refill: the previous frame's contents are not needed.
-  const size_t bytes = data.size() * sizeof(T);
+  const size_t bytes_first = first.size() * sizeof(T),
+               bytes = bytes_first + second.size() * sizeof(T);
   glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(std::max<size_t>(bytes, 16)),
                nullptr, GL_STREAM_DRAW);
-  if (bytes > 0)
-    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data.data());
+  if (!first.empty())
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(bytes_first),
+                    first.data());
+  if (!second.empty())
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, static_cast<GLintptr>(bytes_first),
+                    static_cast<GLsizeiptr>(bytes - bytes_first), second.data());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, buffer);
 }
 
@@ -253,17 +271,22 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     slot = ms_since(t);
   };
 
-  // Uploads the splats of `frame` facing a view into storage buffers 0–3; returns the count.
-  auto upload_front_facing = [&](bool ortho, const glm::vec3& eye_or_direction) {
-    if (ortho)
-      keep_front_facing_orthographic(frame, eye_or_direction, g.front_facing);
+  // Uploads the splats of `frame` facing view `v` into storage buffers 0–3, the points first,
+  // then the quads; returns both counts.
+  struct Counts {
+    size_t points = 0, quads = 0;
+  };
+  auto upload_front_facing = [&](const View& v, const glm::vec3& eye_or_direction) {
+    SplatSelection& sel = g.selected;
+    if (v.ortho)
+      select_front_facing_orthographic(frame, eye_or_direction, v, kPrefilterPx, sel);
     else
-      keep_front_facing_perspective(frame, eye_or_direction, g.front_facing);
-    upload(g.splat_vbo[0], 0, g.front_facing.centers);
-    upload(g.splat_vbo[1], 1, g.front_facing.axis_u);
-    upload(g.splat_vbo[2], 2, g.front_facing.axis_v);
-    upload(g.splat_vbo[3], 3, g.front_facing.colors);
-    return g.front_facing.size();
+      select_front_facing_perspective(frame, eye_or_direction, v, kPrefilterPx, sel);
+    upload(g.splat_vbo[0], 0, sel.points.centers, sel.quads.centers);
+    upload(g.splat_vbo[1], 1, sel.points.axis_u, sel.quads.axis_u);
+    upload(g.splat_vbo[2], 2, sel.points.axis_v, sel.quads.axis_v);
+    upload(g.splat_vbo[3], 3, sel.points.colors, sel.quads.colors);
+    return Counts{sel.points.size(), sel.quads.size()};
   };
   upload(g.sphere_vbo[0], 4, frame.sphere_centers);
   upload(g.sphere_vbo[1], 5, frame.sphere_radii);
@@ -288,15 +311,23 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const glm::mat3 to_eye(cam.view);
   end_pass(times_.upload);
 
-  auto draw_splats = [&](GLuint program, const View& v, size_t n_splats, float depth_offset,
-                         bool cull) {
-    if (n_splats > 0) {
+  // Points first (vertex i = splat i), then the quads (vertices 4i..4i+3 of splat i, after
+  // the points: the base vertex skips them).
+  auto draw_splats = [&](GLuint point_program, GLuint quad_program, const View& v, Counts count,
+                         float depth_offset) {
+    for (GLuint program : {point_program, quad_program}) {
       set_view(program, v);
       set(program, "u_depth_offset", depth_offset);
-      set(program, "u_cull_backfaces", cull);
-      glUseProgram(program);
-      glBindVertexArray(g.splat_vao);
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_splats), GL_UNSIGNED_INT, nullptr);
+    }
+    glBindVertexArray(g.splat_vao);
+    if (count.points > 0) {
+      glUseProgram(point_program);
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count.points));
+    }
+    if (count.quads > 0) {
+      glUseProgram(quad_program);
+      glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(6 * count.quads), GL_UNSIGNED_INT,
+                               nullptr, static_cast<GLint>(4 * count.points));
     }
     if (n_spheres > 0) {
       set_view(g.sphere, v);
@@ -321,8 +352,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
-    const size_t lit = upload_front_facing(true, s.lights[0].direction);
-    draw_splats(g.splat_visibility, light, lit, 0.0f, true);
+    const Counts lit = upload_front_facing(light, s.lights[0].direction);
+    draw_splats(g.point_visibility, g.splat_visibility, light, lit, 0.0f);
 
     const glm::mat4 to_texture =
         glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
@@ -347,8 +378,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  const size_t visible = upload_front_facing(false, camera.position);
-  draw_splats(g.splat_visibility, cam, visible, kDepthOffset, true);
+  const Counts visible = upload_front_facing(cam, camera.position);
+  draw_splats(g.point_visibility, g.splat_visibility, cam, visible, kDepthOffset);
   end_pass(times_.visibility);
 
   // Pass 2: attributes, blended within ε of the front surface.
@@ -358,7 +389,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glEnable(GL_BLEND);
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
-  draw_splats(g.splat_attribute, cam, visible, 0.0f, true);
+  draw_splats(g.point_attribute, g.splat_attribute, cam, visible, 0.0f);
   end_pass(times_.attribute);
 
   // Pass 3: normalization and deferred shading.

@@ -2,7 +2,8 @@
 // (1) visibility pass, depth of splats pushed back by ε ∝ radius; (2) attribute pass,
 // additive Gaussian-weighted colour/normal/depth into float targets; (3) normalization and
 // deferred Blinn–Phong, with a shadow map from lights[0], an analytic ground plane and
-// sRGB output. The per-stage details are in shaders/*.glsl.
+// sRGB output. Small splats are drawn as points, the others as quads (splat_culling.h).
+// The per-stage details are in shaders/*.glsl.
 #pragma once
 
 #include <memory>
