@@ -91,7 +91,7 @@ void main() {
   if (u_ortho) depth = vec3(c.z - u_depth_offset * radius, u.z, v.z);
 
   gl_Position = clip;
-  gl_PointSize = 2.0 * half_size + 1.0;  // +1: pixel centres on the ellipse's rim are inside
+  gl_PointSize = 2.0 * half_size + 0.05;  // llvmpipe snaps the square to 1/256 px
   v_color = vec3(colors[i], colors[i + 1], colors[i + 2]);
   v_normal = n / n_len;
   v_center_px = center_px;
