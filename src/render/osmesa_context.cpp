@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 
 #include "render/gl_context.h"
 #include "util/error.h"
@@ -12,9 +13,17 @@
 namespace pba {
 namespace {
 
+// llvmpipe's rasterizer threads when LP_NUM_THREADS is unset (llvmpipe's own default is the
+// core count). More threads than the 2 cores measured faster (docs/performance.md): the GL
+// thread competes with them, and smaller shares balance better. The images do not depend on
+// it (tests/render/render_threads_test.cpp).
+constexpr const char* kDefaultLlvmpipeThreads = "4";
+
 class OsMesaContext : public GlContext {
  public:
   OsMesaContext() {
+    // llvmpipe reads it once, when the first context creates its screen.
+    setenv("LP_NUM_THREADS", kDefaultLlvmpipeThreads, 0);
     const int attribs[] = {OSMESA_FORMAT,
                            OSMESA_RGBA,
                            OSMESA_DEPTH_BITS,
