@@ -42,6 +42,7 @@ class ImplicitSurface {
   bool project(Vec3& x, FieldSample* at = nullptr) const;
 
   double max_kernel_radius() const { return h_max_; }
+  const std::vector<double>& kernel_radius() const { return kernel_radius_; }
   const PointHash& hash() const { return hash_; }
 
  private:

@@ -52,6 +52,10 @@ constexpr double kStrayFill = 0.3;
 // Growth of a surfel's kernel sum over its own at binding that marks it as carried inside.
 constexpr double kInsideGrowth = 1.3;
 
+// A displaced surfel within kHiddenReach spacings of an implicit one, facing the same side and
+// more than kHiddenDepth spacings behind its plane, is hidden by the implicit surface.
+constexpr double kHiddenReach = 1.5, kHiddenDepth = 0.25;
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -69,10 +73,13 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   std::vector<double> kernel;
   for (std::size_t b = 0; b < bodies; ++b) {
     if (b >= selected.size() || !selected[b]) continue;
+    std::vector<double> spacing(p.mean_spacing.begin() + body_begin[b],
+                                p.mean_spacing.begin() + body_begin[b + 1]);
+    const double cap = settings_.max_kernel_spacing * median(spacing);
     for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j) {
       local_[j] = static_cast<std::int32_t>(members_.size());
       members_.push_back(static_cast<std::uint32_t>(j));
-      kernel.push_back(settings_.kernel_factor * p.mean_spacing[j]);
+      kernel.push_back(settings_.kernel_factor * std::min(p.mean_spacing[j], cap));
     }
   }
   for (std::uint32_t j : members_)
@@ -167,7 +174,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
       }
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t l = 0; l < static_cast<std::ptrdiff_t>(members_.size()); ++l) {
-        const double h = settings_.kernel_factor * p.mean_spacing[members_[l]], h2 = h * h;
+        const double h = field_.kernel_radius()[l], h2 = h * h;
         double sum = 0, weight = 0;
         rest_surfels.for_each_within(now[l], h, [&](std::uint32_t s, double d2) {
           const double q = 1 - d2 / h2, w = q * q * q;
@@ -190,7 +197,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     const PointHash rest_surfels(surfels_.center, std::max(support_max_, 1e-9));
     for (std::size_t l = 0; l < members_.size(); ++l) {
       if (boundary0_[l] < 0.5 || shape0_[l].outward.squaredNorm() == 0) continue;
-      const double rk = settings_.kernel_factor * p.mean_spacing[members_[l]];
+      const double rk = field_.kernel_radius()[l];
       seed_exempt_[l] = !rest_surfels.any_within(now[l] + 0.25 * rk * shape0_[l].outward, 0.5 * rk);
     }
   }
@@ -473,7 +480,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     // frame, not accumulated through re-anchoring (repeated, any weight converges to the
     // implicit surface and the blend zone shrinks to a step): the surfel keeps its anchor.
     touched[s] = a < 1 ? kChanged : kMoved;
-    projected[s] = 1;
+    projected[s] = a >= 0.5 ? 2 : 1;
     surfels_.center[s] = (1 - a) * xd + a * xp;
     const Vec3 nd = surfel_normal(surfels_, s), np = at.outward;
     const Vec3 nb = ((1 - a) * nd + a * np).normalized();
@@ -481,10 +488,39 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
                               settings_.resample.max_radius * ctx_.spacing[surfels_.body[s]]);
     tangent_axes(nb, r, &surfels_.axis_u[s], &surfels_.axis_v[s]);
   }
+  // A displaced surfel just behind the implicit surface where it took over (the edge of a
+  // molten region, a contact face): hidden, but where the implicit splats leave it visible it
+  // lies in their shadow, a dark speckled patch (the wax bunny's tail, the blobs' seam).
+  {
+    std::vector<Vec3> cover;
+    std::vector<std::uint32_t> cover_of;
+    for (std::size_t s = 0; s < n; ++s)
+      if (projected[s] == 2 && !drop[s])
+        cover.push_back(surfels_.center[s]), cover_of.push_back(static_cast<std::uint32_t>(s));
+    if (!cover.empty()) {
+      const double reach =
+          kHiddenReach * *std::max_element(ctx_.spacing.begin(), ctx_.spacing.end());
+      const PointHash cover_hash(cover, reach);
+#pragma omp parallel for schedule(dynamic, 256)
+      for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
+        if (projected[s] == 2 || drop[s] || row_count_[s] == 0) continue;
+        const double sp = ctx_.spacing[surfels_.body[s]];
+        const Vec3 x = surfels_.center[s], nd = surfel_normal(surfels_, s);
+        bool hidden = false;
+        cover_hash.for_each_within(x, kHiddenReach * sp, [&](std::uint32_t c, double) {
+          const std::uint32_t o = cover_of[c];
+          const Vec3 no = surfel_normal(surfels_, o);
+          hidden = hidden || (no.dot(nd) > 0 && (x - cover[c]).dot(no) < -kHiddenDepth * sp);
+        });
+        if (hidden) drop[s] = 2;
+      }
+    }
+  }
   std::size_t k = 0;
   for (std::size_t s = 0; s < n; ++s) {
-    stats_.removed_inside += drop[s];
-    stats_.blended += projected[s];
+    stats_.removed_inside += drop[s] == 1;
+    stats_.removed_hidden += drop[s] == 2;
+    stats_.blended += projected[s] != 0;
     if (drop[s]) continue;
     surfels_.center[k] = surfels_.center[s];
     surfels_.axis_u[k] = surfels_.axis_u[s];
@@ -513,7 +549,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     // coarse cloud lies off it.
     const bool melted = !p.liquid_fraction.empty() && p.liquid_fraction[j] > settings_.liquid_low;
     if (seed_exempt_[l] && change[l] < settings_.change_low && !melted) continue;
-    const double r = settings_.kernel_factor * p.mean_spacing[j];
+    const double r = field_.kernel_radius()[l];
     seeds.push_back(
         {now[l] + 0.25 * r * shapes[l].outward, 0.5 * r, static_cast<std::uint16_t>(p.body[j])});
   }

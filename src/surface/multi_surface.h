@@ -23,7 +23,14 @@
 namespace pba {
 
 struct MultiSurfaceSettings {
-  double kernel_factor = 2.0;   // implicit-surface kernel radius h_j = factor * mean spacing
+  double kernel_factor = 2.0;  // implicit-surface kernel radius h_j = factor * mean spacing
+  // The spacing in h_j is capped at this times the median mean spacing of the body's phyxels.
+  // A sparse phyxel (a thin ear's tip, whose neighbours are far) would otherwise get a kernel
+  // of many spacings (0.21 m against a median of 0.05 m on the wax bunny) that pulls x-bar
+  // sideways across a thin sheet wherever it reaches: phi rises above 0 between the two
+  // layers of the puddle and a slot opens through it (the dark crease at the foot of the last
+  // bump, `SurfaceKernel`).
+  double max_kernel_spacing = 1.5;
   double measure_factor = 3.0;  // neighbourhood radius of the topology measure, likewise
   // Isotropy (lambda_min / lambda_max) at or above which a phyxel counts as inside, and at or
   // below which it counts as boundary (docs/physics.md, "Surfaces through topology change").
@@ -70,6 +77,7 @@ struct MultiSurfaceSettings {
 struct SurfaceUpdateStats {
   double displacement_s = 0, projection_s = 0, resampling_s = 0;
   std::size_t blended = 0, removed_inside = 0;
+  std::size_t removed_hidden = 0;  // displaced surfels just behind the implicit surface
   ResampleStats resample;
 };
 
