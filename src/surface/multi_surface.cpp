@@ -52,8 +52,9 @@ constexpr double kStrayFill = 0.3;
 // Growth of a surfel's kernel sum over its own at binding that marks it as carried inside.
 constexpr double kInsideGrowth = 1.3;
 
-// A displaced surfel within kHiddenReach spacings of an implicit one, facing the same side and
-// more than kHiddenDepth spacings behind its plane, is hidden by the implicit surface.
+// A displaced surfel within kHiddenReach spacings of an implicit one (blend weight >= 0.5),
+// facing the same side and more than kHiddenDepth spacings behind its plane, is hidden by the
+// implicit surface.
 constexpr double kHiddenReach = 1.5, kHiddenDepth = 0.25;
 
 double median(std::vector<double> v) {
@@ -393,6 +394,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
   std::vector<double> change(m);
   for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
   std::vector<std::uint8_t> drop(n, 0), touched(n, 0), blended_now(n, 0), projected(n, 0);
+  std::vector<std::uint8_t> warm(n, 0);  // some of the surfel's phyxels are molten
   std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
@@ -404,6 +406,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
       change_max = std::max(change_max, change[local_[j]]);
       if (!p.liquid_fraction.empty()) liquid += w * p.liquid_fraction[j];
     }
+    warm[s] = liquid > 0;
     if (row_count_[s] == 0) {  // bound to no phyxel: off the material
       drop[s] = 1;
       continue;
@@ -488,9 +491,12 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
                               settings_.resample.max_radius * ctx_.spacing[surfels_.body[s]]);
     tangent_axes(nb, r, &surfels_.axis_u[s], &surfels_.axis_v[s]);
   }
-  // A displaced surfel just behind the implicit surface where it took over (the edge of a
-  // molten region, a contact face): hidden, but where the implicit splats leave it visible it
-  // lies in their shadow, a dark speckled patch (the wax bunny's tail, the blobs' seam).
+  // A displaced surfel of partly molten material just behind the implicit surface where that
+  // took over (the edge of the molten skirt) is hidden, but where the implicit splats leave it
+  // visible it lies in their shadow: dark speckled patches (the band along the wax bunny's
+  // waist, the dimple on its tail). It is removed; the implicit surfels in front cover it.
+  // (Not on solid material, nor partial blends: on elastic blobs in contact that left a fin of
+  // splats in the gap for a frame when they parted.)
   {
     std::vector<Vec3> cover;
     std::vector<std::uint32_t> cover_of;
@@ -503,7 +509,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
       const PointHash cover_hash(cover, reach);
 #pragma omp parallel for schedule(dynamic, 256)
       for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
-        if (projected[s] == 2 || drop[s] || row_count_[s] == 0) continue;
+        if (projected[s] || drop[s] || !warm[s] || row_count_[s] == 0) continue;
         const double sp = ctx_.spacing[surfels_.body[s]];
         const Vec3 x = surfels_.center[s], nd = surfel_normal(surfels_, s);
         bool hidden = false;
