@@ -57,6 +57,71 @@ inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, con
   return row;
 }
 
+// The edge loops work on two edges per instruction: lane k of a Pair holds edge k, k + 2, ...
+// of a row (or reverse entry k, k + 2, ... of a target), an odd last edge is paired with a
+// zero-weight one, and the two lanes are added once at the end. So the summation order is
+// fixed by the rows alone, whatever the thread count. GCC/Clang vector extension: baseline
+// x86-64 SSE2 packed doubles, no FMA (no -march), so the same bits on every machine.
+using Pair = double __attribute__((vector_size(16)));
+
+// Component c of a[k0] and a[k1].
+inline Pair lanes(std::span<const Vec3> a, std::size_t k0, std::size_t k1, int c) {
+  return Pair{a[k0][c], a[k1][c]};
+}
+inline double lane_sum(Pair v) {
+  return v[0] + v[1];
+}
+
+// quadratic_monomials, lane-wise.
+inline void monomials(const Pair x[3], Pair q[6]) {
+  q[0] = x[0] * x[0], q[1] = x[1] * x[1], q[2] = x[2] * x[2];
+  q[3] = x[0] * x[1], q[4] = x[0] * x[2], q[5] = x[1] * x[2];
+}
+
+// The sums over row i's edges that its gradient needs: g = sum_j w~_ij (a_j - a_i) x_ij^T and,
+// on second-order rows, g2 = sum_j w~_ij (a_j - a_i) q(x_ij)^T. kDisplacement: `a` holds
+// positions and the difference is that of the displacements, (a_j - a_i) - x_ij (which does not
+// cancel against the rest positions when a body has moved far from them); else `a` is a
+// velocity field.
+struct RowSums {
+  Mat3 g;
+  Mat36 g2;
+};
+template <bool kSecondOrder, bool kDisplacement>
+RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<const Vec3> a,
+                 std::size_t i) {
+  Pair g[3][3] = {}, g2[3][6] = {};
+  const auto edge_pair = [&](std::size_t j0, std::size_t j1, Pair w) {
+    Pair x[3], d[3];
+    for (int c = 0; c < 3; ++c) {
+      x[c] = lanes(rest, j0, j1, c) - rest[i][c];
+      d[c] = lanes(a, j0, j1, c) - a[i][c];
+      if constexpr (kDisplacement) d[c] -= x[c];
+      d[c] *= w;
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) g[r][c] += d[r] * x[c];
+    if constexpr (kSecondOrder) {
+      Pair q[6];
+      monomials(x, q);
+      for (int k = 0; k < 6; ++k)
+        for (int r = 0; r < 3; ++r) g2[r][k] += d[r] * q[k];
+    }
+  };
+  const std::uint32_t end = nb.offset[i + 1];
+  std::uint32_t e = nb.offset[i];
+  for (; e + 1 < end; e += 2)
+    edge_pair(nb.index[e], nb.index[e + 1], Pair{nb.weight[e], nb.weight[e + 1]});
+  if (e < end) edge_pair(nb.index[e], i, Pair{nb.weight[e], 0.0});  // i - i: x = 0, a - a = 0
+  RowSums out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.g(r, c) = lane_sum(g[r][c]);
+  if constexpr (kSecondOrder)
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 6; ++k) out.g2(r, k) = lane_sum(g2[r][k]);
+  return out;
+}
+
 // J_r of the volume term after reference updates (Phyxels::rest_jacobian); 1 before any.
 inline double rest_jacobian(const Phyxels& p, std::size_t i) {
   return p.rest_jacobian.empty() ? 1.0 : p.rest_jacobian[i];
@@ -115,50 +180,24 @@ void InternalForces::fold_ghost_forces(const Phyxels& p, std::span<Vec3> force) 
 
 // sum_j (a_j - a_i) d_ij^T = [sum_j w~_ij (a_j - a_i) x_ij^T] M_i: one 3x3 product per phyxel
 // instead of one per edge; second-order rows add [sum_j w~_ij (a_j - a_i) q_ij^T] N_i^T.
-template <typename Field>
-Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx,
-                                  Vec6* wq) const {
-  const Vec3 xi = p.rest[i];
-  const Vec3 ai = a(i);
+Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, std::span<const Vec3> field,
+                                  bool displacement) const {
   const std::uint32_t quad = nb_.quadratic_row[i];
-  Mat3 g = Mat3::Zero();
-  Vec3 s = Vec3::Zero();
   if (quad == Neighborhoods::kNoQuadratic) {
-    for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-      const std::size_t j = nb_.index[e];
-      const Vec3 x = p.rest[j] - xi;
-      const double w = nb_.weight[e];
-      g.noalias() += (w * (a(j) - ai)) * x.transpose();
-      s += w * x;
-    }
-    if (wx) *wx = s;
-    if (wq) wq->setZero();
-    return g * nb_.moment_inverse[i];
+    const RowSums s = displacement ? row_sums<false, true>(nb_, p.rest, field, i)
+                                   : row_sums<false, false>(nb_, p.rest, field, i);
+    return s.g * nb_.moment_inverse[i];
   }
-  Mat36 g2 = Mat36::Zero();
-  Vec6 s2 = Vec6::Zero();
-  for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-    const std::size_t j = nb_.index[e];
-    const Vec3 x = p.rest[j] - xi;
-    const double w = nb_.weight[e];
-    const Vec3 da = w * (a(j) - ai);
-    const Vec6 q = quadratic_monomials(x);
-    g.noalias() += da * x.transpose();
-    g2.noalias() += da * q.transpose();
-    s += w * x;
-    s2 += w * q;
-  }
-  if (wx) *wx = s;
-  if (wq) *wq = s2;
-  return g * nb_.moment_inverse[i] + g2 * nb_.quadratic[quad].transpose();
+  const RowSums s = displacement ? row_sums<true, true>(nb_, p.rest, field, i)
+                                 : row_sums<true, false>(nb_, p.rest, field, i);
+  return s.g * nb_.moment_inverse[i] + s.g2 * nb_.quadratic[quad].transpose();
 }
 
 // F_i = I + sum_j (u_j - u_i) d_ij^T (displacement form: stays I in directions a regularised
 // A^-1 cannot resolve).
 Mat3 InternalForces::gradient(const Phyxels& p, std::span<const Vec3> position,
                               std::size_t i) const {
-  const auto u = [&](std::size_t j) { return Vec3(position[j] - p.rest[j]); };
-  return Mat3::Identity() + mls_gradient(p, i, u, nullptr, nullptr);
+  return Mat3::Identity() + mls_gradient(p, i, position, true);
 }
 
 void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
@@ -166,10 +205,6 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   // A reference update (sim/reference_update.h) may change the number of second-order rows.
   if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, mirrored_);
-  // u_j once per phyxel, not once per edge (the same subtraction, so the same bits).
-  displacement_.resize(p.size());
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) displacement_[i] = position[i] - p.rest[i];
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
@@ -177,44 +212,36 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       skip_row(i);
       continue;
     }
-    const auto u = [&](std::size_t j) { return displacement_[j]; };
-    Vec3 wx;
-    Vec6 wq;
-    const Mat3 f = Mat3::Identity() + mls_gradient(p, i, u, &wx, &wq);
+    const Mat3 f = Mat3::Identity() + mls_gradient(p, i, position, true);
     Mat3 strain = green_strain(f);
     if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];  // elastic part (plasticity.h)
     Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
     if (m.volume_stiffness > 0)
       piola += m.volume_stiffness * (f.determinant() * rest_jacobian(p, i) - 1.0) * cofactor(f);
     if (!p.stiffness_scale.empty()) piola *= p.stiffness_scale[i];  // melting (sim/heat.h)
-    const Mat3 q = (p.volume[i] * piola) * nb_.moment_inverse[i];
-    // Own force sum_j Pv d_ij = Q_i sum_j w~_ij x_ij (d_ii = -sum_j d_ij).
-    Vec3 self = q * wx;
+    Mat3 dudf = p.volume[i] * piola;                                // all of dU_i/dF_i
+    Vec3 self = Vec3::Zero();
     if (m.hourglass > 0) {
       const double k = m.hourglass * m.young * stiffness_scale(p, i);
       const HourglassRow row = hourglass_row(p, nb_, f, k, i, position);
-      const Mat3& hq = row.moment;
-      self += row.sum;
-      // The hourglass term's dependence on F enters through d_ij like the elastic one.
-      const Mat3 hqm = hq * nb_.moment_inverse[i];
-      self += hqm * wx;
-      f_[i] = f;
-      q_[i] = q + hqm;
-      piola = p.volume[i] * piola + hq;  // all of dU_i/dF_i, for the second-order part
-    } else {
-      f_[i] = f;
-      q_[i] = q;
-      piola *= p.volume[i];
+      self = row.sum;
+      dudf += row.moment;  // the hourglass term depends on F too, through the d_ij
     }
-    // Second-order rows: d_ij also has N_i q_ij w~_ij, so Pv d_ij gains R_i q_ij w~_ij.
-    if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
-      r_[quad] = piola * nb_.quadratic[quad];
-      self += r_[quad] * wq;
-    }
-    self_[i] = self;
+    f_[i] = f;
+    set_row(i, dudf, self);
   }
   gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_, false);
   fold_ghost_forces(p, force);
+}
+
+// Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)) with Q_i = dU_i/dF_i M_i and, on second-order rows,
+// R_i = dU_i/dF_i N_i; the own force is Pv_i d_ii = -dU_i/dF_i sum_j d_ij (plus `direct`, the
+// hourglass terms that do not go through F).
+void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct) {
+  q_[i] = dudf * nb_.moment_inverse[i];
+  if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+    r_[quad] = dudf * nb_.quadratic[quad];
+  self_[i] = dudf * nb_.mls_sum[i] + direct;
 }
 
 // Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
@@ -234,33 +261,19 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
       continue;
     }
     const Mat3& f = f_[i];
-    Vec3 wx;
-    Vec6 wq;
-    const Mat3 fdot = mls_gradient(
-        p, i, [&](std::size_t j) { return v[j]; }, &wx, &wq);
+    const Mat3 fdot = mls_gradient(p, i, v, false);
     const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
-    Mat3 pv = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
-    if (!p.stiffness_scale.empty()) pv *= p.stiffness_scale[i];
-    Mat3 q = pv * nb_.moment_inverse[i];
-    Vec3 self = q * wx;
-    Mat3 dudf = pv;  // all of dU_i/dF_i (viscous), for the second-order part
+    Mat3 dudf = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
+    if (!p.stiffness_scale.empty()) dudf *= p.stiffness_scale[i];
+    Vec3 self = Vec3::Zero();
     if (m.hourglass > 0) {
       const double k = m.damping * m.hourglass * m.young * stiffness_scale(p, i);
       const HourglassRow row = hourglass_row(p, nb_, fdot, k, i, v);
-      const Mat3& hq = row.moment;
-      self += row.sum;
-      const Mat3 hqm = hq * nb_.moment_inverse[i];
-      self += hqm * wx;
-      q += hqm;
-      dudf += hq;
+      self = row.sum;
+      dudf += row.moment;
       fdot_[i] = fdot;
     }
-    if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
-      r_[quad] = dudf * nb_.quadratic[quad];
-      self += r_[quad] * wq;
-    }
-    q_[i] = q;
-    self_[i] = self;
+    set_row(i, dudf, self);
   }
   gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_, true);
   fold_ghost_forces(p, force);
@@ -268,44 +281,64 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
 // self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij), so sum_j force_j = 0 up to
-// round-off.
+// round-off. Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)), two reverse entries per instruction.
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field,
                             const std::vector<Mat3>& hourglass_f, bool viscous) const {
   const Index n = static_cast<Index>(p.size());
-  // One loop per case, so the common one (no hourglass term) has no per-entry tests left.
-  const auto run = [&]<bool kHourglass>() {
+  static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
+  const auto r_of = [&](std::size_t i) -> const Mat36& {
+    const std::uint32_t quad = nb_.quadratic_row[i];
+    return quad == Neighborhoods::kNoQuadratic ? kNoR : r_[quad];
+  };
 #pragma omp parallel for schedule(static)
-    for (Index j = 0; j < n; ++j) {
-      Vec3 f = self_[j];
-      const Vec3 xj = p.rest[j];
-      for (std::uint32_t r = nb_.reverse_offset[j]; r < nb_.reverse_offset[j + 1]; ++r) {
-        const std::size_t i = nb_.reverse_source[r];
-        const Vec3 x = xj - p.rest[i];
-        const double w = nb_.weight[nb_.reverse_edge[r]];
-        f -= q_[i] * (w * x);
-        if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
-          f -= r_[quad] * (w * quadratic_monomials(x));
-        if constexpr (kHourglass) {
-          if (is_ghost_.empty() || !is_ghost_[i]) {
-            const MaterialParams& m = materials_[p.body[i]];
-            if (m.hourglass > 0) {
-              const double k =
-                  (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
-              const HourglassEdge h =
-                  hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, w);
-              f -= h.coeff * h.error;
-            }
-          }
+  for (Index j = 0; j < n; ++j) {
+    Pair f[3] = {};
+    const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
+      Pair x[3], wx[3];
+      for (int c = 0; c < 3; ++c) {
+        x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
+        wx[c] = w * x[c];
+      }
+      const Mat3 &q0 = q_[i0], &q1 = q_[i1];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
+      if (nb_.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
+          nb_.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
+        const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
+        Pair q[6];
+        monomials(x, q);
+        for (int k = 0; k < 6; ++k) {
+          q[k] *= w;
+          for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
         }
       }
-      force[j] = f;
+    };
+    const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
+    const auto source = [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; };
+    const auto weight = [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; };
+    std::uint32_t r = begin;
+    for (; r + 1 < end; r += 2)
+      entry_pair(source(r), source(r + 1), Pair{weight(r), weight(r + 1)});
+    // j - j: x = 0. (A linear R: q_[j] of a ghost or an unused row is finite.)
+    if (r < end) entry_pair(source(r), j, Pair{weight(r), 0.0});
+    Vec3 out = self_[j];
+    for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
+    if (!hourglass_field.empty()) {
+      for (r = begin; r < end; ++r) {
+        const std::size_t i = source(r);
+        if (!is_ghost_.empty() && is_ghost_[i]) continue;
+        const MaterialParams& m = materials_[p.body[i]];
+        if (m.hourglass <= 0) continue;
+        const double k =
+            (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
+        const HourglassEdge h =
+            hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, weight(r));
+        out -= h.coeff * h.error;
+      }
     }
-  };
-  if (hourglass_field.empty())
-    run.template operator()<false>();
-  else
-    run.template operator()<true>();
+    force[j] = out;
+  }
 }
 
 EnergyParts InternalForces::energy(const Phyxels& p) const {
@@ -352,7 +385,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_, displacement_);
+  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_);
 }
 
 }  // namespace pba

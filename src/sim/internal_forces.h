@@ -47,11 +47,12 @@ class InternalForces {
   std::size_t state_bytes() const;  // capacity of the per-phyxel work arrays
 
  private:
-  // sum_j w~_ij (a_j - a_i) x_ij^T M_i for a field a (displacement: F - I; velocity: dF/dt),
-  // and sum_j w~_ij x_ij into *wx (so that sum_j Q d_ij = Q_i-form * wx); sum_j w~_ij q(x_ij)
-  // into *wq (second-order rows, else 0).
-  template <typename Field>
-  Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx, Vec6* wq) const;
+  // sum_j w~_ij (a_j - a_i) x_ij^T M_i (+ the second-order part) for a field a: the
+  // displacements of the positions `field` (F - I) or the velocities `field` (dF/dt).
+  Mat3 mls_gradient(const Phyxels& p, std::size_t i, std::span<const Vec3> field,
+                    bool displacement) const;
+  // Q_i, R_i and the own force of row i from all of dU_i/dF_i (see set_row in the .cpp).
+  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct);
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
   // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
   // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
@@ -82,8 +83,7 @@ class InternalForces {
                             // the last compute()
   std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
-  std::vector<Vec3> displacement_;  // u_j = x_j - rest_j of the current compute()
-  std::vector<Mat36> r_;            // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
+  std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;

@@ -55,7 +55,9 @@ struct Neighborhoods {
   static constexpr std::uint32_t kNoQuadratic = UINT32_MAX;
   std::vector<std::uint32_t> quadratic_row;  // size n
   std::vector<Mat36> quadratic;              // N_i of the second-order rows
-  // Reverse adjacency for gathering: the phyxels i whose rows hold j, ascending.
+  std::vector<Vec3> mls_sum;                 // sum_j d_ij = -d_ii (the own force's d)
+  // Reverse adjacency for gathering: the phyxels i whose rows hold j, those with linear rows
+  // first, then those with second-order rows, each ascending.
   std::vector<std::uint32_t> reverse_offset;  // size n + 1
   std::vector<std::uint32_t> reverse_source;  // i for each reverse entry
   std::vector<std::uint32_t> reverse_edge;    // the forward edge i -> j (its `weight`)

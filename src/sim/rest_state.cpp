@@ -112,18 +112,39 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
     }
   report.second_order = nb.quadratic.size();
 
-  // Reverse adjacency, grouped by target j and ordered by source i (counting sort).
+  // sum_j d_ij = M_i sum_j w~_ij x_ij + N_i sum_j w~_ij q(x_ij) = -d_ii, for the own forces.
+  nb.mls_sum.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+    Vec3 wx = Vec3::Zero();
+    Vec6 wq = Vec6::Zero();
+    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+      const Vec3 x = p.rest[nb.index[e]] - p.rest[i];
+      wx += nb.weight[e] * x;
+      wq += nb.weight[e] * quadratic_monomials(x);
+    }
+    nb.mls_sum[i] = nb.moment_inverse[i] * wx;
+    if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+      nb.mls_sum[i] += nb.quadratic[quad] * wq;
+  }
+
+  // Reverse adjacency, grouped by target j; in each group the sources i with linear rows
+  // first, then those with second-order rows, each ascending (counting sort, two passes), so
+  // the gather's pairs of entries are all of one kind but one.
   nb.reverse_offset.assign(n + 1, 0);
   for (std::size_t e = 0; e < edges; ++e) ++nb.reverse_offset[nb.index[e] + 1];
   for (std::size_t j = 0; j < n; ++j) nb.reverse_offset[j + 1] += nb.reverse_offset[j];
   nb.reverse_source.resize(edges);
   std::vector<std::uint32_t> fill(nb.reverse_offset.begin(), nb.reverse_offset.end() - 1);
   nb.reverse_edge.resize(edges);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
-      const std::uint32_t j = nb.index[e], r = fill[j]++;
-      nb.reverse_source[r] = static_cast<std::uint32_t>(i);
-      nb.reverse_edge[r] = e;
+  for (const bool second : {false, true})
+    for (std::size_t i = 0; i < n; ++i) {
+      if ((nb.quadratic_row[i] != Neighborhoods::kNoQuadratic) != second) continue;
+      for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+        const std::uint32_t j = nb.index[e], r = fill[j]++;
+        nb.reverse_source[r] = static_cast<std::uint32_t>(i);
+        nb.reverse_edge[r] = e;
+      }
     }
 
   std::size_t total = 0;
