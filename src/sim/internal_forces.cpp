@@ -18,9 +18,17 @@ struct HourglassEdge {
   double coeff;
 };
 constexpr double kMinHourglassBond = 0.3;
+// Bonds shorter than kMinHourglassBond r_bar weigh as if that long: after reference updates
+// two phyxels can come to rest almost on top of each other, and 1 / |X|^2 made that bond
+// stiffer without bound (omega_max 45x in plastic_bar). Never binds on the initial lattices
+// (jitter <= 0.3 keeps every pair >= 0.4 spacings = 0.32 r_bar apart).
+inline double hourglass_floor(const Phyxels& p, std::size_t i) {
+  return kMinHourglassBond * kMinHourglassBond * p.mean_spacing[i] * p.mean_spacing[i];
+}
 // `field` is the positions (elastic term) or the velocities with f = dF/dt (its viscous
 // counterpart: the error is linear in the displacements, so its rate has the same form).
-// `shape` is w~_ij when the caller has it (the gather), else negative.
+// `shape` is w~_ij when the caller has it, else negative. (The energy; the force passes use
+// hourglass_pair, the same terms two bonds at a time.)
 inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
                                     double k, std::size_t i, std::size_t j,
                                     std::span<const Vec3> field, double shape = -1) {
@@ -29,38 +37,13 @@ inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, c
   const double r2 = rest.squaredNorm();
   if (shape < 0) shape = Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]);
   const double w = shape * nb.weight_scale[i];
-  // Bonds shorter than kMinHourglassBond r_bar weigh as if that long: after reference updates
-  // two phyxels can come to rest almost on top of each other, and 1 / |X|^2 made that bond
-  // stiffer without bound (omega_max 45x in plastic_bar). Never binds on the initial lattices
-  // (jitter <= 0.3 keeps every pair >= 0.4 spacings = 0.32 r_bar apart).
-  const double floor =
-      kMinHourglassBond * kMinHourglassBond * p.mean_spacing[i] * p.mean_spacing[i];
-  return {cur - f * rest, k * p.volume[i] * w / std::max(r2, floor)};
-}
-
-// The hourglass terms of row i: the direct forces sum_j c e_ij on i and their moment
-// M = -sum_j c e_ij X_ij^T, through which the penalty depends on F_i (and so on the d_ij).
-struct HourglassRow {
-  Vec3 sum = Vec3::Zero();
-  Mat3 moment = Mat3::Zero();
-};
-inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
-                                  double k, std::size_t i, std::span<const Vec3> field) {
-  HourglassRow row;
-  for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
-    const std::size_t j = nb.index[e];
-    const HourglassEdge h = hourglass_edge(p, nb, f, k, i, j, field, nb.weight[e]);
-    const Vec3 g = h.coeff * h.error;
-    row.moment.noalias() -= g * (p.rest[j] - p.rest[i]).transpose();
-    row.sum += g;
-  }
-  return row;
+  return {cur - f * rest, k * p.volume[i] * w / std::max(r2, hourglass_floor(p, i))};
 }
 
 // The edge loops work on two edges per instruction: lane k of a Pair holds edge k, k + 2, ...
 // of a row (or reverse entry k, k + 2, ... of a target), an odd last edge is paired with a
-// zero-weight one, and the two lanes are added once at the end. So the summation order is
-// fixed by the rows alone, whatever the thread count. GCC/Clang vector extension: baseline
+// zero-weight copy of itself, and the two lanes are added once at the end. So the summation order
+// is fixed by the rows alone, whatever the thread count. GCC/Clang vector extension: baseline
 // x86-64 SSE2 packed doubles, no FMA (no -march), so the same bits on every machine.
 using Pair = double __attribute__((vector_size(16)));
 
@@ -112,7 +95,7 @@ RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<
   std::uint32_t e = nb.offset[i];
   for (; e + 1 < end; e += 2)
     edge_pair(nb.index[e], nb.index[e + 1], Pair{nb.weight[e], nb.weight[e + 1]});
-  if (e < end) edge_pair(nb.index[e], i, Pair{nb.weight[e], 0.0});  // i - i: x = 0, a - a = 0
+  if (e < end) edge_pair(nb.index[e], nb.index[e], Pair{nb.weight[e], 0.0});
   RowSums out;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) out.g(r, c) = lane_sum(g[r][c]);
@@ -120,6 +103,55 @@ RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 6; ++k) out.g2(r, k) = lane_sum(g2[r][k]);
   return out;
+}
+
+// The hourglass terms c e_ij of two bonds i -> j (lanes; see hourglass_edge): x = X_ij,
+// d = field_j - field_i, f = F_i (or dF_i/dt), kv = k_i v_i, scale = weight_scale_i.
+inline void hourglass_pair(const Pair x[3], const Pair d[3], const Pair f[3][3], Pair w, Pair kv,
+                           Pair scale, Pair floor, Pair ce[3]) {
+  const Pair r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+  const Pair c = kv * (w * scale) / (r2 < floor ? floor : r2);
+  for (int a = 0; a < 3; ++a)
+    ce[a] = c * (d[a] - (f[a][0] * x[0] + f[a][1] * x[1] + f[a][2] * x[2]));
+}
+
+// The hourglass terms of row i: the direct forces sum_j c e_ij on i and their moment
+// M = -sum_j c e_ij X_ij^T, through which the penalty depends on F_i (and so on the d_ij).
+// kv = k v_i.
+struct HourglassRow {
+  Vec3 sum;
+  Mat3 moment;
+};
+inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
+                                  double kv, std::size_t i, std::span<const Vec3> field) {
+  Pair fb[3][3], sum[3] = {}, moment[3][3] = {};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) fb[a][b] = Pair{f(a, b), f(a, b)};
+  const Pair kvb = {kv, kv}, scale = {nb.weight_scale[i], nb.weight_scale[i]};
+  const Pair floor = {hourglass_floor(p, i), hourglass_floor(p, i)};
+  const auto edge_pair = [&](std::size_t j0, std::size_t j1, Pair w) {
+    Pair x[3], d[3], ce[3];
+    for (int c = 0; c < 3; ++c) {
+      x[c] = lanes(p.rest, j0, j1, c) - p.rest[i][c];
+      d[c] = lanes(field, j0, j1, c) - field[i][c];
+    }
+    hourglass_pair(x, d, fb, w, kvb, scale, floor, ce);
+    for (int a = 0; a < 3; ++a) {
+      sum[a] += ce[a];
+      for (int b = 0; b < 3; ++b) moment[a][b] -= ce[a] * x[b];
+    }
+  };
+  const std::uint32_t end = nb.offset[i + 1];
+  std::uint32_t e = nb.offset[i];
+  for (; e + 1 < end; e += 2)
+    edge_pair(nb.index[e], nb.index[e + 1], Pair{nb.weight[e], nb.weight[e + 1]});
+  if (e < end) edge_pair(nb.index[e], nb.index[e], Pair{nb.weight[e], 0.0});
+  HourglassRow row;
+  for (int a = 0; a < 3; ++a) {
+    row.sum[a] = lane_sum(sum[a]);
+    for (int b = 0; b < 3; ++b) row.moment(a, b) = lane_sum(moment[a][b]);
+  }
+  return row;
 }
 
 // J_r of the volume term after reference updates (Phyxels::rest_jacobian); 1 before any.
@@ -145,6 +177,7 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
   q_.assign(p.size(), Mat3::Zero());
   self_.assign(p.size(), Vec3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
+  if (has_hourglass_) hourglass_kv_.assign(p.size(), 0.0);
   if (!p.ghosts.empty()) {
     is_ghost_.assign(p.size(), 0);
     for (std::uint32_t g : p.ghosts.ghost) is_ghost_[g] = 1;
@@ -222,15 +255,18 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     Mat3 dudf = p.volume[i] * piola;                                // all of dU_i/dF_i
     Vec3 self = Vec3::Zero();
     if (m.hourglass > 0) {
-      const double k = m.hourglass * m.young * stiffness_scale(p, i);
-      const HourglassRow row = hourglass_row(p, nb_, f, k, i, position);
+      const double kv = m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i];
+      hourglass_kv_[i] = kv;
+      const HourglassRow row = hourglass_row(p, nb_, f, kv, i, position);
       self = row.sum;
       dudf += row.moment;  // the hourglass term depends on F too, through the d_ij
+    } else if (has_hourglass_) {
+      hourglass_kv_[i] = 0;
     }
     f_[i] = f;
     set_row(i, dudf, self);
   }
-  gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_, false);
+  gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_);
   fold_ghost_forces(p, force);
 }
 
@@ -267,15 +303,18 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     if (!p.stiffness_scale.empty()) dudf *= p.stiffness_scale[i];
     Vec3 self = Vec3::Zero();
     if (m.hourglass > 0) {
-      const double k = m.damping * m.hourglass * m.young * stiffness_scale(p, i);
-      const HourglassRow row = hourglass_row(p, nb_, fdot, k, i, v);
+      const double kv = m.damping * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i];
+      hourglass_kv_[i] = kv;
+      const HourglassRow row = hourglass_row(p, nb_, fdot, kv, i, v);
       self = row.sum;
       dudf += row.moment;
-      fdot_[i] = fdot;
+    } else if (has_hourglass_) {
+      hourglass_kv_[i] = 0;
     }
+    if (has_hourglass_) fdot_[i] = fdot;
     set_row(i, dudf, self);
   }
-  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_, true);
+  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_);
   fold_ghost_forces(p, force);
 }
 
@@ -284,61 +323,69 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 // round-off. Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)), two reverse entries per instruction.
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field,
-                            const std::vector<Mat3>& hourglass_f, bool viscous) const {
+                            const std::vector<Mat3>& hourglass_f) const {
   const Index n = static_cast<Index>(p.size());
   static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
   const auto r_of = [&](std::size_t i) -> const Mat36& {
     const std::uint32_t quad = nb_.quadratic_row[i];
     return quad == Neighborhoods::kNoQuadratic ? kNoR : r_[quad];
   };
+  // One loop per case, so the common one (no hourglass term) carries none of its work.
+  const auto run = [&]<bool kHourglass>() {
 #pragma omp parallel for schedule(static)
-  for (Index j = 0; j < n; ++j) {
-    Pair f[3] = {};
-    const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
-      Pair x[3], wx[3];
-      for (int c = 0; c < 3; ++c) {
-        x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
-        wx[c] = w * x[c];
-      }
-      const Mat3 &q0 = q_[i0], &q1 = q_[i1];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
-      if (nb_.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
-          nb_.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
-        const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
-        Pair q[6];
-        monomials(x, q);
-        for (int k = 0; k < 6; ++k) {
-          q[k] *= w;
-          for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
+    for (Index j = 0; j < n; ++j) {
+      Pair f[3] = {};
+      const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
+        Pair x[3], wx[3];
+        for (int c = 0; c < 3; ++c) {
+          x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
+          wx[c] = w * x[c];
         }
-      }
-    };
-    const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
-    const auto source = [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; };
-    const auto weight = [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; };
-    std::uint32_t r = begin;
-    for (; r + 1 < end; r += 2)
-      entry_pair(source(r), source(r + 1), Pair{weight(r), weight(r + 1)});
-    // j - j: x = 0. (A linear R: q_[j] of a ghost or an unused row is finite.)
-    if (r < end) entry_pair(source(r), j, Pair{weight(r), 0.0});
-    Vec3 out = self_[j];
-    for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
-    if (!hourglass_field.empty()) {
-      for (r = begin; r < end; ++r) {
-        const std::size_t i = source(r);
-        if (!is_ghost_.empty() && is_ghost_[i]) continue;
-        const MaterialParams& m = materials_[p.body[i]];
-        if (m.hourglass <= 0) continue;
-        const double k =
-            (viscous ? m.damping : 1.0) * m.hourglass * m.young * stiffness_scale(p, i);
-        const HourglassEdge h =
-            hourglass_edge(p, nb_, hourglass_f[i], k, i, j, hourglass_field, weight(r));
-        out -= h.coeff * h.error;
-      }
+        const Mat3 &q0 = q_[i0], &q1 = q_[i1];
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
+        // Second-order sources come last in each group: all pairs but one are of one kind.
+        if (nb_.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
+            nb_.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
+          const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
+          Pair q[6];
+          monomials(x, q);
+          for (int k = 0; k < 6; ++k) {
+            q[k] *= w;
+            for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
+          }
+        }
+        if constexpr (kHourglass) {
+          // The direct term on j of bond i -> j, in the sign of Pv_i d_ij (kv_i = 0: no term).
+          Pair d[3], hf[3][3], ce[3];
+          for (int c = 0; c < 3; ++c)
+            d[c] = hourglass_field[j][c] - lanes(hourglass_field, i0, i1, c);
+          const Mat3 &f0 = hourglass_f[i0], &f1 = hourglass_f[i1];
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) hf[a][b] = Pair{f0(a, b), f1(a, b)};
+          const Pair kv = {hourglass_kv_[i0], hourglass_kv_[i1]};
+          const Pair scale = {nb_.weight_scale[i0], nb_.weight_scale[i1]};
+          const Pair floor = {hourglass_floor(p, i0), hourglass_floor(p, i1)};
+          hourglass_pair(x, d, hf, w, kv, scale, floor, ce);
+          for (int a = 0; a < 3; ++a) f[a] += ce[a];
+        }
+      };
+      const std::uint32_t end = nb_.reverse_offset[j + 1];
+      const auto source = [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; };
+      const auto weight = [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; };
+      std::uint32_t r = nb_.reverse_offset[j];
+      for (; r + 1 < end; r += 2)
+        entry_pair(source(r), source(r + 1), Pair{weight(r), weight(r + 1)});
+      if (r < end) entry_pair(source(r), source(r), Pair{weight(r), 0.0});
+      Vec3 out = self_[j];
+      for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
+      force[j] = out;
     }
-    force[j] = out;
-  }
+  };
+  if (hourglass_field.empty())
+    run.template operator()<false>();
+  else
+    run.template operator()<true>();
 }
 
 EnergyParts InternalForces::energy(const Phyxels& p) const {
@@ -385,7 +432,8 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, self_, r_) + capacity_bytes(is_ghost_, mirrored_);
+  return capacity_bytes(f_, fdot_, q_, self_, r_) +
+         capacity_bytes(hourglass_kv_, is_ghost_, mirrored_);
 }
 
 }  // namespace pba

@@ -69,18 +69,22 @@ class InternalForces {
     self_[i].setZero();
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
       r_[quad].setZero();
+    if (!hourglass_kv_.empty()) hourglass_kv_[i] = 0;
+    if (!fdot_.empty()) fdot_[i].setZero();
   }
   // `hourglass_field` empty = no hourglass term; else positions (with F) or velocities (with
-  // dF/dt, viscous = true).
+  // dF/dt).
   void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field,
-              const std::vector<Mat3>& hourglass_f, bool viscous) const;
+              const std::vector<Mat3>& hourglass_f) const;
 
   const Neighborhoods& nb_;
   std::vector<MaterialParams> materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
-  std::vector<Mat3> f_;
-  std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)     // F_i of
-                            // the last compute()
+  std::vector<Mat3> f_;     // F_i of the last compute()
+  std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)
+  // k_i v_i of the hourglass term in the last pass (elastic or viscous; 0 = none), for the
+  // gather. Empty without hourglass control.
+  std::vector<double> hourglass_kv_;
   std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
   std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
