@@ -18,6 +18,8 @@ struct Row {
   bool kept = false;  // copied from the previous rest state (rebuild_rest_state)
   Mat3 kept_moment_inverse;
   double kept_weight_scale = 0;
+  bool kept_second_order = false;  // a kept second-order row keeps its N_i too
+  Mat36 kept_quadratic;
 };
 
 RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size_t>& body_begin,
@@ -39,6 +41,10 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
         row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
         row.kept_moment_inverse = nb.moment_inverse[i];
         row.kept_weight_scale = nb.weight_scale[i];
+        if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
+          row.kept_second_order = true;
+          row.kept_quadratic = nb.quadratic[quad];
+        }
       }
       continue;
     }
@@ -106,11 +112,11 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   nb.quadratic_row.assign(n, Neighborhoods::kNoQuadratic);
   nb.quadratic.clear();
   for (std::size_t i = 0; i < n; ++i)
-    if (rows[i].second.used) {
+    if (rows[i].second.used || rows[i].kept_second_order) {
       nb.quadratic_row[i] = static_cast<std::uint32_t>(nb.quadratic.size());
-      nb.quadratic.push_back(rows[i].second.quadratic);
+      nb.quadratic.push_back(rows[i].kept ? rows[i].kept_quadratic : rows[i].second.quadratic);
+      report.second_order += !rows[i].kept;
     }
-  report.second_order = nb.quadratic.size();
 
   // sum_j d_ij = M_i sum_j w~_ij x_ij + N_i sum_j w~_ij q(x_ij) = -d_ii, for the own forces.
   nb.mls_sum.resize(n);
