@@ -5,9 +5,10 @@
 // Forces are gathered, not scattered (DESIGN.md rule 2): pass 1 computes each phyxel's
 // first-Piola-like matrix Pv_i = dU_i/dF_i and its own force; pass 2 lets every phyxel j sum the
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
-// d_ij = M_i x_ij w~_ij is rebuilt on the fly (see Neighborhoods), so pass 1 keeps
-// Q_i = Pv_i M_i and pass 2 only needs x_ij, h_i and Q_i: two reads of positions, no per-edge
-// floating-point arrays.
+// d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods), so pass 1
+// keeps Q_i = Pv_i M_i (and R_i = Pv_i N_i on second-order rows) and pass 2 only needs x_ij,
+// w~_ij and Q_i: no per-edge floating-point arrays besides w~. Both passes work on two edges
+// per SSE2 instruction in a fixed order (internal_forces.cpp).
 #pragma once
 
 #include <span>
