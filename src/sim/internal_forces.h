@@ -5,9 +5,10 @@
 // Forces are gathered, not scattered (DESIGN.md rule 2): pass 1 computes each phyxel's
 // first-Piola-like matrix Pv_i = dU_i/dF_i and its own force; pass 2 lets every phyxel j sum the
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
-// d_ij = M_i x_ij w~_ij is rebuilt on the fly (see Neighborhoods), so pass 1 keeps
-// Q_i = Pv_i M_i and pass 2 only needs x_ij, h_i and Q_i: two reads of positions, no per-edge
-// floating-point arrays.
+// d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods), so pass 1
+// keeps Q_i = Pv_i M_i (and R_i = Pv_i N_i on second-order rows) and pass 2 only needs x_ij,
+// w~_ij and Q_i: no per-edge floating-point arrays besides w~. Both passes work on two edges
+// per SSE2 instruction in a fixed order (internal_forces.cpp).
 #pragma once
 
 #include <span>
@@ -47,11 +48,12 @@ class InternalForces {
   std::size_t state_bytes() const;  // capacity of the per-phyxel work arrays
 
  private:
-  // sum_j w~_ij (a_j - a_i) x_ij^T M_i for a field a (displacement: F - I; velocity: dF/dt),
-  // and sum_j w~_ij x_ij into *wx (so that sum_j Q d_ij = Q_i-form * wx); sum_j w~_ij q(x_ij)
-  // into *wq (second-order rows, else 0).
-  template <typename Field>
-  Mat3 mls_gradient(const Phyxels& p, std::size_t i, Field&& a, Vec3* wx, Vec6* wq) const;
+  // sum_j w~_ij (a_j - a_i) x_ij^T M_i (+ the second-order part) for a field a: the
+  // displacements of the positions `field` (F - I) or the velocities `field` (dF/dt).
+  Mat3 mls_gradient(const Phyxels& p, std::size_t i, std::span<const Vec3> field,
+                    bool displacement) const;
+  // Q_i, R_i and the own force of row i from all of dU_i/dF_i (see set_row in the .cpp).
+  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct);
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
   // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
   // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
@@ -68,22 +70,25 @@ class InternalForces {
     self_[i].setZero();
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
       r_[quad].setZero();
+    if (!hourglass_kv_.empty()) hourglass_kv_[i] = 0;
+    if (!fdot_.empty()) fdot_[i].setZero();
   }
   // `hourglass_field` empty = no hourglass term; else positions (with F) or velocities (with
-  // dF/dt, viscous = true).
+  // dF/dt).
   void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field,
-              const std::vector<Mat3>& hourglass_f, bool viscous) const;
+              const std::vector<Mat3>& hourglass_f) const;
 
   const Neighborhoods& nb_;
   std::vector<MaterialParams> materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
-  std::vector<Mat3> f_;
-  std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)     // F_i of
-                            // the last compute()
+  std::vector<Mat3> f_;     // F_i of the last compute()
+  std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)
+  // k_i v_i of the hourglass term in the last pass (elastic or viscous; 0 = none), for the
+  // gather. Empty without hourglass control.
+  std::vector<double> hourglass_kv_;
   std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Vec3> self_;  // force of phyxel i's own energy on i
-  std::vector<Vec3> displacement_;  // u_j = x_j - rest_j of the current compute()
-  std::vector<Mat36> r_;            // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
+  std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;
