@@ -314,7 +314,8 @@ std::size_t Simulator::state_bytes() const {
   std::size_t b = capacity_bytes(p_.rest, p_.mass, p_.volume, p_.support, p_.mean_spacing, p_.body,
                                  p_.pinned, p_.position, p_.velocity, p_.force);
   b += capacity_bytes(nb_.offset, nb_.index, nb_.weight, nb_.moment_inverse, nb_.weight_scale,
-                      nb_.reverse_offset, nb_.reverse_source, nb_.reverse_edge, nb_.mls_sum);
+                      nb_.reverse_offset, nb_.reverse_source, nb_.reverse_edge, nb_.mls_sum,
+                      nb_.quadratic_row, nb_.quadratic);
   b += forces_->state_bytes();
   b += capacity_bytes(p_.plastic_strain, p_.rest_jacobian);
   if (damping_) b += damping_->state_bytes();
