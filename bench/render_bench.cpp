@@ -8,6 +8,13 @@
 // `perf stat -e instructions` with N = 0 and N = 20 and the difference is the instructions
 // of 20 frames, which the load of other processes does not change. A fifth argument PNG
 // writes the last frame there (to compare images before and after a renderer change).
+//
+// `render_bench --job JOB.toml N FRAME [SHADOWS [PNG]]` renders a real job's frame instead:
+// the job is simulated to output frame FRAME (0 = the rest pose, no simulation), its splat
+// frame built as `pba render` builds it, and rendered N times with the job's renderer
+// settings and camera (SHADOWS 0/1 overrides the job's shadows). Prints the splat count, the
+// process CPU per frame and, from one more pass of N frames with glFinish after each pass,
+// the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -17,7 +24,11 @@
 #include <glm/glm.hpp>
 #include <string>
 
+#include "job/job_parser.h"
+#include "pipeline/frame_builder.h"
+#include "pipeline/scene_builder.h"
 #include "render/splat_renderer.h"
+#include "sim/simulator.h"
 #include "video/png_io.h"
 
 namespace {
@@ -74,6 +85,55 @@ int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   std::printf("%d frames of %d splats, shadows %d: %.1f ms wall, %.1f ms process CPU per frame\n",
               frames, splats, shadows ? 1 : 0, frames ? wall / frames : 0.0,
               frames ? 1e3 * cpu / frames : 0.0);
+  if (png) pba::write_png(png, image);
+  return 0;
+}
+
+int job_frames(const char* job_path, int frames, int frame_index, int shadows, const char* png) {
+  const pba::JobSpec job = pba::load_job(job_path);
+  const pba::Scene scene = pba::build_scene(job);
+  pba::Simulator sim(scene.sim);
+  pba::FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render,
+                            pba::object_colors(job), scene.multi_surface);
+  if (frame_index > 0) sim.advance_to(static_cast<double>(frame_index) / job.render.fps);
+  const pba::SplatFrame frame = builder.build(sim, sim.deformation_gradients());
+  pba::RenderSettings settings = scene.render;
+  if (shadows >= 0) settings.shadows = shadows != 0;
+  if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
+  pba::Image image;
+  {
+    pba::SplatRenderer renderer(settings);
+    image = renderer.render(frame, scene.camera);  // warm-up: shader JIT, buffers
+    const double c0 = process_cpu_seconds();
+    double wall = 0;
+    for (int k = 0; k < frames; ++k) {
+      image = renderer.render(frame, scene.camera);
+      wall += renderer.last_pass_ms().total;
+    }
+    const double cpu = process_cpu_seconds() - c0;
+    std::printf(
+        "%s frame %d: %zu splats, %dx%d, shadows %d, %zu lights: %.1f ms wall, %.1f ms "
+        "process CPU per frame (%d frames)\n",
+        job_path, frame_index, frame.centers.size(), settings.width, settings.height,
+        settings.shadows ? 1 : 0, settings.lights.size(), frames ? wall / frames : 0.0,
+        frames ? 1e3 * cpu / frames : 0.0, frames);
+  }
+  settings.time_passes = true;
+  pba::SplatRenderer timed(settings);
+  timed.render(frame, scene.camera);
+  pba::PassTimes sum;
+  for (int k = 0; k < frames; ++k) {
+    timed.render(frame, scene.camera);
+    const pba::PassTimes& t = timed.last_pass_ms();
+    sum.upload += t.upload, sum.shadow += t.shadow, sum.visibility += t.visibility;
+    sum.attribute += t.attribute, sum.shade += t.shade, sum.readback += t.readback;
+  }
+  const double k = frames ? 1.0 / frames : 0.0;
+  std::printf(
+      "per pass (wall, glFinish after each): upload %.1f, shadow %.1f, visibility %.1f, "
+      "attribute %.1f, shade %.1f, readback %.1f ms\n",
+      sum.upload * k, sum.shadow * k, sum.visibility * k, sum.attribute * k, sum.shade * k,
+      sum.readback * k);
   if (png) pba::write_png(png, image);
   return 0;
 }
@@ -135,6 +195,9 @@ int main(int argc, char** argv) {
   if ((argc == 5 || argc == 6) && std::string(argv[1]) == "--frames")
     return fixed_frames(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]) != 0,
                         argc == 6 ? argv[5] : nullptr);
+  if (argc >= 5 && argc <= 7 && std::string(argv[1]) == "--job")
+    return job_frames(argv[2], std::atoi(argv[3]), std::atoi(argv[4]),
+                      argc >= 6 ? std::atoi(argv[5]) : -1, argc == 7 ? argv[6] : nullptr);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
