@@ -4,11 +4,17 @@
 // (ray cast per pixel, fading into the background) and the exact linear → sRGB transfer.
 // Everything is in eye space. Compiled per renderer with PBA_LIGHT_COUNT, PBA_SHADOWS and
 // PBA_GROUND defined: constant loops and no dead branches are several times faster on
-// llvmpipe than uniform-driven ones.
+// llvmpipe than uniform-driven ones. The pass is drawn in scissor rectangles
+// (render/shading_regions.h) with three variants: the full one where the shadow map may be
+// read, PBA_SHADOWS 0 where it cannot be, and PBA_BACKGROUND_ONLY where neither a splat nor
+// the ground can show (llvmpipe would run every branch for every pixel).
 #ifndef PBA_LIGHT_COUNT
 #define PBA_LIGHT_COUNT 1
 #define PBA_SHADOWS 1
 #define PBA_GROUND 1
+#endif
+#ifndef PBA_BACKGROUND_ONLY
+#define PBA_BACKGROUND_ONLY 0
 #endif
 
 uniform sampler2D u_color_sum;   // (Σ w·rgb, Σ w)
@@ -78,6 +84,10 @@ vec3 linear_to_srgb(vec3 c) {
 }
 
 void main() {
+#if PBA_BACKGROUND_ONLY
+  o_rgba = vec4(linear_to_srgb(u_background), 1.0);
+  return;
+#endif
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 color_sum = texelFetch(u_color_sum, pixel, 0);
   vec4 normal_sum = texelFetch(u_normal_sum, pixel, 0);

@@ -9,6 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/gl_util.h"
+#include "render/shading_regions.h"
 #include "render/splat_culling.h"
 #include "render/view_setup.h"
 #include "util/error.h"
@@ -61,7 +62,9 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
 }  // namespace
 
 struct SplatRenderer::Gl {
-  GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, shade = 0;
+  GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0;
+  // Shading variants (shading_regions.h): full, without shadow-map reads, background only.
+  GLuint shade = 0, shade_lit = 0, shade_background = 0;
   GLuint point_visibility = 0, point_attribute = 0;  // the same passes for splats as points
   GLuint splat_vao = 0, shade_vao = 0;
   std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
@@ -105,13 +108,19 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   g.point_attribute = splat_program("splat_point.vert.glsl", "splat_attribute.frag.glsl", points);
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
-  const std::string shade_defines = "#define PBA_LIGHT_COUNT " +
-                                    std::to_string(settings_.lights.size()) +
-                                    "\n#define PBA_SHADOWS " + (s.shadows ? "1" : "0") +
-                                    "\n#define PBA_GROUND " + (s.ground ? "1" : "0") + "\n";
-  g.shade = gl::make_program(
-      dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
-      shade_defines);
+  auto shade_program = [&](bool shadows, bool background_only) {
+    const std::string defines = "#define PBA_LIGHT_COUNT " +
+                                std::to_string(settings_.lights.size()) + "\n#define PBA_SHADOWS " +
+                                (shadows ? "1" : "0") + "\n#define PBA_GROUND " +
+                                (s.ground ? "1" : "0") + "\n#define PBA_BACKGROUND_ONLY " +
+                                (background_only ? "1" : "0") + "\n";
+    return gl::make_program(
+        dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
+        defines);
+  };
+  g.shade = shade_program(s.shadows, false);
+  g.shade_lit = s.shadows ? shade_program(false, false) : g.shade;
+  g.shade_background = shade_program(false, true);
 
   // No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
   // (Instanced draws cost ~0.5 µs per instance in llvmpipe's draw module, which loops over
@@ -169,15 +178,17 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute})
     set(p, "u_prefilter_px", kPrefilterPx);
   glEnable(GL_PROGRAM_POINT_SIZE);
-  set(g.shade, "u_color_sum", 0);
-  set(g.shade, "u_normal_sum", 1);
-  set(g.shade, "u_shadow_map", 2);
-  set(g.shade, "u_viewport", glm::vec2(s.width, s.height));
-  set(g.shade, "u_ambient", s.ambient);
-  set(g.shade, "u_specular", s.specular);
-  set(g.shade, "u_shininess", s.shininess);
-  set(g.shade, "u_background", s.background);
-  set(g.shade, "u_ground_color", s.ground_color);
+  for (GLuint p : {g.shade, g.shade_lit, g.shade_background}) {
+    set(p, "u_color_sum", 0);
+    set(p, "u_normal_sum", 1);
+    set(p, "u_shadow_map", 2);
+    set(p, "u_viewport", glm::vec2(s.width, s.height));
+    set(p, "u_ambient", s.ambient);
+    set(p, "u_specular", s.specular);
+    set(p, "u_shininess", s.shininess);
+    set(p, "u_background", s.background);
+    set(p, "u_ground_color", s.ground_color);
+  }
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   g.pixels.resize(static_cast<size_t>(s.width) * s.height * 4);
   gl::check("SplatRenderer setup");
@@ -191,8 +202,9 @@ SplatRenderer::~SplatRenderer() {
   }
   Gl& g = *gl_;
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute,
-                   g.sphere, g.shade})
+                   g.sphere, g.shade, g.shade_background})
     glDeleteProgram(p);
+  if (g.shade_lit != g.shade) glDeleteProgram(g.shade_lit);
   const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
   glDeleteVertexArrays(2, vaos);
   glDeleteBuffers(4, g.splat_vbo.data());
@@ -345,6 +357,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glDepthMask(GL_TRUE);
     glClear(GL_DEPTH_BUFFER_BIT);
   }
+  ShadowFootprint footprint;
   if (s.shadows && !bounds.empty) {
     const View light = light_view(s.lights[0].direction, bounds, s.shadow_map_size);
     const float r = bounds.radius;
@@ -361,6 +374,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     set(g.shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
     set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
     set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
+    footprint = {true, light, 1.5f * texel_world};
     set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
     end_pass(times_.shadow);
   }
@@ -396,27 +410,33 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
-  set(g.shade, "u_inv_proj", glm::inverse(cam.proj));
+  GroundDisc ground;
+  if (s.ground) {
+    ground.enabled = true;
+    ground.normal = glm::normalize(s.ground_normal);
+    ground.point = s.ground_point;
+    ground.center = bounds.empty
+                        ? s.ground_point
+                        : bounds.center - ground.normal * glm::dot(bounds.center - s.ground_point,
+                                                                   ground.normal);
+    ground.radius = kGroundRadiusScale * (bounds.empty ? 1.0f : bounds.radius);
+  }
   std::vector<glm::vec3> light_to(s.lights.size()), radiance(s.lights.size());
   for (size_t i = 0; i < s.lights.size(); ++i) {
     light_to[i] = glm::normalize(to_eye * -s.lights[i].direction);
     radiance[i] = s.lights[i].color * s.lights[i].intensity;
   }
   const auto light_count = static_cast<GLsizei>(s.lights.size());
-  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_to"), light_count,
-                      glm::value_ptr(light_to[0]));
-  glProgramUniform3fv(g.shade, loc(g.shade, "u_light_radiance"), light_count,
-                      glm::value_ptr(radiance[0]));
-  if (s.ground) {
-    const glm::vec3 gn = glm::normalize(s.ground_normal);
-    const glm::vec3 center =
-        bounds.empty ? s.ground_point
-                     : bounds.center - gn * glm::dot(bounds.center - s.ground_point, gn);
-    const float radius = kGroundRadiusScale * (bounds.empty ? 1.0f : bounds.radius);
-    set(g.shade, "u_ground_point", glm::vec3(cam.view * glm::vec4(s.ground_point, 1)));
-    set(g.shade, "u_ground_normal", glm::normalize(to_eye * gn));
-    set(g.shade, "u_ground_center", glm::vec3(cam.view * glm::vec4(center, 1)));
-    set(g.shade, "u_ground_radius", radius);
+  for (GLuint p : {g.shade, g.shade_lit}) {
+    set(p, "u_inv_proj", glm::inverse(cam.proj));
+    glProgramUniform3fv(p, loc(p, "u_light_to"), light_count, glm::value_ptr(light_to[0]));
+    glProgramUniform3fv(p, loc(p, "u_light_radiance"), light_count, glm::value_ptr(radiance[0]));
+    if (s.ground) {
+      set(p, "u_ground_point", glm::vec3(cam.view * glm::vec4(ground.point, 1)));
+      set(p, "u_ground_normal", glm::normalize(to_eye * ground.normal));
+      set(p, "u_ground_center", glm::vec3(cam.view * glm::vec4(ground.center, 1)));
+      set(p, "u_ground_radius", ground.radius);
+    }
   }
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, g.color_sum);
@@ -424,9 +444,20 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glBindTexture(GL_TEXTURE_2D, g.normal_sum);
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
-  glUseProgram(g.shade);
   glBindVertexArray(g.shade_vao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  const ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint);
+  glEnable(GL_SCISSOR_TEST);
+  for (const auto& [program, rects] :
+       {std::pair{g.shade, &regions.shadowed}, std::pair{g.shade_lit, &regions.lit},
+        std::pair{g.shade_background, &regions.background}}) {
+    if (rects->empty()) continue;
+    glUseProgram(program);
+    for (const PixelRect& r : *rects) {
+      glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+  }
+  glDisable(GL_SCISSOR_TEST);
   end_pass(times_.shade);
 
   // Read back; GL rows run bottom-up, Image rows top-down.

@@ -11,8 +11,10 @@ namespace pba {
 
 Bounds frame_bounds(const SplatFrame& f) {
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  float max_r = 0;
   for (size_t i = 0; i < f.centers.size(); ++i) {
     const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
+    max_r = std::max(max_r, r);
     lo = glm::min(lo, f.centers[i] - r);
     hi = glm::max(hi, f.centers[i] + r);
   }
@@ -25,6 +27,9 @@ Bounds frame_bounds(const SplatFrame& f) {
   b.empty = false;
   b.center = 0.5f * (lo + hi);
   b.radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
+  b.lo = lo;
+  b.hi = hi;
+  b.max_splat_radius = max_r;
   return b;
 }
 

@@ -18,6 +18,8 @@ struct Bounds {
   glm::vec3 center{0};
   float radius = 0;
   bool empty = true;
+  glm::vec3 lo{0}, hi{0};      // the box: splat centres ± their larger axis, spheres
+  float max_splat_radius = 0;  // the largest axis (a splat with oblique axes pokes out a bit)
 };
 Bounds frame_bounds(const SplatFrame& frame);
 
