@@ -5,9 +5,10 @@
 // Everything is in eye space. Compiled per renderer with PBA_LIGHT_COUNT, PBA_SHADOWS and
 // PBA_GROUND defined: constant loops and no dead branches are several times faster on
 // llvmpipe than uniform-driven ones. The pass is drawn in scissor rectangles
-// (render/shading_regions.h) with three variants: the full one where the shadow map may be
-// read, PBA_SHADOWS 0 where it cannot be, and PBA_BACKGROUND_ONLY where neither a splat nor
-// the ground can show (llvmpipe would run every branch for every pixel).
+// (render/shading_regions.h) with four variants: the full one where the shadow map may be
+// read, PBA_SHADOWS 0 where it cannot be, PBA_SPLATS 0 (and no shadows) where only the
+// ground can show, and PBA_BACKGROUND_ONLY where neither a splat nor the ground can show
+// (llvmpipe would run every branch for every pixel).
 #ifndef PBA_LIGHT_COUNT
 #define PBA_LIGHT_COUNT 1
 #define PBA_SHADOWS 1
@@ -15,6 +16,9 @@
 #endif
 #ifndef PBA_BACKGROUND_ONLY
 #define PBA_BACKGROUND_ONLY 0
+#endif
+#ifndef PBA_SPLATS
+#define PBA_SPLATS 1
 #endif
 
 uniform sampler2D u_color_sum;   // (Σ w·rgb, Σ w)
@@ -88,9 +92,6 @@ void main() {
   o_rgba = vec4(linear_to_srgb(u_background), 1.0);
   return;
 #endif
-  ivec2 pixel = ivec2(gl_FragCoord.xy);
-  vec4 color_sum = texelFetch(u_color_sum, pixel, 0);
-  vec4 normal_sum = texelFetch(u_normal_sum, pixel, 0);
 
   // Eye-space ray through this pixel centre (the eye is at the origin).
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
@@ -101,6 +102,13 @@ void main() {
   bool hit = false;
   vec3 p = vec3(0.0), n = vec3(0.0, 0.0, 1.0), albedo = vec3(0.0);
   float specular = u_specular, fade = 1.0;
+#if !PBA_SPLATS
+  specular = 0.0;  // only the ground can show, which has none: the compiler drops the pow
+#endif
+#if PBA_SPLATS
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec4 color_sum = texelFetch(u_color_sum, pixel, 0);
+  vec4 normal_sum = texelFetch(u_normal_sum, pixel, 0);
   if (color_sum.a > kMinWeight) {
     float z = normal_sum.w / color_sum.a;
     p = ray * (z / ray.z);
@@ -108,6 +116,7 @@ void main() {
     albedo = color_sum.rgb / color_sum.a;
     hit = true;
   }
+#endif
 #if PBA_GROUND
   float facing = dot(u_ground_normal, ray);
   if (facing < 0.0) {

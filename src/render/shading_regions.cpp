@@ -108,23 +108,37 @@ ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float p
   }
   const PixelRect shown = hull(splats, ground_rect);
 
-  // Shadow map reads: the splats, and the ground points whose test point p + n · offset lies
-  // in the light's view prism (its four edges meet the raised plane in a parallelogram).
+  // Shadow map reads that can find a caster: the splats, and the ground points whose test
+  // point p + n · offset lies in the light's view of the casters. Elsewhere every tap reads
+  // the cleared depth 1 and the full shader's visibility is exactly 1. The casters' extent
+  // across the light (their box, seen from the light) is grown by the taps' reach (one texel
+  // each way, plus the 2×2 filter) and a texel of rounding; its four edges along the light
+  // meet the raised ground in a parallelogram.
   PixelRect shadowed;
   if (shadow.enabled && !bounds.empty) {
     shadowed = splats;
     if (ground.enabled) {
+      const glm::vec3 lo = bounds.lo - 0.5f * bounds.max_splat_radius,
+                      hi = bounds.hi + 0.5f * bounds.max_splat_radius;
+      glm::vec2 light_lo(1e30f), light_hi(-1e30f);
+      for (int k = 0; k < 8; ++k) {
+        const glm::vec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+        const glm::vec2 q(shadow.light.view * glm::vec4(corner, 1.0f));
+        light_lo = glm::min(light_lo, q);
+        light_hi = glm::max(light_hi, q);
+      }
+      light_lo -= 4.0f * shadow.texel;
+      light_hi += 4.0f * shadow.texel;
       const glm::mat4 light_to_world = glm::inverse(shadow.light.view);
       const glm::vec3 dir = glm::normalize(glm::vec3(light_to_world * glm::vec4(0, 0, -1, 0)));
       const float along = glm::dot(dir, ground.normal);
       const glm::vec3 raised = ground.point + ground.normal * shadow.normal_offset;
-      const float r = bounds.radius;
       ScreenBox box(camera);
       if (std::abs(along) < 1e-4f) box.add(glm::vec3(NAN));  // grazing light: unbounded
       for (int k = 0; k < 4; ++k) {
         const glm::vec3 edge =
-            glm::vec3(light_to_world *
-                      glm::vec4((k & 1 ? 1.0f : -1.0f) * r, (k & 2 ? 1.0f : -1.0f) * r, 0, 1));
+            glm::vec3(light_to_world * glm::vec4(k & 1 ? light_hi.x : light_lo.x,
+                                                 k & 2 ? light_hi.y : light_lo.y, 0, 1));
         const float t = glm::dot(raised - edge, ground.normal) / along;
         box.add(edge + t * dir - ground.normal * shadow.normal_offset);
       }
@@ -133,9 +147,11 @@ ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float p
     shadowed = intersect(shadowed, shown);
   }
 
+  // With shadows the splats lie within `shadowed`.
   ShadingRegions out;
   if (!shadowed.empty()) out.shadowed.push_back(shadowed);
-  out.lit = subtract(shown, shadowed);
+  if (shadowed.empty() && !splats.empty()) out.lit.push_back(splats);
+  out.ground = subtract(shown, shadowed.empty() ? splats : shadowed);
   out.background = subtract(screen, shown);
   return out;
 }

@@ -1,11 +1,12 @@
 // Where on screen the shading pass needs which work. llvmpipe runs both sides of every branch
 // in a fragment shader, so a pixel costs the full shading (two lights, four shadow-map taps,
 // the ground ray) whatever it shows; only geometry (here: scissor rectangles) skips pixels.
-// The screen is split into three disjoint sets of pixel rectangles: `shadowed` may read the
-// shadow map (splats, and the ground under the light's view of the frame), `lit` may show a
-// splat or the ground but reads no shadow texel, `background` shows neither. Each is drawn
-// with a shade.frag variant that leaves out what cannot happen there, so the pixels are the
-// same as with the full shader everywhere. All rectangles are conservative (a few pixels of
+// The screen is split into four disjoint sets of pixel rectangles: `shadowed` may read a
+// shadow-map texel that a splat wrote (splats, and the ground under the light's view of them),
+// `lit` may show a splat but reads no such texel (only without shadows), `ground` may show
+// only the ground, unshadowed, and `background` shows nothing. Each is drawn with a
+// shade.frag variant that leaves out what cannot happen there, so the pixels are the same as
+// with the full shader everywhere. All rectangles are conservative (a few pixels of
 // margin) and fall back to the whole screen when a bound cannot be projected.
 #pragma once
 
@@ -24,7 +25,7 @@ struct PixelRect {
 };
 
 struct ShadingRegions {
-  std::vector<PixelRect> shadowed, lit, background;
+  std::vector<PixelRect> shadowed, lit, ground, background;
 };
 
 struct GroundDisc {
@@ -38,6 +39,7 @@ struct ShadowFootprint {
   bool enabled = false;
   View light;               // the shadow map's orthographic view
   float normal_offset = 0;  // receivers are tested at p + n · offset (world units)
+  float texel = 0;          // one shadow-map texel, world units
 };
 
 // `bounds` = frame_bounds of the frame (the splats cover no pixel outside its projection,

@@ -63,8 +63,9 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
 
 struct SplatRenderer::Gl {
   GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0;
-  // Shading variants (shading_regions.h): full, without shadow-map reads, background only.
-  GLuint shade = 0, shade_lit = 0, shade_background = 0;
+  // Shading variants (shading_regions.h): full, without shadow-map reads, ground only (0 if
+  // no ground), background only.
+  GLuint shade = 0, shade_lit = 0, shade_ground = 0, shade_background = 0;
   GLuint point_visibility = 0, point_attribute = 0;  // the same passes for splats as points
   GLuint splat_vao = 0, shade_vao = 0;
   std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
@@ -108,7 +109,7 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   g.point_attribute = splat_program("splat_point.vert.glsl", "splat_attribute.frag.glsl", points);
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
-  auto shade_program = [&](bool shadows, bool background_only) {
+  auto shade_program = [&](bool shadows, bool splats, bool background_only) {
     const std::string defines = "#define PBA_LIGHT_COUNT " +
                                 std::to_string(settings_.lights.size()) + "\n#define PBA_SHADOWS " +
                                 (shadows ? "1" : "0") + "\n#define PBA_GROUND " +
@@ -118,9 +119,10 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
         dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
         defines);
   };
-  g.shade = shade_program(s.shadows, false);
-  g.shade_lit = s.shadows ? shade_program(false, false) : g.shade;
-  g.shade_background = shade_program(false, true);
+  g.shade = shade_program(s.shadows, true, false);
+  g.shade_lit = s.shadows ? shade_program(false, true, false) : g.shade;
+  if (s.ground) g.shade_ground = shade_program(false, false, false);
+  g.shade_background = shade_program(false, false, true);
 
   // No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
   // (Instanced draws cost ~0.5 µs per instance in llvmpipe's draw module, which loops over
@@ -178,7 +180,8 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute})
     set(p, "u_prefilter_px", kPrefilterPx);
   glEnable(GL_PROGRAM_POINT_SIZE);
-  for (GLuint p : {g.shade, g.shade_lit, g.shade_background}) {
+  for (GLuint p : {g.shade, g.shade_lit, g.shade_ground, g.shade_background}) {
+    if (p == 0) continue;
     set(p, "u_color_sum", 0);
     set(p, "u_normal_sum", 1);
     set(p, "u_shadow_map", 2);
@@ -202,8 +205,8 @@ SplatRenderer::~SplatRenderer() {
   }
   Gl& g = *gl_;
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute,
-                   g.sphere, g.shade, g.shade_background})
-    glDeleteProgram(p);
+                   g.sphere, g.shade, g.shade_ground, g.shade_background})
+    glDeleteProgram(p);  // 0 is ignored
   if (g.shade_lit != g.shade) glDeleteProgram(g.shade_lit);
   const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
   glDeleteVertexArrays(2, vaos);
@@ -374,7 +377,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     set(g.shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
     set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
     set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
-    footprint = {true, light, 1.5f * texel_world};
+    footprint = {true, light, 1.5f * texel_world, texel_world};
     set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
     end_pass(times_.shadow);
   }
@@ -427,7 +430,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     radiance[i] = s.lights[i].color * s.lights[i].intensity;
   }
   const auto light_count = static_cast<GLsizei>(s.lights.size());
-  for (GLuint p : {g.shade, g.shade_lit}) {
+  for (GLuint p : {g.shade, g.shade_lit, g.shade_ground}) {
+    if (p == 0) continue;
     set(p, "u_inv_proj", glm::inverse(cam.proj));
     glProgramUniform3fv(p, loc(p, "u_light_to"), light_count, glm::value_ptr(light_to[0]));
     glProgramUniform3fv(p, loc(p, "u_light_radiance"), light_count, glm::value_ptr(radiance[0]));
@@ -449,6 +453,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glEnable(GL_SCISSOR_TEST);
   for (const auto& [program, rects] :
        {std::pair{g.shade, &regions.shadowed}, std::pair{g.shade_lit, &regions.lit},
+        std::pair{g.shade_ground, &regions.ground},
         std::pair{g.shade_background, &regions.background}}) {
     if (rects->empty()) continue;
     glUseProgram(program);
