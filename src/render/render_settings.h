@@ -31,6 +31,10 @@ struct RenderSettings {
   float specular = 0.15f;                // Blinn–Phong specular strength (0 = Lambert only)
   float shininess = 40;
 
+  // Shade in rectangles with cheaper shader variants where no splat, ground or shadow can show
+  // (shading_regions.h); false draws the full variant on every pixel (tests compare the two).
+  bool shading_regions = true;
+
   // Measure each pass (SplatRenderer::last_pass_ms); costs some overlap between passes.
   bool time_passes = false;
 

@@ -449,7 +449,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
   glBindVertexArray(g.shade_vao);
-  const ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint);
+  ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint);
+  if (!s.shading_regions) regions = {{{0, 0, s.width, s.height}}, {}, {}, {}};
   glEnable(GL_SCISSOR_TEST);
   for (const auto& [program, rects] :
        {std::pair{g.shade, &regions.shadowed}, std::pair{g.shade_lit, &regions.lit},

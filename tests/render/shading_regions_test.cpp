@@ -1,0 +1,130 @@
+// The shading pass drawn in regions with cheaper shader variants (render/shading_regions.h)
+// gives the same bytes as the full shader on every pixel, and the regions tile the screen.
+#include "render/shading_regions.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "render/splat_renderer.h"
+#include "render_test_util.h"
+
+namespace pba {
+namespace {
+
+struct Case {
+  const char* name;
+  bool shadows, ground;
+  glm::vec3 eye, light;
+  bool patch = false;  // a flat square facing the eye: its box bounds its image tightly
+};
+
+// A square of splats in the plane z = 0, facing +z, its lower edge above the ground.
+SplatFrame square_patch() {
+  SplatFrame f;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j)
+      test::add_splat(f, {-0.3f + 0.02f * i, 0.2f + 0.02f * j, 0}, {0, 0, 1}, 0.02f,
+                      {0.8f, 0.6f, 0.4f});
+  return f;
+}
+
+class ShadingRegionsBytes : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ShadingRegionsBytes, SameBytesAsTheFullShaderOnEveryPixel) {
+  const Case& c = GetParam();
+  RenderSettings settings;
+  settings.width = 160;
+  settings.height = 120;
+  settings.shadows = c.shadows;
+  settings.ground = c.ground;
+  settings.shadow_map_size = 256;
+  settings.lights = {DirectionalLight{c.light, glm::vec3(1), 1.2f},
+                     DirectionalLight{{0.7f, -0.3f, -0.5f}, {0.75f, 0.82f, 1.0f}, 0.4f}};
+  SplatFrame frame = c.patch
+                         ? square_patch()
+                         : test::fibonacci_sphere(1500, {0.1f, 0.5f, 0}, 0.4f, {0.8f, 0.6f, 0.4f});
+  Camera camera;
+  camera.position = c.eye;
+  camera.target = {0, 0.4f, 0};
+
+  SplatRenderer regions(settings);
+  settings.shading_regions = false;
+  SplatRenderer full(settings);
+  const Image a = regions.render(frame, camera);
+  const Image b = full.render(frame, camera);
+  EXPECT_EQ(a.rgba, b.rgba);
+
+  // Not trivially so: the object and (with shadows) its shadow show.
+  int dark = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) dark += a.pixel(x, y)[2] < 150;
+  EXPECT_GT(dark, 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Views, ShadingRegionsBytes,
+    ::testing::Values(Case{"far_shadows", true, true, {0, 1.2f, 3.5f}, {-0.5f, -1, -0.45f}},
+                      Case{"far_no_shadows", false, true, {0, 1.2f, 3.5f}, {-0.5f, -1, -0.45f}},
+                      Case{"no_ground", true, false, {0.5f, 0.9f, 2.5f}, {-0.5f, -1, -0.45f}},
+                      Case{"low_light", true, true, {-1, 0.6f, 2.5f}, {-1, -0.15f, 0.2f}},
+                      Case{"close_eye", true, true, {0.2f, 0.7f, 0.75f}, {-0.5f, -1, -0.45f}},
+                      Case{"from_below", true, true, {0, -0.6f, 2.0f}, {-0.5f, -1, -0.45f}},
+                      Case{"patch", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// Every pixel of the screen is in exactly one rectangle.
+void expect_tiling(const ShadingRegions& r, int w, int h) {
+  std::vector<int> count(static_cast<size_t>(w) * h, 0);
+  for (const auto* set : {&r.shadowed, &r.lit, &r.ground, &r.background})
+    for (const PixelRect& q : *set) {
+      ASSERT_FALSE(q.empty());
+      ASSERT_GE(q.x0, 0);
+      ASSERT_GE(q.y0, 0);
+      ASSERT_LE(q.x1, w);
+      ASSERT_LE(q.y1, h);
+      for (int y = q.y0; y < q.y1; ++y)
+        for (int x = q.x0; x < q.x1; ++x) ++count[static_cast<size_t>(y) * w + x];
+    }
+  for (int k : count) ASSERT_EQ(k, 1);
+}
+
+TEST(ShadingRegions, TileTheScreenAndLeaveOutTheEmptySky) {
+  SplatFrame frame = test::fibonacci_sphere(500, {0, 0.5f, 0}, 0.4f, {1, 1, 1});
+  const Bounds bounds = frame_bounds(frame);
+  Camera camera;
+  camera.position = {0, 1.2f, 3.5f};
+  camera.target = {0, 0.4f, 0};
+  const View cam = camera_view(camera, bounds, 320, 240);
+  GroundDisc ground{true, {0, 0, 0}, {0, 1, 0}, {0, 0, 0}, 4 * bounds.radius};
+  const View light = light_view({-0.5f, -1, -0.45f}, bounds, 512);
+  const float texel = 2 * bounds.radius / 512;
+  const ShadingRegions r =
+      shading_regions(cam, bounds, 1.0f, ground, {true, light, 1.5f * texel, texel});
+  expect_tiling(r, 320, 240);
+  ASSERT_EQ(r.shadowed.size(), 1u);
+  EXPECT_TRUE(r.lit.empty());  // with shadows the splats are in the shadowed rectangle
+  EXPECT_FALSE(r.ground.empty());
+  EXPECT_FALSE(r.background.empty());
+  const PixelRect& s = r.shadowed[0];
+  EXPECT_LT((s.x1 - s.x0) * (s.y1 - s.y0), 320 * 240 / 2);
+
+  // Without shadows or ground: the splats' rectangle and the background.
+  const ShadingRegions plain = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {});
+  expect_tiling(plain, 320, 240);
+  EXPECT_TRUE(plain.shadowed.empty());
+  EXPECT_EQ(plain.lit.size(), 1u);
+  EXPECT_TRUE(plain.ground.empty());
+
+  // An eye inside the splats' box cannot bound their image: the whole screen is shaded.
+  Camera inside;
+  inside.position = {0, 0.5f, 0.1f};
+  inside.target = {0, 0.5f, -1};
+  const ShadingRegions all =
+      shading_regions(camera_view(inside, bounds, 320, 240), bounds, 1.0f, GroundDisc{}, {});
+  expect_tiling(all, 320, 240);
+  EXPECT_TRUE(all.background.empty());
+}
+
+}  // namespace
+}  // namespace pba
