@@ -14,7 +14,8 @@
 // frame built as `pba render` builds it, and rendered N times with the job's renderer
 // settings and camera (SHADOWS 0/1 overrides the job's shadows). Prints the splat count, the
 // process CPU per frame and, from one more pass of N frames with glFinish after each pass,
-// the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants).
+// the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants),
+// PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -100,6 +101,8 @@ int job_frames(const char* job_path, int frames, int frame_index, int shadows, c
   pba::RenderSettings settings = scene.render;
   if (shadows >= 0) settings.shadows = shadows != 0;
   if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
+  if (const char* size = std::getenv("PBA_SHADOW_MAP_SIZE"))
+    settings.shadow_map_size = std::atoi(size);
   pba::Image image;
   {
     pba::SplatRenderer renderer(settings);
