@@ -110,11 +110,11 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
   auto shade_program = [&](bool shadows, bool splats, bool background_only) {
-    const std::string defines = "#define PBA_LIGHT_COUNT " +
-                                std::to_string(settings_.lights.size()) + "\n#define PBA_SHADOWS " +
-                                (shadows ? "1" : "0") + "\n#define PBA_GROUND " +
-                                (s.ground ? "1" : "0") + "\n#define PBA_BACKGROUND_ONLY " +
-                                (background_only ? "1" : "0") + "\n";
+    const std::string defines =
+        "#define PBA_LIGHT_COUNT " + std::to_string(settings_.lights.size()) +
+        "\n#define PBA_SHADOWS " + (shadows ? "1" : "0") + "\n#define PBA_GROUND " +
+        (s.ground ? "1" : "0") + "\n#define PBA_SPLATS " + (splats ? "1" : "0") +
+        "\n#define PBA_BACKGROUND_ONLY " + (background_only ? "1" : "0") + "\n";
     return gl::make_program(
         dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
         defines);
