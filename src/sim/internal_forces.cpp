@@ -175,7 +175,6 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
   }
   f_.assign(p.size(), Mat3::Identity());
   q_.assign(p.size(), Mat3::Zero());
-  self_.assign(p.size(), Vec3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
   if (has_hourglass_) hourglass_kv_.assign(p.size(), 0.0);
   if (!p.ghosts.empty()) {
@@ -242,7 +241,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
     if (!is_ghost_.empty() && is_ghost_[i]) {
-      skip_row(i);
+      skip_row(i, force);
       continue;
     }
     const Mat3 f = Mat3::Identity() + mls_gradient(p, i, position, true);
@@ -264,7 +263,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       hourglass_kv_[i] = 0;
     }
     f_[i] = f;
-    set_row(i, dudf, self);
+    set_row(i, dudf, self, force);
   }
   gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_);
   fold_ghost_forces(p, force);
@@ -273,11 +272,12 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
 // Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)) with Q_i = dU_i/dF_i M_i and, on second-order rows,
 // R_i = dU_i/dF_i N_i; the own force is Pv_i d_ii = -dU_i/dF_i sum_j d_ij (plus `direct`, the
 // hourglass terms that do not go through F).
-void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct) {
+void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct,
+                             std::span<Vec3> force) {
   q_[i] = dudf * nb_.moment_inverse[i];
   if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
     r_[quad] = dudf * nb_.quadratic[quad];
-  self_[i] = dudf * nb_.mls_sum[i] + direct;
+  force[i] = dudf * nb_.mls_sum[i] + direct;  // the gather adds the neighbours' terms
 }
 
 // Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
@@ -293,7 +293,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
   for (Index i = 0; i < n; ++i) {
     const MaterialParams& m = materials_[p.body[i]];
     if (!is_ghost_.empty() && is_ghost_[i]) {
-      skip_row(i);
+      skip_row(i, force);
       continue;
     }
     const Mat3& f = f_[i];
@@ -312,14 +312,15 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
       hourglass_kv_[i] = 0;
     }
     if (has_hourglass_) fdot_[i] = fdot;
-    set_row(i, dudf, self);
+    set_row(i, dudf, self, force);
   }
   gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_);
   fold_ghost_forces(p, force);
 }
 
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
-// self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij), so sum_j force_j = 0 up to
+// self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij) is what set_row left in
+// force_j (no separate array: 24 B per phyxel less), so sum_j force_j = 0 up to
 // round-off. Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)), two reverse entries per instruction.
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field,
@@ -377,7 +378,7 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
       for (; r + 1 < end; r += 2)
         entry_pair(source(r), source(r + 1), Pair{weight(r), weight(r + 1)});
       if (r < end) entry_pair(source(r), source(r), Pair{weight(r), 0.0});
-      Vec3 out = self_[j];
+      Vec3 out = force[j];
       for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
       force[j] = out;
     }
@@ -432,8 +433,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, fdot_, q_, self_, r_) +
-         capacity_bytes(hourglass_kv_, is_ghost_, mirrored_);
+  return capacity_bytes(f_, fdot_, q_, r_) + capacity_bytes(hourglass_kv_, is_ghost_, mirrored_);
 }
 
 }  // namespace pba

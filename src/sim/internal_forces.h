@@ -52,8 +52,9 @@ class InternalForces {
   // displacements of the positions `field` (F - I) or the velocities `field` (dF/dt).
   Mat3 mls_gradient(const Phyxels& p, std::size_t i, std::span<const Vec3> field,
                     bool displacement) const;
-  // Q_i, R_i and the own force of row i from all of dU_i/dF_i (see set_row in the .cpp).
-  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct);
+  // Q_i, R_i and (into force[i], for the gather to complete) the own force of row i from all of
+  // dU_i/dF_i (see set_row in the .cpp).
+  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct, std::span<Vec3> force);
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
   // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
   // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
@@ -64,10 +65,10 @@ class InternalForces {
   // force (serial: several ghosts share sources).
   void fold_ghost_forces(const Phyxels& p, std::span<Vec3> force) const;
   // A ghost's row: no stress, no own force (F = I for the plasticity stage).
-  void skip_row(std::size_t i) {
+  void skip_row(std::size_t i, std::span<Vec3> force) {
     f_[i] = Mat3::Identity();
     q_[i].setZero();
-    self_[i].setZero();
+    force[i].setZero();
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
       r_[quad].setZero();
     if (!hourglass_kv_.empty()) hourglass_kv_[i] = 0;
@@ -86,9 +87,8 @@ class InternalForces {
   // k_i v_i of the hourglass term in the last pass (elastic or viscous; 0 = none), for the
   // gather. Empty without hourglass control.
   std::vector<double> hourglass_kv_;
-  std::vector<Mat3> q_;     // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
-  std::vector<Vec3> self_;  // force of phyxel i's own energy on i
-  std::vector<Mat36> r_;    // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
+  std::vector<Mat3> q_;   // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
+  std::vector<Mat36> r_;  // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;
