@@ -15,37 +15,49 @@ ImplicitSurface::ImplicitSurface(std::vector<double> kernel_radius,
   for (double h : kernel_radius_) h_max_ = std::max(h_max_, h);
 }
 
+void ImplicitSurface::set_groups(std::vector<std::uint16_t> group) {
+  group_ = std::move(group);
+  several_groups_ = std::any_of(group_.begin(), group_.end(),
+                                [&](std::uint16_t g) { return g != group_.front(); });
+}
+
 void ImplicitSurface::update(std::span<const Vec3> positions) {
   hash_.build(positions, h_max_);
   const std::size_t n = positions.size();
   self_sum_.resize(n);
+  self_sum_own_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
-    double w_sum = 0;
+    double w_sum = 0, w_own = 0;
+    const FieldFilter own = FieldFilter::own(several_groups_ ? group_[i] : 0);
     hash_.for_each_within(positions[i], h_max_, [&](std::uint32_t j, double d2) {
       const double h2 = kernel_radius_[j] * kernel_radius_[j];
       if (d2 >= h2) return;
       const double t = 1.0 - d2 / h2;
       w_sum += t * t * t;
+      if (includes(j, own)) w_own += t * t * t;
     });
     self_sum_[i] = w_sum;
+    self_sum_own_[i] = w_own;
   }
 }
 
-FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
+FieldSample ImplicitSurface::evaluate(const Vec3& x, FieldFilter filter) const {
+  const bool everything = filter.body < 0 || !several_groups_;
+  const std::vector<double>& self = everything ? self_sum_ : self_sum_own_;
   // xbar = S / W and rbar = R / W; their gradients from dS = sum x_j grad w_j^T, dW, dR.
   double w_sum = 0, r_sum = 0, interior = 0;
   Vec3 s_sum = Vec3::Zero(), dw_sum = Vec3::Zero(), dr_sum = Vec3::Zero();
   Mat3 ds_sum = Mat3::Zero();
   hash_.for_each_within(x, h_max_, [&](std::uint32_t j, double d2) {
     const double h2 = kernel_radius_[j] * kernel_radius_[j];
-    if (d2 >= h2) return;
+    if (d2 >= h2 || !includes(j, filter)) return;
     const double t = 1.0 - d2 / h2;
     const double w = t * t * t;
     const Vec3& xj = hash_.point(j);
     const Vec3 dw = (-6.0 * t * t / h2) * (x - xj);
     w_sum += w;
-    interior = std::max(interior, self_sum_[j]);
+    interior = std::max(interior, self[j]);
     s_sum += w * xj;
     r_sum += w * surface_radius_[j];
     dw_sum += dw;
@@ -72,11 +84,11 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x) const {
   return f;
 }
 
-bool ImplicitSurface::project(Vec3& x, FieldSample* at) const {
+bool ImplicitSurface::project(Vec3& x, FieldSample* at, FieldFilter filter) const {
   Vec3 y = x;
   const double max_step = 0.5 * h_max_;
   for (int k = 0; k < kNewtonSteps; ++k) {
-    const FieldSample f = evaluate(y);
+    const FieldSample f = evaluate(y, filter);
     if (!f.defined) return false;
     const double g2 = f.gradient.squaredNorm();
     if (std::abs(f.value) < kTolerance * h_max_) {

@@ -27,27 +27,58 @@ struct FieldSample {
   double fill = 0;
 };
 
+// Which points make the field. A solid body's surface is made of its own points only: two
+// elastic bodies pressed together keep two surfaces that meet at a flattened contact (one
+// field over both had a W-shaped crease across the contact plane, and splats scattered over
+// it: the torn bridge of blobs_merge.toml). Points of other bodies join where they fuse
+// (`set_fusing`: molten). `others` takes the points of every body but `body` (is a point inside
+// another body?); body < 0 takes every point.
+struct FieldFilter {
+  int body = -1;
+  bool others = false;
+  static FieldFilter all() { return {}; }
+  static FieldFilter own(int b) { return {b, false}; }
+  static FieldFilter other_than(int b) { return {b, true}; }
+};
+
 class ImplicitSurface {
  public:
   // Per point: kernel radius h_j and surface radius r_j (the distance from the centroid of
   // the nearby points at which the surface lies). Positions are set by update().
   ImplicitSurface(std::vector<double> kernel_radius, std::vector<double> surface_radius);
 
+  // Body of every point (default: all 0) and, per update, which points fuse with other bodies.
+  void set_groups(std::vector<std::uint16_t> group);
+  void set_fusing(std::vector<std::uint8_t> fusing) { fusing_ = std::move(fusing); }
+  bool several_groups() const { return several_groups_; }
   void update(std::span<const Vec3> positions);
   void set_surface_radius(std::vector<double> r) { surface_radius_ = std::move(r); }
-  FieldSample evaluate(const Vec3& x) const;
+  FieldSample evaluate(const Vec3& x, FieldFilter filter = {}) const;
   // Newton steps along the gradient onto phi = 0 (distance steps along `outward` where the
   // gradient turns away from it). Returns false (x unchanged) if the field is
   // undefined on the way or the iteration does not converge.
-  bool project(Vec3& x, FieldSample* at = nullptr) const;
+  bool project(Vec3& x, FieldSample* at = nullptr, FieldFilter filter = {}) const;
 
   double max_kernel_radius() const { return h_max_; }
   const std::vector<double>& kernel_radius() const { return kernel_radius_; }
   const PointHash& hash() const { return hash_; }
 
+  std::uint16_t group(std::size_t j) const { return group_.empty() ? 0 : group_[j]; }
+  // Whether point j makes the field under `f`.
+  bool includes(std::uint32_t j, const FieldFilter& f) const {
+    if (f.body < 0 || !several_groups_) return true;
+    const bool same = group_[j] == f.body;
+    return f.others ? !same : same || (!fusing_.empty() && fusing_[j]);
+  }
+
  private:
   std::vector<double> kernel_radius_, surface_radius_;
-  std::vector<double> self_sum_;  // per point: the kernel sum at its own position
+  std::vector<std::uint16_t> group_;
+  std::vector<std::uint8_t> fusing_;
+  bool several_groups_ = false;
+  // Per point: the kernel sum at its own position over all points, and over those of its
+  // own field (own body and fusing points).
+  std::vector<double> self_sum_, self_sum_own_;
   double h_max_ = 0;
   PointHash hash_;
 };

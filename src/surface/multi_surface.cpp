@@ -86,6 +86,12 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   for (std::uint32_t j : members_)
     shape_radius_.push_back(settings_.measure_factor * p.mean_spacing[j]);
   field_ = ImplicitSurface(kernel, std::vector<double>(members_.size(), 0.0));
+  {
+    std::vector<std::uint16_t> group(members_.size());
+    for (std::size_t l = 0; l < members_.size(); ++l)
+      group[l] = static_cast<std::uint16_t>(p.body[members_[l]]);
+    field_.set_groups(std::move(group));
+  }
 
   for (std::size_t s = 0; s < rest.size(); ++s) {
     if (rest.body[s] >= selected.size() || !selected[rest.body[s]]) continue;
@@ -111,6 +117,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
   ctx_.inside_weight.assign(bodies, INFINITY);
   ctx_.inside_fill.assign(bodies, INFINITY);
   ctx_.stray_fill.assign(bodies, 0.0);
+  ctx_.other_depth = settings_.other_depth;
   std::vector<double> radius_of_body(bodies, 0.0);
   for (std::size_t b = 0; b < bodies; ++b) {
     if (b >= selected.size() || !selected[b]) continue;
@@ -125,7 +132,8 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
         f_surface(pts.size());
     for (std::size_t k = 0; k < pts.size(); ++k) {
       nn[k] = index.nearest_distances(pts[k], 1, k).front();
-      const FieldSample f = field_.evaluate(pts[k]);  // radius 0: value = |x - xbar|
+      const FieldSample f =
+          field_.evaluate(pts[k], FieldFilter::own(static_cast<int>(b)));  // radius 0: |x - xbar|
       dist[k] = f.defined ? f.value : 0.0;
       w_surface[k] = f.weight;
       f_surface[k] = f.fill;
@@ -135,7 +143,7 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     // Interior kernel sum: the upper decile over the body's phyxels (the deep ones).
     std::vector<double> w_inside, f_inside;
     for (std::size_t j = body_begin[b]; j < body_begin[b + 1]; ++j) {
-      const FieldSample f = field_.evaluate(p.position[j]);
+      const FieldSample f = field_.evaluate(p.position[j], FieldFilter::own(static_cast<int>(b)));
       w_inside.push_back(f.weight);
       f_inside.push_back(f.fill);
     }
@@ -170,7 +178,8 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     for (int it = 0; it < kCalibrationSteps; ++it) {
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(surfels_.size()); ++s) {
-        const FieldSample f = field_.evaluate(surfels_.center[s]);
+        const FieldSample f =
+            field_.evaluate(surfels_.center[s], FieldFilter::own(surfels_.body[s]));
         residual[s] = f.defined ? f.value : 0.0;
       }
 #pragma omp parallel for schedule(static)
@@ -189,7 +198,8 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     }
   }
 
-  shape0_ = neighborhood_shapes(field_.hash(), shape_radius_);
+  shape0_ = own_shapes(now);
+  if (field_.several_groups()) joint_shape0_ = neighborhood_shapes(field_.hash(), shape_radius_);
   boundary0_ = boundaryness(shape0_);
   // Boundary phyxels whose seed the rest surfels do not cover (phi = 0 of the coarse cloud
   // lies off the rest surface there: a neck, an ear): never seeded while unchanged.
@@ -223,6 +233,24 @@ MultiSurface::MultiSurface(const Phyxels& p, const std::vector<std::size_t>& bod
     bind(p, p.rest, s, rest_hash, true, nullptr);
 }
 
+std::vector<NeighborhoodShape> MultiSurface::own_shapes(const std::vector<Vec3>& now) const {
+  // The members of a body are contiguous (the constructor adds them body by body).
+  if (!field_.several_groups()) return neighborhood_shapes(field_.hash(), shape_radius_);
+  std::vector<NeighborhoodShape> out(members_.size());
+  std::size_t begin = 0;
+  const double cell = std::max(field_.max_kernel_radius(), 1e-9);
+  while (begin < members_.size()) {
+    std::size_t end = begin;
+    while (end < members_.size() && field_.group(end) == field_.group(begin)) ++end;
+    const std::span<const Vec3> pts(now.data() + begin, end - begin);
+    const std::vector<double> radius(shape_radius_.begin() + begin, shape_radius_.begin() + end);
+    const std::vector<NeighborhoodShape> body = neighborhood_shapes(PointHash(pts, cell), radius);
+    std::copy(body.begin(), body.end(), out.begin() + begin);
+    begin = end;
+  }
+  return out;
+}
+
 std::vector<double> MultiSurface::boundaryness(const std::vector<NeighborhoodShape>& shapes) const {
   std::vector<double> b(shapes.size());
   for (std::size_t l = 0; l < shapes.size(); ++l)
@@ -242,9 +270,12 @@ void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::s
     // A surfel made on the implicit surface where bodies touch may lie on the other body: it
     // belongs to the body of its strongest phyxel (or it would be carried off with the wrong
     // one when they part, a stray splat in the air).
+    // Only to a body it fuses with: a solid body's surfels stay on it.
     double best = 0;
     std::uint16_t body = surfels_.body[s];
+    const FieldFilter own = FieldFilter::own(body);
     hash.for_each_within(x, support_max_, [&](std::uint32_t l, double d2) {
+      if (!field_.includes(l, own)) return;
       const std::uint32_t j = members_[l];
       const double w = poly6_kernel(d2, p.support[j]);
       if (w > best || (w == best && w > 0 && p.body[j] < body))
@@ -289,7 +320,7 @@ void MultiSurface::bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::s
     row_phyxel_[s * kRow + k] = row[k].first;
     row_weight_[s * kRow + k] = row[k].second / sum;
   }
-  const FieldSample here = field_.evaluate(x);
+  const FieldSample here = field_.evaluate(x, FieldFilter::own(surfels_.body[s]));
   phi_ref_[s] = here.defined ? here.value : 0.0;
   weight_ref_[s] = here.fill;
   if (rest) return;
@@ -388,20 +419,45 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
 
   // 2. Implicit surface and topological change at the phyxels; projection and blend.
   t = Clock::now();
+  // Molten phyxels fuse with other bodies: their field and neighbourhood span every body.
+  std::vector<std::uint8_t> fusing(m, 0);
+  if (!p.liquid_fraction.empty())
+    for (std::size_t l = 0; l < m; ++l) fusing[l] = p.liquid_fraction[members_[l]] > 0;
+  const bool any_fusing = std::any_of(fusing.begin(), fusing.end(), [](auto f) { return f; });
+  field_.set_fusing(fusing);
   field_.update(now);
-  const std::vector<NeighborhoodShape> shapes = neighborhood_shapes(field_.hash(), shape_radius_);
-  const std::vector<double> boundary = boundaryness(shapes);
+  std::vector<NeighborhoodShape> shapes = own_shapes(now);
   std::vector<double> change(m);
   for (std::size_t l = 0; l < m; ++l) change[l] = shape_change(shapes[l], shape0_[l]);
+  std::vector<std::uint8_t> near_other(m, 0);  // another body's phyxel within the kernel
+  if (field_.several_groups()) {
+    if (any_fusing) {
+      const std::vector<NeighborhoodShape> joint =
+          neighborhood_shapes(field_.hash(), shape_radius_);
+      for (std::size_t l = 0; l < m; ++l)
+        if (fusing[l]) shapes[l] = joint[l], change[l] = shape_change(joint[l], joint_shape0_[l]);
+    }
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t l = 0; l < static_cast<std::ptrdiff_t>(m); ++l) {
+      const std::uint32_t body = p.body[members_[l]];
+      field_.hash().for_each_within(now[l], field_.kernel_radius()[l],
+                                    [&](std::uint32_t k, double) {
+                                      near_other[l] = near_other[l] || p.body[members_[k]] != body;
+                                    });
+    }
+  }
+  const std::vector<double> boundary = boundaryness(shapes);
   std::vector<std::uint8_t> drop(n, 0), touched(n, 0), blended_now(n, 0), projected(n, 0);
   std::vector<std::uint8_t> warm(n, 0);  // some of the surfel's phyxels are molten
   std::vector<std::int32_t> origin(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(n); ++s) {
     double tau = 0, liquid = 0, change_max = 0;
+    bool contact = false;  // another body's phyxels reach the surfel's phyxels
     for (int k = 0; k < row_count_[s]; ++k) {
       const std::uint32_t j = row_phyxel_[s * kRow + k];
       const double w = row_weight_[s * kRow + k];
+      contact = contact || near_other[local_[j]];
       tau += w * change[local_[j]];
       change_max = std::max(change_max, change[local_[j]]);
       if (!p.liquid_fraction.empty()) liquid += w * p.liquid_fraction[j];
@@ -433,7 +489,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
         if (done) anchor_state_[s] = kOnRest;
         displace(p, rest, gradients, s);
         // Its new place is where it is bound (the reference of the distance and inside cues).
-        const FieldSample here = field_.evaluate(surfels_.center[s]);
+        const FieldSample here = field_.evaluate(surfels_.center[s], FieldFilter::own(body));
         phi_ref_[s] = here.defined ? here.value : 0.0;
         weight_ref_[s] = here.fill;
         touched[s] = kChanged;  // checked for crowding against its neighbours
@@ -445,10 +501,12 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     if (stretched) touched[s] = kChanged;
     // Far from any change (no phyxel of the surfel changed its neighbourhood, nothing melted,
     // not on the implicit surface lately) the displaced surfel is kept as it is.
-    if (change_max < kQuietChange && liquid < 0.5 * settings_.liquid_low && implicit_left_[s] == 0)
+    if (change_max < kQuietChange && liquid < 0.5 * settings_.liquid_low &&
+        implicit_left_[s] == 0 && !contact)
       continue;
     const Vec3 xd = surfels_.center[s];
-    const FieldSample f = field_.evaluate(xd);
+    const FieldFilter own = FieldFilter::own(surfels_.body[s]);
+    const FieldSample f = field_.evaluate(xd, own);
     const double h = field_.max_kernel_radius();
     const double moved = std::abs(f.value - phi_ref_[s]);
     // A displaced splat of partly molten material turned against the outside (a slumped
@@ -467,7 +525,12 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     // restores the surface where it is missing.
     // (A surfel of a concave rest region, a neck, starts above the inside level: it counts as
     // inside only once its kernel sum has grown well beyond its own.)
-    if (!f.defined ||
+    // Inside another body: its own phyxels' field, not the surfel's (two bodies that touch
+    // meet at their surfaces, where the fill of either is half its interior value).
+    const bool in_other =
+        contact && ctx_.inside_other(field_.evaluate(xd, FieldFilter::other_than(surfels_.body[s])),
+                                     surfels_.body[s]);
+    if (!f.defined || in_other ||
         (ctx_.inside(f, surfels_.body[s]) && f.fill > kInsideGrowth * weight_ref_[s])) {
       drop[s] = 1;
       continue;
@@ -475,7 +538,7 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     if (a <= 0) continue;
     Vec3 xp = xd;
     FieldSample at;
-    if (!field_.project(xp, &at) || ctx_.off_surface(at, surfels_.body[s])) {
+    if (!field_.project(xp, &at, own) || ctx_.off_surface(at, surfels_.body[s])) {
       drop[s] = a > 0.2;  // torn off the surface: the fill step replaces it
       continue;
     }

@@ -71,6 +71,10 @@ struct MultiSurfaceSettings {
   // phyxels) lies inside material: a displaced surfel there is removed (a merge carried it
   // inside), a projection that ends there is rejected.
   double inside_fraction = 0.8;
+  // A surfel of one body at a point where the field of the other bodies' phyxels has
+  // |x - xbar| / rbar below this lies inside one of them (FieldSample::depth; 1 on the surface):
+  // removed. (The kernel sums alone miss such points between the phyxels of a single body.)
+  double other_depth = 0.5;
   ResampleSettings resample;
 };
 
@@ -108,6 +112,9 @@ class MultiSurface {
   void bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::size_t s, const PointHash& hash,
             bool rest, const std::vector<Mat3>* f);
   std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
+  // Neighbourhood shape of every member among the phyxels of its own body (a solid body
+  // pressed against another keeps its own free surface).
+  std::vector<NeighborhoodShape> own_shapes(const std::vector<Vec3>& now) const;
   // Projection of the rest-space point `a` (body `body`) onto the rest surfels' surface
   // (weighted centroid and normal of those within `radius`): false where none is near.
   bool project_to_rest(const Vec3& a, std::uint16_t body, double radius, Vec3* x, Vec3* n) const;
@@ -120,7 +127,9 @@ class MultiSurface {
   std::vector<std::int32_t> local_;        // global -> local index, -1 if not a member
   std::vector<double> shape_radius_;       // per member: neighbourhood radius of the measure
   std::vector<NeighborhoodShape> shape0_;  // per member: neighbourhood shape at the start
-  double support_max_ = 0;                 // largest phyxel support among the members
+  // ... among the phyxels of every body (the reference of molten phyxels, which fuse).
+  std::vector<NeighborhoodShape> joint_shape0_;
+  double support_max_ = 0;  // largest phyxel support among the members
   ImplicitSurface field_;
   ResampleContext ctx_;
   Surfels surfels_;

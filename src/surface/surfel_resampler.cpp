@@ -42,6 +42,20 @@ double max_spacing(const ResampleContext& ctx) {
   return *std::max_element(ctx.spacing.begin(), ctx.spacing.end());
 }
 
+// Whether surfels i and j belong to one surface: the same body, or facing the same side (bodies
+// fused into one). Two solid bodies pressed together face each other across the contact: each
+// keeps its own surfels there (crowding one out left holes that showed the other's colour).
+bool same_surface(const Surfels& s, std::size_t i, std::size_t j) {
+  return s.body[i] == s.body[j] || surfel_normal(s, i).dot(surfel_normal(s, j)) > 0;
+}
+
+// Whether x, on the surface of `body`, lies inside another body's material.
+bool inside_other(const ImplicitSurface& field, const ResampleContext& ctx, const Vec3& x,
+                  std::uint16_t body) {
+  return field.several_groups() &&
+         ctx.inside_other(field.evaluate(x, FieldFilter::other_than(body)), body);
+}
+
 void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
                   const std::vector<std::uint8_t>& drop) {
   std::size_t k = 0;
@@ -94,7 +108,7 @@ std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
     if (touched[i] == kUntouched) continue;
     const double r = set.crowded * ctx.spacing[s.body[i]];
     hash.for_each_within(s.center[i], r, [&](std::uint32_t j, double) {
-      if (j != static_cast<std::uint32_t>(i)) candidate[i] = 1;
+      if (j != static_cast<std::uint32_t>(i) && same_surface(s, i, j)) candidate[i] = 1;
     });
   }
   std::vector<std::uint8_t> drop(n, 0);
@@ -104,7 +118,8 @@ std::size_t remove_crowded(Surfels& s, std::vector<std::uint8_t>& touched,
     const double r = set.crowded * ctx.spacing[s.body[i]];
     bool crowded = false;
     hash.for_each_within(s.center[i], r, [&](std::uint32_t j, double) {
-      crowded = crowded || (!drop[j] && (j < i || touched[j] == kUntouched));
+      crowded =
+          crowded || (!drop[j] && (j < i || touched[j] == kUntouched) && same_surface(s, i, j));
     });
     drop[i] = crowded;
     dropped += crowded;
@@ -124,7 +139,9 @@ Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, dou
   Candidate c;
   Vec3 x = start;
   FieldSample f;
-  if (!field.project(x, &f) || (x - start).norm() > reach || ctx.off_surface(f, body)) return c;
+  if (!field.project(x, &f, FieldFilter::own(body)) || (x - start).norm() > reach ||
+      ctx.off_surface(f, body) || inside_other(field, ctx, x, body))
+    return c;
   c.valid = true;
   c.x = x;
   c.normal = f.outward;
@@ -145,8 +162,16 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
   if (sources.empty() && seeds.empty()) return;
   const PointHash hash(s.center, cell);
   GrowingGrid accepted(cell);
-  const auto covered = [&](const Vec3& x, double r) {
-    return hash.any_within(x, r) || accepted.any_within(x, r);
+  // Covered by a surfel of the same surface (body, or normal on the same side).
+  const auto covered_by = [&](const Vec3& x, double r, std::uint16_t body, const Vec3& n) {
+    bool hit = false;
+    hash.for_each_within(x, r, [&](std::uint32_t j, double) {
+      hit = hit || s.body[j] == body || surfel_normal(s, j).dot(n) > 0;
+    });
+    return hit;
+  };
+  const auto covered = [&](const Vec3& x, double r, std::uint16_t body, const Vec3& n) {
+    return covered_by(x, r, body, n) || accepted.any_within(x, r);
   };
   for (int pass = 0; pass < set.fill_passes && (!sources.empty() || pass == 0); ++pass) {
     const std::size_t before = s.size();
@@ -156,9 +181,10 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
 #pragma omp parallel for schedule(dynamic, 64)
       for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(seeds.size()); ++k) {
         const SurfaceSeed& sd = seeds[k];
-        if (hash.any_within(sd.start, sd.cover_radius)) continue;
+        if (covered_by(sd.start, sd.cover_radius, sd.body, Vec3::Zero())) continue;
         seeded[k] = project_candidate(field, sd.start, 2 * sd.cover_radius, ctx, sd.body);
-        if (seeded[k].valid && hash.any_within(seeded[k].x, sd.cover_radius)) seeded[k] = {};
+        if (seeded[k].valid && covered_by(seeded[k].x, sd.cover_radius, sd.body, seeded[k].normal))
+          seeded[k] = {};
       }
       for (std::size_t k = 0; k < seeds.size(); ++k) {
         const Candidate& c = seeded[k];
@@ -187,9 +213,9 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
       for (int a = 0; a < m; ++a) {
         const double th = 2 * std::numbers::pi * a / m;
         const Vec3 start = s.center[i] + set.ring * sp * (std::cos(th) * t1 + std::sin(th) * t2);
-        if (covered(start, set.accept * sp)) continue;
+        if (covered(start, set.accept * sp, s.body[i], n)) continue;
         Candidate c = project_candidate(field, start, sp, ctx, s.body[i]);
-        if (c.valid && covered(c.x, set.accept * sp)) c = {};
+        if (c.valid && covered(c.x, set.accept * sp, s.body[i], c.normal)) c = {};
         ring[k * m + a] = c;
       }
     }
@@ -226,7 +252,7 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
       const double sp = ctx.spacing[s.body[i]], reach = 1.5 * sp;
       Vec3 push = Vec3::Zero();
       hash.for_each_within(s.center[i], reach, [&](std::uint32_t j, double d2) {
-        if (j == static_cast<std::uint32_t>(i) || d2 <= 0) return;
+        if (j == static_cast<std::uint32_t>(i) || d2 <= 0 || !same_surface(s, i, j)) return;
         const double d = std::sqrt(d2), t = 1 - d / reach;
         push += (t * t / d) * (s.center[i] - s.center[j]);
       });
@@ -237,7 +263,8 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
       if (len > cap) push *= cap / len;
       Vec3 x = s.center[i] + push;
       FieldSample f;
-      if (field.project(x, &f) && (x - s.center[i]).norm() < sp && !ctx.off_surface(f, s.body[i]))
+      if (field.project(x, &f, FieldFilter::own(s.body[i])) && (x - s.center[i]).norm() < sp &&
+          !ctx.off_surface(f, s.body[i]) && !inside_other(field, ctx, x, s.body[i]))
         moved[i] = x;
     }
     s.center = std::move(moved);
@@ -259,6 +286,7 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
     int count = 0;
     std::vector<double> dist;
     hash.for_each_within(x, 2.5 * sp, [&](std::uint32_t j, double d2) {
+      if (!same_surface(s, static_cast<std::size_t>(i), j)) return;
       const Vec3 r = s.center[j] - x;
       m1 += r;
       m2 += r * r.transpose();
@@ -266,7 +294,7 @@ void reestimate(Surfels& s, const std::vector<std::uint8_t>& touched, const Impl
       if (j != static_cast<std::uint32_t>(i)) dist.push_back(d2);
     });
     Vec3 nrm = surfel_normal(s, i);
-    const FieldSample f = field.evaluate(x);
+    const FieldSample f = field.evaluate(x, FieldFilter::own(s.body[i]));
     const Vec3 outward = f.defined ? f.outward : nrm;
     if (count >= 5) {
       const Vec3 mean = m1 / count;

@@ -49,6 +49,14 @@ struct ResampleContext {
   // edge of the kernels' reach, not surface (phi = 0 also runs through the gap under two
   // bodies that touch, where only a few phyxels are in reach: splats on the ground).
   std::vector<double> stray_fill;
+  // Inside another body's material, from the field of that body's phyxels (FieldFilter::
+  // other_than): its kernel sums as above, or deeper than `other_depth` (|x - xbar| / rbar;
+  // MultiSurfaceSettings::other_depth: the kernel sums alone miss points between the phyxels of a
+  // single body).
+  double other_depth = 0.5;
+  bool inside_other(const FieldSample& f, std::size_t body) const {
+    return f.defined && (inside(f, body) || f.depth < other_depth);
+  }
   // A projection that ends here is not on the surface.
   bool off_surface(const FieldSample& f, std::size_t body) const {
     return inside(f, body) || (body < stray_fill.size() && f.fill < stray_fill[body]);

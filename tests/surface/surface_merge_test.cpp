@@ -83,7 +83,7 @@ TEST(SurfaceMergeControl, DisplacementAloneLeavesSurfelsInside) {
       test::sphere_object(kRadius, "[0.12, 0.0, 0.0]", kSpacing, "[0.2, 0.4, 0.8]"));
   Simulator sim(scene.sim);
   MultiSurfaceSettings off;
-  off.inside_fraction = 1e9;
+  off.inside_fraction = 1e9, off.other_depth = 0;
   off.change_low = 10, off.change_high = 11, off.distance_low = 10, off.distance_high = 11;
   MultiSurface surface(sim.phyxels(), sim.body_begin(), scene.surfels, {1, 1}, off);
   Phyxels& p = sim.mutable_phyxels();
