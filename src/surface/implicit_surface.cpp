@@ -49,9 +49,14 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x, FieldFilter filter) const {
   double w_sum = 0, r_sum = 0, interior = 0;
   Vec3 s_sum = Vec3::Zero(), dw_sum = Vec3::Zero(), dr_sum = Vec3::Zero();
   Mat3 ds_sum = Mat3::Zero();
+  bool foreign = false;
   hash_.for_each_within(x, h_max_, [&](std::uint32_t j, double d2) {
     const double h2 = kernel_radius_[j] * kernel_radius_[j];
-    if (d2 >= h2 || !includes(j, filter)) return;
+    if (d2 >= h2) return;
+    if (!includes(j, filter)) {
+      foreign = true;
+      return;
+    }
     const double t = 1.0 - d2 / h2;
     const double w = t * t * t;
     const Vec3& xj = hash_.point(j);
@@ -66,6 +71,7 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x, FieldFilter filter) const {
   });
   FieldSample f;
   f.weight = w_sum;
+  f.foreign = foreign;
   if (w_sum <= 1e-12) return f;
   f.fill = w_sum / interior;
   const Vec3 xbar = s_sum / w_sum;

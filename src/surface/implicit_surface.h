@@ -25,6 +25,9 @@ struct FieldSample {
   // half that on the surface whatever the local density (a compressed puddle, a stretched
   // sheet): what decides "inside".
   double fill = 0;
+  // Whether a point the filter leaves out (another, solid body) lies within its kernel of x:
+  // only then can x be inside another body.
+  bool foreign = false;
 };
 
 // Which points make the field. A solid body's surface is made of its own points only: two

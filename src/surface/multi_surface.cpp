@@ -528,8 +528,9 @@ void MultiSurface::update(const Phyxels& p, std::span<const Vec3> rest,
     // Inside another body: its own phyxels' field, not the surfel's (two bodies that touch
     // meet at their surfaces, where the fill of either is half its interior value).
     const bool in_other =
-        contact && ctx_.inside_other(field_.evaluate(xd, FieldFilter::other_than(surfels_.body[s])),
-                                     surfels_.body[s]);
+        contact && f.foreign &&
+        ctx_.inside_other(field_.evaluate(xd, FieldFilter::other_than(surfels_.body[s])),
+                          surfels_.body[s]);
     if (!f.defined || in_other ||
         (ctx_.inside(f, surfels_.body[s]) && f.fill > kInsideGrowth * weight_ref_[s])) {
       drop[s] = 1;

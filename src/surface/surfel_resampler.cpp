@@ -49,11 +49,11 @@ bool same_surface(const Surfels& s, std::size_t i, std::size_t j) {
   return s.body[i] == s.body[j] || surfel_normal(s, i).dot(surfel_normal(s, j)) > 0;
 }
 
-// Whether x, on the surface of `body`, lies inside another body's material.
+// Whether x, on the surface of `body` (`at`: its own field there), lies inside another body's
+// material.
 bool inside_other(const ImplicitSurface& field, const ResampleContext& ctx, const Vec3& x,
-                  std::uint16_t body) {
-  return field.several_groups() &&
-         ctx.inside_other(field.evaluate(x, FieldFilter::other_than(body)), body);
+                  const FieldSample& at, std::uint16_t body) {
+  return at.foreign && ctx.inside_other(field.evaluate(x, FieldFilter::other_than(body)), body);
 }
 
 void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
@@ -140,7 +140,7 @@ Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, dou
   Vec3 x = start;
   FieldSample f;
   if (!field.project(x, &f, FieldFilter::own(body)) || (x - start).norm() > reach ||
-      ctx.off_surface(f, body) || inside_other(field, ctx, x, body))
+      ctx.off_surface(f, body) || inside_other(field, ctx, x, f, body))
     return c;
   c.valid = true;
   c.x = x;
@@ -164,6 +164,7 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
   GrowingGrid accepted(cell);
   // Covered by a surfel of the same surface (body, or normal on the same side).
   const auto covered_by = [&](const Vec3& x, double r, std::uint16_t body, const Vec3& n) {
+    if (!field.several_groups()) return hash.any_within(x, r);
     bool hit = false;
     hash.for_each_within(x, r, [&](std::uint32_t j, double) {
       hit = hit || s.body[j] == body || surfel_normal(s, j).dot(n) > 0;
@@ -264,7 +265,7 @@ void relax(Surfels& s, const std::vector<std::uint8_t>& touched, const ImplicitS
       Vec3 x = s.center[i] + push;
       FieldSample f;
       if (field.project(x, &f, FieldFilter::own(s.body[i])) && (x - s.center[i]).norm() < sp &&
-          !ctx.off_surface(f, s.body[i]) && !inside_other(field, ctx, x, s.body[i]))
+          !ctx.off_surface(f, s.body[i]) && !inside_other(field, ctx, x, f, s.body[i]))
         moved[i] = x;
     }
     s.center = std::move(moved);
