@@ -6,18 +6,7 @@
 // around the ellipse and the prefilter disc. Used by the visibility, attribute and shadow
 // passes, with the fragment shaders compiled with PBA_POINTS.
 
-layout(std430, binding = 0) readonly buffer Centers { float centers[]; };
-layout(std430, binding = 1) readonly buffer AxesU { float axes_u[]; };
-layout(std430, binding = 2) readonly buffer AxesV { float axes_v[]; };
-layout(std430, binding = 3) readonly buffer Colors { float colors[]; };
-
-uniform mat4 u_view;
-uniform mat4 u_proj;
-uniform bool u_ortho;           // orthographic projection (the shadow pass)
-uniform vec2 u_viewport;        // pixels
-uniform float u_prefilter_px;   // screen-space prefilter radius R_f in pixels
-uniform float u_depth_offset;   // visibility pass: push back by this many splat radii
-uniform vec4 u_frustum[6];      // eye-space planes, normals pointing inside
+#include "splat_common.vert.glsl"
 
 flat out vec3 v_color;
 flat out vec3 v_normal;         // eye space, unit
@@ -25,8 +14,6 @@ flat out vec2 v_center_px;      // window coordinates of the centre
 flat out vec4 v_inv_jacobian;   // (s, t) = mat2(v_inv_jacobian) · (pixel − centre)
 flat out vec3 v_depth;          // eye z = v_depth.x + dot((s, t), v_depth.yz), pushed back
 flat out vec2 v_quad;           // |s| ≤ v_quad.x, |t| ≤ v_quad.y: the quad splat.vert.glsl draws
-
-const float kMaxInflate = 16.0;  // as in splat.vert.glsl
 
 void cull() {
   gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the volume: clipping drops the point
@@ -39,21 +26,12 @@ void cull() {
   v_quad = vec2(0.0);
 }
 
-vec2 to_pixels(vec4 clip) { return (clip.xy / max(clip.w, 1e-20) * 0.5 + 0.5) * u_viewport; }
-
 void main() {
   int i = 3 * gl_VertexID;
-  vec3 c = (u_view * vec4(centers[i], centers[i + 1], centers[i + 2], 1.0)).xyz;
-  mat3 linear = mat3(u_view);
-  vec3 u = linear * vec3(axes_u[i], axes_u[i + 1], axes_u[i + 2]);
-  vec3 v = linear * vec3(axes_v[i], axes_v[i + 1], axes_v[i + 2]);
-  vec3 n = cross(u, v);
-  float n_len = length(n);
-  vec3 to_eye = u_ortho ? vec3(0.0, 0.0, 1.0) : -c;
+  vec3 c, u, v, n;
+  eye_space_splat(i, c, u, v, n);
   float radius = max(length(u), length(v));
-  bool culled = n_len <= 0.0 || dot(n, to_eye) <= 0.0;
-  for (int k = 0; k < 6; ++k) culled = culled || dot(u_frustum[k].xyz, c) + u_frustum[k].w < -radius;
-  if (culled) {
+  if (back_facing(c, n) || outside_frustum(c, radius)) {
     cull();
     return;
   }
@@ -78,12 +56,7 @@ void main() {
   // The footprint is cut to the quad splat.vert.glsl would draw (its prefilter stretch, capped
   // for grazing splats), so both shapes cover the same pixels.
   vec2 center_px = to_pixels(clip);
-  float len_u = length(to_pixels(u_proj * vec4(c + u, 1.0)) - center_px);
-  float len_v = length(to_pixels(u_proj * vec4(c + v, 1.0)) - center_px);
-  float target = 1.5 * u_prefilter_px;
-  float cap = max(kMaxInflate, target / max(max(len_u, len_v), 1e-6));
-  vec2 quad = vec2(clamp(target / max(len_u, 1e-6), 1.0, cap),
-                   clamp(target / max(len_v, 1e-6), 1.0, cap));
+  vec2 quad = prefilter_stretch(c, u, v, center_px);
 
   // Visibility pass: the same push-back along the view rays as splat.vert.glsl.
   float push = 1.0 + u_depth_offset * radius / length(c);
@@ -93,7 +66,7 @@ void main() {
   gl_Position = clip;
   gl_PointSize = 2.0 * half_size + 0.05;  // llvmpipe snaps the square to 1/256 px
   v_color = vec3(colors[i], colors[i + 1], colors[i + 2]);
-  v_normal = n / n_len;
+  v_normal = n / length(n);
   v_center_px = center_px;
   v_inv_jacobian = vec4(inverse_jacobian[0], inverse_jacobian[1]);
   v_depth = depth;

@@ -16,7 +16,8 @@ extern const EmbeddedShader kEmbeddedShaders[];
 extern const std::size_t kEmbeddedShaderCount;
 
 // The source of shader `name`: from `dir` when it is not empty (InputError naming the file
-// when missing), else the embedded copy (InternalError when there is none).
+// when missing), else the embedded copy (InternalError when there is none). Lines
+// `#include "other.glsl"` are replaced by that shader's source, from the same place.
 std::string shader_source(const std::string& dir, const std::string& name);
 
 }  // namespace pba
