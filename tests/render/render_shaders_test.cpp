@@ -1,9 +1,13 @@
 // Shader loading and the GL context: a shader folder missing a file is an InputError naming
-// it; the source-tree shaders give the same image as the embedded ones; llvmpipe is used.
+// it; #include lines are expanded; the source-tree shaders give the same image as the
+// embedded ones; llvmpipe is used.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
+#include <fstream>
+
+#include "render/shader_source.h"
 #include "render/splat_renderer.h"
 #include "render_test_util.h"
 #include "util/error.h"
@@ -45,6 +49,26 @@ TEST(RenderShaders, SourceTreeShadersMatchEmbedded) {
   settings.shader_dir = std::string(PBA_SOURCE_DIR) + "/shaders";
   SplatRenderer from_disk(settings);
   EXPECT_EQ(embedded.render(frame, camera).rgba, from_disk.render(frame, camera).rgba);
+}
+
+TEST(RenderShaders, IncludeLinesAreReplacedByTheNamedFilesInPlace) {
+  const fs::path dir = fs::temp_directory_path() / "pba_render_shader_includes";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto write = [&](const char* name, const char* text) { std::ofstream(dir / name) << text; };
+  write("main.glsl", "#version 450 core\n#include \"a.glsl\"\nvoid main() {}\n");
+  write("a.glsl", "float a;\n#include \"b.glsl\"\nfloat c;");  // no final newline
+  write("b.glsl", "float b;\n");
+  EXPECT_EQ(shader_source(dir.string(), "main.glsl"),
+            "#version 450 core\nfloat a;\nfloat b;\nfloat c;\nvoid main() {}\n");
+  write("main.glsl", "#include \"missing.glsl\"\n");
+  try {
+    shader_source(dir.string(), "main.glsl");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.glsl"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 TEST(RenderContext, DescriptionNamesLlvmpipe) {
