@@ -55,6 +55,23 @@ inline double lane_sum(Pair v) {
   return v[0] + v[1];
 }
 
+// Calls f(a, b, Pair{w_a, w_b}) for the entries k, k + 1 of [begin, end) two at a time, with
+// a(k) the point and w(k) the weight of entry k; an odd last entry is paired with a
+// zero-weight copy of itself.
+template <typename Point, typename Weight, typename F>
+inline void for_each_pair(std::uint32_t begin, std::uint32_t end, Point a, Weight w, F&& f) {
+  std::uint32_t k = begin;
+  for (; k + 1 < end; k += 2) f(a(k), a(k + 1), Pair{w(k), w(k + 1)});
+  if (k < end) f(a(k), a(k), Pair{w(k), 0.0});
+}
+// The edges i -> j of row i two at a time: f(j0, j1, Pair{w~_ij0, w~_ij1}).
+template <typename F>
+inline void for_each_edge_pair(const Neighborhoods& nb, std::size_t i, F&& f) {
+  for_each_pair(
+      nb.offset[i], nb.offset[i + 1], [&](std::uint32_t e) { return std::size_t{nb.index[e]}; },
+      [&](std::uint32_t e) { return nb.weight[e]; }, f);
+}
+
 // quadratic_monomials, lane-wise.
 inline void monomials(const Pair x[3], Pair q[6]) {
   q[0] = x[0] * x[0], q[1] = x[1] * x[1], q[2] = x[2] * x[2];
@@ -91,11 +108,7 @@ RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<
         for (int r = 0; r < 3; ++r) g2[r][k] += d[r] * q[k];
     }
   };
-  const std::uint32_t end = nb.offset[i + 1];
-  std::uint32_t e = nb.offset[i];
-  for (; e + 1 < end; e += 2)
-    edge_pair(nb.index[e], nb.index[e + 1], Pair{nb.weight[e], nb.weight[e + 1]});
-  if (e < end) edge_pair(nb.index[e], nb.index[e], Pair{nb.weight[e], 0.0});
+  for_each_edge_pair(nb, i, edge_pair);
   RowSums out;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) out.g(r, c) = lane_sum(g[r][c]);
@@ -141,11 +154,7 @@ inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, con
       for (int b = 0; b < 3; ++b) moment[a][b] -= ce[a] * x[b];
     }
   };
-  const std::uint32_t end = nb.offset[i + 1];
-  std::uint32_t e = nb.offset[i];
-  for (; e + 1 < end; e += 2)
-    edge_pair(nb.index[e], nb.index[e + 1], Pair{nb.weight[e], nb.weight[e + 1]});
-  if (e < end) edge_pair(nb.index[e], nb.index[e], Pair{nb.weight[e], 0.0});
+  for_each_edge_pair(nb, i, edge_pair);
   HourglassRow row;
   for (int a = 0; a < 3; ++a) {
     row.sum[a] = lane_sum(sum[a]);
@@ -371,13 +380,10 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
           for (int a = 0; a < 3; ++a) f[a] += ce[a];
         }
       };
-      const std::uint32_t end = nb_.reverse_offset[j + 1];
-      const auto source = [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; };
-      const auto weight = [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; };
-      std::uint32_t r = nb_.reverse_offset[j];
-      for (; r + 1 < end; r += 2)
-        entry_pair(source(r), source(r + 1), Pair{weight(r), weight(r + 1)});
-      if (r < end) entry_pair(source(r), source(r), Pair{weight(r), 0.0});
+      for_each_pair(
+          nb_.reverse_offset[j], nb_.reverse_offset[j + 1],
+          [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; },
+          [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; }, entry_pair);
       Vec3 out = force[j];
       for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
       force[j] = out;
