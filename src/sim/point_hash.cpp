@@ -58,22 +58,6 @@ std::pair<std::uint32_t, std::uint32_t> PointHash::cell_range(std::uint64_t k) c
   }
 }
 
-bool PointHash::any_within(const Vec3& p, double radius) const {
-  if (points_.empty()) return false;
-  const double r2 = radius * radius;
-  const std::int64_t x0 = coord(p.x() - radius), x1 = coord(p.x() + radius);
-  const std::int64_t y0 = coord(p.y() - radius), y1 = coord(p.y() + radius);
-  const std::int64_t z0 = coord(p.z() - radius), z1 = coord(p.z() + radius);
-  for (std::int64_t z = z0; z <= z1; ++z)
-    for (std::int64_t y = y0; y <= y1; ++y)
-      for (std::int64_t x = x0; x <= x1; ++x) {
-        const auto [b, e] = cell_range(key(x, y, z));
-        for (std::uint32_t k = b; k < e; ++k)
-          if ((points_[order_[k]] - p).squaredNorm() < r2) return true;
-      }
-  return false;
-}
-
 std::ptrdiff_t PointHash::nearest(const Vec3& p, double radius) const {
   std::ptrdiff_t best = -1;
   double bd = INFINITY;

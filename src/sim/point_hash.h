@@ -36,7 +36,9 @@ class PointHash {
   template <typename F>
   void for_each_within(const Vec3& p, double radius, F&& f) const;
   // Whether any point lies strictly within `radius` of p (stops at the first).
-  bool any_within(const Vec3& p, double radius) const;
+  bool any_within(const Vec3& p, double radius) const {
+    return visit_within(p, radius, [](std::uint32_t, double) { return true; });
+  }
   // Index of the nearest point within `radius` (ties: lowest index), or -1.
   std::ptrdiff_t nearest(const Vec3& p, double radius) const;
 
@@ -54,6 +56,10 @@ class PointHash {
   double cell() const { return cell_; }
 
  private:
+  // Calls visit(index, squared distance) for the points strictly within `radius` of p, in cell
+  // order, until it returns true; returns whether it did.
+  template <typename Visit>
+  bool visit_within(const Vec3& p, double radius, Visit&& visit) const;
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
     const auto m = [](std::int64_t v) {
       return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF;
@@ -77,9 +83,9 @@ class PointHash {
   std::uint64_t mask_ = 0;
 };
 
-template <typename F>
-void PointHash::for_each_within(const Vec3& p, double radius, F&& f) const {
-  if (points_.empty()) return;
+template <typename Visit>
+bool PointHash::visit_within(const Vec3& p, double radius, Visit&& visit) const {
+  if (points_.empty()) return false;
   const double r2 = radius * radius;
   const std::int64_t x0 = coord(p.x() - radius), x1 = coord(p.x() + radius);
   const std::int64_t y0 = coord(p.y() - radius), y1 = coord(p.y() + radius);
@@ -91,9 +97,18 @@ void PointHash::for_each_within(const Vec3& p, double radius, F&& f) const {
         for (std::uint32_t k = b; k < e; ++k) {
           const std::uint32_t i = order_[k];
           const double d2 = (points_[i] - p).squaredNorm();
-          if (d2 < r2) f(i, d2);
+          if (d2 < r2 && visit(i, d2)) return true;
         }
       }
+  return false;
+}
+
+template <typename F>
+void PointHash::for_each_within(const Vec3& p, double radius, F&& f) const {
+  visit_within(p, radius, [&](std::uint32_t i, double d2) {
+    f(i, d2);
+    return false;
+  });
 }
 
 template <typename Support>
