@@ -8,6 +8,7 @@
 
 #include <random>
 
+#include "force_check.h"
 #include "sim/internal_forces.h"
 #include "sim/simulator.h"
 #include "static_cantilever.h"
@@ -101,26 +102,11 @@ TEST_P(ClampMirrorForces, ForcesAreMinusEnergyGradient) {
   InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
-  double fscale = 0;
-  for (const Vec3& v : f) fscale = std::max(fscale, v.norm());
-  const double eps = 1e-6;
-  double worst = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.pinned[i]) {
-      EXPECT_EQ(f[i], Vec3::Zero());
-      continue;
-    }
-    if (p.rest[i].x() > 0.35) continue;  // the ones near the clamp
-    for (int c = 0; c < 3; ++c) {
-      const double x0 = p.position[i][c];
-      p.position[i][c] = x0 + eps;
-      const double up = forces.energy(p).total();
-      p.position[i][c] = x0 - eps;
-      const double down = forces.energy(p).total();
-      p.position[i][c] = x0;
-      worst = std::max(worst, std::abs(-(up - down) / (2 * eps) - f[i][c]) / fscale);
-    }
-  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.pinned[i]) EXPECT_EQ(f[i], Vec3::Zero());
+  // The free phyxels near the clamp, whose rows reach the ghosts.
+  const double worst = test::worst_force_error(
+      p, forces, f, [&](std::size_t i) { return !p.pinned[i] && p.rest[i].x() <= 0.35; });
   EXPECT_LE(worst, 1e-6) << "k_v " << kv << ", hourglass " << hg << ", jitter " << jitter;
 }
 

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "force_check.h"
 #include "sim/simulator.h"
 #include "test_bodies.h"
 
@@ -112,22 +113,8 @@ TEST_P(ForceEnergyConsistency, ForcesAreMinusEnergyGradient) {
   InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
-  double fscale = 0;
-  for (const Vec3& v : f) fscale = std::max(fscale, v.norm());
-  const double eps = 1e-6;
-  double worst = 0;
-  for (std::size_t i = 0; i < p.size(); i += 7) {
-    for (int c = 0; c < 3; ++c) {
-      const double x0 = p.position[i][c];
-      p.position[i][c] = x0 + eps;
-      const double up = forces.energy(p).total();
-      p.position[i][c] = x0 - eps;
-      const double down = forces.energy(p).total();
-      p.position[i][c] = x0;
-      const double fd = -(up - down) / (2 * eps);
-      worst = std::max(worst, std::abs(fd - f[i][c]) / fscale);
-    }
-  }
+  const double worst =
+      test::worst_force_error(p, forces, f, [](std::size_t i) { return i % 7 == 0; });
   EXPECT_LE(worst, 1e-6) << "k_v " << kv << ", hourglass " << hg;
 }
 
