@@ -102,8 +102,11 @@ TEST_P(ClampMirrorForces, ForcesAreMinusEnergyGradient) {
   InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.pinned[i]) EXPECT_EQ(f[i], Vec3::Zero());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.pinned[i]) {
+      EXPECT_EQ(f[i], Vec3::Zero());
+    }
+  }
   // The free phyxels near the clamp, whose rows reach the ghosts.
   const double worst = test::worst_force_error(
       p, forces, f, [&](std::size_t i) { return !p.pinned[i] && p.rest[i].x() <= 0.35; });
