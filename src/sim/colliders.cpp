@@ -36,6 +36,20 @@ double Collider::distance(const Vec3& p, Vec3* outward) const {
   return 1.0;
 }
 
+namespace {
+// Restitution of the normal velocity and Coulomb friction on the tangential one: the normal
+// impulse (1 + e)|vn| bounds the tangential one. Nothing for a phyxel already separating.
+void respond(const Collider& c, const Vec3& nrm, Vec3& v) {
+  const double vn = v.dot(nrm);
+  if (vn >= 0) return;
+  const Vec3 vt = v - vn * nrm;
+  const double vt_len = vt.norm();
+  const double dvn = (1.0 + c.restitution) * -vn;
+  const double scale = vt_len > 0 ? std::max(0.0, 1.0 - c.friction * dvn / vt_len) : 0.0;
+  v = vt * scale - c.restitution * vn * nrm;
+}
+}  // namespace
+
 std::size_t resolve_collisions(const std::vector<Collider>& colliders,
                                std::span<const double> radius, std::span<const std::uint8_t> pinned,
                                std::span<Vec3> position, std::span<Vec3> velocity) {
@@ -50,15 +64,29 @@ std::size_t resolve_collisions(const std::vector<Collider>& colliders,
       if (d >= 0) continue;
       ++contacts;
       position[i] -= d * nrm;
-      Vec3& v = velocity[i];
-      const double vn = v.dot(nrm);
-      if (vn >= 0) continue;  // already separating
-      Vec3 vt = v - vn * nrm;
-      const double vt_len = vt.norm();
-      // Coulomb: the normal impulse (1 + e)|vn| bounds the tangential one.
-      const double dvn = (1.0 + c.restitution) * -vn;
-      const double scale = vt_len > 0 ? std::max(0.0, 1.0 - c.friction * dvn / vt_len) : 0.0;
-      v = vt * scale - c.restitution * vn * nrm;
+      respond(c, nrm, velocity[i]);
+    }
+  }
+  return contacts;
+}
+
+std::size_t constrain_contact_velocities(const std::vector<Collider>& colliders,
+                                         std::span<const double> radius,
+                                         std::span<const std::uint8_t> pinned,
+                                         std::span<const Vec3> position, double dt,
+                                         std::span<Vec3> velocity, std::span<Vec3> normal) {
+  std::size_t contacts = 0;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(position.size());
+#pragma omp parallel for schedule(static) reduction(+ : contacts)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    normal[i].setZero();
+    if (pinned[i]) continue;
+    for (const Collider& c : colliders) {
+      Vec3 nrm;
+      if (c.distance(position[i] + dt * velocity[i], &nrm) - radius[i] >= 0) continue;
+      ++contacts;
+      respond(c, nrm, velocity[i]);
+      normal[i] = nrm;  // the last collider's, where a phyxel touches two
     }
   }
   return contacts;

@@ -1,6 +1,12 @@
-// Static colliders (plane, box, sphere) with Coulomb friction and restitution, resolved per
-// phyxel after the position update: the phyxel is projected out of the solid, its normal
-// velocity reflected by the restitution, and its tangential velocity reduced by friction.
+// Static colliders (plane, box, sphere) with Coulomb friction and restitution. The response of
+// a phyxel in contact: its normal velocity reflected by the restitution, its tangential velocity
+// reduced by friction, and after the position update it is projected out of the solid.
+//
+// With implicit damping the velocity response must come before the damping solve, and the
+// solve must keep it (constrain_contact_velocities): otherwise the elastic push of a compressed
+// contact layer into the collider is spread through the body by the strongly coupling viscous
+// solve before the collider cancels it, the collider's reaction is lost, and an impact gains
+// energy (docs/physics.md "Contact with colliders").
 #pragma once
 
 #include <span>
@@ -32,5 +38,15 @@ struct Collider {
 std::size_t resolve_collisions(const std::vector<Collider>& colliders,
                                std::span<const double> radius, std::span<const std::uint8_t> pinned,
                                std::span<Vec3> position, std::span<Vec3> velocity);
+
+// Before an implicit velocity solve: every phyxel that would be inside a collider after a step
+// dt at its current velocity gets the velocity response now, and `normal[i]` the collider's
+// outward normal there (zero where there is no contact), which the solve then holds fixed.
+// Returns the number of phyxels in contact.
+std::size_t constrain_contact_velocities(const std::vector<Collider>& colliders,
+                                         std::span<const double> radius,
+                                         std::span<const std::uint8_t> pinned,
+                                         std::span<const Vec3> position, double dt,
+                                         std::span<Vec3> velocity, std::span<Vec3> normal);
 
 }  // namespace pba

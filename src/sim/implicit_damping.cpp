@@ -14,6 +14,10 @@ using Index = std::ptrdiff_t;
 double dot(const Phyxels& p, std::span<const Vec3> a, std::span<const Vec3> b) {
   return deterministic_sum<double>(p.size(), [&](std::size_t i) { return a[i].dot(b[i]); });
 }
+// Removes the component along a contact normal (none where `contact` is empty or zero).
+void filter(std::span<const Vec3> contact, std::size_t i, Vec3& x) {
+  if (!contact.empty()) x -= x.dot(contact[i]) * contact[i];
+}
 
 // Mass-weighted sums of one body over a range of phyxels, for removing a velocity field's
 // rigid part.
@@ -57,10 +61,15 @@ void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, d
     out[i] = p.pinned[i] ? Vec3::Zero() : Vec3(p.mass[i] * x[i] - dt * tmp_[i]);
 }
 
-// Removes from delta_ the rigid motion of every body without pins, mass weighted about its
-// current centre of mass (afterwards sum m delta = 0 and sum m (x - c) x delta = 0), and the
-// same motion times M from y_: A maps rigid motion to M times it (it has no strain rate).
-void ImplicitDamping::remove_rigid_part(const Phyxels& p) {
+// Removes from delta_ the rigid motion of every body without pins or collider contacts, mass
+// weighted about its current centre of mass (afterwards sum m delta = 0 and
+// sum m (x - c) x delta = 0), and the same motion times M from y_: A maps rigid motion to M
+// times it (it has no strain rate). A held body's momentum is not conserved (the pins and the
+// colliders push it), so its correction is kept whole.
+void ImplicitDamping::remove_rigid_part(const Phyxels& p, std::span<const Vec3> contact) {
+  body_held_ = body_pinned_;
+  for (std::size_t i = 0; i < contact.size(); ++i)
+    if (!contact[i].isZero()) body_held_[p.body[i]] = 1;
   constexpr std::size_t kBlock = 1024;
   const std::size_t n = p.size(), bodies = body_pinned_.size();
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
@@ -83,7 +92,7 @@ void ImplicitDamping::remove_rigid_part(const Phyxels& p) {
   for (std::size_t body = 0; body < bodies; ++body) {
     RigidSums s;
     for (std::size_t b = 0; b < blocks; ++b) s += partial[b * bodies + body];
-    if (body_pinned_[body] || !(s.m > 0)) continue;
+    if (body_held_[body] || !(s.m > 0)) continue;
     const Vec3 c = s.mx / s.m;
     const Vec3 l = s.mxv - c.cross(s.mv);  // angular momentum of m delta about c
     const Mat3 cov = s.mxx - s.m * c * c.transpose();
@@ -101,7 +110,7 @@ void ImplicitDamping::remove_rigid_part(const Phyxels& p) {
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < static_cast<Index>(n); ++i) {
     const std::size_t body = p.body[i];
-    if (body_pinned_[body] || p.pinned[i]) continue;
+    if (body_held_[body] || p.pinned[i]) continue;
     const Vec3 rigid = lin[body] + ang[body].cross(p.position[i] - centre[body]);
     delta_[i] -= rigid;
     y_[i] -= p.mass[i] * rigid;
@@ -119,21 +128,23 @@ double ImplicitDamping::norm(const Phyxels& p, std::span<const Vec3> r) const {
 // as r_0 + y with y = A delta carried along by the iterations (y += alpha A d), and computed
 // exactly (one more operator application) every kExactReference solves, which also resets y.
 DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, double dt,
-                                    std::span<Vec3> v) {
+                                    std::span<Vec3> v, std::span<const Vec3> contact) {
   constexpr int kExactReference = 8;
   const Index n = static_cast<Index>(p.size());
   const bool warm = warm_start_ && solves_ > 0;
   const bool exact = !warm || solves_ % kExactReference == 0;
   if (warm) {
-    remove_rigid_part(p);
+    remove_rigid_part(p, contact);
     if (exact) {
       forces.viscous(p, v, tmp_);  // the cold residual, into y for now
 #pragma omp parallel for schedule(static)
       for (Index i = 0; i < n; ++i) y_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i]);
     }
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
+    for (Index i = 0; i < n; ++i) {
+      filter(contact, i, delta_[i]);
       if (!p.pinned[i]) v[i] += delta_[i];
+    }
   }
   // r = b - A v0 = dt f_visc(v0) - M (v0 - v*)
   forces.viscous(p, v, tmp_);
@@ -141,9 +152,11 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
   for (Index i = 0; i < n; ++i) {
     if (!warm || p.pinned[i]) delta_[i].setZero();
     r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i] - p.mass[i] * delta_[i]);
+    filter(contact, i, r_[i]);
     if (!warm) y_[i].setZero();
     if (warm && exact) y_[i] -= r_[i];  // A delta_0 = r_c - r_0
     tmp_[i] = r_[i] + y_[i];            // r_c (estimated unless exact)
+    filter(contact, i, tmp_[i]);
     z_[i] = r_[i] / p.mass[i];
     d_[i] = z_[i];
   }
@@ -165,6 +178,7 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
       delta_[i] += alpha * d_[i];
       y_[i] += alpha * ad_[i];
       r_[i] -= alpha * ad_[i];
+      filter(contact, i, r_[i]);
       z_[i] = r_[i] / p.mass[i];
     }
     const double rz_new = dot(p, r_, z_);

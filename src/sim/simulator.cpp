@@ -240,8 +240,16 @@ void Simulator::step(double dt) {
         p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
       }
     });
+    // The colliders' velocity response first, held by the solve (sim/colliders.h).
+    if (!setup_.colliders.empty())
+      timed("colliders", [&] {
+        contact_normal_.resize(p_.size());
+        constrain_contact_velocities(setup_.colliders, contact_radius_, p_.pinned, p_.position, dt,
+                                     p_.velocity, contact_normal_);
+      });
     timed("damping", [&] {
-      damping_iterations_ += damping_->apply(*forces_, p_, dt, p_.velocity).iterations;
+      damping_iterations_ +=
+          damping_->apply(*forces_, p_, dt, p_.velocity, contact_normal_).iterations;
     });
   }
   timed("integrate", [&] {

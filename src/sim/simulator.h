@@ -97,6 +97,7 @@ class Simulator {
   std::optional<Heat> heat_;            // only when a body has thermal parameters
   std::optional<FluidForces> fluid_;    // only when a body melts
   std::vector<double> contact_radius_;  // of each phyxel against colliders
+  std::vector<Vec3> contact_normal_;    // colliders touched in this substep (damping solve)
 
   // Plasticity and flow: constructed only with a plastic body / a flow threshold (or a rebase).
   std::vector<MaterialParams> materials_;
