@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/deterministic_sum.h"
 #include "sim/kernel.h"
 #include "util/error.h"
 
@@ -56,6 +57,15 @@ void FluidForces::compute_density(const Phyxels& p, const SphNeighbors& nb,
     }
     out[i] = rho;
   }
+}
+
+double FluidForces::pressure_energy(const Phyxels& p) const {
+  return deterministic_sum<double>(p.size(), [&](std::size_t i) {
+    const double ratio = density_[i] / rest_density_[i];
+    if (!(ratio > 1.0) || bulk_[i] == 0) return 0.0;
+    const double per_mass = bulk_[i] / rest_density_[i] * (std::log(ratio) + 1.0 / ratio - 1.0);
+    return p.liquid_fraction[i] * p.mass[i] * per_mass;
+  });
 }
 
 void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span<Vec3> force) {

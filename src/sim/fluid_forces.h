@@ -34,6 +34,11 @@ class FluidForces {
   const std::vector<double>& density() const { return density_; }  // of the last add_forces
   const std::vector<double>& rest_density() const { return rest_density_; }
 
+  // Energy stored in the compressed liquid for the densities of the last add_forces: per unit
+  // mass, the integral of p / rho^2 d rho, sum_i phi_i m_i K_i / rho0_i (ln(rho/rho0) + rho0/rho
+  // - 1) over the phyxels above their rest density (the pressure is clamped at zero below it).
+  double pressure_energy(const Phyxels& p) const;
+
   // rho_i for the current positions (SPH sum over nb's lists).
   static void compute_density(const Phyxels& p, const SphNeighbors& nb, std::vector<double>& out);
 

@@ -395,12 +395,13 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
     run.template operator()<true>();
 }
 
-EnergyParts InternalForces::energy(const Phyxels& p) const {
+EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> weight) const {
   std::vector<Vec3> scratch;
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, scratch);
   return deterministic_sum<EnergyParts>(p.size(), [&](std::size_t i) {
     const MaterialParams& m = materials_[p.body[i]];
     if (!is_ghost_.empty() && is_ghost_[i]) return EnergyParts{};
+    if (!weight.empty() && weight[i] == 0) return EnergyParts{};
     const Mat3 f = gradient(p, position, i);
     Mat3 strain = green_strain(f);
     if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];
@@ -425,6 +426,7 @@ EnergyParts InternalForces::energy(const Phyxels& p) const {
         u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
       }
     }
+    if (!weight.empty()) u.elastic *= weight[i], u.volume *= weight[i], u.hourglass *= weight[i];
     return u;
   });
 }

@@ -36,7 +36,9 @@ class InternalForces {
   // Viscous (Kelvin-Voigt) forces for the velocity field `v` at the deformation of the last
   // compute(): linear in v, used by the damping stage.
   void viscous(const Phyxels& p, std::span<const Vec3> v, std::span<Vec3> force);
-  EnergyParts energy(const Phyxels& p) const;
+  // `weight` (empty = all 1) scales each phyxel's share: the watchdog weighs the stiffness
+  // regained by cooling phyxels with it.
+  EnergyParts energy(const Phyxels& p, std::span<const double> weight = {}) const;
   // F_i for the current positions (computed on demand; frames and diagnostics).
   std::vector<Mat3> deformation_gradients(const Phyxels& p) const;
 

@@ -315,7 +315,24 @@ EnergyReport Simulator::energy() const {
   e.gravity = deterministic_sum<double>(
       p_.size(), [&](std::size_t i) { return -p_.mass[i] * setup_.gravity.dot(p_.position[i]); });
   e.internal = forces_->energy(p_);
+  if (fluid_) e.pressure = fluid_->pressure_energy(p_);
   return e;
+}
+
+double Simulator::rebase_energy() const {
+  double sum = 0;
+  if (reference_)
+    for (const RebaseRecord& r : reference_->records()) sum += r.energy_after - r.energy_before;
+  return sum;
+}
+
+double Simulator::stiffening_energy(const std::vector<double>& before) const {
+  const std::vector<double>& now = p_.stiffness_scale;
+  if (before.size() != now.size() || now.empty()) return 0.0;
+  std::vector<double> weight(now.size(), 0.0);
+  for (std::size_t i = 0; i < now.size(); ++i)
+    if (now[i] > before[i]) weight[i] = (now[i] - before[i]) / now[i];
+  return forces_->energy(p_, weight).total();
 }
 
 std::size_t Simulator::state_bytes() const {

@@ -24,7 +24,8 @@ namespace pba {
 struct EnergyReport {
   double kinetic = 0, gravity = 0;
   EnergyParts internal;
-  double total() const { return kinetic + gravity + internal.total(); }
+  double pressure = 0;  // compressed liquid (sim/fluid_forces.h); 0 without melting
+  double total() const { return kinetic + gravity + internal.total() + pressure; }
 };
 
 class Simulator {
@@ -68,6 +69,12 @@ class Simulator {
   void rebase_bodies(const std::vector<std::uint8_t>& bodies);
   void rebase_phyxels(const std::vector<std::uint32_t>& ids);
   EnergyReport energy() const;
+  // Energy the stages add on purpose, which the watchdog must not take for an instability:
+  // the change of elastic energy at every rebase so far (sim/reference_update.h), and the
+  // stiffness a cooling phyxel regains, sum_i max(0, s_i - before_i) / s_i U_i, for the
+  // stiffness scales `before` of an earlier time (empty: none).
+  double rebase_energy() const;
+  double stiffening_energy(const std::vector<double>& before) const;
   // Stage name -> seconds spent; only stages that exist appear.
   const std::map<std::string, double>& stage_seconds() const { return stage_seconds_; }
   std::vector<std::string> stage_names() const;

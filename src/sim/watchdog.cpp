@@ -23,17 +23,37 @@ Watchdog::Watchdog(const Simulator& sim, WatchdogSettings s) : s_(s) {
   const double extent = p.size() ? (hi - lo).norm() + std::abs(lo.y()) : 0.0;
   scale_ = e.kinetic + e.internal.total() + mass * sim.setup().gravity.norm() * extent + 1e-9;
   inverted_since_.assign(p.size(), -1.0);
+  last_stiffness_ = p.stiffness_scale;
 }
+
+namespace {
+// The phyxel with the largest kinetic energy: where an instability shows first.
+std::size_t fastest_phyxel(const Phyxels& p) {
+  std::size_t best = 0;
+  double top = -1;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (const double k = p.mass[i] * p.velocity[i].squaredNorm(); !(k <= top)) top = k, best = i;
+  return best;
+}
+}  // namespace
 
 void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& gradients) {
   const double t = sim.time();
+  const Phyxels& p = sim.phyxels();
   const EnergyReport e = sim.energy();
-  if (!std::isfinite(e.total()) || e.total() - e0_ > s_.energy_growth * scale_) {
+  stiffening_ += sim.stiffening_energy(last_stiffness_);
+  last_stiffness_ = p.stiffness_scale;
+  const double sources = sim.rebase_energy() + stiffening_;
+  if (!std::isfinite(e.total()) || e.total() - e0_ - sources > s_.energy_growth * scale_) {
+    const std::size_t i = fastest_phyxel(p);
     std::ostringstream m;
     m << "simulation became unstable at frame " << frame << " (t = " << t
-      << " s): total energy grew from " << e0_ << " J to " << e.total()
-      << " J with no source (kinetic " << e.kinetic << ", elastic " << e.internal.total()
-      << "); try a smaller cfl or time_step";
+      << " s): total energy grew from " << e0_ << " J to " << e.total() << " J (kinetic "
+      << e.kinetic << ", elastic " << e.internal.total();
+    if (e.pressure != 0) m << ", liquid pressure " << e.pressure;
+    m << "; sources " << sources << " J); fastest phyxel " << i << " of object '"
+      << sim.setup().bodies[p.body[i]].name << "' moves at " << p.velocity[i].norm()
+      << " m/s; try a smaller cfl or time_step";
     throw SimulationError(m.str());
   }
   const std::vector<double>& stiffness = sim.phyxels().stiffness_scale;
@@ -48,7 +68,6 @@ void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& g
     }
     if (inverted_since_[i] < 0) inverted_since_[i] = t;
     if (t - inverted_since_[i] >= s_.inversion_seconds) {
-      const Phyxels& p = sim.phyxels();
       std::ostringstream m;
       m << "simulation failed at frame " << frame << " (t = " << t << " s): phyxel " << i
         << " of object '" << sim.setup().bodies[p.body[i]].name

@@ -1,6 +1,11 @@
 // Frame-level stability checks (the per-substep NaN check lives in the simulator): energy
 // growing without a source, and phyxels that stay inverted (det F <= 0). A failure throws a
 // SimulationError naming the frame, time, phyxel and quantity.
+//
+// The energy is kinetic + gravity + elastic (strain, volume, hourglass) + the compressed
+// liquid's pressure energy; colliders, contact, damping, plasticity and melting only remove
+// energy. The sources the check accounts for: rebases (the elastic energy a reference update
+// changes) and stiffness regained by cooling (Simulator::rebase_energy, stiffening_energy).
 #pragma once
 
 #include <vector>
@@ -23,6 +28,8 @@ class Watchdog {
  private:
   WatchdogSettings s_;
   double e0_ = 0, scale_ = 0;
+  double stiffening_ = 0;               // summed over the frames so far (J)
+  std::vector<double> last_stiffness_;  // stiffness scales at the last check (heat only)
   std::vector<double> inverted_since_;  // < 0: not inverted
 };
 
