@@ -55,6 +55,9 @@ endfunction()
 
 # Leaves first; see docs/architecture.md for who may include whom.
 pba_module(util)
+# Only version.cpp sees the version, so a new version rebuilds one file.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/util/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS PBA_VERSION="${PROJECT_VERSION}")
 pba_module(job DEPS pba_util tomlplusplus::tomlplusplus)
 pba_module(geometry DEPS pba_util Eigen3::Eigen tinyobjloader::tinyobjloader)
 pba_module(render DEPS pba_util glm::glm PkgConfig::OSMESA)
@@ -64,8 +67,13 @@ pba_module(surface DEPS pba_sim)
 pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba_video
            Threads::Threads)
 
+# The command line: main.cpp plus pba_app (the thread plan and other helpers the tests use too).
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+list(REMOVE_ITEM app_srcs ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
+add_library(pba_app STATIC ${app_srcs})
+target_link_libraries(pba_app PUBLIC pba_pipeline)
 add_executable(pba src/app/main.cpp)
-target_link_libraries(pba PRIVATE pba_pipeline CLI11::CLI11)
+target_link_libraries(pba PRIVATE pba_app CLI11::CLI11)
 
 if(PBA_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -3,41 +3,30 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
+#include "app/cli_support.h"
+#include "app/thread_plan.h"
 #include "job/job_parser.h"
 #include "pipeline/figure.h"
+#include "pipeline/frame_selection.h"
 #include "pipeline/interrupt.h"
+#include "pipeline/resource_estimate.h"
 #include "pipeline/run_job.h"
 #include "pipeline/stress.h"
 #include "render/render_settings.h"
 #include "render/splat_renderer.h"
 #include "util/error.h"
+#include "util/version.h"
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
 #include "video/png_io.h"
 #include "video/video_probe.h"
 
 namespace {
-
-// "A:B" -> [A, B); "A:" -> [A, end); "A" -> [A, A+1).
-void parse_frame_range(const std::string& s, int* first, int* last) {
-  const auto colon = s.find(':');
-  try {
-    if (colon == std::string::npos) {
-      *first = std::stoi(s);
-      *last = *first + 1;
-    } else {
-      *first = colon == 0 ? 0 : std::stoi(s.substr(0, colon));
-      *last = colon + 1 == s.size() ? -1 : std::stoi(s.substr(colon + 1));
-    }
-  } catch (const std::exception&) {
-    throw pba::InputError("--frames: expected A:B, got '" + s + "'");
-  }
-  if (*first < 0 || (*last >= 0 && *last <= *first))
-    throw pba::InputError("--frames: expected 0 <= A < B, got '" + s + "'");
-}
 
 int compare(const std::string& a, const std::string& b, const std::string& diff_path, int max_diff,
             double min_psnr, int threshold, double max_fraction) {
@@ -62,38 +51,88 @@ int info() {
   return 0;
 }
 
+// Options every job subcommand shares: --set, --threads, --quiet, -n.
+struct JobOptions {
+  std::string job;
+  std::vector<std::string> sets;
+  std::string threads = "0";
+  bool quiet = false, no_clobber = false;
+};
+
+void add_job_options(CLI::App* sub, JobOptions& o, const std::string& threads_help) {
+  sub->add_option("job", o.job, "Job file (TOML)")->required();
+  sub->add_option("--set", o.sets,
+                  "Change a job key: --set render.width=640 (repeatable; checked like the file)");
+  sub->add_option("--threads", o.threads, threads_help);
+  sub->add_flag("--quiet", o.quiet, "No progress output and no closing summary");
+  sub->add_flag("-n,--no-clobber", o.no_clobber, "Refuse to overwrite any existing output");
+}
+
+std::vector<pba::Override> overrides(const JobOptions& o, const std::string& video,
+                                     const std::string& png_dir) {
+  std::vector<pba::Override> v;
+  for (const std::string& s : o.sets) v.push_back(pba::parse_set_option(s));
+  // -o and --png-dir name the outputs: the job's other output is not written.
+  if (!video.empty() || !png_dir.empty()) {
+    const auto set = [&](const std::string& key, const std::string& value, const char* option) {
+      pba::Override x{key, value, std::string(option) + " " + value};
+      x.erase = value.empty();
+      v.push_back(x);
+    };
+    set("output.video", video, "-o");
+    set("output.frames", png_dir, "--png-dir");
+  }
+  return v;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string outputs_text(const std::vector<std::string>& outputs) {
+  std::string s;
+  for (const std::string& o : outputs)
+    if (!o.empty()) s += (s.empty() ? "" : ", ") + o;
+  return s.empty() ? "nothing written" : s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"pba: point-based animation of elastic, plastic and melting objects"};
   app.require_subcommand(1);
-  int threads = 0;
-  bool quiet = false;
-  std::string job_path, stats;
+  app.set_version_flag("--version", std::string("pba ") + pba::pba_version());
+  JobOptions jo;
+  std::string stats;
 
   auto* sim = app.add_subcommand("simulate", "Simulate a job; optionally export phyxel PLY frames");
   std::string export_dir;
-  sim->add_option("job", job_path, "Job file (TOML)")->required();
-  sim->add_option("--export", export_dir, "Write DIR/phyxels_NNNNN.ply for every frame");
+  add_job_options(sim, jo, "OpenMP threads (0 = all cores)");
+  bool export_surfels = false;
+  sim->add_option("--export", export_dir,
+                  "Write DIR/phyxels_NNNNN.ply for every frame, and phyxels.ply.series");
+  sim->add_flag("--surfels", export_surfels,
+                "With --export: also DIR/surfels_NNNNN.ply (the surface) and surfels.ply.series");
   sim->add_option("--stats", stats, "Write run statistics as JSON");
-  sim->add_option("--threads", threads, "OpenMP threads (0 = all cores)");
-  sim->add_flag("--quiet", quiet, "No progress output");
+  std::string cache_dir, from_cache;
+  sim->add_option("--cache", cache_dir, "Keep every frame for render --from-cache in DIR");
 
   auto* render =
       app.add_subcommand("render", "Simulate and render a job to video and/or PNG frames");
   pba::RenderOptions ropt;
-  std::string frames;
-  render->add_option("job", job_path, "Job file (TOML)")->required();
-  render->add_option("-o,--output", ropt.video, "Video file (overrides [output] video)");
-  render->add_option("--frames", frames, "Render only frames A:B (half-open)");
-  render->add_option("--png-dir", ropt.png_dir, "Also write PNG frames into DIR");
+  std::string frames, video, png_dir;
+  add_job_options(render, jo, "OpenMP threads for the simulator (0 = automatic)");
+  render->add_option("-o,--output", video, "Video file (replaces the job's [output])");
+  render->add_option("--frames", frames, "Render only these frames: N, A:B (A to B-1), A: or :B");
+  render->add_option("--png-dir", png_dir, "PNG frames into DIR (replaces the job's [output])");
   render->add_option("--stats", stats, "Write run statistics as JSON");
-  render->add_option("--threads", threads, "OpenMP threads for the simulator (0 = all cores)");
-  render->add_flag("--quiet", quiet, "No progress output");
+  render->add_option("--cache", cache_dir, "Also keep the rendered frames as a cache in DIR");
+  render->add_option("--from-cache", from_cache,
+                     "Render from the cache in DIR instead of simulating (same physics)");
 
   auto* validate =
       app.add_subcommand("validate", "Check a job file and its meshes without running it");
-  validate->add_option("job", job_path, "Job file (TOML)")->required();
+  add_job_options(validate, jo, "OpenMP threads for sampling (0 = all cores)");
 
   auto* cmp = app.add_subcommand("compare", "Compare two PNG images (golden-image tests)");
   std::string img_a, img_b, diff_path;
@@ -110,54 +149,112 @@ int main(int argc, char** argv) {
   auto* fig = app.add_subcommand("figure", "Render a filmstrip of chosen times for print (PNG)");
   pba::FigureOptions fopt;
   std::string fig_at, fig_frames, fig_background = "job";
-  fig->add_option("job", job_path, "Job file (TOML)")->required();
+  add_job_options(fig, jo, "OpenMP threads for the simulator (0 = all cores)");
   fig->add_option("--at", fig_at, "Simulated times in s, e.g. 0,1.0,2.0");
-  fig->add_option("--frames", fig_frames, "Output frame numbers instead, e.g. 0,30,60");
+  fig->add_option("--frames", fig_frames,
+                  "Frames instead: a list of N, A:B, A: or :B, e.g. 0,30,60");
   fig->add_option("-o,--output", fopt.output, "PNG file")->required();
   fig->add_option("--width", fopt.panel_width, "Width of each panel in px (keeps the aspect)");
   fig->add_option("--scale", fopt.scale, "Panel size relative to the job's width x height");
   fig->add_option("--background", fig_background, "job, white or transparent");
   fig->add_option("--gap", fopt.gap, "px between panels (default 2% of the panel width)");
   fig->add_flag("!--no-labels", fopt.labels, "No 't = ... s' caption under the panels");
-  fig->add_option("--threads", threads, "OpenMP threads for the simulator (0 = all cores)");
-  fig->add_flag("--quiet", quiet, "No progress output");
+  fig->add_option("--from-cache", fopt.from_cache, "Panels from the cache in DIR (no simulation)");
 
   auto* str = app.add_subcommand("stress", "Stability stress suite; exit 1 if any case explodes");
   pba::StressOptions sopt;
   str->add_flag("--quick", sopt.quick, "The short subset the test suite runs");
   str->add_option("-o,--output", sopt.output_dir, "Write stress.md and stress.csv into DIR");
-  str->add_option("--threads", threads, "OpenMP threads (default 1: the bodies are small)");
-  str->add_flag("--quiet", quiet, "No progress output");
+  str->add_option("--threads", jo.threads, "OpenMP threads (default 1: the bodies are small)");
+  str->add_flag("--quiet", jo.quiet, "No progress output");
 
   auto* inf = app.add_subcommand("info", "Print the GL renderer and the available encoders");
 
+  // A word that names no subcommand gets pba's own message (CLI11 would say "A subcommand is
+  // required"); options of the wrong kind get the pba: prefix like every other error.
+  std::vector<std::string> names;
+  for (const CLI::App* s : app.get_subcommands({})) names.push_back(s->get_name());
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    std::cerr << "pba: error: " << pba::unknown_subcommand_message(argv[1], names) << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    std::cerr << "pba: error: " << e.what() << " (pba --help lists the options)\n";
+    return 2;
   }
 
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto started = std::filesystem::file_time_type::clock::now();
+  std::vector<std::string> kept_dirs;  // where an interrupted run may leave finished files
   try {
     pba::quiet_ffmpeg_log();
     pba::install_interrupt_handlers();
-    if (threads < 0)
-      throw pba::InputError("--threads: expected a count >= 0, got " + std::to_string(threads));
-    if (threads > 0 && !*render && !*fig) omp_set_num_threads(threads);
-    // The stress bodies are small: one thread beats two (barriers cost more than the work).
-    if (threads == 0 && *str) omp_set_num_threads(1);
+    const int threads = pba::parse_count(jo.threads, "--threads");
+    const pba::ThreadUse use =
+        *render ? (from_cache.empty() ? pba::ThreadUse::SimAndRender : pba::ThreadUse::RenderOnly)
+        : *fig  ? pba::ThreadUse::RenderOnly
+        : *str  ? pba::ThreadUse::SmallBodies
+                : pba::ThreadUse::Simulate;
+    const pba::ThreadPlan plan =
+        pba::plan_threads(threads, use, omp_get_num_procs(), std::getenv("LP_NUM_THREADS"));
+    pba::apply_thread_plan(plan);
+    const auto summary = [&](const std::string& what, const std::vector<std::string>& outputs) {
+      if (jo.quiet) return;
+      std::fprintf(stderr, "pba: %s in %.1f s: %s\n", what.c_str(), seconds_since(t0),
+                   outputs_text(outputs).c_str());
+    };
     if (*sim) {
-      pba::SimulateOptions o{export_dir, stats, quiet};
-      pba::simulate_job(pba::load_job(job_path), o);
+      const pba::JobSpec job = pba::load_job(jo.job, overrides(jo, "", ""));
+      if (jo.no_clobber)
+        pba::check_no_clobber({stats}, {{export_dir, "phyxels_"},
+                                        {export_dir, export_surfels ? "surfels_" : "phyxels_"},
+                                        {cache_dir, "frame_"}});
+      kept_dirs = {export_dir};
+      pba::SimulateOptions o{export_dir, stats, jo.quiet, cache_dir, export_surfels};
+      if (export_surfels && export_dir.empty())
+        throw pba::InputError("--surfels: needs --export DIR (where the PLY files go)");
+      const pba::RunStats s = pba::simulate_job(job, o);
+      summary(
+          "simulated " + std::to_string(s.frames) + " frames of " + std::to_string(s.phyxels) +
+              " phyxels",
+          {export_dir.empty() ? "" : export_dir + "/ (PLY)",
+           cache_dir.empty() ? ""
+                             : cache_dir + "/ (cache, " + pba::format_bytes(s.cache_bytes) + ")",
+           stats});
     } else if (*render) {
-      if (!frames.empty()) parse_frame_range(frames, &ropt.first_frame, &ropt.last_frame);
+      const pba::JobSpec job = pba::load_job(jo.job, overrides(jo, video, png_dir));
+      if (!frames.empty()) {
+        const std::vector<int> f = pba::parse_frame_selection(frames, job.frame_count(), true);
+        ropt.first_frame = f.front();
+        ropt.last_frame = f.back() + 1;
+      }
+      if (jo.no_clobber)
+        pba::check_no_clobber({job.output.video, stats},
+                              {{job.output.frames, "frame_"}, {cache_dir, "frame_"}});
+      kept_dirs = {job.output.frames};
+      ropt.cache_dir = cache_dir;
+      ropt.from_cache = from_cache;
       ropt.stats_path = stats;
-      ropt.sim_threads = threads;
-      ropt.quiet = quiet;
-      pba::render_job(pba::load_job(job_path), ropt);
+      ropt.sim_threads = plan.sim;
+      ropt.quiet = jo.quiet;
+      const pba::RunStats s = pba::render_job(job, ropt);
+      summary("rendered " + std::to_string(s.frames) + " frames",
+              {job.output.video, job.output.frames.empty() ? "" : job.output.frames + "/ (PNG)",
+               cache_dir.empty() ? "" : cache_dir + "/ (cache)", stats});
     } else if (*fig) {
+      const pba::JobSpec job = pba::load_job(jo.job, overrides(jo, "", ""));
       if (!fig_at.empty()) fopt.times = pba::parse_time_list(fig_at, "--at");
-      if (!fig_frames.empty()) fopt.frames = pba::parse_frame_list(fig_frames, "--frames");
+      if (!fig_frames.empty())
+        fopt.frames = pba::parse_frame_selection(fig_frames, job.frame_count(), false);
       if (fig_background == "white")
         fopt.background = pba::FigureBackground::White;
       else if (fig_background == "transparent")
@@ -165,14 +262,16 @@ int main(int argc, char** argv) {
       else if (fig_background != "job")
         throw pba::InputError("--background: expected job, white or transparent, got '" +
                               fig_background + "'");
-      fopt.sim_threads = threads;
-      fopt.quiet = quiet;
-      pba::write_figure(pba::load_job(job_path), fopt);
+      fopt.quiet = jo.quiet;
+      if (jo.no_clobber) pba::check_no_clobber({fopt.output}, {});
+      pba::write_figure(job, fopt);
+      const std::size_t n = fopt.times.size() + fopt.frames.size();
+      summary("figure of " + std::to_string(n) + (n == 1 ? " panel" : " panels"), {fopt.output});
     } else if (*str) {
-      sopt.quiet = quiet;
+      sopt.quiet = jo.quiet;
       return pba::run_stress(sopt) == 0 ? 0 : 1;
     } else if (*validate) {
-      std::cout << pba::describe_job(pba::load_job(job_path));
+      std::cout << pba::describe_job(pba::load_job(jo.job, overrides(jo, "", "")));
     } else if (*cmp) {
       return compare(img_a, img_b, diff_path, max_diff, min_psnr, threshold, max_fraction);
     } else if (*inf) {
@@ -180,7 +279,13 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const pba::Interrupted& e) {
-    std::cerr << "pba: interrupted; no output was left under the requested names\n";
+    const std::vector<std::string> left = pba::files_left(kept_dirs, started);
+    if (left.empty()) {
+      std::cerr << "pba: interrupted; no output was left under the requested names\n";
+    } else {
+      std::cerr << "pba: interrupted; unfinished outputs were removed; finished files remain in\n";
+      for (const std::string& l : left) std::cerr << "  " << l << "\n";
+    }
     return 128 + e.signal;
   } catch (const pba::InputError& e) {
     std::cerr << "pba: error: " << e.what() << "\n";

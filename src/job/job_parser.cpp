@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "job/job_keys.h"
 #include "job/table_reader.h"
 #include "job/toml_prescan.h"
 #include "util/output_paths.h"
@@ -379,7 +380,8 @@ void check_frame_count(TableReader& root, const JobSpec& job) {
 
 }  // namespace
 
-JobSpec parse_job(std::string_view toml_text, const std::string& path) {
+JobSpec parse_job(std::string_view toml_text, const std::string& path,
+                  const std::vector<Override>& overrides) {
   prescan_toml(toml_text, path);  // keeps toml++ 3.3.0 away from its undefined behaviour
   toml::table root_table;
   try {
@@ -388,10 +390,12 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
     throw InputError(loc_of(e.source(), path),
                      "TOML syntax error: " + std::string(e.description()));
   }
+  apply_overrides(root_table, overrides);
   const fs::path job_dir = fs::path(path).parent_path();
 
   JobSpec job;
   job.path = path;
+  job.keys = flatten_keys(root_table);
   TableReader root(root_table, "", path);
 
   if (const toml::table* t = root.table("simulation")) {
@@ -452,7 +456,7 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
   return job;
 }
 
-JobSpec load_job(const std::string& path) {
+JobSpec load_job(const std::string& path, const std::vector<Override>& overrides) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw InputError(FileLoc{path}, "cannot read job file: it is a directory");
@@ -464,7 +468,7 @@ JobSpec load_job(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(FileLoc{path}, "cannot read job file: read error");
-  return parse_job(text.str(), path);
+  return parse_job(text.str(), path, overrides);
 }
 
 }  // namespace pba

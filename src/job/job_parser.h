@@ -3,17 +3,21 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "job/job_spec.h"
+#include "job/overrides.h"
 
 namespace pba {
 
 // Reads and parses the job file at `path`. Throws InputError (with file:line:column and key
 // path) for an unreadable file, a TOML syntax error or any value the format does not allow.
-JobSpec load_job(const std::string& path);
+// `overrides` (--set, -o, --png-dir) replace keys before anything is checked.
+JobSpec load_job(const std::string& path, const std::vector<Override>& overrides = {});
 
 // Parses job text; `path` names the file in messages and anchors relative mesh paths (which
 // are resolved against its directory and stored absolute). Output paths stay as written.
-JobSpec parse_job(std::string_view toml_text, const std::string& path);
+JobSpec parse_job(std::string_view toml_text, const std::string& path,
+                  const std::vector<Override>& overrides = {});
 
 }  // namespace pba

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -158,6 +159,8 @@ struct JobSpec {
   std::vector<LightSpec> lights;  // empty in the file = one default light
   RenderSpec render;
   OutputSpec output;
+  // Every key as read (after command-line overrides), job/job_keys.h: the cache's physics check.
+  std::map<std::string, std::string> keys;
 
   // Number of output frames: round(duration * fps) + 1 (frame 0 is the initial state).
   int frame_count() const { return static_cast<int>(simulation.duration * render.fps + 0.5) + 1; }

@@ -135,6 +135,8 @@ std::string describe(const toml::node& node) {
 }
 
 FileLoc loc_of(const toml::source_region& region, const std::string& file) {
+  // A command-line override (job/overrides.h) names its option, not a place in the file.
+  if (region.path && !region.path->empty() && *region.path != file) return FileLoc{*region.path};
   // The root table has no position; point at the start of the file.
   const int line = region.begin.line > 0 ? static_cast<int>(region.begin.line) : 1;
   const int column = region.begin.line > 0 ? static_cast<int>(region.begin.column) : 1;

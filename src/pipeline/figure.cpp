@@ -1,7 +1,5 @@
 #include "pipeline/figure.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include "pipeline/interrupt.h"
 #include "pipeline/progress.h"
 #include "pipeline/scene_builder.h"
+#include "pipeline/sim_cache.h"
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
@@ -60,6 +59,12 @@ void blit(const Image& src, Image& dst, int x0, int y0) {
     std::copy_n(src.pixel(0, y), 4 * src.width, dst.pixel(x0, y0 + y));
 }
 
+std::string format_time(double t) {
+  std::ostringstream s;
+  s << t;
+  return s.str();
+}
+
 // The times of the figure, checked against the job.
 std::vector<double> figure_times(const JobSpec& job, const FigureOptions& o) {
   if (o.times.empty() == o.frames.empty())
@@ -103,23 +108,6 @@ std::vector<double> parse_time_list(const std::string& list, const std::string& 
     }
     if (used == 0 || s.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(x))
       throw InputError(option + ": expected a time in seconds, got '" + s + "'");
-    v.push_back(x);
-  }
-  return v;
-}
-
-std::vector<int> parse_frame_list(const std::string& list, const std::string& option) {
-  std::vector<int> v;
-  for (const std::string& s : split_commas(list, option)) {
-    std::size_t used = 0;
-    int x = 0;
-    try {
-      x = std::stoi(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || s.find_first_not_of(" \t", used) != std::string::npos)
-      throw InputError(option + ": expected a frame number, got '" + s + "'");
     v.push_back(x);
   }
   return v;
@@ -178,9 +166,25 @@ Image alpha_from_white_black(const Image& w, const Image& b) {
 Image render_figure(const JobSpec& job, const FigureOptions& o) {
   const std::vector<double> times = figure_times(job, o);
   const FigureLayout l = figure_layout(job, o);
-  if (o.sim_threads > 0) omp_set_num_threads(o.sim_threads);
 
-  const Scene scene = build_scene(job);
+  // From a cache: only the view is built (no sampling, no simulation).
+  std::optional<CacheReader> cache;
+  if (!o.from_cache.empty()) cache.emplace(o.from_cache, job);
+  const auto cached_frame = [&](double t) {
+    const double k = std::round(t * job.render.fps);
+    if (std::abs(t * job.render.fps - k) > 1e-6)
+      throw InputError("--at " + format_time(t) +
+                       ": not a frame time, and --from-cache holds frames only (use --frames, "
+                       "or times on the 1/fps grid)");
+    return static_cast<int>(k);
+  };
+  for (double t : times)  // every panel's frame before anything is rendered
+    if (cache) cache->verify(cached_frame(t));
+  Scene scene;
+  if (cache)
+    set_render_view(job, cache->ground_y(), scene.render, scene.camera);
+  else
+    scene = build_scene(job);
   RenderSettings rs = scene.render;
   rs.width = l.panel_width;
   rs.height = l.panel_height;
@@ -212,30 +216,40 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
 
   // The simulation follows exactly the frame sequence of `pba render` (same substeps), so a
   // panel at a frame time is that frame; a time between frames is one extra advance_to.
-  Simulator sim(scene.sim);
-  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                       scene.multi_surface);
+  // (Nothing is simulated from a cache: it holds frame times only.)
+  std::optional<Simulator> sim;
+  std::optional<FrameBuilder> builder;
+  std::optional<Watchdog> watchdog;
+  if (!cache) {
+    sim.emplace(scene.sim);
+    builder.emplace(*sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                    scene.multi_surface);
+    watchdog.emplace(*sim);
+  }
   // The multi surface carries state from frame to frame: build every frame, as render does.
   const bool every_frame = std::find(scene.multi_surface.begin(), scene.multi_surface.end(), 1) !=
                            scene.multi_surface.end();
-  Watchdog watchdog(sim);
   Progress progress("figure", n, !o.quiet);
   const int decimals = label_decimals(times);
   int frame = 0;
-  for (int k = 0; k < n; ++k) {
-    const double t = times[k];
+  const auto splats_at = [&](double t) {
+    if (cache) return cache->read(cached_frame(t)).splats;
     const int whole = static_cast<int>(std::floor(t * job.render.fps + 1e-9));
     for (; frame <= whole; ++frame) {
       if (int sig = interrupt_signal()) throw Interrupted(sig);
       const double tf = static_cast<double>(frame) / job.render.fps;
-      if (tf < sim.time()) continue;  // an earlier panel went past this frame time already
-      sim.advance_to(tf);
-      const std::vector<Mat3> gradients = sim.deformation_gradients();
-      watchdog.check(sim, frame, gradients);
-      if (every_frame && sim.time() < t) builder.build(sim, gradients);
+      if (tf < sim->time()) continue;  // an earlier panel went past this frame time already
+      sim->advance_to(tf);
+      const std::vector<Mat3> gradients = sim->deformation_gradients();
+      watchdog->check(*sim, frame, gradients);
+      if (every_frame && sim->time() < t) builder->build(*sim, gradients);
     }
-    sim.advance_to(t);
-    const SplatFrame splats = builder.build(sim, sim.deformation_gradients());
+    sim->advance_to(t);
+    return builder->build(*sim, sim->deformation_gradients());
+  };
+  for (int k = 0; k < n; ++k) {
+    const double t = times[k];
+    const SplatFrame splats = splats_at(t);
     const Image panel = transparent
                             ? alpha_from_white_black(renderer.render(splats, scene.camera),
                                                      over_black->render(splats, scene.camera))

@@ -22,8 +22,8 @@ struct FigureOptions {
   FigureBackground background = FigureBackground::Job;
   bool labels = true;  // a caption under each panel: "t = 1.00 s" (or "frame 30")
   int gap = -1;        // px between panels; -1 = 2% of the panel width
-  int sim_threads = 0;
   bool quiet = false;
+  std::string from_cache;  // panels from this simulation cache (pipeline/sim_cache.h)
 };
 
 struct FigureLayout {
@@ -31,9 +31,9 @@ struct FigureLayout {
   int panel_x(int k) const { return k * (panel_width + gap); }  // panels start at y = 0
 };
 
-// Parses "0,1.0,2.5" (times) or "0,30,60" (frames): InputError naming `option` on bad values.
+// Parses "0,1.0,2.5" (times): InputError naming `option` on bad values. Frame lists are
+// pipeline/frame_selection.h's, the same as render's --frames.
 std::vector<double> parse_time_list(const std::string& list, const std::string& option);
-std::vector<int> parse_frame_list(const std::string& list, const std::string& option);
 
 // The layout render_figure uses for this job and these options (panel size, gap, caption).
 FigureLayout figure_layout(const JobSpec& job, const FigureOptions& options);

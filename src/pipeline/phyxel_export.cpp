@@ -9,6 +9,7 @@
 
 #include "sim/continuum.h"
 #include "util/error.h"
+#include "util/version.h"
 
 namespace pba {
 
@@ -27,7 +28,8 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw InputError(path + ": cannot write phyxel export: " + std::strerror(errno));
-    out << "ply\nformat binary_little_endian 1.0\ncomment pba phyxels\nelement vertex " << p.size()
+    out << "ply\nformat binary_little_endian 1.0\ncomment pba " << pba_version()
+        << " phyxels\nelement vertex " << p.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
            "property float vx\nproperty float vy\nproperty float vz\n"
            "property float detJ\nproperty float strain\nproperty uchar body\n";

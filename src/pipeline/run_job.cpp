@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -16,7 +15,10 @@
 #include "pipeline/interrupt.h"
 #include "pipeline/phyxel_export.h"
 #include "pipeline/progress.h"
+#include "pipeline/run_estimate.h"
 #include "pipeline/scene_builder.h"
+#include "pipeline/sim_cache.h"
+#include "pipeline/surfel_export.h"
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
@@ -106,20 +108,6 @@ void advance_to_frame(Simulator& sim, int k, int fps, const std::optional<NanInj
   }
 }
 
-// Simulation and rasterisation run at the same time, so they split the cores instead of both
-// taking all of them: oversubscribed OpenMP barriers cost a time slice each, which made the
-// demo 1.7x slower on 2 cores. llvmpipe gets a quarter (at least one), the simulator the rest.
-// An explicit --threads or LP_NUM_THREADS wins. Results do not depend on either count.
-void split_threads(int sim_threads) {
-  const int cores = std::max(1, omp_get_num_procs());
-  int raster = std::max(1, cores / 4);
-  if (const char* lp = std::getenv("LP_NUM_THREADS"))
-    raster = std::max(1, std::atoi(lp));
-  else
-    setenv("LP_NUM_THREADS", std::to_string(raster).c_str(), 0);
-  omp_set_num_threads(sim_threads > 0 ? sim_threads : std::max(1, cores - raster));
-}
-
 struct FramePacket {
   int frame = 0;
   double time = 0;
@@ -157,6 +145,13 @@ std::string describe_job(const JobSpec& job) {
   o << "  stages:";
   for (const std::string& s : sim.stage_names()) o << " " << s;
   o << "\n";
+  const long substeps = static_cast<long>(std::ceil(frame_dt / sim.time_step() - 1e-9));
+  const RunEstimate e = estimate_run(sim.phyxels().size(), substeps * (job.frame_count() - 1),
+                                     omp_get_max_threads(), sim.state_bytes());
+  o << "  estimate: " << e.str() << "\n";
+  if (e.seconds > 3600)
+    o << "warning: the simulation alone is estimated at " << format_duration(e.seconds)
+      << " (over an hour): a coarser phyxel_spacing or a shorter duration is faster\n";
   return o.str();
 }
 
@@ -174,26 +169,57 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
   Watchdog watchdog(sim);
+  std::optional<CacheWriter> cache;
+  std::optional<FrameBuilder> builder;
+  if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
+  const bool surfels = opt.export_surfels && !opt.export_dir.empty();
+  if (cache || surfels)
+    builder.emplace(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                    scene.multi_surface);
+  std::vector<std::string> phyxel_files, surfel_files;
+  std::vector<double> times;
   const int frames = job.frame_count();
   Progress progress("simulate", frames, !opt.quiet);
-  double export_seconds = 0;
+  double export_seconds = 0, cache_seconds = 0;
   for (int k = 0; k < frames; ++k) {
     check_interrupt();
     advance_to_frame(sim, k, job.render.fps, nan);
     const std::vector<Mat3> f = sim.deformation_gradients();
     watchdog.check(sim, k, f);
+    SplatFrame splats;
+    if (builder) splats = builder->build(sim, f);
     if (!opt.export_dir.empty()) {
       const auto te = Clock::now();
-      write_phyxel_ply(phyxel_frame_path(opt.export_dir, k), sim.phyxels(), f);
+      const std::string path = phyxel_frame_path(opt.export_dir, k);
+      write_phyxel_ply(path, sim.phyxels(), f);
+      phyxel_files.push_back(std::filesystem::path(path).filename().string());
+      if (surfels) {
+        const std::string sp = surfel_frame_path(opt.export_dir, k);
+        write_surfel_ply(sp, splats);
+        surfel_files.push_back(std::filesystem::path(sp).filename().string());
+      }
+      times.push_back(sim.time());
       export_seconds += since(te);
     }
+    if (cache) {
+      const auto tc = Clock::now();
+      cache->write({k, sim.time(), std::move(splats)});
+      cache_seconds += since(tc);
+    }
     progress.update(k + 1, sim.time());
+  }
+  if (cache) cache->finish();
+  if (!opt.export_dir.empty()) {  // the series files: ParaView opens each as a time series
+    const std::filesystem::path dir(opt.export_dir);
+    write_series_file((dir / "phyxels.ply.series").string(), phyxel_files, times);
+    if (surfels) write_series_file((dir / "surfels.ply.series").string(), surfel_files, times);
   }
   progress.finish();
   RunStats s;
   fill_sim_stats(sim, scene, s);
   s.frames = frames;
   if (!opt.export_dir.empty()) s.stages["export"] = export_seconds;
+  if (cache) s.stages["cache"] = cache_seconds, s.cache_bytes = cache->bytes();
   s.wall_seconds = since(t0);
   if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
   return s;
@@ -229,19 +255,39 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
         std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
   const std::optional<NanInjection> nan = nan_injection_from_env();
-  split_threads(opt.sim_threads);
-  const Scene scene = build_scene(job);
+  // From a cache: only the view is built (no sampling, no simulator).
+  std::optional<CacheReader> from_cache;
+  if (!opt.from_cache.empty()) {
+    from_cache.emplace(opt.from_cache, job);
+    for (int k = first; k < last; ++k) from_cache->verify(k);  // before anything is written
+  }
+  Scene scene;
+  if (from_cache)
+    set_render_view(job, from_cache->ground_y(), scene.render, scene.camera);
+  else
+    scene = build_scene(job);
   check_interrupt();  // sampling a big scene takes a while: stop before anything is created
+  std::optional<CacheWriter> to_cache;
+  if (!opt.cache_dir.empty() && !from_cache)
+    to_cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
   if (!video.empty()) make_parent_dirs(video);
   if (!png_dir.empty()) make_dir(png_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
 
-  Simulator sim(scene.sim);
-  sim.set_abort_check(check_interrupt);
-  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                       scene.multi_surface);
-  Watchdog watchdog(sim);
+  struct Live {  // what a direct render simulates with
+    Simulator sim;
+    FrameBuilder builder;
+    Watchdog watchdog;
+    Live(const Scene& scene, const JobSpec& job)
+        : sim(scene.sim),
+          builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                  scene.multi_surface),
+          watchdog(sim) {
+      sim.set_abort_check(check_interrupt);
+    }
+  };
+  std::unique_ptr<Live> live = from_cache ? nullptr : std::make_unique<Live>(scene, job);
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);
   BoundedQueue<ImagePacket> images(opt.queue_capacity);
@@ -254,24 +300,33 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
 
   // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
-  // with the default team (all cores, spinning against llvmpipe) whatever --threads says.
-  const int sim_team = omp_get_max_threads();
+  // with the default team (all cores, spinning against llvmpipe) whatever the plan says.
+  const int sim_team = opt.sim_threads > 0 ? opt.sim_threads : omp_get_max_threads();
   std::thread simulate([&] {
     omp_set_num_threads(sim_team);
     try {
-      for (int k = 0; k < last; ++k) {
+      for (int k = from_cache ? first : 0; k < last; ++k) {
         check_interrupt();
         const auto ts = Clock::now();
+        if (from_cache) {
+          CachedFrame c = from_cache->read(k);
+          sim_busy += since(ts);
+          if (!frames.push({k, c.time, std::move(c.splats)})) return;
+          continue;
+        }
+        Simulator& sim = live->sim;
         advance_to_frame(sim, k, job.render.fps, nan);
         const std::vector<Mat3> f = sim.deformation_gradients();
-        watchdog.check(sim, k, f);
+        live->watchdog.check(sim, k, f);
         sim_busy += since(ts);
         if (k < first) continue;
         const auto tf = Clock::now();
-        FramePacket packet{k, sim.time(), builder.build(sim, f)};
+        FramePacket packet{k, sim.time(), live->builder.build(sim, f)};
+        if (to_cache) to_cache->write({k, packet.time, packet.splats});
         surfel_busy += since(tf);
         if (!frames.push(std::move(packet))) return;
       }
+      if (to_cache) to_cache->finish();
       frames.close();
     } catch (...) {
       fail("simulation");
@@ -326,9 +381,10 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   error.rethrow();
 
   RunStats s;
-  fill_sim_stats(sim, scene, s);
+  if (live) fill_sim_stats(live->sim, scene, s);
+  if (to_cache) s.cache_bytes = to_cache->bytes();
   s.frames = last - first;
-  s.stages["surfels"] = surfel_busy;
+  if (live) s.stages["surfels"] = surfel_busy;
   s.pipeline["simulate"] = sim_busy + surfel_busy;
   s.pipeline["render"] = render_busy;
   s.pipeline["encode"] = encode_busy;

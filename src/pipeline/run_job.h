@@ -13,6 +13,8 @@ struct SimulateOptions {
   std::string export_dir;  // empty = no export
   std::string stats_path;  // empty = none
   bool quiet = false;
+  std::string cache_dir;        // empty = none; else the simulation cache (pipeline/sim_cache.h)
+  bool export_surfels = false;  // also DIR/surfels_NNNNN.ply (pipeline/surfel_export.h)
 };
 
 struct RenderOptions {
@@ -23,8 +25,10 @@ struct RenderOptions {
   std::string stats_path;
   bool quiet = false;
   std::size_t queue_capacity = 3;
-  // OpenMP threads of the simulator; 0 = the cores llvmpipe does not get (see run_job.cpp).
+  // OpenMP threads of the simulation thread (app/thread_plan.h); 0 = the caller's count.
   int sim_threads = 0;
+  std::string cache_dir;   // also keep the rendered frames' splats as a simulation cache
+  std::string from_cache;  // render from this cache instead of simulating
 };
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& options);

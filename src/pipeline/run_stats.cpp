@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "util/error.h"
+#include "util/version.h"
 
 namespace pba {
 
@@ -28,10 +29,12 @@ std::string RunStats::to_json() const {
     }
     o << "}";
   };
-  o << "{\n  \"phyxels\": " << phyxels << ",\n  \"surfels\": " << surfels
-    << ",\n  \"neighbors_mean\": " << neighbors_mean << ",\n  \"frames\": " << frames
-    << ",\n  \"time_step\": " << time_step << ",\n  \"substeps\": " << substeps
+  o << "{\n  \"version\": \"" << pba_version() << "\",\n  \"phyxels\": " << phyxels
+    << ",\n  \"surfels\": " << surfels << ",\n  \"neighbors_mean\": " << neighbors_mean
+    << ",\n  \"frames\": " << frames << ",\n  \"time_step\": " << time_step
+    << ",\n  \"substeps\": " << substeps
     << (rebases >= 0 ? ",\n  \"rebases\": " + std::to_string(rebases) : std::string())
+    << (cache_bytes ? ",\n  \"cache_bytes\": " + std::to_string(cache_bytes) : std::string())
     << ",\n  \"phyxel_steps\": " << phyxel_steps() << ",\n  \"wall_seconds\": " << wall_seconds
     << ",\n  \"phyxel_steps_per_second\": "
     << (wall_seconds > 0 ? phyxel_steps() / wall_seconds : 0.0) << ",\n  \"stages\": ";

@@ -10,6 +10,7 @@ namespace pba {
 struct RunStats {
   std::size_t phyxels = 0, surfels = 0, substeps = 0, frames = 0;
   double neighbors_mean = 0, time_step = 0, wall_seconds = 0;
+  std::size_t cache_bytes = 0;  // simulation cache written (sim_cache.h), 0 = none
   long rebases = -1;  // reference updates of bodies (sim/reference_update.h); -1 = no such stage
   std::map<std::string, double> stages;    // simulator stage -> seconds
   std::map<std::string, double> pipeline;  // pipeline stage -> busy seconds

@@ -260,8 +260,16 @@ void add_collider_surfels(const ColliderSpec& c, std::uint64_t seed, Surfels& ou
   append_surfels(samples, Mat3::Identity(), centre, Color(0.55f, 0.56f, 0.58f), 0, out);
 }
 
-void set_render(const JobSpec& job, Scene& scene) {
-  RenderSettings& rs = scene.render;
+}  // namespace
+
+double lowest_rest_y(const SimulationSetup& sim) {
+  double lowest = INFINITY;
+  for (const BodySetup& b : sim.bodies)
+    for (const Vec3& x : b.rest) lowest = std::min(lowest, x.y());
+  return lowest;
+}
+
+void set_render_view(const JobSpec& job, double ground_y, RenderSettings& rs, Camera& camera) {
   rs.width = job.render.width;
   rs.height = job.render.height;
   rs.background = gvec(job.render.background);
@@ -278,21 +286,16 @@ void set_render(const JobSpec& job, Scene& scene) {
     }
   }
   if (!found) {
-    double lowest = INFINITY;
-    for (const BodySetup& b : scene.sim.bodies)
-      for (const Vec3& x : b.rest) lowest = std::min(lowest, x.y());
-    rs.ground_point = glm::vec3(0, static_cast<float>(lowest), 0);
+    rs.ground_point = glm::vec3(0, static_cast<float>(ground_y), 0);
     rs.ground_normal = glm::vec3(0, 1, 0);
   }
   for (const LightSpec& l : job.lights)
     rs.lights.push_back({gvec(l.direction), gvec(l.color), static_cast<float>(l.intensity)});
-  scene.camera.position = gvec(job.camera.position);
-  scene.camera.target = gvec(job.camera.target);
-  scene.camera.up = gvec(job.camera.up);
-  scene.camera.fov_y_degrees = static_cast<float>(job.camera.fov);
+  camera.position = gvec(job.camera.position);
+  camera.target = gvec(job.camera.target);
+  camera.up = gvec(job.camera.up);
+  camera.fov_y_degrees = static_cast<float>(job.camera.fov);
 }
-
-}  // namespace
 
 Scene build_scene(const JobSpec& job, bool render) {
   // Every solid first (meshes are loaded and checked), then the memory estimate, and only then
@@ -322,7 +325,7 @@ Scene build_scene(const JobSpec& job, bool render) {
     add_collider_surfels(job.colliders[k], object_seed(job.simulation.seed, k, 3),
                          scene.static_surfels);
   }
-  set_render(job, scene);
+  set_render_view(job, lowest_rest_y(scene.sim), scene.render, scene.camera);
   return scene;
 }
 

@@ -35,4 +35,10 @@ struct Scene {
 // (pipeline/resource_estimate.h), checked before anything is sampled.
 Scene build_scene(const JobSpec& job, bool render = true);
 
+// The renderer's settings and camera from the job. `ground_y` places the ground when no plane
+// collider faces up: lowest_rest_y(scene.sim), which the simulation cache keeps, so a render
+// from the cache needs no sampling.
+void set_render_view(const JobSpec& job, double ground_y, RenderSettings& rs, Camera& camera);
+double lowest_rest_y(const SimulationSetup& sim);
+
 }  // namespace pba

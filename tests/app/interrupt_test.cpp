@@ -143,6 +143,9 @@ TEST(Interrupt, SigintInsideALongFrameStopsPngRenderBetweenSubsteps) {
   EXPECT_EQ(r.exit_code, 128 + SIGINT) << e2e::describe(r);
   EXPECT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png")
       << "only the completed frame may stay, no partial file";
+  // The message says what stayed and where.
+  EXPECT_NE(r.err.find(png.string() + ": 1 file, frame_00000.png"), std::string::npos)
+      << e2e::describe(r);
 }
 
 }  // namespace

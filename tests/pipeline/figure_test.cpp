@@ -154,7 +154,6 @@ TEST(Figure, BadTimesAreInputErrors) {
   EXPECT_THROW(parse_time_list("0,abc", "--at"), InputError);
   EXPECT_THROW(parse_time_list("0,", "--at"), InputError);
   EXPECT_THROW(parse_time_list("1.0s", "--at"), InputError);
-  EXPECT_THROW(parse_frame_list("1.5", "--frames"), InputError);
   EXPECT_EQ(parse_time_list("0, 0.5,1e-1", "--at"), (std::vector<double>{0, 0.5, 0.1}));
   FigureOptions o;
   o.quiet = true;

@@ -10,6 +10,7 @@
 
 #include "e2e_util.h"
 #include "job/job_parser.h"
+#include "pipeline/phyxel_export.h"
 #include "pipeline/scene_builder.h"
 
 namespace pba {
@@ -180,11 +181,11 @@ TEST(PlyExport, EveryFrameWithRestStateAtFrameZero) {
       {"simulate", job, "--export", dir.string(), "--stats", stats, "--quiet"}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << describe(r);
 
-  std::string expected_names;
+  std::string expected_names = "phyxels.ply.series";  // ParaView's time series index
   for (int k = 0; k < kFrames; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "phyxels_%05d.ply", k);
-    expected_names += (k ? " " : "") + std::string(name);
+    expected_names += " " + std::string(name);
   }
   ASSERT_EQ(e2e::join(e2e::list_dir(dir)), expected_names);
 
@@ -200,7 +201,7 @@ TEST(PlyExport, EveryFrameWithRestStateAtFrameZero) {
                                           "float vy", "float vz", "float detJ", "float strain"};
   Ply first;
   for (int k = 0; k < kFrames; ++k) {
-    Ply p = read_ply((dir / e2e::list_dir(dir)[k]).string());
+    Ply p = read_ply(phyxel_frame_path(dir.string(), k));
     SCOPED_TRACE("frame " + std::to_string(k));
     EXPECT_EQ(p.format, "binary_little_endian 1.0");
     EXPECT_EQ(p.vertices, n);
@@ -229,7 +230,7 @@ TEST(PlyExport, EveryFrameWithRestStateAtFrameZero) {
   EXPECT_EQ(wrong_pos, 0) << "frame-0 coordinates that differ from the rest sampling";
 
   // The last frame has moved: falling (gravity) and drifting in +x.
-  const Ply last = read_ply((dir / e2e::list_dir(dir).back()).string());
+  const Ply last = read_ply(phyxel_frame_path(dir.string(), kFrames - 1));
   double dx = 0, dy = 0;
   for (std::size_t i = 0; i < n; ++i) {
     dx += field(last, i, 0) - field(first, i, 0);

@@ -1,0 +1,337 @@
+#include "pipeline/sim_cache.h"
+
+#include <zlib.h>
+
+#include <array>
+#include <bit>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "util/error.h"
+#include "util/output_paths.h"
+#include "util/version.h"
+#include "video/atomic_file.h"
+
+namespace pba {
+
+static_assert(std::endian::native == std::endian::little, "the cache format is little endian");
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kMagic[4] = {'P', 'B', 'A', 'C'};
+constexpr std::uint32_t kFormat = 1;
+constexpr const char* kManifestHead = "pba-sim-cache 1";
+
+// Look keys: what render --from-cache may change. Prefixes end in '.' or '['.
+constexpr std::array<std::string_view, 8> kLookKeys = {
+    "camera.",           "light[",        "output.",       "render.width", "render.height",
+    "render.background", "render.ground", "render.shadows"};
+
+bool is_look_key(const std::string& key) {
+  for (std::string_view k : kLookKeys) {
+    const bool prefix = k.back() == '.' || k.back() == '[';
+    if (prefix ? key.rfind(k, 0) == 0 : key == k) return true;
+  }
+  return false;
+}
+
+unsigned long crc_of(const std::string& bytes) {
+  return crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()));
+}
+
+std::string manifest_path(const std::string& dir) {
+  return (fs::path(dir) / "manifest.txt").string();
+}
+
+// Writes `bytes` to `path` under a temporary name, then renames it.
+void write_atomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = temporary_path_for(path);
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw InputError(path + ": cannot write the cache: " + std::strerror(errno));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      remove_quietly(tmp);
+      throw InternalError(path + ": writing the cache failed: " + reason);
+    }
+  }
+  commit_temporary(tmp, path);
+}
+
+template <typename T>
+void put(std::string& b, const T& v) {
+  b.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+void put_vecs(std::string& b, const std::vector<glm::vec3>& v) {
+  b.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(glm::vec3));
+}
+
+class Input {
+ public:
+  Input(const std::string& bytes, const std::string& path) : b_(bytes), path_(path) {}
+  template <typename T>
+  T get() {
+    T v;
+    take(&v, sizeof v);
+    return v;
+  }
+  template <typename T>
+  void get(std::vector<T>& v, std::size_t n) {
+    v.resize(n);
+    take(v.data(), n * sizeof(T));
+  }
+  bool done() const { return at_ == b_.size(); }
+
+ private:
+  void take(void* dst, std::size_t n) {
+    if (n > b_.size() - at_) throw InputError(path_ + ": truncated cache frame");
+    std::memcpy(dst, b_.data() + at_, n);
+    at_ += n;
+  }
+  const std::string& b_;
+  const std::string& path_;
+  std::size_t at_ = 0;
+};
+
+// Splat colours are few (one per object, a few for colliders): a palette and a 16-bit index
+// per splat instead of 12 bytes. More than 65535 colours: stored as they are (palette size 0).
+std::string encode(const CachedFrame& f) {
+  const SplatFrame& s = f.splats;
+  std::vector<glm::vec3> palette;
+  std::map<std::array<std::uint32_t, 3>, std::uint16_t> known;  // colour bits -> palette index
+  std::vector<std::uint16_t> index(s.colors.size());
+  for (std::size_t i = 0; i < s.colors.size() && palette.size() <= 65535; ++i) {
+    std::array<std::uint32_t, 3> bits;
+    std::memcpy(bits.data(), &s.colors[i], sizeof bits);
+    const auto [it, added] = known.emplace(bits, static_cast<std::uint16_t>(palette.size()));
+    if (added) palette.push_back(s.colors[i]);
+    index[i] = it->second;
+  }
+  const bool indexed = palette.size() <= 65535;
+  std::string b(kMagic, 4);
+  put(b, kFormat);
+  put(b, static_cast<std::int32_t>(f.frame));
+  put(b, f.time);
+  put(b, static_cast<std::uint64_t>(s.centers.size()));
+  put(b, static_cast<std::uint64_t>(s.sphere_centers.size()));
+  put(b, static_cast<std::uint32_t>(indexed ? palette.size() : 0));
+  put_vecs(b, s.centers);
+  put_vecs(b, s.axis_u);
+  put_vecs(b, s.axis_v);
+  if (indexed) {
+    put_vecs(b, palette);
+    b.append(reinterpret_cast<const char*>(index.data()), index.size() * 2);
+  } else {
+    put_vecs(b, s.colors);
+  }
+  put_vecs(b, s.sphere_centers);
+  put_vecs(b, s.sphere_colors);
+  b.append(reinterpret_cast<const char*>(s.sphere_radii.data()), s.sphere_radii.size() * 4);
+  return b;
+}
+
+CachedFrame decode(const std::string& bytes, const std::string& path) {
+  Input in(bytes, path);
+  char magic[4];
+  for (char& c : magic) c = in.get<char>();
+  if (std::memcmp(magic, kMagic, 4) != 0 || in.get<std::uint32_t>() != kFormat)
+    throw InputError(path + ": not a pba cache frame of format " + std::to_string(kFormat));
+  CachedFrame f;
+  f.frame = in.get<std::int32_t>();
+  f.time = in.get<double>();
+  const auto n = in.get<std::uint64_t>(), m = in.get<std::uint64_t>();
+  const auto colors = in.get<std::uint32_t>();
+  if (n > bytes.size() || m > bytes.size()) throw InputError(path + ": truncated cache frame");
+  SplatFrame& s = f.splats;
+  in.get(s.centers, n);
+  in.get(s.axis_u, n);
+  in.get(s.axis_v, n);
+  if (colors > 0) {
+    std::vector<glm::vec3> palette;
+    std::vector<std::uint16_t> index;
+    in.get(palette, colors);
+    in.get(index, n);
+    s.colors.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (index[i] >= colors) throw InputError(path + ": bad colour index in cache frame");
+      s.colors[i] = palette[index[i]];
+    }
+  } else {
+    in.get(s.colors, n);
+  }
+  in.get(s.sphere_centers, m);
+  in.get(s.sphere_colors, m);
+  in.get(s.sphere_radii, m);
+  if (!in.done()) throw InputError(path + ": trailing bytes in cache frame");
+  return f;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::map<std::string, std::string> physics_keys(const JobSpec& job) {
+  std::map<std::string, std::string> keys;
+  for (const auto& [k, v] : job.keys)
+    if (!is_look_key(k)) keys[k] = v;
+  return keys;
+}
+
+std::string cache_frame_path(const std::string& dir, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.pbac", frame);
+  return (fs::path(dir) / name).string();
+}
+
+CacheWriter::CacheWriter(std::string dir, const JobSpec& job, double ground_y)
+    : dir_(std::move(dir)), keys_(physics_keys(job)), fps_(job.render.fps), ground_y_(ground_y) {
+  if (const std::string p = output_dir_problem(dir_); !p.empty())
+    throw InputError("--cache " + dir_ + ": cannot write the cache: " + p);
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw InputError("--cache " + dir_ + ": cannot create it: " + ec.message());
+  // An older manifest would describe frames this run replaces: it goes first, so a run that
+  // stops early leaves an incomplete cache, never a complete-looking mix.
+  remove_quietly(manifest_path(dir_));
+}
+
+void CacheWriter::write(const CachedFrame& f) {
+  const std::string bytes = encode(f);
+  write_atomically(cache_frame_path(dir_, f.frame), bytes);
+  entries_.push_back({f.frame, f.time, bytes.size(), crc_of(bytes)});
+  bytes_ += bytes.size();
+}
+
+void CacheWriter::finish() {
+  std::ostringstream keys;
+  for (const auto& [k, v] : keys_) keys << "key " << k << " = " << v << "\n";
+  std::ostringstream m;
+  m.precision(17);
+  m << kManifestHead << "\nversion " << pba_version() << "\nphysics " << std::hex
+    << crc_of(keys.str()) << std::dec << "\nfps " << fps_ << "\nground_y " << ground_y_
+    << "\nframes " << entries_.size() << "\n"
+    << keys.str();
+  for (const Entry& e : entries_)
+    m << "frame " << e.frame << " " << e.time << " " << e.bytes << " " << std::hex << e.crc
+      << std::dec << "\n";
+  write_atomically(manifest_path(dir_), m.str());
+}
+
+CacheReader::CacheReader(std::string dir, const JobSpec& job) : dir_(std::move(dir)) {
+  const std::string where = "--from-cache " + dir_;
+  std::error_code ec;
+  if (!fs::is_directory(dir_, ec)) throw InputError(where + ": no such directory");
+  const std::string text = read_file(manifest_path(dir_));
+  if (text.empty()) {
+    bool frames = false;
+    for (const auto& e : fs::directory_iterator(dir_, ec))
+      frames |= e.path().extension() == ".pbac";
+    throw InputError(where + (frames ? ": incomplete cache (frames but no manifest.txt: the "
+                                       "simulation did not finish); run pba simulate again"
+                                     : ": not a pba cache (no manifest.txt)"));
+  }
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (line != kManifestHead) throw InputError(where + ": not a pba cache (manifest.txt)");
+  std::map<std::string, std::string> keys;
+  std::size_t frames = 0;
+  int fps = 0;
+  while (std::getline(in, line)) {
+    std::istringstream l(line);
+    std::string word;
+    l >> word;
+    if (word == "version") {
+      std::string v;
+      l >> v;
+      if (v != pba_version())
+        throw InputError(where + ": made by pba " + v + ", this is pba " + pba_version() +
+                         "; simulate again");
+    } else if (word == "fps") {
+      l >> fps;
+    } else if (word == "ground_y") {
+      l >> ground_y_;
+    } else if (word == "frames") {
+      l >> frames;
+    } else if (word == "key") {
+      const std::size_t eq = line.find(" = ");
+      if (eq == std::string::npos) throw InputError(where + ": bad manifest line: " + line);
+      keys[line.substr(4, eq - 4)] = line.substr(eq + 3);
+    } else if (word == "frame") {
+      int k = 0;
+      Entry e{};
+      l >> k >> e.time >> e.bytes >> std::hex >> e.crc;
+      if (!l) throw InputError(where + ": bad manifest line: " + line);
+      entries_[k] = e;
+    }
+  }
+  if (entries_.size() != frames || frames == 0)
+    throw InputError(where + ": incomplete manifest (" + std::to_string(entries_.size()) + " of " +
+                     std::to_string(frames) + " frames listed)");
+  // Same physics: the first key (in sorted order) whose value differs, or that only one has.
+  const std::map<std::string, std::string> now = physics_keys(job);
+  auto a = keys.begin();
+  auto b = now.begin();
+  while (a != keys.end() || b != now.end()) {
+    if (b == now.end() || (a != keys.end() && a->first < b->first))
+      throw InputError(where + ": made from other physics: " + a->first + " is " + a->second +
+                       " in the cache, not set in " + job.path);
+    if (a == keys.end() || b->first < a->first)
+      throw InputError(where + ": made from other physics: " + b->first + " is " + b->second +
+                       " in " + job.path + ", not set in the cache");
+    if (a->second != b->second)
+      throw InputError(where + ": made from other physics: " + a->first + " is " + a->second +
+                       " in the cache, " + b->second + " in " + job.path);
+    ++a, ++b;
+  }
+  if (fps != job.render.fps)
+    throw InputError(where + ": made at " + std::to_string(fps) + " fps, the job has " +
+                     std::to_string(job.render.fps));
+}
+
+std::vector<int> CacheReader::frames() const {
+  std::vector<int> f;
+  for (const auto& [k, e] : entries_) f.push_back(k);
+  return f;
+}
+
+std::string CacheReader::checked_bytes(int frame) const {
+  const auto it = entries_.find(frame);
+  if (it == entries_.end())
+    throw InputError("--from-cache " + dir_ + ": frame " + std::to_string(frame) +
+                     " is not in the cache");
+  const std::string path = cache_frame_path(dir_, frame);
+  std::string bytes = read_file(path);
+  if (bytes.size() != it->second.bytes || crc_of(bytes) != it->second.crc)
+    throw InputError(path +
+                     ": does not match the cache's manifest (changed or damaged); "
+                     "simulate again");
+  return bytes;
+}
+
+void CacheReader::verify(int frame) const {
+  checked_bytes(frame);
+}
+
+CachedFrame CacheReader::read(int frame) const {
+  const std::string path = cache_frame_path(dir_, frame);
+  CachedFrame f = decode(checked_bytes(frame), path);
+  if (f.frame != frame) throw InputError(path + ": holds frame " + std::to_string(f.frame));
+  return f;
+}
+
+}  // namespace pba
