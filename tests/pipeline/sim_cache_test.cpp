@@ -71,6 +71,15 @@ TEST_F(SimCache, RenderFromCacheIsByteIdenticalToADirectRender) {
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   expect_same_files(tmp_.path() / "direct2", tmp_.path() / "cached2");
   EXPECT_EQ(e2e::list_dir(tmp_.path() / "cached2").size(), 3u);
+
+  // render --cache keeps the frames it renders: a cache like simulate's.
+  const std::string rc = tmp_.file("render_cache");
+  r = pba({"render", kSphere, "--png-dir", tmp_.file("direct3"), "--cache", rc}, tmp_);
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  r = pba({"render", kSphere, "--from-cache", rc, "--png-dir", tmp_.file("cached3")}, tmp_);
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  expect_same_files(tmp_.path() / "direct3", tmp_.path() / "cached3");
+  expect_same_files(tmp_.path() / "direct", tmp_.path() / "cached3");
 }
 
 TEST_F(SimCache, FigureFromCacheIsByteIdentical) {
