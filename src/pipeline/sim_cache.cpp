@@ -4,13 +4,13 @@
 
 #include <array>
 #include <bit>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "pipeline/atomic_write.h"
 #include "util/error.h"
 #include "util/output_paths.h"
 #include "util/version.h"
@@ -47,23 +47,6 @@ unsigned long crc_of(const std::string& bytes) {
 
 std::string manifest_path(const std::string& dir) {
   return (fs::path(dir) / "manifest.txt").string();
-}
-
-// Writes `bytes` to `path` under a temporary name, then renames it.
-void write_atomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = temporary_path_for(path);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path + ": cannot write the cache: " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      remove_quietly(tmp);
-      throw InternalError(path + ": writing the cache failed: " + reason);
-    }
-  }
-  commit_temporary(tmp, path);
 }
 
 template <typename T>
@@ -211,7 +194,7 @@ CacheWriter::CacheWriter(std::string dir, const JobSpec& job, double ground_y)
 
 void CacheWriter::write(const CachedFrame& f) {
   const std::string bytes = encode(f);
-  write_atomically(cache_frame_path(dir_, f.frame), bytes);
+  write_file_atomically(cache_frame_path(dir_, f.frame), bytes, "the cache");
   entries_.push_back({f.frame, f.time, bytes.size(), crc_of(bytes)});
   bytes_ += bytes.size();
 }
@@ -228,7 +211,7 @@ void CacheWriter::finish() {
   for (const Entry& e : entries_)
     m << "frame " << e.frame << " " << e.time << " " << e.bytes << " " << std::hex << e.crc
       << std::dec << "\n";
-  write_atomically(manifest_path(dir_), m.str());
+  write_file_atomically(manifest_path(dir_), m.str(), "the cache manifest");
 }
 
 CacheReader::CacheReader(std::string dir, const JobSpec& job) : dir_(std::move(dir)) {

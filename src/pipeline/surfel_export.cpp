@@ -2,20 +2,16 @@
 
 #include <algorithm>
 #include <bit>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include <glm/geometric.hpp>
 
+#include "pipeline/atomic_write.h"
 #include "util/error.h"
-#include "util/output_paths.h"
 #include "util/version.h"
-#include "video/atomic_file.h"
 
 namespace pba {
 
@@ -27,22 +23,6 @@ std::uint8_t srgb_byte(float linear) {
   const double c = std::clamp(static_cast<double>(linear), 0.0, 1.0);
   const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
   return static_cast<std::uint8_t>(std::lround(s * 255));
-}
-
-void write_atomically(const std::string& path, const std::string& bytes, const char* what) {
-  const std::string tmp = temporary_path_for(path);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path + ": cannot write " + what + ": " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();  // a full disk often shows only when the buffer is flushed
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      remove_quietly(tmp);
-      throw InternalError(path + ": writing " + what + " failed: " + reason);
-    }
-  }
-  commit_temporary(tmp, path);
 }
 
 }  // namespace
@@ -74,7 +54,7 @@ void write_surfel_ply(const std::string& path, const SplatFrame& f) {
     put(std::sqrt(glm::length(u) * glm::length(v)));
     for (int k = 0; k < 3; ++k) b.push_back(static_cast<char>(srgb_byte(f.colors[i][k])));
   }
-  write_atomically(path, b, "the surfel export");
+  write_file_atomically(path, b, "the surfel export");
 }
 
 void write_series_file(const std::string& path, const std::vector<std::string>& names,
@@ -86,7 +66,7 @@ void write_series_file(const std::string& path, const std::vector<std::string>& 
     o << "    {\"name\": \"" << names[i] << "\", \"time\": " << times[i] << "}"
       << (i + 1 < names.size() ? "," : "") << "\n";
   o << "  ]\n}\n";
-  write_atomically(path, o.str(), "the series file");
+  write_file_atomically(path, o.str(), "the series file");
 }
 
 }  // namespace pba
