@@ -220,6 +220,8 @@ void run_simulate(Command& c, const Summary& summary) {
 void run_render(Command& c, const pba::ThreadPlan& plan, const Summary& summary) {
   const pba::JobSpec job = pba::load_job(c.jo.job, overrides(c.jo, c.video, c.png_dir));
   pba::RenderOptions& o = c.ropt;
+  if (!c.cache_dir.empty() && !c.from_cache.empty())
+    throw pba::InputError("--cache and --from-cache: give one (a render from a cache writes none)");
   if (!c.frames.empty()) {
     const std::vector<int> f = pba::parse_frame_selection(c.frames, job.frame_count(), true);
     o.first_frame = f.front();
