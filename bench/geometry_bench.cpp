@@ -84,7 +84,7 @@ void BM_BunnySampleVolume(benchmark::State& state) {
   const double spacing = 1.0 / static_cast<double>(state.range(0));
   omp_set_num_threads(2);
   std::size_t n = 0;
-  for (auto _ : state) n = pba::sample_volume(*bunny, spacing, 0.25, 1).size();
+  for (auto _ : state) n = pba::sample_volume(*bunny, spacing).position.size();
   state.counters["phyxels"] = static_cast<double>(n);
 }
 BENCHMARK(BM_BunnySampleVolume)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();

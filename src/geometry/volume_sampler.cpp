@@ -1,62 +1,182 @@
 #include "geometry/volume_sampler.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
-#include "geometry/random.h"
 #include "util/error.h"
 
 namespace pba {
 
-std::vector<Eigen::Vector3d> sample_volume(const Solid& solid, double spacing, double jitter,
-                                           std::uint64_t seed) {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+// A cell with some of it inside: its index, volume, centroid and own second moment
+// (sum of v (x - centroid)(x - centroid)^T over the part inside, about its centroid).
+struct Cell {
+  std::int64_t key = 0;
+  double volume = 0;
+  Vec3 centroid = Vec3::Zero();
+  Mat3 moment = Mat3::Zero();
+  int target = -1;  // merged into this cell (index into the cell list); -1 = kept
+};
+
+// Adds b's volume and moment to a (parallel-axis theorem about the combined centroid).
+void absorb(Cell& a, const Cell& b) {
+  const double v = a.volume + b.volume;
+  const Vec3 c = (a.volume * a.centroid + b.volume * b.centroid) / v;
+  const Vec3 da = a.centroid - c, db = b.centroid - c;
+  a.moment += b.moment + a.volume * da * da.transpose() + b.volume * db * db.transpose();
+  a.centroid = c;
+  a.volume = v;
+}
+
+// Symmetric square root of a symmetric positive semi-definite matrix.
+Mat3 sqrt_spd(const Mat3& m) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(m);
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+         es.eigenvectors().transpose();
+}
+
+// The symmetric positive definite A with A points A = solid (both symmetric positive
+// definite); identity where `points` is (nearly) singular, e.g. a single layer of cells.
+Mat3 moment_map(const Mat3& points, const Mat3& solid) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(points);
+  const Vec3 ev = es.eigenvalues();
+  if (!(ev.minCoeff() > 1e-9 * ev.maxCoeff())) return Mat3::Identity();
+  const Mat3 q = es.eigenvectors();
+  const Mat3 p = q * ev.cwiseSqrt().asDiagonal() * q.transpose();
+  const Mat3 p_inv = q * ev.cwiseSqrt().cwiseInverse().asDiagonal() * q.transpose();
+  return p_inv * sqrt_spd(p * solid * p) * p_inv;
+}
+
+}  // namespace
+
+VolumeSamples sample_volume(const Solid& solid, double spacing,
+                            const VolumeSamplerOptions& options) {
   if (!(spacing > 0.0) || !std::isfinite(spacing))
     throw InputError("volume sample spacing must be positive and finite, got " +
                      std::to_string(spacing));
-  if (!(jitter >= 0.0 && jitter < 0.5))
-    throw InputError("volume sample jitter must be in [0, 0.5), got " + std::to_string(jitter));
+  if (options.subsamples < 1) throw InternalError("volume sampler: subsamples must be >= 1");
   const Aabb box = solid.bounds();
-  const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
-  const Eigen::Vector3d extent = box.max - box.min;
-  // n points per axis fit in the bounds, centred; `extra` layers beyond them may jitter in.
-  const int extra = jitter > 0.0 ? 1 : 0;
+  const Vec3 extent = box.max - box.min;
   Eigen::Vector3i n;
+  Vec3 h;
   double total = 1.0;
   for (int a = 0; a < 3; ++a) {
-    const double count = std::floor(extent[a] / spacing) + 1.0 + 2.0 * extra;
+    const double count = std::max(1.0, std::round(extent[a] / spacing));
     total *= count;
     if (!(total < 2147483648.0))
       throw InputError("volume sample spacing " + std::to_string(spacing) +
-                       " gives too many lattice points for the object");
+                       " gives too many lattice cells for the object");
     n[a] = static_cast<int>(count);
+    h[a] = extent[a] / count;
   }
-  auto lattice = [&](int a, int i) { return centre[a] + (i - 0.5 * (n[a] - 1)) * spacing; };
-  // One slab per z layer, filled in parallel and concatenated in order.
-  std::vector<std::vector<Eigen::Vector3d>> slabs(n.z());
+  if (!(h.minCoeff() > 0.0)) throw InputError("the object has no volume to sample");
+
+  // 1. Sub-sample every cell, one slab of cells per z layer, in parallel; slabs in order.
+  const int m = options.subsamples;
+  const Vec3 sub = h / m;
+  const double cell_volume = h.prod();
+  const double sub_volume = sub.prod();
+  // A full cell's own second moment: the sub-points' spread plus each sub-cell's own.
+  const Vec3 sub_own = sub.cwiseProduct(sub) / 12.0;
+  std::vector<std::vector<Cell>> slabs(n.z());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < n.z(); ++k) {
-    std::vector<Eigen::Vector3d>& slab = slabs[k];
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
-        Eigen::Vector3d p(lattice(0, i), lattice(1, j), lattice(2, k));
-        if (jitter > 0.0) {
-          std::uint64_t h = mix64(seed ^ mix64(static_cast<std::uint64_t>(i) ^
-                                               mix64(static_cast<std::uint64_t>(j) ^
-                                                     mix64(static_cast<std::uint64_t>(k)))));
-          for (int a = 0; a < 3; ++a) {
-            h = mix64(h);
-            p[a] += (2.0 * to_unit_double(h) - 1.0) * jitter * spacing;
-          }
-        }
-        if (solid.contains(p)) slab.push_back(p);
+        const Vec3 origin = box.min + Vec3(i, j, k).cwiseProduct(h);
+        Cell cell;
+        cell.key = (static_cast<std::int64_t>(k) * n.y() + j) * n.x() + i;
+        int inside = 0;
+        Vec3 s1 = Vec3::Zero();
+        Mat3 s2 = Mat3::Zero();
+        for (int c = 0; c < m; ++c)
+          for (int b = 0; b < m; ++b)
+            for (int a = 0; a < m; ++a) {
+              // Offsets from the cell centre (small numbers: no cancellation in the moments).
+              const Vec3 u = (Vec3(a, b, c) + Vec3::Constant(0.5 - 0.5 * m)).cwiseProduct(sub);
+              if (!solid.contains(origin + 0.5 * h + u)) continue;
+              ++inside;
+              s1 += u;
+              s2 += u * u.transpose();
+            }
+        if (inside == 0) continue;
+        cell.volume = inside * sub_volume;
+        const Vec3 mean = s1 / inside;
+        cell.centroid = origin + 0.5 * h + mean;
+        cell.moment = sub_volume * (s2 - inside * mean * mean.transpose());
+        cell.moment.diagonal() += cell.volume * sub_own;
+        slabs[k].push_back(cell);
       }
   }
-  std::vector<Eigen::Vector3d> points;
-  std::size_t count = 0;
-  for (const auto& slab : slabs) count += slab.size();
-  points.reserve(count);
-  for (const auto& slab : slabs) points.insert(points.end(), slab.begin(), slab.end());
-  return points;
+  std::vector<Cell> cells;
+  for (const auto& slab : slabs) cells.insert(cells.end(), slab.begin(), slab.end());
+  slabs.clear();
+
+  // 2. Small cells merge into their fullest kept neighbour (keys are sorted: binary search).
+  const double keep = options.min_fraction * cell_volume;
+  auto find = [&](std::int64_t key) -> int {
+    const auto it = std::lower_bound(cells.begin(), cells.end(), key,
+                                     [](const Cell& c, std::int64_t k) { return c.key < k; });
+    return it != cells.end() && it->key == key ? static_cast<int>(it - cells.begin()) : -1;
+  };
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (cells[c].volume >= keep) continue;
+    const std::int64_t key = cells[c].key;
+    const int i = static_cast<int>(key % n.x()), j = static_cast<int>(key / n.x() % n.y()),
+              k = static_cast<int>(key / (static_cast<std::int64_t>(n.x()) * n.y()));
+    int best = -1;
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int ii = i + di, jj = j + dj, kk = k + dk;
+          if ((di | dj | dk) == 0 || ii < 0 || jj < 0 || kk < 0 || ii >= n.x() || jj >= n.y() ||
+              kk >= n.z())
+            continue;
+          const int o = find((static_cast<std::int64_t>(kk) * n.y() + jj) * n.x() + ii);
+          if (o < 0 || cells[o].volume < keep) continue;
+          if (best < 0 || cells[o].volume > cells[best].volume) best = o;  // ties: first key
+        }
+    cells[c].target = best;
+  }
+  for (const Cell& c : cells)
+    if (c.target >= 0) absorb(cells[c.target], c);
+  VolumeSamples out;
+  out.cell = h;
+  Vec3 first = Vec3::Zero();
+  double volume = 0;
+  Mat3 own = Mat3::Zero();
+  for (const Cell& c : cells) {
+    if (c.target >= 0) continue;
+    out.position.push_back(c.centroid);
+    out.volume.push_back(c.volume);
+    volume += c.volume;
+    first += c.volume * c.centroid;
+    own += c.moment;
+  }
+
+  // 3. The affine map that gives the phyxels the solid's second moment about the centre.
+  if (options.match_second_moments && out.position.size() >= 4) {
+    const Vec3 centre = first / volume;
+    Mat3 points = Mat3::Zero();
+    for (std::size_t i = 0; i < out.position.size(); ++i) {
+      const Vec3 d = out.position[i] - centre;
+      points += out.volume[i] * d * d.transpose();
+    }
+    const Mat3 a = moment_map(points, points + own);
+    for (Vec3& x : out.position) x = centre + a * (x - centre);
+  }
+
+  // 4. Volumes of the sub-sampled solid, scaled to the solid's exact volume.
+  const double scale = solid.volume() / volume;
+  for (double& v : out.volume) v *= scale;
+  return out;
 }
 
 }  // namespace pba

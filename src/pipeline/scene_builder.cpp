@@ -17,17 +17,13 @@ namespace pba {
 
 namespace {
 
-// Phyxel lattice jitter (fraction of the spacing): breaks exact lattice symmetry without
-// spoiling the sampling's uniformity.
-constexpr double kPhyxelJitter = 0.1;
-
 Vec3 vec(const Vec3d& a) {
   return Vec3(a[0], a[1], a[2]);
 }
 
 // Clamp ghosts of the pins with a mirror face (docs/physics.md "The clamp"): the pinned phyxels
-// of that box mirror the body through the face.
-void add_clamp_ghosts(const ObjectSpec& o, BodySetup& body) {
+// of that box mirror the body through the face. `spacing`: the phyxel lattice's cell edge.
+void add_clamp_ghosts(const ObjectSpec& o, double spacing, BodySetup& body) {
   std::vector<std::uint8_t> taken(body.rest.size(), 0);
   for (std::size_t k = 0; k < o.pins.size(); ++k) {
     const PinSpec& pin = o.pins[k];
@@ -38,7 +34,7 @@ void add_clamp_ghosts(const ObjectSpec& o, BodySetup& body) {
     Vec3 normal = Vec3::Zero(), point = 0.5 * (lo + hi);
     normal[axis] = sign;
     point[axis] = sign > 0 ? hi[axis] : lo[axis];
-    const ClampGhosts g = clamp_ghosts(body.rest, body.pinned, point, normal, o.phyxel_spacing);
+    const ClampGhosts g = clamp_ghosts(body.rest, body.pinned, point, normal, spacing);
     std::size_t added = 0;
     for (std::size_t i = 0; i < g.ghost.size(); ++i) {
       const Vec3& x = body.rest[g.ghost[i]];
@@ -197,8 +193,8 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
     body.melting = MeltingParams{g.start, g.end, g.liquid_stiffness, g.viscosity, g.bulk_modulus};
   }
   body.solid_volume = solid->volume();
-  const std::vector<Vec3> local = sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter,
-                                                object_seed(job.simulation.seed, index, 1));
+  const VolumeSamples sampled = sample_volume(*solid, o.phyxel_spacing);
+  const std::vector<Vec3>& local = sampled.position;
   if (local.size() < 5) {
     std::ostringstream m;
     m << "object '" << o.name << "': only " << local.size() << " phyxels at phyxel_spacing "
@@ -212,6 +208,7 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
     body.rest.push_back(rel + t);
     body.velocity.push_back(v0 + w0.cross(rel));
   }
+  body.volume = sampled.volume;
   body.pinned.assign(body.rest.size(), 0);
   for (std::size_t k = 0; k < o.pins.size(); ++k) {
     const Vec3 lo = vec(o.pins[k].min), hi = vec(o.pins[k].max);
@@ -229,7 +226,7 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
                                   "] box holds no phyxels of the object");
     summary.pinned += held;
   }
-  add_clamp_ghosts(o, body);
+  add_clamp_ghosts(o, sampled.cell.maxCoeff(), body);
 
   const double spacing = surfel_spacing(o);
   const std::vector<SurfacePoint> samples =

@@ -18,6 +18,7 @@ struct BodySetup {
   std::vector<Vec3> rest;            // phyxel rest positions (world space)
   std::vector<Vec3> velocity;        // initial velocities (empty = zero)
   std::vector<std::uint8_t> pinned;  // empty = none
+  std::vector<double> volume;        // m^3 each phyxel stands for (empty = solid_volume / n)
   double solid_volume = 0;           // m^3 of the sampled solid: masses sum to density * volume
   MaterialParams material;
   int neighbors = 16;

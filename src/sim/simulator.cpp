@@ -27,9 +27,17 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     const BodySetup& body = setup_.bodies[b];
     const std::size_t n = body.rest.size();
     if (n == 0) throw InputError("object '" + body.name + "' has no phyxels");
-    // Lattice samples represent equal volumes: masses sum to density * solid volume exactly.
-    const double vol = body.solid_volume / static_cast<double>(n);
+    // Each phyxel stands for its part of the solid (the scene builder's cells), or without
+    // volumes for an equal share: masses sum to density * solid volume.
+    if (!body.volume.empty() && body.volume.size() != n)
+      throw InputError("object '" + body.name + "': " + std::to_string(body.volume.size()) +
+                       " phyxel volumes for " + std::to_string(n) + " phyxels");
+    for (double v : body.volume)
+      if (!(v > 0) || !std::isfinite(v))
+        throw InputError("object '" + body.name + "': phyxel volumes must be positive");
+    const double share = body.solid_volume / static_cast<double>(n);
     for (std::size_t k = 0; k < n; ++k) {
+      const double vol = body.volume.empty() ? share : body.volume[k];
       p_.rest.push_back(body.rest[k]);
       p_.position.push_back(body.rest[k]);
       p_.velocity.push_back(body.velocity.empty() ? Vec3::Zero() : body.velocity[k]);

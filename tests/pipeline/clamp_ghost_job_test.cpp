@@ -1,6 +1,7 @@
 // `[[object.pin]] mirror` (docs/job-format.md): the pinned phyxels of the box become clamp ghosts
 // (sim/clamp_mirror.h) whose images through the named face are interpolated exactly for affine
-// fields, on the jittered job sampling; and the scene runs.
+// fields (the job lattice is symmetric about the face, so most images are phyxels); and the
+// scene runs.
 #include <gtest/gtest.h>
 
 #include "job/job_parser.h"
