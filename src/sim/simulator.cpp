@@ -148,6 +148,7 @@ void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
   const std::vector<Mat3> f = forces_->deformation_gradients(p_);
   const std::size_t first_record = reference_->records().size();
   const std::vector<double> volume = p_.volume;
+  const double energy_before = forces_->energy(p_).total();  // as energy() counts it
   reference_->rebase(p_, nb_, bodies, f, body_k_, setup_.rest, time_);
   // Contact radii follow the phyxel's volume (not the new r_bar: the 16 nearest of a phyxel in
   // a flattened sheet or puddle lie farther away, and the puddle would float on the plate);
@@ -155,6 +156,7 @@ void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (p_.volume[i] != volume[i]) contact_radius_[i] *= std::cbrt(p_.volume[i] / volume[i]);
   if (contact_) contact_->update_radii(contact_radius_);
+  rebase_energy_ += forces_->energy(p_).total() - energy_before;
   dt_wave_ = wave_time_step();
   // The old iterate is a poor start for the new operator, and power iteration converges from
   // below: measure longer than at a frame.
@@ -327,12 +329,6 @@ EnergyReport Simulator::energy() const {
   return e;
 }
 
-double Simulator::rebase_energy() const {
-  double sum = 0;
-  if (reference_)
-    for (const RebaseRecord& r : reference_->records()) sum += r.energy_after - r.energy_before;
-  return sum;
-}
 
 double Simulator::stiffening_energy(const std::vector<double>& before) const {
   const std::vector<double>& now = p_.stiffness_scale;

@@ -73,7 +73,7 @@ class Simulator {
   // the change of elastic energy at every rebase so far (sim/reference_update.h), and the
   // stiffness a cooling phyxel regains, sum_i max(0, s_i - before_i) / s_i U_i, for the
   // stiffness scales `before` of an earlier time (empty: none).
-  double rebase_energy() const;
+  double rebase_energy() const { return rebase_energy_; }
   double stiffening_energy(const std::vector<double>& before) const;
   // Stage name -> seconds spent; only stages that exist appear.
   const std::map<std::string, double>& stage_seconds() const { return stage_seconds_; }
@@ -111,7 +111,8 @@ class Simulator {
   std::vector<int> body_k_;
   std::optional<Plasticity> plasticity_;
   std::optional<ReferenceUpdate> reference_;
-  bool rebased_ = false;  // the rest state changed in this substep
+  bool rebased_ = false;      // the rest state changed in this substep
+  double rebase_energy_ = 0;  // J, summed change of the internal energy at rebases
 
   bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
