@@ -15,7 +15,8 @@
 // settings and camera (SHADOWS 0/1 overrides the job's shadows). Prints the splat count, the
 // process CPU per frame and, from one more pass of N frames with glFinish after each pass,
 // the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants),
-// PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size.
+// PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size. PBA_SAMPLES=1|4|16 sets the
+// supersampling of either form (docs/render-quality.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -72,6 +73,7 @@ double process_cpu_seconds() {
 int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   pba::RenderSettings settings;
   settings.shadows = shadows;
+  if (const char* samples = std::getenv("PBA_SAMPLES")) settings.samples = std::atoi(samples);
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(splats);
   const pba::Camera camera = bench_camera();
@@ -101,6 +103,7 @@ int job_frames(const char* job_path, int frames, int frame_index, int shadows, c
   pba::RenderSettings settings = scene.render;
   if (shadows >= 0) settings.shadows = shadows != 0;
   if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
+  if (const char* samples = std::getenv("PBA_SAMPLES")) settings.samples = std::atoi(samples);
   if (const char* size = std::getenv("PBA_SHADOW_MAP_SIZE"))
     settings.shadow_map_size = std::atoi(size);
   pba::Image image;

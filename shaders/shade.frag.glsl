@@ -1,7 +1,8 @@
 #version 450 core
 // Pass 3: normalize the accumulated attributes, then deferred Blinn–Phong for each
 // directional light plus ambient, a shadow map from light 0, an analytic ground plane
-// (ray cast per pixel, fading into the background) and the exact linear → sRGB transfer.
+// (ray cast per pixel, fading into the background), exposure and a filmic shoulder on the
+// shaded radiance, and the exact linear → sRGB transfer.
 // Everything is in eye space. Compiled per renderer with PBA_LIGHT_COUNT, PBA_SHADOWS and
 // PBA_GROUND defined: constant loops and no dead branches are several times faster on
 // llvmpipe than uniform-driven ones. The pass is drawn in scissor rectangles
@@ -32,6 +33,7 @@ uniform float u_ambient;
 uniform float u_specular;
 uniform float u_shininess;
 uniform vec3 u_background;
+uniform float u_exposure;
 
 uniform vec3 u_ground_point;
 uniform vec3 u_ground_normal;  // unit
@@ -80,6 +82,16 @@ vec3 shade(vec3 p, vec3 n, vec3 albedo, float specular) {
     result += u_light_radiance[i] * visible * (albedo * lambert + vec3(spec));
   }
   return result;
+}
+
+// Tone curve: exposure, then linear up to the knee and an exponential shoulder above it that
+// meets the line with the same slope and approaches 1, so a lit surface keeps its gradients
+// where a clamp would flatten it to white.
+const float kToneKnee = 0.6;
+vec3 filmic(vec3 c) {
+  c *= u_exposure;
+  float span = 1.0 - kToneKnee;
+  return min(c, vec3(kToneKnee)) + span * (1.0 - exp(-max(c - kToneKnee, 0.0) / span));
 }
 
 vec3 linear_to_srgb(vec3 c) {
@@ -132,6 +144,6 @@ void main() {
     }
   }
 #endif
-  vec3 rgb = hit ? mix(u_background, shade(p, n, albedo, specular), fade) : u_background;
+  vec3 rgb = hit ? mix(u_background, filmic(shade(p, n, albedo, specular)), fade) : u_background;
   o_rgba = vec4(linear_to_srgb(rgb), 1.0);
 }

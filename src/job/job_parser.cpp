@@ -306,6 +306,13 @@ void read_render(TableReader& r, RenderSpec& s) {
   s.background = r.vec3("background", s.background, closed(0, 1));
   s.ground = r.boolean("ground", s.ground);
   s.shadows = r.boolean("shadows", s.shadows);
+  s.samples = static_cast<int>(r.integer("samples", s.samples, closed(1, 16)));
+  if (s.samples != 1 && s.samples != 4 && s.samples != 16)
+    r.fail("samples", "expected 1, 4 or 16, got " + std::to_string(s.samples));
+  if (s.samples > 1 && std::max(s.width, s.height) * (s.samples == 4 ? 2 : 4) > 16384)
+    r.fail("samples", "expected width and height times " + std::string(s.samples == 4 ? "2" : "4") +
+                          " to be at most 16384 pixels");
+  s.exposure = r.number("exposure", s.exposure, open_interval(0, 64));
   s.view = r.choice("view", s.view,
                     {{"surfels", RenderView::Surfels}, {"phyxels", RenderView::Phyxels}});
   s.phyxel_color = r.choice<std::string_view>("phyxel_color", s.phyxel_color,

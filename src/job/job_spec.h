@@ -134,8 +134,10 @@ struct RenderSpec {
   int height = 720;                    // px, [16, 8192]
   int fps = 30;                        // [1, 240]
   Vec3d background = {1.0, 1.0, 1.0};  // linear RGB
-  bool ground = true;   // draw the first upward plane collider (or y = 0) as a ground
-  bool shadows = true;  // shadow map from the first light
+  bool ground = true;     // draw the first upward plane collider (or y = 0) as a ground
+  bool shadows = true;    // shadow map from the first light
+  int samples = 1;        // supersampling: 1, 4 or 16 samples per pixel
+  double exposure = 1.0;  // scales the shaded radiance before the filmic tone curve, > 0
   RenderView view = RenderView::Surfels;
   std::string phyxel_color =
       "object";  // phyxel view: object | strain | detJ | speed | plastic | temperature

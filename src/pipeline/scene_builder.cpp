@@ -266,6 +266,8 @@ void set_render(const JobSpec& job, Scene& scene) {
   rs.height = job.render.height;
   rs.background = gvec(job.render.background);
   rs.shadows = job.render.shadows;
+  rs.samples = job.render.samples;
+  rs.exposure = static_cast<float>(job.render.exposure);
   rs.ground = job.render.ground;
   // The ground is drawn at the first upward-facing plane collider, else under the lowest phyxel.
   bool found = false;
@@ -304,8 +306,9 @@ Scene build_scene(const JobSpec& job, bool render) {
     solids.push_back(make_solid(o, &area));
     extents.push_back({o.name, solids.back()->volume(), area, o.phyxel_spacing, surfel_spacing(o)});
   }
-  check_memory(estimate_resources(extents, job.render.width, job.render.height, render),
-               available_memory(), job.path);
+  check_memory(
+      estimate_resources(extents, job.render.width, job.render.height * job.render.samples, render),
+      available_memory(), job.path);
 
   Scene scene;
   scene.sim.gravity = vec(job.simulation.gravity);

@@ -16,6 +16,9 @@ struct DirectionalLight {
 
 struct RenderSettings {
   int width = 1280, height = 720;
+  // Supersampling: 1, 4 (2×2) or 16 (4×4) samples per pixel, rendered at that many times the
+  // pixels and box-filtered in linear RGB.
+  int samples = 1;
   glm::vec3 background{1, 1, 1};  // linear RGB
 
   // A finite ground plane around the scene that fades softly into the background.
@@ -30,6 +33,10 @@ struct RenderSettings {
   float ambient = 0.2f;                  // ambient radiance, times the albedo
   float specular = 0.15f;                // Blinn–Phong specular strength (0 = Lambert only)
   float shininess = 40;
+  // Shaded radiance is scaled by `exposure`, then passes a filmic shoulder (linear up to
+  // kToneKnee, rolling off smoothly towards 1) so that lit surfaces keep their shading instead
+  // of clipping; the background colour is shown as given.
+  float exposure = 1;
 
   // Shade in rectangles with cheaper shader variants where no splat, ground or shadow can show
   // (shading_regions.h); false draws the full variant on every pixel (tests compare the two).

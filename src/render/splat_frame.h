@@ -14,6 +14,9 @@ struct SplatFrame {
   // Optional small shaded spheres (phyxel debug view).
   std::vector<glm::vec3> sphere_centers, sphere_colors;
   std::vector<float> sphere_radii;
+  // Optional shaded triangles, three vertices each, with per-vertex normals and linear RGB
+  // colours (the mesh reference of the picture-quality measurement, pipeline/render_quality.h).
+  std::vector<glm::vec3> triangle_vertices, triangle_normals, triangle_colors;
 };
 
 }  // namespace pba

@@ -11,6 +11,7 @@
 #include "render/gl_util.h"
 #include "render/shading_regions.h"
 #include "render/splat_culling.h"
+#include "render/supersample.h"
 #include "render/view_setup.h"
 #include "util/error.h"
 
@@ -19,6 +20,10 @@ namespace {
 
 // Visibility-pass push-back ε, in splat radii (GlSplat uses 2, Twinklebear 0.5).
 constexpr float kDepthOffset = 1.0f;
+// Shadow pass push-back, in splat radii, away from the light: a receiver within this of the
+// lit surface is not shadowed by its own neighbours, whose tangent discs stand out of the
+// curved surface (self-shadowing acne).
+constexpr float kShadowDepthOffset = 1.0f;
 // Screen-space prefilter radius R_f in pixels (Lipponer's ewa_radius).
 constexpr float kPrefilterPx = 1.0f;
 constexpr int kMaxLights = 8;
@@ -62,7 +67,7 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
 }  // namespace
 
 struct SplatRenderer::Gl {
-  GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0;
+  GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, mesh = 0;
   // Shading variants (shading_regions.h): full, without shadow-map reads, ground only (0 if
   // no ground), background only.
   GLuint shade = 0, shade_lit = 0, shade_ground = 0, shade_background = 0;
@@ -70,6 +75,9 @@ struct SplatRenderer::Gl {
   GLuint splat_vao = 0, shade_vao = 0;
   std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
+  std::array<GLuint, 3> mesh_vbo{};    // storage buffers 7–9: vertices, normals, colors
+  int scale = 1;                       // supersampling: scale × scale samples per pixel
+  int width = 0, height = 0;           // the render targets: the image times `scale`
   GLuint quad_indices = 0;             // 6 indices (2 triangles) per quad
   size_t quad_capacity = 0;
   GLuint color_sum = 0, normal_sum = 0, depth = 0, accum_fbo = 0;
@@ -82,9 +90,14 @@ struct SplatRenderer::Gl {
 SplatRenderer::SplatRenderer(const RenderSettings& settings)
     : settings_(settings), context_(make_osmesa_context()), gl_(std::make_unique<Gl>()) {
   const RenderSettings& s = settings_;
-  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
-    throw InputError("render size must be 1..16384 pixels per side, got " +
-                     std::to_string(s.width) + "x" + std::to_string(s.height));
+  const int scale = supersample_scale(s.samples);
+  if (scale == 0)
+    throw InputError("render samples must be 1, 4 or 16, got " + std::to_string(s.samples));
+  if (s.width <= 0 || s.height <= 0 || s.width * scale > 16384 || s.height * scale > 16384)
+    throw InputError("render size times the samples' scale must be 1..16384 pixels per side, got " +
+                     std::to_string(s.width) + "x" + std::to_string(s.height) + " at " +
+                     std::to_string(s.samples) + " samples");
+  if (!(s.exposure > 0)) throw InputError("render exposure must be > 0");
   if (s.shadow_map_size <= 0 || s.shadow_map_size > 16384)
     throw InputError("shadow map size must be 1..16384, got " + std::to_string(s.shadow_map_size));
   if (static_cast<int>(s.lights.size()) > kMaxLights)
@@ -96,6 +109,9 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   if (!(glm::length(s.ground_normal) > 0)) throw InputError("ground normal must not be zero");
 
   Gl& g = *gl_;
+  g.scale = scale;
+  g.width = s.width * scale;
+  g.height = s.height * scale;
   const std::string& dir = s.shader_dir;
   auto splat_program = [&](const char* vertex, const char* fragment, const char* defines) {
     return gl::make_program(dir, {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}},
@@ -109,6 +125,8 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   g.point_attribute = splat_program("splat_point.vert.glsl", "splat_attribute.frag.glsl", points);
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
+  g.mesh = gl::make_program(
+      dir, {{GL_VERTEX_SHADER, "mesh.vert.glsl"}, {GL_FRAGMENT_SHADER, "mesh.frag.glsl"}});
   auto shade_program = [&](bool shadows, bool splats, bool background_only) {
     const std::string defines =
         "#define PBA_LIGHT_COUNT " + std::to_string(settings_.lights.size()) +
@@ -129,6 +147,7 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   // instances; one indexed draw of 2 triangles per splat does not.)
   glGenBuffers(4, g.splat_vbo.data());
   glGenBuffers(3, g.sphere_vbo.data());
+  glGenBuffers(3, g.mesh_vbo.data());
   glGenBuffers(1, &g.quad_indices);
   glGenVertexArrays(1, &g.splat_vao);
   glBindVertexArray(g.splat_vao);
@@ -138,9 +157,9 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   gl::check("vertex arrays");
 
   // Pass 1–2 targets: two RGBA32F MRTs and a float depth texture.
-  g.color_sum = gl::make_texture(GL_RGBA32F, s.width, s.height);
-  g.normal_sum = gl::make_texture(GL_RGBA32F, s.width, s.height);
-  g.depth = gl::make_texture(GL_DEPTH_COMPONENT32F, s.width, s.height);
+  g.color_sum = gl::make_texture(GL_RGBA32F, g.width, g.height);
+  g.normal_sum = gl::make_texture(GL_RGBA32F, g.width, g.height);
+  g.depth = gl::make_texture(GL_DEPTH_COMPONENT32F, g.width, g.height);
   glGenFramebuffers(1, &g.accum_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.accum_fbo);
   glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.color_sum, 0);
@@ -151,7 +170,7 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   gl::check_framebuffer("accumulation");
 
   // Pass 3 target: the shaded sRGB image.
-  g.output = gl::make_texture(GL_RGBA8, s.width, s.height);
+  g.output = gl::make_texture(GL_RGBA8, g.width, g.height);
   glGenFramebuffers(1, &g.output_fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.output, 0);
@@ -185,7 +204,8 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
     set(p, "u_color_sum", 0);
     set(p, "u_normal_sum", 1);
     set(p, "u_shadow_map", 2);
-    set(p, "u_viewport", glm::vec2(s.width, s.height));
+    set(p, "u_viewport", glm::vec2(g.width, g.height));
+    set(p, "u_exposure", s.exposure);
     set(p, "u_ambient", s.ambient);
     set(p, "u_specular", s.specular);
     set(p, "u_shininess", s.shininess);
@@ -193,7 +213,7 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
     set(p, "u_ground_color", s.ground_color);
   }
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  g.pixels.resize(static_cast<size_t>(s.width) * s.height * 4);
+  g.pixels.resize(static_cast<size_t>(g.width) * g.height * 4);
   gl::check("SplatRenderer setup");
 }
 
@@ -205,13 +225,14 @@ SplatRenderer::~SplatRenderer() {
   }
   Gl& g = *gl_;
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute,
-                   g.sphere, g.shade, g.shade_ground, g.shade_background})
+                   g.sphere, g.mesh, g.shade, g.shade_ground, g.shade_background})
     glDeleteProgram(p);  // 0 is ignored
   if (g.shade_lit != g.shade) glDeleteProgram(g.shade_lit);
   const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
   glDeleteVertexArrays(2, vaos);
   glDeleteBuffers(4, g.splat_vbo.data());
   glDeleteBuffers(3, g.sphere_vbo.data());
+  glDeleteBuffers(3, g.mesh_vbo.data());
   glDeleteBuffers(1, &g.quad_indices);
   const GLuint fbos[3] = {g.accum_fbo, g.output_fbo, g.shadow_fbo};
   glDeleteFramebuffers(3, fbos);
@@ -269,6 +290,10 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   const size_t n_spheres = frame.sphere_centers.size();
   PBA_CHECK_EQ(frame.sphere_radii.size(), n_spheres);
   PBA_CHECK_EQ(frame.sphere_colors.size(), n_spheres);
+  const size_t n_mesh_vertices = frame.triangle_vertices.size();
+  PBA_CHECK_EQ(n_mesh_vertices % 3, 0u);
+  PBA_CHECK_EQ(frame.triangle_normals.size(), n_mesh_vertices);
+  PBA_CHECK_EQ(frame.triangle_colors.size(), n_mesh_vertices);
   if (!(glm::length(camera.target - camera.position) > 0))
     throw InputError("camera position and target coincide");
 
@@ -306,6 +331,9 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   upload(g.sphere_vbo[0], 4, frame.sphere_centers);
   upload(g.sphere_vbo[1], 5, frame.sphere_radii);
   upload(g.sphere_vbo[2], 6, frame.sphere_colors);
+  upload(g.mesh_vbo[0], 7, frame.triangle_vertices);
+  upload(g.mesh_vbo[1], 8, frame.triangle_normals);
+  upload(g.mesh_vbo[2], 9, frame.triangle_colors);
   const size_t quads = std::max(n, n_spheres);
   if (quads > g.quad_capacity) {
     // Quad q is the strip corners 4q..4q+3 as two triangles, same winding as a strip.
@@ -322,7 +350,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   }
 
   const Bounds bounds = frame_bounds(frame);
-  const View cam = camera_view(camera, bounds, s.width, s.height);
+  const View cam = camera_view(camera, bounds, g.width, g.height);
   const glm::mat3 to_eye(cam.view);
   end_pass(times_.upload);
 
@@ -350,6 +378,13 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
       glBindVertexArray(g.splat_vao);
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_spheres), GL_UNSIGNED_INT, nullptr);
     }
+    if (n_mesh_vertices > 0) {
+      set(g.mesh, "u_view", v.view);
+      set(g.mesh, "u_proj", v.proj);
+      glUseProgram(g.mesh);
+      glBindVertexArray(g.shade_vao);  // no index buffer: vertex k is soup vertex k
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(n_mesh_vertices));
+    }
   };
 
   // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, no ε.
@@ -369,7 +404,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
     const Counts lit = upload_front_facing(light, s.lights[0].direction);
-    draw_splats(g.point_visibility, g.splat_visibility, light, lit, 0.0f);
+    draw_splats(g.point_visibility, g.splat_visibility, light, lit, kShadowDepthOffset);
 
     const glm::mat4 to_texture =
         glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
@@ -384,7 +419,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
 
   // Pass 1: visibility.
   glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
-  glViewport(0, 0, s.width, s.height);
+  glViewport(0, 0, g.width, g.height);
   const float zero[4] = {0, 0, 0, 0};
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // clears obey the masks
   glClearBufferfv(GL_COLOR, 0, zero);
@@ -450,7 +485,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
   glBindVertexArray(g.shade_vao);
   ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint);
-  if (!s.shading_regions) regions = {{{0, 0, s.width, s.height}}, {}, {}, {}};
+  if (!s.shading_regions) regions = {{{0, 0, g.width, g.height}}, {}, {}, {}};
   glEnable(GL_SCISSOR_TEST);
   for (const auto& [program, rects] :
        {std::pair{g.shade, &regions.shadowed}, std::pair{g.shade_lit, &regions.lit},
@@ -469,12 +504,9 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   // Read back; GL rows run bottom-up, Image rows top-down.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.output_fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, g.pixels.data());
+  glReadPixels(0, 0, g.width, g.height, GL_RGBA, GL_UNSIGNED_BYTE, g.pixels.data());
   gl::check("SplatRenderer::render");
-  Image image(s.width, s.height);
-  const size_t row = static_cast<size_t>(s.width) * 4;
-  for (int y = 0; y < s.height; ++y)
-    std::copy_n(&g.pixels[static_cast<size_t>(s.height - 1 - y) * row], row, image.pixel(0, y));
+  Image image = downsample_bottom_up(g.pixels.data(), g.width, g.height, g.scale);
   if (s.time_passes) times_.readback = ms_since(t);
   times_.total = std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
   return image;

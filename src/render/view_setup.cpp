@@ -22,8 +22,12 @@ Bounds frame_bounds(const SplatFrame& f) {
     lo = glm::min(lo, f.sphere_centers[i] - f.sphere_radii[i]);
     hi = glm::max(hi, f.sphere_centers[i] + f.sphere_radii[i]);
   }
+  for (const glm::vec3& v : f.triangle_vertices) {
+    lo = glm::min(lo, v);
+    hi = glm::max(hi, v);
+  }
   Bounds b;
-  if (f.centers.empty() && f.sphere_centers.empty()) return b;
+  if (f.centers.empty() && f.sphere_centers.empty() && f.triangle_vertices.empty()) return b;
   b.empty = false;
   b.center = 0.5f * (lo + hi);
   b.radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);

@@ -1,0 +1,218 @@
+#include "pipeline/render_quality.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "geometry/mesh_check.h"
+#include "geometry/mesh_loader.h"
+#include "pipeline/frame_builder.h"
+#include "pipeline/scene_builder.h"
+#include "render/splat_renderer.h"
+#include "sim/simulator.h"
+#include "util/error.h"
+
+namespace pba {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// The placement the scene builder gives an object: rotation about x, then y, then z (degrees),
+// then the translation to its position.
+struct Placement {
+  Eigen::Matrix3d r;
+  Vec3 t;
+  glm::vec3 point(const Vec3& local) const {
+    const Vec3 p = r * local + t;
+    return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+  }
+  glm::vec3 direction(const Vec3& local) const {
+    const Vec3 d = (r * local).normalized();
+    return {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
+  }
+};
+
+Placement placement(const ObjectSpec& o) {
+  const double k = std::numbers::pi / 180.0;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(o.rotation[2] * k, Vec3::UnitZ()) *
+                             Eigen::AngleAxisd(o.rotation[1] * k, Vec3::UnitY()) *
+                             Eigen::AngleAxisd(o.rotation[0] * k, Vec3::UnitX()))
+                                .toRotationMatrix();
+  return {r, Vec3(o.position[0], o.position[1], o.position[2])};
+}
+
+void add_triangle(SplatFrame& f, const Placement& at, const Vec3 (&p)[3], const Vec3 (&n)[3],
+                  const glm::vec3 (&c)[3]) {
+  for (int k = 0; k < 3; ++k) {
+    f.triangle_vertices.push_back(at.point(p[k]));
+    f.triangle_normals.push_back(at.direction(n[k]));
+    f.triangle_colors.push_back(c[k]);
+  }
+}
+
+// The mesh as the mesh solid samples it: outward, bounding-box centre at the origin, scaled;
+// smooth normals except across creases (> 60° from the face normal: the face normal).
+void add_mesh(const ObjectSpec& o, const Placement& at, const glm::vec3& color, SplatFrame& f) {
+  TriangleMesh mesh = load_mesh(o.mesh);
+  orient_outward(mesh);
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (const Vec3& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Vec3 centre = 0.5 * (lo + hi);
+  std::vector<Vec3> face(mesh.triangles.size()), vertex(mesh.vertices.size(), Vec3::Zero());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const Vec3 n = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
+                       .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+    face[t] = n.normalized();
+    for (int k = 0; k < 3; ++k) vertex[tri[k]] += n;
+  }
+  const bool colored = mesh.colors.size() == mesh.vertices.size();
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    Vec3 p[3], n[3];
+    glm::vec3 c[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = (mesh.vertices[tri[k]] - centre) * o.scale;
+      const Vec3 vn = vertex[tri[k]].normalized();
+      n[k] = vn.dot(face[t]) > 0.5 ? vn : face[t];
+      c[k] = colored
+                 ? glm::vec3(mesh.colors[tri[k]][0], mesh.colors[tri[k]][1], mesh.colors[tri[k]][2])
+                 : color;
+    }
+    add_triangle(f, at, p, n, c);
+  }
+}
+
+// Twelve flat triangles.
+void add_box(const ObjectSpec& o, const Placement& at, const glm::vec3& color, SplatFrame& f) {
+  const Vec3 h = 0.5 * Vec3(o.size[0], o.size[1], o.size[2]);
+  const glm::vec3 c[3] = {color, color, color};
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double side : {-1.0, 1.0}) {
+      Vec3 n = Vec3::Zero();
+      n[axis] = side;
+      // Two axes spanning the face, ordered so that u × v = n (counter-clockwise outside).
+      Vec3 u = Vec3::Zero(), v = Vec3::Zero();
+      u[(axis + 1) % 3] = h[(axis + 1) % 3];
+      v[(axis + 2) % 3] = h[(axis + 2) % 3];
+      if (side < 0) std::swap(u, v);
+      const Vec3 centre = n.cwiseProduct(h);
+      const Vec3 corners[4] = {centre - u - v, centre + u - v, centre + u + v, centre - u + v};
+      const Vec3 normals[3] = {n, n, n};
+      add_triangle(f, at, {corners[0], corners[1], corners[2]}, normals, c);
+      add_triangle(f, at, {corners[0], corners[2], corners[3]}, normals, c);
+    }
+}
+
+// Background of the mask renders: a colour no shaded object shows.
+constexpr std::uint8_t kMaskBackground[3] = {255, 0, 255};
+
+Image render(const SplatFrame& frame, const Scene& scene, int samples, bool mask) {
+  RenderSettings s = scene.render;
+  s.samples = samples;
+  if (mask) {
+    s.ground = false;
+    s.background = glm::vec3(1, 0, 1);
+  }
+  SplatRenderer renderer(s);
+  return renderer.render(frame, scene.camera);
+}
+
+// Pixels set in exactly one mask, per pixel of the outline of `reference` (set pixels with an
+// unset 4-neighbour).
+double silhouette_error(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& ref,
+                        int w, int h) {
+  long differ = 0, outline = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      differ += (a[i] != 0) != (ref[i] != 0);
+      if (!ref[i]) continue;
+      const bool edge = x == 0 || y == 0 || x == w - 1 || y == h - 1 || !ref[i - 1] ||
+                        !ref[i + 1] || !ref[i - w] || !ref[i + w];
+      outline += edge;
+    }
+  return outline > 0 ? static_cast<double>(differ) / static_cast<double>(outline) : 0.0;
+}
+
+}  // namespace
+
+SplatFrame reference_frame(const JobSpec& job) {
+  SplatFrame f;
+  for (const ObjectSpec& o : job.objects) {
+    const Placement at = placement(o);
+    const glm::vec3 color(o.color[0], o.color[1], o.color[2]);
+    switch (o.shape) {
+      case ShapeKind::Sphere:
+        f.sphere_centers.push_back(at.point(Vec3::Zero()));
+        f.sphere_radii.push_back(static_cast<float>(o.size[0]));
+        f.sphere_colors.push_back(color);
+        break;
+      case ShapeKind::Box:
+        add_box(o, at, color, f);
+        break;
+      case ShapeKind::Mesh:
+        add_mesh(o, at, color, f);
+        break;
+      default:
+        throw InputError(
+            o.loc, "object '" + o.name + "': no reference for this shape (sphere, box, mesh only)");
+    }
+  }
+  return f;
+}
+
+QualityReport measure_quality(const JobSpec& job, int frame, int samples) {
+  const Scene scene = build_scene(job);
+  Simulator sim(scene.sim);
+  const Surfels no_colliders;
+  FrameBuilder builder(sim, scene.surfels, no_colliders, job.render, object_colors(job),
+                       scene.multi_surface);
+  if (frame > 0) sim.advance_to(static_cast<double>(frame) / job.render.fps);
+  const SplatFrame splats = builder.build(sim, sim.deformation_gradients());
+  const int n = samples > 0 ? samples : scene.render.samples;
+
+  QualityReport q;
+  q.splats = render(splats, scene, n, false);
+  const int w = q.splats.width, h = q.splats.height;
+  const std::vector<std::uint8_t> splat_mask =
+      foreground_mask(render(splats, scene, 1, true), kMaskBackground);
+  std::vector<std::uint8_t> object = splat_mask;
+  bool all_have_reference = frame == 0;
+  for (const ObjectSpec& o : job.objects)
+    all_have_reference =
+        all_have_reference &&
+        (o.shape == ShapeKind::Sphere || o.shape == ShapeKind::Box || o.shape == ShapeKind::Mesh);
+  if (all_have_reference) {
+    const SplatFrame exact = reference_frame(job);
+    q.has_reference = true;
+    q.reference = render(exact, scene, 16, false);
+    object = foreground_mask(render(exact, scene, 1, true), kMaskBackground);
+    q.silhouette_px = silhouette_error(splat_mask, object, w, h);
+  }
+  q.box = mask_bounds(object, w, h, 8);
+  if (q.has_reference) {
+    q.psnr_db = psnr_db(q.splats, q.reference, q.box);
+    q.ssim = ssim(q.splats, q.reference, q.box);
+  }
+  // Inside: the object's mask eroded by 2 px, so that no 5×5 window of an outline pixel's
+  // median reaches the background.
+  const std::vector<std::uint8_t> inside = erode(object, w, h, 2);
+  if (q.has_reference) q.inside_psnr_db = psnr_db(q.splats, q.reference, inside);
+  for (std::uint8_t v : inside) q.inside_pixels += v;
+  std::vector<std::uint8_t> marks;
+  q.speckles = count_speckles(q.splats, inside, kSpeckleThreshold, &marks);
+  q.speckle_map = q.splats;
+  for (size_t i = 0; i < marks.size(); ++i)
+    if (marks[i]) {
+      std::uint8_t* p = &q.speckle_map.rgba[4 * i];
+      p[0] = 255;
+      p[1] = p[2] = 0;
+    }
+  return q;
+}
+
+}  // namespace pba

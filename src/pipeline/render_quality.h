@@ -1,0 +1,42 @@
+// Picture quality of pba's splats against a reference (docs/render-quality.md): a job's
+// objects rendered by the splat renderer as `pba render` draws them, and the same scene drawn
+// exactly (a mesh object's triangles, a box's faces, an analytic sphere) with the same shading
+// at 16 samples per pixel through the same renderer. Colliders' surfaces are left out of both.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "job/job_spec.h"
+#include "render/splat_frame.h"
+#include "util/image.h"
+#include "video/image_quality.h"
+
+namespace pba {
+
+// Speckle: more than this many luma levels (of 255) darker than the 5×5 median.
+constexpr float kSpeckleThreshold = 40.0f;
+
+struct QualityReport {
+  bool has_reference = false;    // frame 0 of a job whose objects all have one (sphere, box, mesh)
+  double psnr_db = 0, ssim = 0;  // splats against the reference, over `box`
+  double inside_psnr_db = 0;     // the same over the inside pixels only (no outline)
+  // Silhouette error: pixels where exactly one of the two images shows an object, per pixel of
+  // the reference's outline (about the mean distance between the outlines, in pixels).
+  double silhouette_px = 0;
+  int speckles = 0;                      // inside the object (its mask eroded by 2 px)
+  int inside_pixels = 0;                 // the pixels where speckles are counted
+  PixelBox box;                          // the objects' bounding box in the image, plus 8 px
+  Image splats, reference, speckle_map;  // speckle_map: the splat image, speckles in red
+};
+
+// The exact scene of the job's objects at rest; InputError for a shape without one (cylinder,
+// torus, capsule).
+SplatFrame reference_frame(const JobSpec& job);
+
+// Simulates the job to output frame `frame` (0 = the rest state) and measures its splat image;
+// against the reference at frame 0 when there is one, else only the speckles (the mask from
+// the splats). `samples` overrides the job's [render] samples when > 0.
+QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0);
+
+}  // namespace pba

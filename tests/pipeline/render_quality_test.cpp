@@ -1,0 +1,53 @@
+// Picture quality against the exact reference (docs/render-quality.md): the sphere and the
+// close-up bunny at rest (tests/quality/*.toml) within 35 dB of their reference inside the
+// object and free of speckles. Over the whole box the outline dominates the error (the splats'
+// one-pixel prefilter widens it by about a pixel): those bounds only guard the measured
+// values against getting worse.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "job/job_parser.h"
+#include "pipeline/render_quality.h"
+
+namespace pba {
+namespace {
+
+std::string quality_job(const std::string& name) {
+  return std::string(PBA_SOURCE_DIR) + "/tests/quality/" + name + ".toml";
+}
+
+TEST(RenderQuality, SphereAtRestMatchesTheAnalyticSphere) {
+  const QualityReport q = measure_quality(load_job(quality_job("sphere_rest")), 0);
+  ASSERT_TRUE(q.has_reference);
+  EXPECT_GT(q.inside_pixels, 30000);  // the sphere fills a good part of the 480×360 frame
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 49.8 dB measured
+  EXPECT_GE(q.psnr_db, 34.0);         // 35.3
+  EXPECT_GE(q.ssim, 0.97);            // 0.9825
+  EXPECT_LT(q.silhouette_px, 1.0);    // 0.59
+  EXPECT_EQ(q.speckles, 0);
+}
+
+TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
+  const QualityReport q = measure_quality(load_job(quality_job("bunny_closeup")), 0);
+  ASSERT_TRUE(q.has_reference);
+  EXPECT_GT(q.inside_pixels, 30000);
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 40.9 dB measured
+  EXPECT_GE(q.psnr_db, 26.0);         // 27.0
+  EXPECT_GE(q.ssim, 0.93);            // 0.946
+  EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
+}
+
+// The reference is not the splat image again: with a coarse surfel spacing (big splats, a
+// blotchy surface) the PSNR falls well below the target, so the test above can fail.
+TEST(RenderQuality, CoarseSplatsFallBelowTheTarget) {
+  JobSpec job = load_job(quality_job("sphere_rest"));
+  job.objects[0].surfel_spacing = 0.03;
+  const QualityReport q = measure_quality(job, 0);
+  EXPECT_LT(q.inside_psnr_db, 35.0);
+  EXPECT_LT(q.psnr_db, 30.0);
+  EXPECT_GT(q.silhouette_px, 1.0);
+}
+
+}  // namespace
+}  // namespace pba
