@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
   fig->add_option("--scale", fopt.scale, "Panel size relative to the job's width x height");
   fig->add_option("--background", fig_background, "job, white or transparent");
   fig->add_option("--gap", fopt.gap, "px between panels (default 2% of the panel width)");
+  fig->add_option("--dpi", fopt.dpi,
+                  "Print resolution written into the PNG; captions are then 9 pt at it");
   fig->add_flag("!--no-labels", fopt.labels, "No 't = ... s' caption under the panels");
   fig->add_option("--threads", threads, "OpenMP threads for the simulator (0 = all cores)");
   fig->add_flag("--quiet", quiet, "No progress output");

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
-#include "pipeline/bitmap_font.h"
+#include "pipeline/caption_font.h"
 #include "pipeline/frame_builder.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/progress.h"
@@ -42,6 +44,15 @@ double linear_to_srgb(double c) {
 }
 std::uint8_t to_byte(double srgb) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(srgb, 0.0, 1.0) * 255));
+}
+
+// Captions of 9 pt at a print resolution, else about a twelfth of the panel height; at least
+// 9 px.
+TextStyle caption_style(int panel_height, int dpi) {
+  TextStyle style;
+  const double px = dpi > 0 ? 9.0 / 72.0 * dpi : panel_height / 12.0;
+  style.pixel_size = std::max(9, static_cast<int>(std::lround(px)));
+  return style;
 }
 
 // Fewest decimals (1..4) that print every time exactly, so labels of one figure agree.
@@ -144,8 +155,8 @@ FigureLayout figure_layout(const JobSpec& job, const FigureOptions& o) {
                      " px are outside [16, 8192]; change --width or --scale");
   l.gap = o.gap >= 0 ? o.gap : static_cast<int>(std::lround(0.02 * l.panel_width));
   if (o.labels) {
-    const int s = std::max(1, static_cast<int>(std::lround(l.panel_height / 110.0)));
-    l.caption_height = text_height(s) + 2 * 2 * s;
+    const TextStyle style = caption_style(l.panel_height, o.dpi);
+    l.caption_height = text_height(style) + style.pixel_size / 2;
   }
   return l;
 }
@@ -186,6 +197,7 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
   rs.height = l.panel_height;
   const bool transparent = o.background == FigureBackground::Transparent;
   if (o.background != FigureBackground::Job) rs.background = glm::vec3(1);
+  if (transparent) rs.ground = false;  // nothing but the objects: the page shows through
   SplatRenderer renderer(rs);
   std::unique_ptr<SplatRenderer> over_black;  // second pass that recovers alpha
   if (transparent) {
@@ -203,8 +215,7 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
              to_byte(linear_to_srgb(rs.background.b)), 255};
   for (std::size_t p = 0; p < canvas.rgba.size(); p += 4)
     std::copy(paper.begin(), paper.end(), &canvas.rgba[p]);
-  TextStyle ink;
-  ink.scale = std::max(1, static_cast<int>(std::lround(l.panel_height / 110.0)));
+  TextStyle ink = caption_style(l.panel_height, o.dpi);
   const bool dark =
       !transparent &&
       0.2126 * rs.background.r + 0.7152 * rs.background.g + 0.0722 * rs.background.b < 0.2;
@@ -244,8 +255,8 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
     if (o.labels) {
       char text[32];
       std::snprintf(text, sizeof text, "t = %.*f s", decimals, t);
-      const int x = l.panel_x(k) + (l.panel_width - text_width(text, ink.scale)) / 2;
-      draw_text(canvas, x, l.panel_height + 2 * ink.scale, text, ink);
+      const int x = l.panel_x(k) + (l.panel_width - text_width(text, ink)) / 2;
+      draw_text(canvas, x, l.panel_height + ink.pixel_size / 4, text, ink);
     }
     progress.update(k + 1, t);
   }
@@ -255,8 +266,14 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
 
 void write_figure(const JobSpec& job, const FigureOptions& o) {
   if (o.output.empty()) throw InputError("figure: no output file: pass -o FILE.png");
+  std::string extension = std::filesystem::path(o.output).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".png")
+    throw InputError("figure: -o " + o.output + ": pba writes figures as PNG only (.png)");
   check_output_directory(o.output);
-  write_png(o.output, render_figure(job, o));
+  if (o.dpi < 0 || o.dpi > 10000)
+    throw InputError("--dpi: expected 1..10000, got " + std::to_string(o.dpi));
+  write_png(o.output, render_figure(job, o), o.dpi);
 }
 
 }  // namespace pba

@@ -22,6 +22,9 @@ struct FigureOptions {
   FigureBackground background = FigureBackground::Job;
   bool labels = true;  // a caption under each panel: "t = 1.00 s" (or "frame 30")
   int gap = -1;        // px between panels; -1 = 2% of the panel width
+  // > 0: print resolution, written into the PNG; captions are then 9 pt at that resolution
+  // (otherwise a twelfth of the panel height).
+  int dpi = 0;
   int sim_threads = 0;
   bool quiet = false;
 };

@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -68,12 +69,16 @@ bool read_guarded(png_structp png, png_infop info, std::FILE* file, PngErrorStat
 }
 
 bool write_guarded(png_structp png, png_infop info, std::FILE* file, PngErrorState& state,
-                   const Image& image, std::vector<png_bytep>& rows) {
+                   const Image& image, std::vector<png_bytep>& rows, int dpi) {
   if (setjmp(state.jump)) return false;
   png_init_io(png, file);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB_ALPHA,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (dpi > 0) {
+    const auto per_metre = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
+    png_set_pHYs(png, info, per_metre, per_metre, PNG_RESOLUTION_METER);
+  }
   png_write_info(png, info);
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
@@ -105,7 +110,7 @@ Image read_png(const std::string& path) {
   return image;
 }
 
-void write_png(const std::string& path, const Image& image) {
+void write_png(const std::string& path, const Image& image, int dpi) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<size_t>(image.width) * image.height * 4)
     throw InternalError("write_png '" + path + "': inconsistent image " +
@@ -130,7 +135,7 @@ void write_png(const std::string& path, const Image& image) {
   std::vector<png_bytep> rows(static_cast<size_t>(image.height));
   for (int y = 0; y < image.height; ++y)
     rows[static_cast<size_t>(y)] = const_cast<png_bytep>(image.pixel(0, y));  // libpng API
-  const bool ok = write_guarded(png, info, file.get(), state, image, rows);
+  const bool ok = write_guarded(png, info, file.get(), state, image, rows, dpi);
   png_destroy_write_struct(&png, &info);
   const bool closed = std::fclose(file.release()) == 0;
   if (!ok || !closed) {

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "e2e_util.h"
@@ -96,15 +99,16 @@ TEST(Figure, TimesOnTheFrameGridGiveTheFramesAndSizesFollowTheOptions) {
 
 TEST(Figure, TransparentBackgroundIsClearWhereNoObjectIs) {
   JobSpec job = sphere_drop();
-  job.render.ground = false;
-  job.render.shadows = false;
+  job.render.shadows = false;  // the job's ground stays on: a transparent figure leaves it out
+  JobSpec no_ground = job;
+  no_ground.render.ground = false;
   TempDir tmp;
   RenderOptions ro;
   ro.png_dir = tmp.file("frames");
   ro.quiet = true;
   ro.first_frame = 1;
   ro.last_frame = 2;
-  render_job(job, ro);
+  render_job(no_ground, ro);
   const Image frame = read_png(tmp.file("frames/frame_00001.png"));
 
   FigureOptions fo;
@@ -130,6 +134,21 @@ TEST(Figure, TransparentBackgroundIsClearWhereNoObjectIs) {
   EXPECT_GT(opaque, 100);  // the ball
   // The caption strip of a transparent figure is clear too, apart from the ink.
   EXPECT_EQ(fig.pixel(fig.width - 1, fig.height - 1)[3], 0);
+}
+
+TEST(Figure, OnlyPngOutputIsWritten) {
+  FigureOptions fo;
+  fo.frames = {0};
+  fo.quiet = true;
+  TempDir tmp;
+  for (const char* name : {"x.jpg", "x.svg", "x", "x.png.tmp"}) {
+    fo.output = tmp.file(name);
+    EXPECT_THROW(write_figure(sphere_drop(), fo), InputError) << name;
+    EXPECT_FALSE(std::filesystem::exists(fo.output)) << name;
+  }
+  fo.output = tmp.file("x.PNG");
+  write_figure(sphere_drop(), fo);
+  EXPECT_TRUE(std::filesystem::exists(fo.output));
 }
 
 TEST(Figure, UnCompositingRecoversAlphaAndColour) {
@@ -180,16 +199,24 @@ TEST(Figure, BadTimesAreInputErrors) {
 TEST(Figure, CommandLineWritesThePngAndRejectsBadValuesWithExitCode2) {
   TempDir tmp;
   const std::string job = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
-  const auto ok = e2e::run_pba({"figure", job, "--frames", "0,1", "--background", "white",
-                                "--threads", "1", "-o", tmp.file("f.png"), "--quiet"},
-                               tmp.path());
+  const auto ok =
+      e2e::run_pba({"figure", job, "--frames", "0,1", "--background", "white", "--threads", "1",
+                    "-o", tmp.file("f.png"), "--quiet", "--dpi", "300"},
+                   tmp.path());
   ASSERT_EQ(ok.exit_code, 0) << e2e::describe(ok);
   const Image f = read_png(tmp.file("f.png"));
   EXPECT_EQ(f.pixel(0, 0)[0], 255);  // white background instead of the job's blue
-  for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"--at", "0,x"}, {"--at", "0,9"}, {"--background", "pink"}}) {
+  // 300 dpi is 11811 pixels per metre in the pHYs chunk (big-endian x, y, unit 1 = metre).
+  std::ifstream in(tmp.file("f.png"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string phys = std::string("pHYs") + std::string("\0\0\x2e\x23\0\0\x2e\x23\x01", 9);
+  EXPECT_NE(bytes.find(phys), std::string::npos);
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--at", "0,x"},
+                                              {"--at", "0,9"},
+                                              {"--background", "pink"},
+                                              {"--dpi", "-3"}}) {
     std::vector<std::string> args = {"figure", job, "-o", tmp.file("g.png"), "--quiet"};
-    if (bad[0] == "--background") args.insert(args.end(), {"--at", "0"});
+    if (bad[0] == "--background" || bad[0] == "--dpi") args.insert(args.end(), {"--at", "0"});
     args.insert(args.end(), bad.begin(), bad.end());
     const auto r = e2e::run_pba(args, tmp.path());
     EXPECT_EQ(r.exit_code, 2) << e2e::describe(r);
