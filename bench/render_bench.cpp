@@ -16,7 +16,7 @@
 // process CPU per frame and, from one more pass of N frames with glFinish after each pass,
 // the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants),
 // PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size. PBA_SAMPLES=1|4|16 sets the
-// supersampling of either form (docs/render-quality.md).
+// supersampling and PBA_SHADER_DIR the shaders of either form (docs/render-quality.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -74,6 +74,7 @@ int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   pba::RenderSettings settings;
   settings.shadows = shadows;
   if (const char* samples = std::getenv("PBA_SAMPLES")) settings.samples = std::atoi(samples);
+  if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(splats);
   const pba::Camera camera = bench_camera();
