@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(glm REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Freetype REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
@@ -65,7 +66,7 @@ pba_module(video DEPS pba_util PNG::PNG PkgConfig::FFMPEG)
 pba_module(sim DEPS pba_util Eigen3::Eigen OpenMP::OpenMP_CXX)
 pba_module(surface DEPS pba_sim)
 pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba_video
-           Threads::Threads)
+           Threads::Threads Freetype::Freetype)
 
 # The command line: main.cpp plus pba_app (the thread plan and other helpers the tests use too).
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)

@@ -167,6 +167,8 @@ void define_cli(CLI::App& app, Command& c) {
   fig->add_option("--scale", c.fopt.scale, "Panel size relative to the job's width x height");
   fig->add_option("--background", c.fig_background, "job, white or transparent");
   fig->add_option("--gap", c.fopt.gap, "px between panels (default 2% of the panel width)");
+  fig->add_option("--dpi", c.fopt.dpi,
+                  "Print resolution written into the PNG; captions are then 9 pt at it");
   fig->add_flag("!--no-labels", c.fopt.labels, "No 't = ... s' caption under the panels");
   fig->add_option("--from-cache", c.fopt.from_cache,
                   "Panels from the cache in DIR (no simulation)");

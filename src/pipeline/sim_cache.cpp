@@ -29,9 +29,9 @@ constexpr std::uint32_t kFormat = 1;
 constexpr const char* kManifestHead = "pba-sim-cache 1";
 
 // Look keys: what render --from-cache may change. Prefixes end in '.' or '['.
-constexpr std::array<std::string_view, 8> kLookKeys = {
-    "camera.",           "light[",        "output.",       "render.width", "render.height",
-    "render.background", "render.ground", "render.shadows"};
+constexpr std::array<std::string_view, 10> kLookKeys = {
+    "camera.",           "light[",        "output.",        "render.width",   "render.height",
+    "render.background", "render.ground", "render.shadows", "render.samples", "render.exposure"};
 
 bool is_look_key(const std::string& key) {
   for (std::string_view k : kLookKeys) {
