@@ -64,8 +64,15 @@ pba_module(surface DEPS pba_sim)
 pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba_video
            Threads::Threads)
 
+# Test and tool code kept out of the product libraries: the stress suite's cases and report,
+# the fault-injection hook. The `pba` driver links it for `pba stress` and the test hook.
+file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
+add_library(pba_tools STATIC ${tool_srcs})
+target_link_libraries(pba_tools PUBLIC pba_sim)
+target_include_directories(pba_tools PUBLIC ${CMAKE_SOURCE_DIR})
+
 add_executable(pba src/app/main.cpp)
-target_link_libraries(pba PRIVATE pba_pipeline CLI11::CLI11)
+target_link_libraries(pba PRIVATE pba_pipeline pba_tools CLI11::CLI11)
 
 if(PBA_FUZZ)
   add_subdirectory(tests/fuzz)

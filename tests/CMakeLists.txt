@@ -4,7 +4,7 @@ include(GoogleTest)
 file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(pba_tests ${test_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp
                          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)
-target_link_libraries(pba_tests PRIVATE pba_pipeline GTest::gtest)
+target_link_libraries(pba_tests PRIVATE pba_pipeline pba_tools GTest::gtest)
 target_compile_definitions(pba_tests PRIVATE
   PBA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PBA_BINARY="$<TARGET_FILE:pba>")

@@ -10,9 +10,10 @@
 #include "pipeline/figure.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/run_job.h"
-#include "pipeline/stress.h"
 #include "render/render_settings.h"
 #include "render/splat_renderer.h"
+#include "tools/fault_injection.h"
+#include "tools/stress_suite.h"
 #include "util/error.h"
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
@@ -147,13 +148,14 @@ int main(int argc, char** argv) {
     // The stress bodies are small: one thread beats two (barriers cost more than the work).
     if (threads == 0 && *str) omp_set_num_threads(1);
     if (*sim) {
-      pba::SimulateOptions o{export_dir, stats, quiet};
+      pba::SimulateOptions o{export_dir, stats, quiet, pba::nan_injection_hook()};
       pba::simulate_job(pba::load_job(job_path), o);
     } else if (*render) {
       if (!frames.empty()) parse_frame_range(frames, &ropt.first_frame, &ropt.last_frame);
       ropt.stats_path = stats;
       ropt.sim_threads = threads;
       ropt.quiet = quiet;
+      ropt.before_frame = pba::nan_injection_hook();
       pba::render_job(pba::load_job(job_path), ropt);
     } else if (*fig) {
       if (!fig_at.empty()) fopt.times = pba::parse_time_list(fig_at, "--at");

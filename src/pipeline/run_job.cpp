@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "pipeline/bounded_queue.h"
-#include "pipeline/fault_injection.h"
 #include "pipeline/frame_builder.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/phyxel_export.h"
@@ -97,8 +96,8 @@ void check_interrupt() {
 
 // Simulates up to frame k. The simulator names the substep, time, phyxel and quantity of a
 // numerical fault; the frame is the pipeline's, so it is added here.
-void advance_to_frame(Simulator& sim, int k, int fps, const std::optional<NanInjection>& nan) {
-  inject_nan(nan, k, sim);
+void advance_to_frame(Simulator& sim, int k, int fps, const FrameHook& before_frame) {
+  if (before_frame) before_frame(k, sim);
   try {
     sim.advance_to(static_cast<double>(k) / fps);
   } catch (const SimulationError& e) {
@@ -166,7 +165,6 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
        {std::pair{opt.export_dir, output_dir_problem(opt.export_dir)},
         std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  const std::optional<NanInjection> nan = nan_injection_from_env();
   const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
   sim.set_abort_check(check_interrupt);
@@ -179,7 +177,7 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   double export_seconds = 0;
   for (int k = 0; k < frames; ++k) {
     check_interrupt();
-    advance_to_frame(sim, k, job.render.fps, nan);
+    advance_to_frame(sim, k, job.render.fps, opt.before_frame);
     const std::vector<Mat3> f = sim.deformation_gradients();
     watchdog.check(sim, k, f);
     if (!opt.export_dir.empty()) {
@@ -228,7 +226,6 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
         std::pair{png_dir, output_dir_problem(png_dir)},
         std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  const std::optional<NanInjection> nan = nan_injection_from_env();
   split_threads(opt.sim_threads);
   const Scene scene = build_scene(job);
   check_interrupt();  // sampling a big scene takes a while: stop before anything is created
@@ -262,7 +259,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
       for (int k = 0; k < last; ++k) {
         check_interrupt();
         const auto ts = Clock::now();
-        advance_to_frame(sim, k, job.render.fps, nan);
+        advance_to_frame(sim, k, job.render.fps, opt.before_frame);
         const std::vector<Mat3> f = sim.deformation_gradients();
         watchdog.check(sim, k, f);
         sim_busy += since(ts);

@@ -2,17 +2,24 @@
 // pipeline: simulation -> splat renderer -> video encoder / PNG writer).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "job/job_spec.h"
 #include "pipeline/run_stats.h"
+#include "sim/simulator.h"
 
 namespace pba {
+
+// Called with the frame number just before the simulator advances to that frame; empty in
+// normal use (the tests inject numerical faults through it: tools/fault_injection.h).
+using FrameHook = std::function<void(int frame, Simulator& sim)>;
 
 struct SimulateOptions {
   std::string export_dir;  // empty = no export
   std::string stats_path;  // empty = none
   bool quiet = false;
+  FrameHook before_frame;
 };
 
 struct RenderOptions {
@@ -25,6 +32,7 @@ struct RenderOptions {
   std::size_t queue_capacity = 3;
   // OpenMP threads of the simulator; 0 = the cores llvmpipe does not get (see run_job.cpp).
   int sim_threads = 0;
+  FrameHook before_frame;
 };
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& options);

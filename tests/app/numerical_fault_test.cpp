@@ -1,4 +1,4 @@
-// A NaN injected into a running simulation (PBA_TEST_INJECT_NAN, pipeline/fault_injection.h)
+// A NaN injected into a running simulation (PBA_TEST_INJECT_NAN, tools/fault_injection.h)
 // is caught by the per-substep watchdog: exit code 1, the message names the frame, the phyxel
 // and the quantity, and no output is left.
 #include <gtest/gtest.h>

@@ -2,7 +2,8 @@
 // a step beyond the limit is stopped by the watchdog with its message, the step a job gets is
 // stable, and the bisected largest stable step lies between the default step and twice the
 // measured limit.
-#include "pipeline/stress.h"
+#include "tools/stress_cases.h"
+#include "tools/stress_report.h"
 
 #include <gtest/gtest.h>
 

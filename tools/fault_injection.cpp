@@ -1,4 +1,4 @@
-#include "pipeline/fault_injection.h"
+#include "tools/fault_injection.h"
 
 #include <cstdlib>
 #include <limits>
@@ -41,6 +41,12 @@ void inject_nan(const std::optional<NanInjection>& injection, int frame, Simulat
                      " does not exist (the job has " + std::to_string(p.size()) + ")");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   (injection->position ? p.position : p.velocity)[injection->phyxel].x() = nan;
+}
+
+std::function<void(int, Simulator&)> nan_injection_hook() {
+  const std::optional<NanInjection> injection = nan_injection_from_env();
+  if (!injection) return {};
+  return [injection](int frame, Simulator& sim) { inject_nan(injection, frame, sim); };
 }
 
 }  // namespace pba

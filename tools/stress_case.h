@@ -1,8 +1,7 @@
-// `pba stress`: the stability stress suite (issue 6). Runs the simulator on a grid of
-// materials (E, nu) and step sizes and on hard scenes (sparse and one-layer-thin sampling,
-// squash flat and release, high-speed impact, large rotation, inside-out start) and sorts each
-// run into: stable, stopped by the watchdog with a SimulationError, or exploded (non-finite,
-// energy or positions blown up without the watchdog stopping it), judged by checks of its own.
+// One case of the stability stress suite (`pba stress`, docs/stability.md) and how it is run:
+// the simulator on a setup, sorted into stable, stopped by the watchdog with a SimulationError,
+// or exploded (non-finite, energy or positions blown up without the watchdog stopping it),
+// judged by a check of its own. Test tooling: not part of the product libraries.
 #pragma once
 
 #include <string>
@@ -40,8 +39,6 @@ struct StressResult {
   double wall_s = 0;
 };
 
-// The cases of the suite; `quick` is the short subset the test suite runs.
-std::vector<StressCase> stress_cases(bool quick);
 StressResult run_stress_case(const StressCase& c);
 
 // Largest time step (s) at which `c` runs stable, by bisection on a log scale between 1/4 and
@@ -54,20 +51,8 @@ struct StepSearch {
   double largest_stable = 0;
 };
 StepSearch largest_stable_step(const StressCase& c, int iterations);
-std::vector<StressCase> step_search_cases(bool quick);
 
-struct StressOptions {
-  bool quick = false;
-  std::string output_dir;  // writes stress.md and stress.csv here; empty = print only
-  bool quiet = false;
-};
-
-// Runs everything, prints the markdown report; returns the number of exploded cases.
-int run_stress(const StressOptions& options);
-
-std::string stress_markdown(const std::vector<StressResult>& results,
-                            const std::vector<StepSearch>& searches);
-std::string stress_csv(const std::vector<StressResult>& results,
-                       const std::vector<StepSearch>& searches);
+// printf-style formatting of one number (case names and report cells).
+std::string format_number(const char* format, double x);
 
 }  // namespace pba

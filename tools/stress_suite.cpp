@@ -1,0 +1,42 @@
+#include "tools/stress_suite.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "tools/stress_cases.h"
+#include "tools/stress_report.h"
+
+namespace pba {
+
+int run_stress(const StressOptions& opt) {
+  std::vector<StressResult> results;
+  for (const StressCase& c : stress_cases(opt.quick)) {
+    results.push_back(run_stress_case(c));
+    const StressResult& r = results.back();
+    if (!opt.quiet)
+      std::fprintf(stderr, "%-9s %-8s %-55s %.2fs\n", to_string(r.outcome), r.group.c_str(),
+                   r.name.c_str(), r.wall_s);
+  }
+  std::vector<StepSearch> searches;
+  for (const StressCase& c : step_search_cases(opt.quick)) {
+    searches.push_back(largest_stable_step(c, opt.quick ? 3 : 7));
+    if (!opt.quiet)
+      std::fprintf(stderr, "largest stable step %-40s %.3g s\n", c.name.c_str(),
+                   searches.back().largest_stable);
+  }
+  const std::string md = stress_markdown(results, searches);
+  std::cout << md;
+  if (!opt.output_dir.empty()) {
+    std::filesystem::create_directories(opt.output_dir);
+    std::ofstream(std::filesystem::path(opt.output_dir) / "stress.md") << md;
+    std::ofstream(std::filesystem::path(opt.output_dir) / "stress.csv")
+        << stress_csv(results, searches);
+  }
+  int exploded = 0;
+  for (const StressResult& r : results) exploded += r.outcome == StressOutcome::Exploded;
+  return exploded;
+}
+
+}  // namespace pba

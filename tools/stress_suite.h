@@ -1,0 +1,18 @@
+// `pba stress`: runs every case of the stability stress suite and the step searches, prints
+// the Markdown report and optionally writes it (and the CSV) into a directory.
+#pragma once
+
+#include <string>
+
+namespace pba {
+
+struct StressOptions {
+  bool quick = false;
+  std::string output_dir;  // writes stress.md and stress.csv here; empty = print only
+  bool quiet = false;
+};
+
+// Returns the number of exploded cases.
+int run_stress(const StressOptions& options);
+
+}  // namespace pba
