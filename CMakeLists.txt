@@ -53,7 +53,7 @@ function(pba_module name)
   endif()
 endfunction()
 
-# Leaves first; see docs/architecture.md for who may include whom.
+# Leaves first; docs/design.md says who may include whom.
 pba_module(util)
 pba_module(job DEPS pba_util tomlplusplus::tomlplusplus)
 pba_module(geometry DEPS pba_util Eigen3::Eigen tinyobjloader::tinyobjloader)

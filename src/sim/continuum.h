@@ -1,5 +1,6 @@
-// Pointwise continuum mechanics (PAPER.md "Strain, stress, forces"): Green-Saint-Venant strain,
-// isotropic Hooke stress (St. Venant-Kirchhoff), the volume term, all per unit rest volume.
+// Pointwise continuum mechanics (docs/method.md "Strain, stress, forces"): Green-Saint-Venant
+// strain, isotropic Hooke stress (St. Venant-Kirchhoff), the volume term, all per unit rest
+// volume.
 #pragma once
 
 #include "sim/phyxels.h"
@@ -21,7 +22,8 @@ inline double strain_energy_density(const Mat3& e, const Mat3& s) {
   return 0.5 * (e.array() * s.array()).sum();
 }
 
-// d det(F) / dF = cof(F): columns f1 x f2, f2 x f0, f0 x f1 (not its transpose: PAPER.md pitfall).
+// d det(F) / dF = cof(F): columns f1 x f2, f2 x f0, f0 x f1 (not its transpose: see the
+// pitfalls in docs/method.md).
 inline Mat3 cofactor(const Mat3& f) {
   Mat3 c;
   c.col(0) = f.col(1).cross(f.col(2));

@@ -1,5 +1,5 @@
 // Sums that do not depend on the thread count: fixed blocks are summed in parallel, then the
-// block sums are added in block order (DESIGN.md rule 2).
+// block sums are added in block order (docs/design.md, Determinism).
 #pragma once
 
 #include <algorithm>

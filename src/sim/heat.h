@@ -1,5 +1,5 @@
 // Heat: per-phyxel temperature, SPH heat diffusion, exchange with hot or cold colliders and the
-// ambient air, and the melting state that follows the temperature (PAPER.md "Plasticity, flow,
+// ambient air, and the melting state that follows the temperature (docs/method.md "Heat and
 // melting"). Constructed only when a body has thermal parameters.
 //
 // Diffusion, in the conservative pairwise form of Cleary & Monaghan (1999):

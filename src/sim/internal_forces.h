@@ -1,8 +1,8 @@
-// Elastic forces of all phyxels (PAPER.md): MLS deformation gradient F_i, Green strain, Hooke
+// Elastic forces of all phyxels (docs/method.md): MLS deformation gradient F_i, Green strain, Hooke
 // stress, the optional volume-conservation term and hourglass control, all derived from one
 // energy U = sum_i v_i (Psi_elastic + Psi_volume + Psi_hourglass) so forces are -dU/dx exactly.
 //
-// Forces are gathered, not scattered (DESIGN.md rule 2): pass 1 computes each phyxel's
+// Forces are gathered, not scattered (docs/design.md, Determinism): pass 1 computes each phyxel's
 // first-Piola-like matrix Pv_i = dU_i/dF_i and its own force; pass 2 lets every phyxel j sum the
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
 // d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods), so pass 1

@@ -1,4 +1,4 @@
-// Moving-least-squares moment matrix of one phyxel (PAPER.md "Displacement gradient"):
+// Moving-least-squares moment matrix of one phyxel (docs/method.md, MLS gradient):
 // A_i = sum_j x_ij x_ij^T w_ij, inverted once in the rest state; and the second-order
 // correction of the gradient where the neighbourhood is one-sided (docs/physics.md).
 #pragma once

@@ -1,4 +1,4 @@
-// Phyxel state as structure-of-arrays (PAPER.md "Phyxels"). Rest-state data is fixed except
+// Phyxel state as structure-of-arrays (docs/method.md "Phyxels"). Rest-state data is fixed except
 // when a reference update (flow) rewrites it; the simulator owns the only instance.
 #pragma once
 
@@ -43,7 +43,7 @@ struct MaterialParams {
 // offset[i+1]). The MLS vectors are not stored per edge (they would be most of the memory and
 // of the memory traffic); they are rebuilt where needed from per-phyxel data:
 //   d_ij = A_i^-1 x_ij w_ij = M_i x_ij w~_ij,  w~_ij = (h_i^2 - |x_ij|^2)^3,  M_i = c_i A_i^-1,
-// where c_i is the constant factor of the poly6 kernel (PAPER.md), so w_ij = c_i w~_ij.
+// where c_i is the constant factor of the poly6 kernel (sim/kernel.h), so w_ij = c_i w~_ij.
 struct Neighborhoods {
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::uint32_t> index;   // neighbour j of each edge

@@ -1,4 +1,4 @@
-// Strain-state plasticity (PAPER.md "Plasticity, flow, melting"; O'Brien et al. 2002) in rate
+// Strain-state plasticity (docs/method.md "Plasticity and flow"; O'Brien et al. 2002) in rate
 // form. Each phyxel keeps a plastic Green strain eps_p (Phyxels::plastic_strain) and the stress
 // comes from the elastic part eps_e = eps - eps_p (InternalForces). Per step dt:
 //

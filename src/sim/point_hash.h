@@ -2,7 +2,7 @@
 // heat, liquid and contact neighbours; surfel centres and phyxels for the surfaces). Points of
 // a cell are stored in ascending index order and cells are visited in a fixed order, so every
 // query reports its neighbours in an order that does not depend on threads or on insertion
-// history (DESIGN.md rule 2); the neighbour lists are sorted besides.
+// history (docs/design.md, Determinism); the neighbour lists are sorted besides.
 #pragma once
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Reference-frame update, "flow" (PAPER.md "Plasticity, flow, melting"): the deformed state of a
+// Reference-frame update, "flow" (docs/method.md "Plasticity and flow"): the deformed state of a
 // body becomes its rest state, x_i <- x_i + u_i, u_i <- 0, and everything that depends on the
 // rest state is rebuilt through rest_state.h (neighbours, r_bar, h, A^-1, weight scales,
 // reverse adjacency). Masses stay fixed; volumes follow the deformation (v_i <- det F_i v_i).

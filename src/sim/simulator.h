@@ -1,4 +1,4 @@
-// The simulator: a list of stages built from the setup (DESIGN.md rule 1), advanced with
+// The simulator: a list of stages built from the setup (docs/design.md, The stages), advanced with
 // symplectic Euler (v += dt a; x += dt v) at a step no larger than the CFL limit.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Multi-representation surface (PAPER.md "Surfels"): for objects that split, merge or melt.
+// Multi-representation surface (docs/method.md "Surfaces"): for objects that split, merge or melt.
 // Once per output frame:
 //   1. displacement: every surfel follows the first-order MLS field of its phyxels exactly as
 //      in SurfelDeformer, from a rest anchor with fixed weights; surfels that the implicit

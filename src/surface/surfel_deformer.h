@@ -1,6 +1,6 @@
-// Displacement approach (PAPER.md "Surfels"): each surfel follows the first-order MLS field of
-// its nearby phyxels, u_s = sum_j w_sj (u_j + grad u_j (m_s - x_j)) / sum_j w_sj, with weights
-// fixed in the rest state; its tangent axes are mapped by the interpolated deformation
+// Displacement approach (docs/method.md "Surfaces"): each surfel follows the first-order MLS
+// field of its nearby phyxels, u_s = sum_j w_sj (u_j + grad u_j (m_s - x_j)) / sum_j w_sj, with
+// weights fixed in the rest state; its tangent axes are mapped by the interpolated deformation
 // gradient, so circular splats become ellipses. Runs once per output frame, never per substep.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Surfels: dense surface samples that carry the look of an object (PAPER.md "Surfels").
+// Surfels: dense surface samples that carry the look of an object (docs/method.md "Surfaces").
 // Rest-state data only; the deformed copy is made per output frame by SurfelDeformer.
 #pragma once
 

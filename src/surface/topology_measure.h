@@ -1,4 +1,4 @@
-// Local measure of topological change (PAPER.md "Surfels", multi-representation approach):
+// Local measure of topological change (docs/method.md "Surfaces", multi-representation approach):
 // the eigen-analysis of the covariance of each phyxel's current neighbourhood. Inside the
 // material the neighbours fill a ball around the phyxel and the covariance is nearly isotropic
 // (lambda_min / lambda_max near 1); on a free surface they fill about half a ball and the

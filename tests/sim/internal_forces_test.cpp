@@ -1,5 +1,5 @@
 // Patch test, forces against finite differences of the energy, momentum conservation and
-// rotation invariance of the MLS elasticity (PAPER.md).
+// rotation invariance of the MLS elasticity (docs/method.md).
 #include "sim/internal_forces.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The multi surface gives bit-identical surfels for any thread count (DESIGN.md rule 2),
+// The multi surface gives bit-identical surfels for any thread count (docs/design.md, Determinism),
 // through splitting (heavy resampling).
 #include <gtest/gtest.h>
 #include <omp.h>
