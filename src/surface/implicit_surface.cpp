@@ -42,6 +42,37 @@ void ImplicitSurface::update(std::span<const Vec3> positions) {
   }
 }
 
+void ImplicitSurface::calibrate_surface_radius(const std::vector<double>& start,
+                                               std::span<const Vec3> positions,
+                                               std::span<const Vec3> surface,
+                                               std::span<const std::uint16_t> surface_group,
+                                               int steps) {
+  std::vector<double> r = start;
+  set_surface_radius(r);
+  if (surface.empty()) return;
+  const PointHash near_surface(surface, std::max(h_max_, 1e-9));
+  std::vector<double> residual(surface.size());
+  for (int it = 0; it < steps; ++it) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(surface.size()); ++s) {
+      const FieldSample f = evaluate(surface[s], FieldFilter::own(surface_group[s]));
+      residual[s] = f.defined ? f.value : 0.0;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t l = 0; l < static_cast<std::ptrdiff_t>(positions.size()); ++l) {
+      const double h = kernel_radius_[l], h2 = h * h;
+      double sum = 0, weight = 0;
+      near_surface.for_each_within(positions[l], h, [&](std::uint32_t s, double d2) {
+        const double q = 1 - d2 / h2, w = q * q * q;
+        sum += w * residual[s];
+        weight += w;
+      });
+      if (weight > 0) r[l] = std::clamp(r[l] + sum / weight, 0.25 * start[l], 2.0 * start[l]);
+    }
+    set_surface_radius(r);
+  }
+}
+
 FieldSample ImplicitSurface::evaluate(const Vec3& x, FieldFilter filter) const {
   const bool everything = filter.body < 0 || !several_groups_;
   const std::vector<double>& self = everything ? self_sum_ : self_sum_own_;

@@ -56,6 +56,14 @@ class ImplicitSurface {
   bool several_groups() const { return several_groups_; }
   void update(std::span<const Vec3> positions);
   void set_surface_radius(std::vector<double> r) { surface_radius_ = std::move(r); }
+  // Sets the surface radii so that phi = 0 runs through the points `surface` (each evaluated in
+  // the field of its group): from `start` (per field point), `steps` smoothed corrections
+  // r_j += (kernel-weighted mean of phi at the surface points within h_j), each r_j kept within
+  // [0.25, 2] times its start. So the surface passes through them locally, not only on
+  // average. `positions` are those of the last update().
+  void calibrate_surface_radius(const std::vector<double>& start, std::span<const Vec3> positions,
+                                std::span<const Vec3> surface,
+                                std::span<const std::uint16_t> surface_group, int steps);
   FieldSample evaluate(const Vec3& x, FieldFilter filter = {}) const;
   // Newton steps along the gradient onto phi = 0 (distance steps along `outward` where the
   // gradient turns away from it). Returns false (x unchanged) if the field is

@@ -1,21 +1,24 @@
 // Multi-representation surface (docs/method.md "Surfaces"): for objects that split, merge or melt.
-// Once per output frame:
-//   1. displacement: every surfel follows the first-order MLS field of its phyxels exactly as
-//      in SurfelDeformer, from a rest anchor with fixed weights; surfels that the implicit
-//      surface moved or resampling created get a new anchor (the inverse of that map) and new
-//      weights at the end of the update;
-//   2. projection and blend: each surfel is projected onto the implicit surface of the phyxels
-//      (ImplicitSurface) and its position and normal are blended between the displaced and the
-//      projected ones with a weight from the local topological change (topology_measure.h);
-//      surfels left deep inside the material (a merge) are removed;
-//   3. resampling (surfel_resampler.h): crowded surfels are removed, gaps are filled, moved
-//      surfels are relaxed and their normals and radii re-estimated.
+// Once per output frame, update() runs these phases:
+//   displace:  every surfel follows the first-order MLS field of its phyxels from a rest anchor
+//              with fixed weights (surfel_binding.h, as SurfelDeformer);
+//   measure:   the implicit surface of the current phyxels (ImplicitSurface) and the local
+//              topological change at each of them (topology_measure.h);
+//   classify:  per surfel, from those cues: back to the rest surface after a contact, kept as
+//              displaced, blended towards its projection onto the implicit surface, or marked
+//              for removal (left inside merged material, torn off the surface);
+//   drop hidden: displaced surfels just behind implicit ones are marked too; all marked go;
+//   resample:  crowded surfels are removed, gaps filled, moved surfels relaxed and their normals
+//              and radii re-estimated (surfel_resampler.h);
+//   re-anchor: surfels the implicit surface moved, and new ones, get a new anchor (the inverse
+//              of the displacement map) and new weights.
 // Reads the simulator's phyxels; never changes them.
 #pragma once
 
 #include <vector>
 
 #include "surface/implicit_surface.h"
+#include "surface/surfel_binding.h"
 #include "surface/surfel_resampler.h"
 #include "surface/surfels.h"
 #include "surface/topology_measure.h"
@@ -100,17 +103,97 @@ class MultiSurface {
     update(p, p.rest, gradients);
   }
 
-  const Surfels& surfels() const { return surfels_; }
+  const Surfels& surfels() const { return track_.surfels; }
   const ImplicitSurface& field() const { return field_; }
   const SurfaceUpdateStats& last_stats() const { return stats_; }
   // Target surfel spacing of a body (median nearest-neighbour distance at rest).
   double spacing(std::size_t body) const { return ctx_.spacing[body]; }
 
  private:
-  // Weights and rest anchor of surfel s at centre x: from the rest positions (at the start)
+  // Per-surfel arrays, one entry per surfel of `surfels` and in its order.
+  struct Track {
+    Surfels surfels;
+    // Rest anchor m_s and rest axes (current = F_s * rest axes), and the phyxels followed.
+    std::vector<Vec3> anchor, anchor_u, anchor_v;
+    std::vector<BindingRow> row;
+    std::vector<std::uint8_t> implicit_left;  // frames left on the implicit surface
+    // phi and the kernel sum at the centre at binding (the reference of the distance cue and
+    // of the inside test, which fire on their change only).
+    std::vector<double> phi_ref, weight_ref;
+    std::vector<std::uint8_t> anchor_state;  // AnchorState
+    // The squared smallest and largest stretch of the tangent plane (current axes against the
+    // anchor axes) when the surfel was last checked for gaps and crowding; it is checked again
+    // once it has stretched or compressed by another `kStretchStep`.
+    std::vector<double> checked_min, checked_max;
+    // This frame's: stretch, SurfelState for the resampler, blended clearly (stays implicit).
+    std::vector<double> stretch_min, stretch_max;
+    std::vector<std::uint8_t> touched, blended;
+
+    std::size_t size() const { return surfels.size(); }
+    void resize(std::size_t n);
+    // Keeps surfel s where keep[s] != 0, in order (every array).
+    void compact(const std::vector<std::uint8_t>& keep);
+    // After resampling (surfels and touched already follow it): the binding arrays keep the
+    // surfels with origin >= 0 (a prefix, in order) and grow for the new ones.
+    void follow(const std::vector<std::int32_t>& origin);
+  };
+  // Per surfel: whether its anchor lies on the rest surface.
+  enum AnchorState : std::uint8_t { kOffRest = 0, kOnRest = 1, kNoRest = 2 };
+
+  // What the measure phase finds at the member phyxels this frame.
+  struct Measure {
+    std::vector<Vec3> now;  // current positions
+    std::vector<NeighborhoodShape> shapes;
+    std::vector<double> change, boundary;
+    std::vector<std::uint8_t> near_other;  // another body's phyxel within the kernel
+  };
+  // What classify decides per surfel: removed (1 inside or off the surface, 2 hidden),
+  // projected (1 partly, 2 at least half), warm (some of its phyxels are molten).
+  struct Marks {
+    std::vector<std::uint8_t> drop, projected, warm;
+  };
+  // The cues of one surfel, weighted over its phyxels.
+  struct Cues {
+    double change = 0, change_max = 0, liquid = 0;
+    bool contact = false;  // another body's phyxels reach the surfel's phyxels
+  };
+
+  // Construction.
+  void select_members(const Phyxels& p, const std::vector<std::size_t>& body_begin,
+                      const std::vector<std::uint8_t>& selected);
+  void calibrate_body(const Phyxels& p, const std::vector<std::size_t>& body_begin, std::size_t b,
+                      double* surface_radius);
+  void keep_rest_surface();
+  void find_seed_exempt(const std::vector<Vec3>& now);
+  void bind_rest(const Phyxels& p);
+
+  // The phases of update().
+  void displace_all(const Phyxels& p, std::span<const Vec3> rest,
+                    const std::vector<Mat3>& gradients);
+  Measure measure(const Phyxels& p);
+  Marks classify(const Phyxels& p, std::span<const Vec3> rest, const std::vector<Mat3>& gradients,
+                 const Measure& m);
+  void drop_hidden(Marks& marks);
+  void remove_dropped(const Marks& marks);
+  // `origin` (the surfels' indices before) follows the surfels through it.
+  void resample(const Phyxels& p, const Measure& m, std::vector<std::int32_t>& origin);
+  void reanchor(const Phyxels& p, std::span<const Vec3> rest, const std::vector<Mat3>& gradients,
+                const std::vector<std::int32_t>& origin);
+
+  // Per surfel.
+  Cues cues(const Phyxels& p, std::size_t s, const Measure& m) const;
+  void return_to_rest(const Phyxels& p, std::span<const Vec3> rest,
+                      const std::vector<Mat3>& gradients, std::size_t s);
+  // Blends surfel s towards the implicit surface, or marks it for removal.
+  void blend(std::size_t s, const Cues& c, Marks& marks);
+  // Weights and rest anchor of surfel s at its centre: from the rest positions (at the start)
   // or from the current ones (re-anchoring), with the current gradients `f`.
   void bind(const Phyxels& p, std::span<const Vec3> rest_pos, std::size_t s, const PointHash& hash,
             bool rest, const std::vector<Mat3>* f);
+  // Moves surfel s to the body of its strongest phyxel among those it may fuse with; false
+  // when no phyxel support reaches it.
+  bool adopt_body(const Phyxels& p, std::size_t s, const PointHash& hash);
+  void set_reference(std::size_t s);
   std::vector<double> boundaryness(const std::vector<NeighborhoodShape>& shapes) const;
   // Neighbourhood shape of every member among the phyxels of its own body (a solid body
   // pressed against another keeps its own free surface).
@@ -132,33 +215,14 @@ class MultiSurface {
   double support_max_ = 0;  // largest phyxel support among the members
   ImplicitSurface field_;
   ResampleContext ctx_;
-  Surfels surfels_;
-  // Per surfel: rest anchor m_s and rest axes (current = F_s * rest axes), and up to
-  // kRow (phyxel, weight) pairs, weights normalised.
-  static constexpr int kRow = 12;
-  std::vector<Vec3> anchor_, anchor_u_, anchor_v_;
-  std::vector<std::uint32_t> row_phyxel_;
-  std::vector<double> row_weight_;
-  std::vector<std::uint8_t> row_count_;
-  std::vector<std::uint8_t> implicit_left_;  // per surfel: frames left on the implicit surface
-  // Per surfel at binding: phi and the kernel sum at its centre (the reference of the distance
-  // cue and of the inside test, which fire on their change only).
-  std::vector<double> phi_ref_, weight_ref_;
+  Track track_;
   std::vector<double> boundary0_;  // per member: boundary-ness at the start
   // The rest surfels (rest positions and normals, and a hash over them): the surface anchors
   // return to once the topology is back at rest.
   Surfels rest_;
   std::vector<Vec3> rest_normal_;
   PointHash rest_hash_;
-  // Per surfel: whether its anchor lies on the rest surface.
-  enum AnchorState : std::uint8_t { kOffRest = 0, kOnRest = 1, kNoRest = 2 };
-  std::vector<std::uint8_t> anchor_state_;
-  std::vector<std::uint8_t> seed_exempt_;  // per member: see the constructor
-  // Per surfel: the squared smallest and largest stretch of its tangent plane (current axes
-  // against the anchor axes) when it was last checked for gaps and crowding; it is checked
-  // again once it has stretched or compressed by another `kStretchStep`.
-  std::vector<double> checked_min_, checked_max_;
-  std::vector<double> stretch_min_, stretch_max_;  // this frame's values (scratch)
+  std::vector<std::uint8_t> seed_exempt_;  // per member: see find_seed_exempt
   std::vector<std::uint8_t> left_scratch_;
   SurfaceUpdateStats stats_;
 };

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "surface/surfel_binding.h"
 #include "surface/surfels.h"
 
 namespace pba {
@@ -18,7 +19,7 @@ class SurfelDeformer {
  public:
   // `body_begin` delimits each body's phyxels (as in Simulator::body_begin()).
   SurfelDeformer(const Phyxels& p, const std::vector<std::size_t>& body_begin,
-                 const Surfels& surfels, int neighbors = 12);
+                 const Surfels& surfels);
 
   // `gradients` are the phyxels' deformation gradients F_j for the current positions.
   void deform(const Phyxels& p, const std::vector<Mat3>& gradients, const Surfels& surfels,
@@ -29,8 +30,7 @@ class SurfelDeformer {
               const Surfels& surfels, DeformedSurfels& out) const;
 
  private:
-  std::vector<std::uint32_t> offset_, phyxel_;
-  std::vector<double> weight_;  // normalised: sum over a surfel's phyxels is 1
+  std::vector<BindingRow> row_;  // per surfel
 };
 
 }  // namespace pba

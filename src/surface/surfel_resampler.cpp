@@ -58,25 +58,9 @@ bool inside_other(const ImplicitSurface& field, const ResampleContext& ctx, cons
 
 void erase_marked(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
                   const std::vector<std::uint8_t>& drop) {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (drop[i]) continue;
-    s.center[k] = s.center[i];
-    s.axis_u[k] = s.axis_u[i];
-    s.axis_v[k] = s.axis_v[i];
-    s.color[k] = s.color[i];
-    s.body[k] = s.body[i];
-    touched[k] = touched[i];
-    origin[k] = origin[i];
-    ++k;
-  }
-  s.center.resize(k);
-  s.axis_u.resize(k);
-  s.axis_v.resize(k);
-  s.color.resize(k);
-  s.body.resize(k);
-  touched.resize(k);
-  origin.resize(k);
+  std::vector<std::uint8_t> keep(drop.size());
+  for (std::size_t i = 0; i < drop.size(); ++i) keep[i] = !drop[i];
+  compact(keep, s.center, s.axis_u, s.axis_v, s.color, s.body, touched, origin);
 }
 
 void append(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
@@ -148,60 +132,72 @@ Candidate project_candidate(const ImplicitSurface& field, const Vec3& start, dou
   return c;
 }
 
-// Fills gaps; returns {created, seeded, passes}.
-void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
-               const ImplicitSurface& field, const ResampleContext& ctx,
-               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& set,
-               ResampleStats& stats) {
-  const double cell = max_spacing(ctx);
-  std::vector<std::uint32_t> sources;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (touched[i] != kUntouched) sources.push_back(static_cast<std::uint32_t>(i));
-  const int m = set.ring_points;
-  // One hash of the surfels there were, and a grid of all those added since (far fewer).
-  if (sources.empty() && seeds.empty()) return;
-  const PointHash hash(s.center, cell);
-  GrowingGrid accepted(cell);
-  // Covered by a surfel of the same surface (body, or normal on the same side).
-  const auto covered_by = [&](const Vec3& x, double r, std::uint16_t body, const Vec3& n) {
+// Whether a point is covered by a surfel of the same surface (body, or normal on the same
+// side): one hash of the surfels there were, and a grid of all those added since (far fewer).
+struct Coverage {
+  const Surfels& s;
+  const ImplicitSurface& field;
+  PointHash hash;
+  GrowingGrid accepted;
+  Coverage(const Surfels& surfels, const ImplicitSurface& f, double cell)
+      : s(surfels), field(f), hash(surfels.center, cell), accepted(cell) {}
+  bool by_old(const Vec3& x, double r, std::uint16_t body, const Vec3& n) const {
     if (!field.several_groups()) return hash.any_within(x, r);
     bool hit = false;
     hash.for_each_within(x, r, [&](std::uint32_t j, double) {
       hit = hit || s.body[j] == body || surfel_normal(s, j).dot(n) > 0;
     });
     return hit;
-  };
-  const auto covered = [&](const Vec3& x, double r, std::uint16_t body, const Vec3& n) {
-    return covered_by(x, r, body, n) || accepted.any_within(x, r);
-  };
+  }
+  bool any(const Vec3& x, double r, std::uint16_t body, const Vec3& n) const {
+    return by_old(x, r, body, n) || accepted.any_within(x, r);
+  }
+};
+
+// Seeds at uncovered boundary phyxels (the first pass of fill_gaps).
+void add_seeds(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
+               const ImplicitSurface& field, const ResampleContext& ctx,
+               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& set, Coverage& cover,
+               ResampleStats& stats) {
+  std::vector<Candidate> seeded(seeds.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(seeds.size()); ++k) {
+    const SurfaceSeed& sd = seeds[k];
+    if (cover.by_old(sd.start, sd.cover_radius, sd.body, Vec3::Zero())) continue;
+    seeded[k] = project_candidate(field, sd.start, 2 * sd.cover_radius, ctx, sd.body);
+    if (seeded[k].valid && cover.by_old(seeded[k].x, sd.cover_radius, sd.body, seeded[k].normal))
+      seeded[k] = {};
+  }
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    const Candidate& c = seeded[k];
+    const double sp = ctx.spacing[seeds[k].body];
+    if (!c.valid || cover.accepted.any_within(c.x, set.accept * sp)) continue;
+    // Colour of the nearest surfel of the same body, else the body's mean colour.
+    Color color = ctx.mean_color[seeds[k].body];
+    double best = INFINITY;
+    cover.hash.for_each_within(c.x, 3 * seeds[k].cover_radius, [&](std::uint32_t j, double d2) {
+      if (s.body[j] == seeds[k].body && d2 < best) best = d2, color = s.color[j];
+    });
+    cover.accepted.add(c.x);
+    append(s, touched, origin, c.x, c.normal, sp, color, seeds[k].body);
+    ++stats.seeded;
+  }
+}
+
+// Fills gaps; returns {created, seeded, passes}.
+void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::int32_t>& origin,
+               const ImplicitSurface& field, const ResampleContext& ctx,
+               const std::vector<SurfaceSeed>& seeds, const ResampleSettings& set,
+               ResampleStats& stats) {
+  std::vector<std::uint32_t> sources;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (touched[i] != kUntouched) sources.push_back(static_cast<std::uint32_t>(i));
+  const int m = set.ring_points;
+  if (sources.empty() && seeds.empty()) return;
+  Coverage cover(s, field, max_spacing(ctx));
   for (int pass = 0; pass < set.fill_passes && (!sources.empty() || pass == 0); ++pass) {
     const std::size_t before = s.size();
-    // Seeds at uncovered boundary phyxels (first pass only).
-    if (pass == 0) {
-      std::vector<Candidate> seeded(seeds.size());
-#pragma omp parallel for schedule(dynamic, 64)
-      for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(seeds.size()); ++k) {
-        const SurfaceSeed& sd = seeds[k];
-        if (covered_by(sd.start, sd.cover_radius, sd.body, Vec3::Zero())) continue;
-        seeded[k] = project_candidate(field, sd.start, 2 * sd.cover_radius, ctx, sd.body);
-        if (seeded[k].valid && covered_by(seeded[k].x, sd.cover_radius, sd.body, seeded[k].normal))
-          seeded[k] = {};
-      }
-      for (std::size_t k = 0; k < seeds.size(); ++k) {
-        const Candidate& c = seeded[k];
-        const double sp = ctx.spacing[seeds[k].body];
-        if (!c.valid || accepted.any_within(c.x, set.accept * sp)) continue;
-        // Colour of the nearest surfel of the same body, else the body's mean colour.
-        Color color = ctx.mean_color[seeds[k].body];
-        double best = INFINITY;
-        hash.for_each_within(c.x, 3 * seeds[k].cover_radius, [&](std::uint32_t j, double d2) {
-          if (s.body[j] == seeds[k].body && d2 < best) best = d2, color = s.color[j];
-        });
-        accepted.add(c.x);
-        append(s, touched, origin, c.x, c.normal, sp, color, seeds[k].body);
-        ++stats.seeded;
-      }
-    }
+    if (pass == 0) add_seeds(s, touched, origin, field, ctx, seeds, set, cover, stats);
     // Split candidates on the tangent ring of every source surfel.
     std::vector<Candidate> ring(sources.size() * m);
 #pragma omp parallel for schedule(dynamic, 256)
@@ -214,9 +210,9 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
       for (int a = 0; a < m; ++a) {
         const double th = 2 * std::numbers::pi * a / m;
         const Vec3 start = s.center[i] + set.ring * sp * (std::cos(th) * t1 + std::sin(th) * t2);
-        if (covered(start, set.accept * sp, s.body[i], n)) continue;
+        if (cover.any(start, set.accept * sp, s.body[i], n)) continue;
         Candidate c = project_candidate(field, start, sp, ctx, s.body[i]);
-        if (c.valid && covered(c.x, set.accept * sp, s.body[i], c.normal)) c = {};
+        if (c.valid && cover.any(c.x, set.accept * sp, s.body[i], c.normal)) c = {};
         ring[k * m + a] = c;
       }
     }
@@ -225,8 +221,8 @@ void fill_gaps(Surfels& s, std::vector<std::uint8_t>& touched, std::vector<std::
       const double sp = ctx.spacing[s.body[i]];
       for (int a = 0; a < m; ++a) {
         const Candidate& c = ring[k * m + a];
-        if (!c.valid || accepted.any_within(c.x, set.accept * sp)) continue;
-        accepted.add(c.x);
+        if (!c.valid || cover.accepted.any_within(c.x, set.accept * sp)) continue;
+        cover.accepted.add(c.x);
         append(s, touched, origin, c.x, c.normal, sp, s.color[i], s.body[i], origin[i]);
       }
     }

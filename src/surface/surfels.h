@@ -20,6 +20,20 @@ struct Surfels {
   std::size_t size() const { return center.size(); }
 };
 
+// Keeps element i of every array where keep[i] != 0, in order (all arrays as long as `keep`);
+// returns how many are kept. The one way per-surfel arrays are thinned out.
+template <typename... Arrays>
+std::size_t compact(const std::vector<std::uint8_t>& keep, Arrays&... arrays) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (!keep[i]) continue;
+    if (k != i) ((arrays[k] = arrays[i]), ...);
+    ++k;
+  }
+  (arrays.resize(k), ...);
+  return k;
+}
+
 // Tangent axes for a surfel with outward normal n and radius r: an orthonormal pair with
 // cross(u, v) = n, scaled by r.
 void tangent_axes(const Vec3& n, double r, Vec3* u, Vec3* v);
