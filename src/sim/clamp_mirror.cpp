@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "sim/kernel.h"
 #include "sim/point_index.h"
 
 namespace pba {
@@ -21,7 +22,7 @@ bool interpolation_weights(std::span<const Vec3> rest, const std::vector<std::ui
   for (std::size_t k = 0; k < near.size(); ++k) {
     const Vec3 s = (rest[near[k]] - y) / h;
     const double t = 1 - s.squaredNorm();
-    w[k] = t > 0 ? t * t * t : 0;
+    w[k] = poly6_falloff(t);
     p[k] << 1, s.x(), s.y(), s.z();
     m += w[k] * p[k] * p[k].transpose();
   }

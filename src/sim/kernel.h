@@ -5,6 +5,13 @@
 
 namespace pba {
 
+// The kernel's falloff without its constant, from t = h^2 - r^2 (unnormalised: the simulator's
+// w~, w = poly6_constant(h) w~) or t = 1 - r^2 / h^2 (normalised to 1 at the centre: the surface
+// code); 0 outside the support (t <= 0). The one place the cube is written.
+inline double poly6_falloff(double t) {
+  return t > 0 ? t * t * t : 0.0;
+}
+
 // The constant factor 315 / (64 pi h^9).
 inline double poly6_constant(double h) {
   const double h2 = h * h;
@@ -14,8 +21,7 @@ inline double poly6_constant(double h) {
 inline double poly6_kernel(double r2, double h) {
   const double h2 = h * h;
   if (r2 >= h2) return 0.0;
-  const double t = h2 - r2;
-  return poly6_constant(h) * (t * t * t);
+  return poly6_constant(h) * poly6_falloff(h2 - r2);
 }
 
 }  // namespace pba

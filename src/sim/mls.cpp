@@ -49,7 +49,7 @@ SecondOrderStencil second_order_stencil(const Vec3& xi, std::span<const std::uin
     const Vec3 s = (rest[j] - xi) / h;
     const double t = 1.0 - s.squaredNorm();
     if (t <= 0) continue;
-    const double w = t * t * t;
+    const double w = poly6_falloff(t);
     const Vec6 q = quadratic_monomials(s);
     a += w * s * s.transpose();
     xq += w * s * q.transpose();
@@ -82,7 +82,7 @@ SecondOrderStencil second_order_stencil(const Vec3& xi, std::span<const std::uin
     const Vec3 s = (rest[j] - xi) / h;
     const double t = 1.0 - s.squaredNorm();
     if (t <= 0) continue;
-    const double w = t * t * t;
+    const double w = poly6_falloff(t);
     linear_stiffness += (w * (a_inv * s)).squaredNorm();
     stiffness += (w * (lin * s + n * quadratic_monomials(s))).squaredNorm();
   }

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/kernel.h"
+
 namespace pba {
 
 using Vec3 = Eigen::Vector3d;
@@ -64,10 +66,7 @@ struct Neighborhoods {
 
   std::size_t edge_count() const { return index.size(); }
   // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).
-  static double kernel_shape(double r2, double h2) {
-    const double t = h2 > r2 ? h2 - r2 : 0.0;
-    return t * t * t;
-  }
+  static double kernel_shape(double r2, double h2) { return poly6_falloff(h2 - r2); }
   // d_ij for phyxel i and its neighbour j (rest positions `rest`, supports `support`).
   Vec3 mls_vector(const std::vector<Vec3>& rest, const std::vector<double>& support, std::size_t i,
                   std::size_t j) const {

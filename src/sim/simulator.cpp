@@ -38,7 +38,6 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
       p_.body.push_back(static_cast<std::uint16_t>(b));
       const bool pin = !body.pinned.empty() && body.pinned[k];
       p_.pinned.push_back(pin);
-      has_pins_ |= pin;
     }
     if (!body.ghosts.empty()) {  // clamp ghosts, as global indices
       const ClampGhosts& c = body.ghosts;

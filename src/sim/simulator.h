@@ -105,12 +105,9 @@ class Simulator {
   std::optional<ReferenceUpdate> reference_;
   bool rebased_ = false;  // the rest state changed in this substep
 
-  bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
-  double undamped_time_ = 0;
   double omega_max_ = 0, dt_wave_ = 0;
-  std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration  // time since
-                                       // the last damping solve
+  std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration
   std::size_t substeps_ = 0, damping_iterations_ = 0;
   std::function<void()> abort_check_;
   std::map<std::string, double> stage_seconds_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sim/kernel.h"
+
 namespace pba {
 
 namespace {
@@ -34,8 +36,8 @@ void ImplicitSurface::update(std::span<const Vec3> positions) {
       const double h2 = kernel_radius_[j] * kernel_radius_[j];
       if (d2 >= h2) return;
       const double t = 1.0 - d2 / h2;
-      w_sum += t * t * t;
-      if (includes(j, own)) w_own += t * t * t;
+      w_sum += poly6_falloff(t);
+      if (includes(j, own)) w_own += poly6_falloff(t);
     });
     self_sum_[i] = w_sum;
     self_sum_own_[i] = w_own;
@@ -63,7 +65,7 @@ void ImplicitSurface::calibrate_surface_radius(const std::vector<double>& start,
       const double h = kernel_radius_[l], h2 = h * h;
       double sum = 0, weight = 0;
       near_surface.for_each_within(positions[l], h, [&](std::uint32_t s, double d2) {
-        const double q = 1 - d2 / h2, w = q * q * q;
+        const double w = poly6_falloff(1 - d2 / h2);
         sum += w * residual[s];
         weight += w;
       });
@@ -89,7 +91,7 @@ FieldSample ImplicitSurface::evaluate(const Vec3& x, FieldFilter filter) const {
       return;
     }
     const double t = 1.0 - d2 / h2;
-    const double w = t * t * t;
+    const double w = poly6_falloff(t);
     const Vec3& xj = hash_.point(j);
     const Vec3 dw = (-6.0 * t * t / h2) * (x - xj);
     w_sum += w;

@@ -367,7 +367,7 @@ bool MultiSurface::project_to_rest(const Vec3& a, std::uint16_t body, double rad
     Vec3 c = Vec3::Zero(), nm = Vec3::Zero();
     rest_hash_.for_each_within(y, r, [&](std::uint32_t j, double d2) {
       if (rest_.body[j] != body) return;
-      const double q = 1 - d2 / r2, w = q * q * q;
+      const double w = poly6_falloff(1 - d2 / r2);
       w_sum += w;
       c += w * rest_.center[j];
       nm += w * rest_normal_[j];

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <cstdlib>
 
+#include "sim/kernel.h"
+
 namespace pba {
 
 std::vector<NeighborhoodShape> neighborhood_shapes(const PointHash& hash,
@@ -19,7 +21,7 @@ std::vector<NeighborhoodShape> neighborhood_shapes(const PointHash& hash,
     // Moments relative to x (well conditioned).
     hash.for_each_within(x, radius[i], [&](std::uint32_t j, double d2) {
       const double t = 1.0 - d2 / h2;
-      const double w = t * t * t;
+      const double w = poly6_falloff(t);
       const Vec3 r = hash.point(j) - x;
       w_sum += w;
       m1 += w * r;
