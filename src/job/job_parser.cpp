@@ -13,6 +13,7 @@
 #include "job/table_reader.h"
 #include "job/toml_prescan.h"
 #include "util/output_paths.h"
+#include "util/render_limits.h"
 
 static_assert(TOML_EXCEPTIONS, "the job parser relies on toml::parse_error exceptions");
 
@@ -300,8 +301,9 @@ LightSpec read_light(TableReader& r) {
 }
 
 void read_render(TableReader& r, RenderSpec& s) {
-  s.width = static_cast<int>(r.integer("width", s.width, closed(16, 8192)));
-  s.height = static_cast<int>(r.integer("height", s.height, closed(16, 8192)));
+  const Range size = closed(kMinImageSize, kMaxImageSize);
+  s.width = static_cast<int>(r.integer("width", s.width, size));
+  s.height = static_cast<int>(r.integer("height", s.height, size));
   s.fps = static_cast<int>(r.integer("fps", s.fps, closed(1, 240)));
   s.background = r.vec3("background", s.background, closed(0, 1));
   s.ground = r.boolean("ground", s.ground);
@@ -423,6 +425,10 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
   }
 
   const auto lights = root.tables("light");
+  if (lights.size() > static_cast<std::size_t>(kMaxLights))
+    throw InputError(loc_of(*lights[kMaxLights], path),
+                     index_path("light", kMaxLights) + ": at most " + std::to_string(kMaxLights) +
+                         " lights, got " + std::to_string(lights.size()));
   for (std::size_t i = 0; i < lights.size(); ++i) {
     TableReader r(*lights[i], index_path("light", i), path);
     job.lights.push_back(read_light(r));

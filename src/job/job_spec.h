@@ -130,8 +130,8 @@ struct LightSpec {
 enum class RenderView { Surfels, Phyxels };
 
 struct RenderSpec {
-  int width = 1280;                    // px, [16, 8192]
-  int height = 720;                    // px, [16, 8192]
+  int width = 1280;                    // px, [kMinImageSize, kMaxImageSize] (util/render_limits.h)
+  int height = 720;                    // px, likewise
   int fps = 30;                        // [1, 240]
   Vec3d background = {1.0, 1.0, 1.0};  // linear RGB
   bool ground = true;   // draw the first upward plane collider (or y = 0) as a ground

@@ -13,6 +13,7 @@
 #include "render/splat_culling.h"
 #include "render/view_setup.h"
 #include "util/error.h"
+#include "util/render_limits.h"
 
 namespace pba {
 namespace {
@@ -21,7 +22,6 @@ namespace {
 constexpr float kDepthOffset = 1.0f;
 // Screen-space prefilter radius R_f in pixels (Lipponer's ewa_radius).
 constexpr float kPrefilterPx = 1.0f;
-constexpr int kMaxLights = 8;
 // The ground disc fades out between 0.5 and 1 times this many scene radii.
 constexpr float kGroundRadiusScale = 4.0f;
 
@@ -82,9 +82,10 @@ struct SplatRenderer::Gl {
 SplatRenderer::SplatRenderer(const RenderSettings& settings)
     : settings_(settings), context_(make_osmesa_context()), gl_(std::make_unique<Gl>()) {
   const RenderSettings& s = settings_;
-  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
-    throw InputError("render size must be 1..16384 pixels per side, got " +
-                     std::to_string(s.width) + "x" + std::to_string(s.height));
+  if (s.width <= 0 || s.height <= 0 || s.width > kMaxImageSize || s.height > kMaxImageSize)
+    throw InputError("render size must be 1.." + std::to_string(kMaxImageSize) +
+                     " pixels per side, got " + std::to_string(s.width) + "x" +
+                     std::to_string(s.height));
   if (s.shadow_map_size <= 0 || s.shadow_map_size > 16384)
     throw InputError("shadow map size must be 1..16384, got " + std::to_string(s.shadow_map_size));
   if (static_cast<int>(s.lights.size()) > kMaxLights)

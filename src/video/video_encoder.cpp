@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "util/error.h"
+#include "util/render_limits.h"
 #include "video/atomic_file.h"
 #include "video/ffmpeg_util.h"
 
@@ -55,8 +56,9 @@ std::string lower_extension(const std::string& path) {
 const CodecChoice& validate_settings(const VideoSettings& s) {
   const CodecChoice& choice = choose_codec(s.codec);
   const std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
-  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
-    throw InputError("video size " + size + " is out of range (1..16384)");
+  if (s.width <= 0 || s.height <= 0 || s.width > kMaxImageSize || s.height > kMaxImageSize)
+    throw InputError("video size " + size + " is out of range (1.." +
+                     std::to_string(kMaxImageSize) + ")");
   if (choice.pix_fmt == AV_PIX_FMT_YUV420P && (s.width % 2 != 0 || s.height % 2 != 0))
     throw InputError(std::string(choice.name) +
                      " video (yuv420p) needs an even width and height, got " + size);
