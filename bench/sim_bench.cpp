@@ -2,8 +2,9 @@
 // ~10k and ~100k phyxels (16-neighbour r_bar, elastic + volume term, no colliders), with 1 and 2
 // OpenMP threads; plus damping on (implicit CG, mean iterations per step), hourglass on, and
 // both (what every job in render_jobs/ uses: damping 0.0005-0.004 s, hourglass 0.1).
-// Besides Google Benchmark's output it prints a plain table and writes bench_sim.csv in the
-// working directory, with the simulator's state bytes per phyxel and the mean neighbour count.
+// Besides Google Benchmark's output it prints a plain table and writes it as CSV, with the
+// simulator's state bytes per phyxel and the mean neighbour count, to `-o FILE` (default
+// bench_sim.csv in the build's bench/ folder).
 // With --benchmark_repetitions=N the table shows the best of the N runs.
 //
 // `sim_bench --steps N SIZE VARIANT` (SIZE 0/1/2 = 1k/10k/100k, VARIANT 0-3 = elastic+volume,
@@ -177,11 +178,12 @@ void register_all() {
     }
 }
 
-void write_table() {
+void write_table(const std::string& csv_path) {
   std::printf("\nSimulator::step on %u hardware threads\n", std::thread::hardware_concurrency());
   std::printf("%-6s %-15s %7s %8s %14s %8s %12s %10s\n", "size", "variant", "threads", "phyxels",
               "Mphyxel-step/s", "cg/step", "bytes/phyxel", "neighbours");
-  std::FILE* csv = std::fopen("bench_sim.csv", "w");
+  std::FILE* csv = std::fopen(csv_path.c_str(), "w");
+  if (!csv) std::fprintf(stderr, "sim_bench: cannot write %s\n", csv_path.c_str());
   if (csv)
     std::fprintf(csv,
                  "size,variant,threads,phyxels,phyxel_steps_per_s,cg_per_step,bytes_per_phyxel,"
@@ -222,12 +224,20 @@ int fixed_steps(int steps, int size, int variant) {
 int main(int argc, char** argv) {
   if (argc == 5 && std::string(argv[1]) == "--steps")
     return fixed_steps(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]));
+  std::string csv_path = PBA_BENCH_OUTPUT_DIR "/bench_sim.csv";
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "-o") {
+      csv_path = argv[i + 1];
+      for (int k = i; k + 2 < argc + 1; ++k) argv[k] = argv[k + 2];
+      argc -= 2;
+      break;
+    }
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   TableReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-  write_table();
+  write_table(csv_path);
   return 0;
 }
