@@ -54,7 +54,7 @@ function(pba_module name)
   endif()
 endfunction()
 
-# Leaves first; see docs/architecture.md for who may include whom.
+# Leaves first; docs/design.md says who may include whom.
 pba_module(util)
 # Only version.cpp sees the version, so a new version rebuilds one file.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/util/version.cpp PROPERTIES
@@ -68,13 +68,21 @@ pba_module(surface DEPS pba_sim)
 pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba_video
            Threads::Threads Freetype::Freetype)
 
+# Test and tool code kept out of the product libraries: the stress suite's cases and report,
+# the fault-injection hook. The `pba` driver links it for `pba stress` and the test hook.
+file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
+add_library(pba_tools STATIC ${tool_srcs})
+target_link_libraries(pba_tools PUBLIC pba_pipeline)
+target_include_directories(pba_tools PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(pba_tools PRIVATE PBA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # The command line: main.cpp plus pba_app (the thread plan and other helpers the tests use too).
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 list(REMOVE_ITEM app_srcs ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
 add_library(pba_app STATIC ${app_srcs})
 target_link_libraries(pba_app PUBLIC pba_pipeline)
 add_executable(pba src/app/main.cpp)
-target_link_libraries(pba PRIVATE pba_app CLI11::CLI11)
+target_link_libraries(pba PRIVATE pba_app pba_tools CLI11::CLI11)
 
 if(PBA_FUZZ)
   add_subdirectory(tests/fuzz)

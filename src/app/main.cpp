@@ -17,9 +17,10 @@
 #include "pipeline/interrupt.h"
 #include "pipeline/resource_estimate.h"
 #include "pipeline/run_job.h"
-#include "pipeline/stress.h"
 #include "render/render_settings.h"
 #include "render/splat_renderer.h"
+#include "tools/fault_injection.h"
+#include "tools/stress_suite.h"
 #include "util/error.h"
 #include "util/version.h"
 #include "video/ffmpeg_log.h"
@@ -208,7 +209,9 @@ void run_simulate(Command& c, const Summary& summary) {
                                       {c.export_dir, c.export_surfels ? "surfels_" : "phyxels_"},
                                       {c.cache_dir, "frame_"}});
   c.kept_dirs = {c.export_dir, c.cache_dir};
-  const pba::SimulateOptions o{c.export_dir, c.stats, c.jo.quiet, c.cache_dir, c.export_surfels};
+  const pba::SimulateOptions o{c.export_dir,     c.stats,
+                               c.jo.quiet,       c.cache_dir,
+                               c.export_surfels, pba::nan_injection_hook()};
   const pba::RunStats s = pba::simulate_job(job, o);
   summary(
       "simulated " + std::to_string(s.frames) + " frames of " + std::to_string(s.phyxels) +
@@ -222,6 +225,7 @@ void run_simulate(Command& c, const Summary& summary) {
 void run_render(Command& c, const pba::ThreadPlan& plan, const Summary& summary) {
   const pba::JobSpec job = pba::load_job(c.jo.job, overrides(c.jo, c.video, c.png_dir));
   pba::RenderOptions& o = c.ropt;
+  o.before_frame = pba::nan_injection_hook();
   if (!c.cache_dir.empty() && !c.from_cache.empty())
     throw pba::InputError("--cache and --from-cache: give one (a render from a cache writes none)");
   if (!c.frames.empty()) {

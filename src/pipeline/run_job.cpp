@@ -10,7 +10,6 @@
 #include <thread>
 
 #include "pipeline/bounded_queue.h"
-#include "pipeline/fault_injection.h"
 #include "pipeline/frame_builder.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/phyxel_export.h"
@@ -99,8 +98,8 @@ void check_interrupt() {
 
 // Simulates up to frame k. The simulator names the substep, time, phyxel and quantity of a
 // numerical fault; the frame is the pipeline's, so it is added here.
-void advance_to_frame(Simulator& sim, int k, int fps, const std::optional<NanInjection>& nan) {
-  inject_nan(nan, k, sim);
+void advance_to_frame(Simulator& sim, int k, int fps, const FrameHook& before_frame) {
+  if (before_frame) before_frame(k, sim);
   try {
     sim.advance_to(static_cast<double>(k) / fps);
   } catch (const SimulationError& e) {
@@ -161,7 +160,6 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
        {std::pair{opt.export_dir, output_dir_problem(opt.export_dir)},
         std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  const std::optional<NanInjection> nan = nan_injection_from_env();
   const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
   sim.set_abort_check(check_interrupt);
@@ -183,7 +181,7 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   double export_seconds = 0, cache_seconds = 0;
   for (int k = 0; k < frames; ++k) {
     check_interrupt();
-    advance_to_frame(sim, k, job.render.fps, nan);
+    advance_to_frame(sim, k, job.render.fps, opt.before_frame);
     const std::vector<Mat3> f = sim.deformation_gradients();
     watchdog.check(sim, k, f);
     SplatFrame splats;
@@ -254,7 +252,6 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
         std::pair{png_dir, output_dir_problem(png_dir)},
         std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  const std::optional<NanInjection> nan = nan_injection_from_env();
   // From a cache: only the view is built (no sampling, no simulator).
   std::optional<CacheReader> from_cache;
   if (!opt.from_cache.empty()) {
@@ -315,7 +312,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
           continue;
         }
         Simulator& sim = live->sim;
-        advance_to_frame(sim, k, job.render.fps, nan);
+        advance_to_frame(sim, k, job.render.fps, opt.before_frame);
         const std::vector<Mat3> f = sim.deformation_gradients();
         live->watchdog.check(sim, k, f);
         sim_busy += since(ts);

@@ -2,12 +2,18 @@
 // pipeline: simulation -> splat renderer -> video encoder / PNG writer).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "job/job_spec.h"
 #include "pipeline/run_stats.h"
+#include "sim/simulator.h"
 
 namespace pba {
+
+// Called with the frame number just before the simulator advances to that frame; empty in
+// normal use (the tests inject numerical faults through it: tools/fault_injection.h).
+using FrameHook = std::function<void(int frame, Simulator& sim)>;
 
 struct SimulateOptions {
   std::string export_dir;  // empty = no export
@@ -15,6 +21,7 @@ struct SimulateOptions {
   bool quiet = false;
   std::string cache_dir;        // empty = none; else the simulation cache (pipeline/sim_cache.h)
   bool export_surfels = false;  // also DIR/surfels_NNNNN.ply (pipeline/surfel_export.h)
+  FrameHook before_frame;
 };
 
 struct RenderOptions {
@@ -29,6 +36,7 @@ struct RenderOptions {
   int sim_threads = 0;
   std::string cache_dir;   // also keep the rendered frames' splats as a simulation cache
   std::string from_cache;  // render from this cache instead of simulating
+  FrameHook before_frame;
 };
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& options);

@@ -14,6 +14,7 @@
 #include "render/supersample.h"
 #include "render/view_setup.h"
 #include "util/error.h"
+#include "util/render_limits.h"
 
 namespace pba {
 namespace {
@@ -26,7 +27,6 @@ constexpr float kDepthOffset = 1.0f;
 constexpr float kShadowDepthOffset = 1.0f;
 // Screen-space prefilter radius R_f in pixels (Lipponer's ewa_radius).
 constexpr float kPrefilterPx = 1.0f;
-constexpr int kMaxLights = 8;
 // The ground disc fades out between 0.5 and 1 times this many scene radii.
 constexpr float kGroundRadiusScale = 4.0f;
 
@@ -93,7 +93,8 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   const int scale = supersample_scale(s.samples);
   if (scale == 0)
     throw InputError("render samples must be 1, 4 or 16, got " + std::to_string(s.samples));
-  if (s.width <= 0 || s.height <= 0 || s.width * scale > 16384 || s.height * scale > 16384)
+  if (s.width <= 0 || s.height <= 0 || s.width > kMaxImageSize || s.height > kMaxImageSize ||
+      s.width * scale > 16384 || s.height * scale > 16384)
     throw InputError("render size times the samples' scale must be 1..16384 pixels per side, got " +
                      std::to_string(s.width) + "x" + std::to_string(s.height) + " at " +
                      std::to_string(s.samples) + " samples");

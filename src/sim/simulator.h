@@ -1,4 +1,4 @@
-// The simulator: a list of stages built from the setup (DESIGN.md rule 1), advanced with
+// The simulator: a list of stages built from the setup (docs/design.md, The stages), advanced with
 // symplectic Euler (v += dt a; x += dt v) at a step no larger than the CFL limit.
 #pragma once
 
@@ -114,12 +114,9 @@ class Simulator {
   bool rebased_ = false;      // the rest state changed in this substep
   double rebase_energy_ = 0;  // J, summed change of the internal energy at rebases
 
-  bool has_pins_ = false;
   double time_ = 0, dt_ = 0, dt_cfl_ = 0;
-  double undamped_time_ = 0;
   double omega_max_ = 0, dt_wave_ = 0;
-  std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration  // time since
-                                       // the last damping solve
+  std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration
   std::size_t substeps_ = 0, damping_iterations_ = 0;
   std::function<void()> abort_check_;
   std::map<std::string, double> stage_seconds_;

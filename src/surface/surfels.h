@@ -1,4 +1,4 @@
-// Surfels: dense surface samples that carry the look of an object (PAPER.md "Surfels").
+// Surfels: dense surface samples that carry the look of an object (docs/method.md "Surfaces").
 // Rest-state data only; the deformed copy is made per output frame by SurfelDeformer.
 #pragma once
 
@@ -19,6 +19,20 @@ struct Surfels {
 
   std::size_t size() const { return center.size(); }
 };
+
+// Keeps element i of every array where keep[i] != 0, in order (all arrays as long as `keep`);
+// returns how many are kept. The one way per-surfel arrays are thinned out.
+template <typename... Arrays>
+std::size_t compact(const std::vector<std::uint8_t>& keep, Arrays&... arrays) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (!keep[i]) continue;
+    if (k != i) ((arrays[k] = arrays[i]), ...);
+    ++k;
+  }
+  (arrays.resize(k), ...);
+  return k;
+}
 
 // Tangent axes for a surfel with outward normal n and radius r: an orthonormal pair with
 // cross(u, v) = n, scaled by r.
