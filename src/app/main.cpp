@@ -5,15 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <new>
 
 #include "job/job_parser.h"
 #include "pipeline/figure.h"
-#include "pipeline/interrupt.h"
+#include "pipeline/resource_estimate.h"
 #include "pipeline/run_job.h"
 #include "pipeline/stress.h"
 #include "render/render_settings.h"
 #include "render/splat_renderer.h"
 #include "util/error.h"
+#include "util/interrupt.h"
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
 #include "video/png_io.h"
@@ -65,6 +67,7 @@ int info() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  pba::install_interrupt_handlers();  // before anything slow: loading a job can take a while
   CLI::App app{"pba: point-based animation of elastic, plastic and melting objects"};
   app.require_subcommand(1);
   int threads = 0;
@@ -140,7 +143,6 @@ int main(int argc, char** argv) {
 
   try {
     pba::quiet_ffmpeg_log();
-    pba::install_interrupt_handlers();
     if (threads < 0)
       throw pba::InputError("--threads: expected a count >= 0, got " + std::to_string(threads));
     if (threads > 0 && !*render && !*fig) omp_set_num_threads(threads);
@@ -180,11 +182,17 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const pba::Interrupted& e) {
-    std::cerr << "pba: interrupted; no output was left under the requested names\n";
+    std::cerr << "pba: interrupted; "
+              << (e.left.empty() ? "no output was left under the requested names" : e.left) << "\n";
     return 128 + e.signal;
   } catch (const pba::InputError& e) {
     std::cerr << "pba: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    const std::string note = pba::memory_estimate_note();
+    std::cerr << "pba: internal error: out of memory" << (note.empty() ? "" : ": " + note)
+              << "; use a larger phyxel_spacing or surfel_spacing, or a smaller frame\n";
+    return 1;
   } catch (const pba::SimulationError& e) {
     std::cerr << "pba: " << e.what() << "\n";
     return 1;

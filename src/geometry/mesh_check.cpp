@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "util/error.h"
+#include "util/text.h"
 
 namespace pba {
 namespace {
@@ -40,8 +41,15 @@ void orient_outward(TriangleMesh& mesh) {
 void check_mesh_data(const TriangleMesh& mesh, const std::string& path) {
   if (mesh.triangles.empty()) throw InputError(path + ": mesh has no triangles");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    if (!mesh.vertices[i].allFinite())
-      throw InputError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+    for (int c = 0; c < 3; ++c) {
+      const double x = mesh.vertices[i][c];
+      if (!std::isfinite(x))
+        throw InputError(path + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+      if (!(std::abs(x) <= kMaxMeshCoordinate))
+        throw InputError(path + ": vertex " + std::to_string(i) + " has coordinate " +
+                         format_limit(x) + ", out of range (at most " +
+                         format_limit(kMaxMeshCoordinate) + " in magnitude)");
+    }
   const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k)

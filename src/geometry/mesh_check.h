@@ -17,7 +17,12 @@
 
 namespace pba {
 
-// Throws InputError unless the mesh has triangles, finite coordinates and indices in range.
+// Vertex coordinates (before the job's scale) may not exceed this magnitude: volumes and areas
+// of larger meshes overflow, and OBJ coordinates are read as floats.
+constexpr double kMaxMeshCoordinate = 1e9;
+
+// Throws InputError unless the mesh has triangles, coordinates within kMaxMeshCoordinate and
+// indices in range.
 void check_mesh_data(const TriangleMesh& mesh, const std::string& path_for_messages);
 void validate_solid_mesh(const TriangleMesh& mesh, const std::string& path_for_messages);
 double signed_volume(const TriangleMesh& mesh);

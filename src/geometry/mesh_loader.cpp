@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,50 +17,91 @@
 
 #include "geometry/ply_reader.h"
 #include "util/error.h"
+#include "util/text.h"
 
 namespace pba {
 namespace {
 
-// tinyobjloader reads "nan" or "abc" as 0 and accepts out-of-range indices silently, so a
-// first pass over the `v` and `f` lines checks numbers and indices and reports the line.
+// One line as tinyobjloader splits them: at "\n", "\r\n" or a lone "\r". A NUL byte (which
+// tinyobjloader takes for the end of a line, hiding what follows) or a line longer than
+// kMaxObjLineBytes is an error.
+bool next_obj_line(std::istream& in, std::string& line, const std::string& path, int number) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == '\n') return true;
+    if (c == '\r') {
+      if (sb->sgetc() == '\n') sb->sbumpc();
+      return true;
+    }
+    if (c == std::char_traits<char>::eof()) return !line.empty();
+    if (c == '\0')
+      throw InputError(FileLoc{path, number, static_cast<int>(line.size()) + 1},
+                       "NUL byte in an OBJ file (not a text file?)");
+    if (line.size() >= kMaxObjLineBytes)
+      throw InputError(FileLoc{path, number, 1}, "line is longer than " +
+                                                     std::to_string(kMaxObjLineBytes) +
+                                                     " bytes, the limit for OBJ lines");
+    line += static_cast<char>(c);
+  }
+}
+
+// A decimal number as tinyobjloader reads it: no hex floats, no inf or nan (which it reads as 0).
+bool is_decimal_number(const std::string& token) {
+  if (token.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
+  char* end = nullptr;
+  std::strtod(token.c_str(), &end);
+  return end != token.c_str() && *end == '\0';
+}
+
+// tinyobjloader reads "nan" or "abc" as 0, turns 1e39 into inf (floats) and accepts
+// out-of-range indices silently, so a first pass over the `v` and `f` lines checks numbers,
+// polygon sizes and indices and reports the line.
 void prescan_obj(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   std::string line;
   int line_number = 0;
   long vertex_count = 0;
   std::vector<std::pair<int, long>> forward_refs;  // (line, index) beyond the vertices so far
-  while (std::getline(in, line)) {
+  while (next_obj_line(in, line, path, line_number + 1)) {
     ++line_number;
     std::istringstream tokens(line);
     std::string keyword;
     if (!(tokens >> keyword)) continue;
+    const FileLoc loc{path, line_number, 1};
     if (keyword == "v") {
       for (int k = 0; k < 3; ++k) {
         std::string token;
-        if (!(tokens >> token))
-          throw InputError(FileLoc{path, line_number, 1}, "vertex has fewer than 3 coordinates");
-        char* end = nullptr;
-        const double value = std::strtod(token.c_str(), &end);
-        if (end == token.c_str() || *end != '\0')
-          throw InputError(FileLoc{path, line_number, 1},
-                           "vertex coordinate '" + token + "' is not a number");
-        if (!std::isfinite(value))
-          throw InputError(FileLoc{path, line_number, 1},
-                           "vertex coordinate '" + token + "' is not finite");
+        if (!(tokens >> token)) throw InputError(loc, "vertex has fewer than 3 coordinates");
+        if (!is_decimal_number(token))
+          throw InputError(loc, "vertex coordinate '" + shorten(token) +
+                                    "' is not a number (decimal digits only: tinyobjloader "
+                                    "reads hex floats, inf and nan as 0)");
+        const double value = std::strtod(token.c_str(), nullptr);
+        if (!(std::abs(value) <= kMaxMeshCoordinate))
+          throw InputError(loc, "vertex coordinate " + shorten(token) +
+                                    " is out of range (at most " +
+                                    format_limit(kMaxMeshCoordinate) + " in magnitude)");
       }
       ++vertex_count;
     } else if (keyword == "f") {
       std::string token;
+      int corners = 0;
       while (tokens >> token) {
+        if (++corners > kMaxPolygonVertices)
+          throw InputError(loc, "polygon has more than " + std::to_string(kMaxPolygonVertices) +
+                                    " vertices, the limit for one OBJ face");
         char* end = nullptr;
+        errno = 0;
         const long index = std::strtol(token.c_str(), &end, 10);
         if (end == token.c_str() || (*end != '\0' && *end != '/'))
-          throw InputError(FileLoc{path, line_number, 1},
-                           "face index '" + token + "' is not an integer");
+          throw InputError(loc, "face index '" + shorten(token) + "' is not an integer");
         const long resolved = index < 0 ? vertex_count + index + 1 : index;  // 1-based
-        if (index == 0 || resolved < 1)
-          throw InputError(FileLoc{path, line_number, 1},
-                           "face vertex index " + std::to_string(index) + " is out of range");
+        if (errno == ERANGE || index == 0 || resolved < 1 || index > INT_MAX)
+          throw InputError(loc, "face vertex index " +
+                                    shorten(token.substr(0, end - token.c_str())) +
+                                    " is out of range");
         if (resolved > vertex_count) forward_refs.emplace_back(line_number, index);
       }
     }

@@ -11,8 +11,11 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string_view>
 
+#include "geometry/mesh_check.h"
 #include "util/error.h"
+#include "util/text.h"
 
 namespace pba {
 namespace {
@@ -137,6 +140,13 @@ class BodyReader {
 TriangleMesh read_ply(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open mesh file for reading");
+  // Refuse a file that is not PLY before reading all of it into memory.
+  char magic[4] = {};
+  in.read(magic, 4);
+  if (in.gcount() < 4 || std::string_view(magic, 3) != "ply" ||
+      (magic[3] != '\n' && magic[3] != '\r'))
+    throw InputError(FileLoc{path, 1, 1}, "not a PLY file (first line is not 'ply')");
+  in.seekg(0);
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 
   // === Header
@@ -180,7 +190,11 @@ TriangleMesh read_ply(const std::string& path) {
     } else if (keyword == "element") {
       Element e;
       if (!(words >> e.name >> e.count) || e.count < 0)
-        throw InputError(loc, "malformed element line '" + text + "'");
+        throw InputError(loc, "malformed element line '" + shorten(text) + "'");
+      if (e.count > kMaxPlyElementCount)
+        throw InputError(loc, "element '" + shorten(e.name) + "' declares " +
+                                  std::to_string(e.count) + " records, more than the limit of " +
+                                  std::to_string(kMaxPlyElementCount));
       elements.push_back(e);
     } else if (keyword == "property") {
       if (elements.empty()) throw InputError(loc, "property before any element");
@@ -233,6 +247,7 @@ TriangleMesh read_ply(const std::string& path) {
     const std::string what = "element '" + e.name + "'";
     std::vector<double> scalars(e.properties.size());
     std::vector<long> polygon;
+    if (e.properties.empty()) continue;  // nothing to read, however many records it declares
     for (long r = 0; r < e.count; ++r) {
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const Property& p = e.properties[k];
@@ -247,10 +262,16 @@ TriangleMesh read_ply(const std::string& path) {
         polygon.clear();
         for (long i = 0; i < static_cast<long>(count); ++i) {
           const double v = body.read(p.type, what.c_str());
-          polygon.push_back(static_cast<long>(v));
           if (v != std::floor(v) || !std::isfinite(v))
             throw InputError(path + ": non-integer vertex index in " + what + " record " +
                              std::to_string(r));
+          // Out of range (also for long) before it is converted: 1e300 must be printed as such.
+          if (is_face && static_cast<int>(k) == indices &&
+              !(v >= 0 && v < static_cast<double>(mesh.vertices.size())))
+            throw InputError(path + ": face " + std::to_string(r) + " has vertex index " +
+                             format_limit(v) + " out of range [0, " +
+                             std::to_string(mesh.vertices.size()) + ")");
+          polygon.push_back(v >= -1e18 && v <= 1e18 ? static_cast<long>(v) : -1);
         }
         if (is_face && static_cast<int>(k) == indices) {
           if (polygon.size() < 3)
@@ -270,6 +291,10 @@ TriangleMesh read_ply(const std::string& path) {
         const Eigen::Vector3d v(scalars[xyz[0]], scalars[xyz[1]], scalars[xyz[2]]);
         if (!v.allFinite())
           throw InputError(path + ": vertex " + std::to_string(r) + " has a non-finite coordinate");
+        if (!(v.cwiseAbs().maxCoeff() <= kMaxMeshCoordinate))
+          throw InputError(path + ": vertex " + std::to_string(r) + " has coordinate " +
+                           format_limit(v.cwiseAbs().maxCoeff()) + ", out of range (at most " +
+                           format_limit(kMaxMeshCoordinate) + " in magnitude)");
         mesh.vertices.push_back(v);
         if (has_color) {
           Eigen::Vector3f c;

@@ -11,6 +11,9 @@
 
 namespace pba {
 
+// Records per element: a header may declare any count, the body is read record by record.
+constexpr long kMaxPlyElementCount = 100'000'000;
+
 TriangleMesh read_ply(const std::string& path);
 
 }  // namespace pba

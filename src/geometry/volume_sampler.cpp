@@ -5,6 +5,7 @@
 
 #include "geometry/random.h"
 #include "util/error.h"
+#include "util/text.h"
 
 namespace pba {
 
@@ -12,9 +13,9 @@ std::vector<Eigen::Vector3d> sample_volume(const Solid& solid, double spacing, d
                                            std::uint64_t seed) {
   if (!(spacing > 0.0) || !std::isfinite(spacing))
     throw InputError("volume sample spacing must be positive and finite, got " +
-                     std::to_string(spacing));
+                     format_limit(spacing));
   if (!(jitter >= 0.0 && jitter < 0.5))
-    throw InputError("volume sample jitter must be in [0, 0.5), got " + std::to_string(jitter));
+    throw InputError("volume sample jitter must be in [0, 0.5), got " + format_limit(jitter));
   const Aabb box = solid.bounds();
   const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
   const Eigen::Vector3d extent = box.max - box.min;
@@ -26,8 +27,9 @@ std::vector<Eigen::Vector3d> sample_volume(const Solid& solid, double spacing, d
     const double count = std::floor(extent[a] / spacing) + 1.0 + 2.0 * extra;
     total *= count;
     if (!(total < 2147483648.0))
-      throw InputError("volume sample spacing " + std::to_string(spacing) +
-                       " gives too many lattice points for the object");
+      throw InputError("phyxel_spacing " + format_limit(spacing) + " gives more than 2^31 " +
+                       "lattice points in the object's bounding box " + format_limit(extent[0]) +
+                       " x " + format_limit(extent[1]) + " x " + format_limit(extent[2]) + " m");
     n[a] = static_cast<int>(count);
   }
   auto lattice = [&](int a, int i) { return centre[a] + (i - 0.5 * (n[a] - 1)) * spacing; };

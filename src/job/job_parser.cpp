@@ -13,6 +13,7 @@
 #include "job/table_reader.h"
 #include "job/toml_prescan.h"
 #include "util/output_paths.h"
+#include "util/text.h"
 
 static_assert(TOML_EXCEPTIONS, "the job parser relies on toml::parse_error exceptions");
 
@@ -39,6 +40,18 @@ std::string lower_extension(const fs::path& p) {
   return ext;
 }
 
+// Physically absurd values whose energies overflow (a velocity of 1e300 m/s) or that do not fit
+// a float in the exports (a temperature of 1e300 K) are refused; docs/job-format.md lists them.
+constexpr double kMaxTemperature = 1e6;       // K
+constexpr double kMaxSpeed = 299792458;       // m/s, each velocity component
+constexpr double kMaxAngularSpeed = 1e6;      // rad/s, each component
+constexpr double kMaxAcceleration = 1e6;      // m/s^2, each gravity component
+constexpr double kMaxSubstepsPerFrame = 1e6;  // an explicit time_step at render.fps
+
+Range temperature_range() {
+  return open_closed(0, kMaxTemperature);
+}
+
 std::string index_path(std::string_view name, std::size_t i) {
   return std::string(name) + "[" + std::to_string(i) + "]";
 }
@@ -49,10 +62,10 @@ void read_simulation(TableReader& r, SimulationSpec& s) {
   s.duration = r.number("duration", s.duration, greater(0));
   s.time_step = r.number("time_step", s.time_step, at_least(0));
   s.cfl = r.number("cfl", s.cfl, open_closed(0, 0.9));
-  s.gravity = r.vec3("gravity", s.gravity);
+  s.gravity = r.vec3("gravity", s.gravity, closed(-kMaxAcceleration, kMaxAcceleration));
   s.seed =
       static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), at_least(0)));
-  s.air_temperature = r.number("air_temperature", s.air_temperature, greater(0));
+  s.air_temperature = r.number("air_temperature", s.air_temperature, temperature_range());
   s.contact_friction = r.number("contact_friction", s.contact_friction, at_least(0));
   s.air_heat_transfer = r.number("air_heat_transfer", s.air_heat_transfer, at_least(0));
   r.finish();
@@ -82,15 +95,15 @@ void read_heat_tables(TableReader& r, MaterialSpec& m) {
     MaterialSpec::Heat h;
     h.conductivity = hr.number("conductivity", h.conductivity, at_least(0));
     h.heat_capacity = hr.number("heat_capacity", h.heat_capacity, greater(0));
-    h.temperature = hr.number("temperature", h.temperature, greater(0));
+    h.temperature = hr.number("temperature", h.temperature, temperature_range());
     hr.finish();
     m.heat = h;
   }
   if (const toml::table* t = r.table("melting")) {
     TableReader mr(*t, r.path_of("melting"), r.file());
     MaterialSpec::Melting g;
-    g.start = mr.number("start", g.start, greater(0));
-    g.end = mr.number("end", g.end, greater(g.start));
+    g.start = mr.number("start", g.start, temperature_range());
+    g.end = mr.number("end", g.end, open_closed(g.start, kMaxTemperature));
     g.liquid_stiffness = mr.number("liquid_stiffness", g.liquid_stiffness, closed(0, 1));
     g.viscosity = mr.number("viscosity", g.viscosity, at_least(0));
     g.bulk_modulus = mr.number("bulk_modulus", g.bulk_modulus, at_least(0));
@@ -177,12 +190,12 @@ std::string read_mesh_path(TableReader& r, const fs::path& job_dir) {
   const fs::path p(written);
   const std::string ext = lower_extension(p);
   if (ext != ".obj" && ext != ".ply")
-    r.fail("mesh", "expected a path ending in .obj or .ply, got \"" + written + "\"");
+    r.fail("mesh", "expected a path ending in .obj or .ply, got \"" + shorten(written) + "\"");
   const fs::path resolved = fs::absolute(p.is_absolute() ? p : job_dir / p).lexically_normal();
   std::error_code ec;
   if (!fs::is_regular_file(resolved, ec))
-    r.fail("mesh", "expected an existing mesh file, got \"" + written + "\" (resolved to " +
-                       resolved.string() +
+    r.fail("mesh", "expected an existing mesh file, got \"" + shorten(written) +
+                       "\" (resolved to " + shorten(resolved.string(), 4 * kMaxShownChars) +
                        (fs::exists(resolved, ec) ? ", which is not a regular file)"
                                                  : ", which does not exist)"));
   return resolved.string();
@@ -198,6 +211,7 @@ ObjectSpec read_object(TableReader& r, std::size_t index, const fs::path& job_di
       r.fail("size", "expected no size for shape \"mesh\" (use scale), got " + describe(*size));
     o.size.clear();
     o.mesh = read_mesh_path(r, job_dir);
+    o.mesh_loc = r.loc_of_key("mesh");
     o.scale = r.number("scale", o.scale, greater(0));
   } else {
     const std::string shape = "\"" + std::string(shape_name(o.shape)) + "\"";
@@ -210,8 +224,9 @@ ObjectSpec read_object(TableReader& r, std::size_t index, const fs::path& job_di
   }
   o.position = r.vec3("position", o.position);
   o.rotation = r.vec3("rotation", o.rotation);
-  o.velocity = r.vec3("velocity", o.velocity);
-  o.angular_velocity = r.vec3("angular_velocity", o.angular_velocity);
+  o.velocity = r.vec3("velocity", o.velocity, closed(-kMaxSpeed, kMaxSpeed));
+  o.angular_velocity =
+      r.vec3("angular_velocity", o.angular_velocity, closed(-kMaxAngularSpeed, kMaxAngularSpeed));
   o.phyxel_spacing = r.number("phyxel_spacing", o.phyxel_spacing, greater(0));
   o.neighbors = static_cast<int>(r.integer("neighbors", o.neighbors, closed(6, 64)));
   o.surfel_spacing = r.number("surfel_spacing", o.surfel_spacing, at_least(0));
@@ -262,7 +277,7 @@ ColliderSpec read_collider(TableReader& r) {
   }
   c.friction = r.number("friction", c.friction, at_least(0));
   c.restitution = r.number("restitution", c.restitution, closed(0, 1));
-  c.temperature = r.optional_number("temperature", greater(0));
+  c.temperature = r.optional_number("temperature", temperature_range());
   c.heat_transfer = r.number("heat_transfer", c.heat_transfer, at_least(0));
   r.finish(context);
   return c;
@@ -344,13 +359,13 @@ void read_output(TableReader& r, OutputSpec& o) {
                                      std::pair{"frames", output_dir_problem(o.frames)}})
     if (!problem.empty())
       r.fail(key, "expected a path that can be written, got \"" +
-                      std::string(key == std::string_view("video") ? o.video : o.frames) +
+                      shorten(key == std::string_view("video") ? o.video : o.frames) +
                       "\": " + problem);
   if (!o.video.empty()) {
     for (const auto& codec : kCodecs)
       if (codec.name == o.codec && lower_extension(o.video) != codec.extension)
         r.fail("video", "expected a path ending in " + std::string(codec.extension) +
-                            " for codec \"" + o.codec + "\", got \"" + o.video + "\"");
+                            " for codec \"" + o.codec + "\", got \"" + shorten(o.video) + "\"");
   }
   r.finish();
 }
@@ -377,6 +392,21 @@ void check_frame_count(TableReader& root, const JobSpec& job) {
                          "), got " + format_number(job.simulation.duration));
 }
 
+// A time step so small that a frame needs more substeps than a long can count is an error, not
+// an overflow (the CFL step has a guard of its own in the simulator).
+void check_substeps(TableReader& root, const JobSpec& job) {
+  const double dt = job.simulation.time_step;
+  if (!(dt > 0)) return;
+  const double substeps = 1.0 / (job.render.fps * dt);
+  if (substeps <= kMaxSubstepsPerFrame) return;
+  TableReader r(*root.table("simulation"), "simulation", root.file());
+  r.fail("time_step", "expected at least " +
+                          format_number(1.0 / (kMaxSubstepsPerFrame * job.render.fps)) +
+                          " s (at most " + format_limit(kMaxSubstepsPerFrame) +
+                          " substeps per frame at render.fps = " + std::to_string(job.render.fps) +
+                          "), got " + format_number(dt));
+}
+
 }  // namespace
 
 JobSpec parse_job(std::string_view toml_text, const std::string& path) {
@@ -386,7 +416,7 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
     root_table = toml::parse(toml_text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(loc_of(e.source(), path),
-                     "TOML syntax error: " + std::string(e.description()));
+                     "TOML syntax error: " + shorten(e.description(), 4 * kMaxShownChars));
   }
   const fs::path job_dir = fs::path(path).parent_path();
 
@@ -407,7 +437,7 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
     job.objects.push_back(read_object(r, i, job_dir));
     const auto [it, inserted] = names.emplace(job.objects.back().name, i);
     if (!inserted)
-      r.fail("name", "expected a unique object name, got \"" + it->first +
+      r.fail("name", "expected a unique object name, got \"" + shorten(it->first) +
                          "\" (also the name of object[" + std::to_string(it->second) + "])");
   }
 
@@ -447,6 +477,7 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path) {
   }
   check_even_size(render, job.render, job.output);
   check_frame_count(root, job);
+  check_substeps(root, job);
 
   root.finish();
   return job;
@@ -456,6 +487,12 @@ JobSpec load_job(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw InputError(FileLoc{path}, "cannot read job file: it is a directory");
+  // A job file is small; a huge one (512 MB of NULs) is refused before it is read.
+  const auto bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxJobFileBytes)
+    throw InputError(FileLoc{path}, "cannot read job file: it has " + std::to_string(bytes) +
+                                        " bytes, more than the limit of " +
+                                        std::to_string(kMaxJobFileBytes));
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in)

@@ -1,12 +1,16 @@
 // Reads a job file (TOML) into a validated JobSpec. Format: docs/job-format.md.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 #include "job/job_spec.h"
 
 namespace pba {
+
+// Larger job files are refused unread (docs/job-format.md).
+constexpr std::uintmax_t kMaxJobFileBytes = 16u << 20;
 
 // Reads and parses the job file at `path`. Throws InputError (with file:line:column and key
 // path) for an unreadable file, a TOML syntax error or any value the format does not allow.

@@ -83,6 +83,7 @@ struct ObjectSpec {
   // cylindrical part (along y).
   std::vector<double> size = {0.1, 0.1, 0.1};
   std::string mesh;  // shape = mesh: path resolved relative to the job file (absolute here)
+  FileLoc mesh_loc;  // where `mesh = "..."` is written (mesh errors name it)
   double scale = 1.0;
   Vec3d position = {0, 0, 0};          // m, centre
   Vec3d rotation = {0, 0, 0};          // degrees about x, then y, then z

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "job/suggest.h"
+#include "util/text.h"
 
 namespace pba {
 
@@ -15,8 +16,9 @@ namespace {
   throw InputError(loc_of(node, file), path + ": " + what);
 }
 
+// User text is shortened and its control characters escaped (util/text.h).
 std::string quoted(std::string_view s) {
-  return "\"" + std::string(s) + "\"";
+  return "\"" + shorten(s) + "\"";
 }
 
 // Reads a finite number (integer or float) from a node.
@@ -151,7 +153,7 @@ TableReader::TableReader(const toml::table& table, std::string key_path, const s
     : table_(table), path_(std::move(key_path)), file_(file) {}
 
 std::string TableReader::path_of(std::string_view key) const {
-  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  return path_.empty() ? shorten(key) : path_ + "." + shorten(key);
 }
 
 FileLoc TableReader::table_loc() const {

@@ -10,7 +10,7 @@
 
 #include "pipeline/bitmap_font.h"
 #include "pipeline/frame_builder.h"
-#include "pipeline/interrupt.h"
+#include "util/interrupt.h"
 #include "pipeline/progress.h"
 #include "pipeline/scene_builder.h"
 #include "render/splat_renderer.h"

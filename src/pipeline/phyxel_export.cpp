@@ -1,5 +1,7 @@
 #include "pipeline/phyxel_export.h"
 
+#include <unistd.h>
+
 #include <bit>
 #include <cerrno>
 #include <cstdio>
@@ -9,6 +11,7 @@
 
 #include "sim/continuum.h"
 #include "util/error.h"
+#include "video/atomic_file.h"
 
 namespace pba {
 
@@ -22,11 +25,12 @@ std::string phyxel_frame_path(const std::string& dir, int frame) {
 
 void write_phyxel_ply(const std::string& path, const Phyxels& p,
                       const std::vector<Mat3>& gradients) {
-  const std::string tmp = path + ".partial";
+  // Per process (PID), so two exports into one folder never write the same temporary file.
+  TemporaryFile tmp(path);
   const bool heat = !p.temperature.empty();  // temperature only where the job has heat
   {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path + ": cannot write phyxel export: " + std::strerror(errno));
+    std::ofstream out(tmp.path(), std::ios::binary);
+    if (!out) throw_cannot_create(path + ": cannot write phyxel export", errno);
     out << "ply\nformat binary_little_endian 1.0\ncomment pba phyxels\nelement vertex " << p.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
            "property float vx\nproperty float vy\nproperty float vz\n"
@@ -55,18 +59,65 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     out.close();  // a full disk often shows only when the buffer is flushed
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      std::remove(tmp.c_str());  // no truncated file is left behind
-      throw InternalError(path + ": writing the phyxel export failed: " + reason);
+    if (!out)     // ~TemporaryFile removes the truncated file
+      throw InternalError(path + ": writing the phyxel export failed: " + std::strerror(errno));
+  }
+  tmp.commit();
+}
+
+namespace {
+// N for "phyxels_N.ply" (N of 5 digits or more), else -1.
+long exported_frame(const std::string& name) {
+  const std::string prefix = "phyxels_", suffix = ".ply";
+  if (name.size() < prefix.size() + 5 + suffix.size() || name.rfind(prefix, 0) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return -1;
+  const std::string digits =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stol(digits);
+}
+}  // namespace
+
+std::string phyxel_manifest_path(const std::string& dir) {
+  return (std::filesystem::path(dir) / "phyxels.json").string();
+}
+
+void begin_phyxel_export(const std::string& dir) {
+  const std::string manifest = phyxel_manifest_path(dir);
+  if (::unlink(manifest.c_str()) != 0 && errno != ENOENT)
+    throw InternalError(manifest +
+                        ": cannot remove the previous manifest: " + std::strerror(errno));
+}
+
+void finish_phyxel_export(const std::string& dir, int frames, int fps, std::size_t phyxels,
+                          const std::string& job_path) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (exported_frame(entry.path().filename().string()) >= frames)
+      std::filesystem::remove(entry.path(), ec);
+  const std::string manifest = phyxel_manifest_path(dir);
+  TemporaryFile tmp(manifest);
+  std::ofstream out(tmp.path());
+  if (!out) throw_cannot_create(manifest + ": cannot write the export manifest", errno);
+  std::string quoted;  // a JSON string: escape what must be
+  for (const char c : job_path) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04x", c);
+      quoted += esc;
+    } else {
+      quoted += c;
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InternalError(path + ": cannot rename partial export: " + ec.message());
-  }
+  out << "{\n  \"files\": \"phyxels_%05d.ply\",\n  \"frames\": " << frames
+      << ",\n  \"fps\": " << fps << ",\n  \"phyxels\": " << phyxels << ",\n  \"job\": \"" << quoted
+      << "\"\n}\n";
+  out.close();
+  if (!out)
+    throw InternalError(manifest + ": writing the manifest failed: " + std::strerror(errno));
+  tmp.commit();
 }
 
 }  // namespace pba

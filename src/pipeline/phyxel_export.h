@@ -17,4 +17,14 @@ void write_phyxel_ply(const std::string& path, const Phyxels& p,
 // "DIR/phyxels_00042.ply"
 std::string phyxel_frame_path(const std::string& dir, int frame);
 
+// A set of frames in DIR is complete when DIR/phyxels.json (the manifest) exists: it is
+// written last, and removed when an export into DIR starts, so an interrupted or failed export
+// (whose finished frames stay) is never mistaken for a finished one.
+std::string phyxel_manifest_path(const std::string& dir);
+void begin_phyxel_export(const std::string& dir);
+// Removes frames numbered `frames` and above (left by an earlier, longer export into DIR), then
+// writes the manifest: frame count, fps, phyxel count and the job file.
+void finish_phyxel_export(const std::string& dir, int frames, int fps, std::size_t phyxels,
+                          const std::string& job_path);
+
 }  // namespace pba

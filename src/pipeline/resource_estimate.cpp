@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "util/error.h"
@@ -60,6 +61,24 @@ std::string cgroup_v2_dir() {
   return "/sys/fs/cgroup";
 }
 
+// Address space this process has mapped already (VmSize in /proc/self/status), in bytes.
+std::optional<double> mapped_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string name;
+  while (in >> name) {
+    if (name == "VmSize:") {
+      double kib = 0;
+      if (in >> kib) return kib * 1024.0;
+      return std::nullopt;
+    }
+    std::getline(in, name);
+  }
+  return std::nullopt;
+}
+
+std::mutex g_note_mutex;
+std::string g_note;
+
 void consider(std::optional<MemoryLimit>& best, double bytes, const char* source) {
   if (!best || bytes < best->bytes) best = MemoryLimit{std::max(0.0, bytes), source};
 }
@@ -98,7 +117,7 @@ ResourceEstimate estimate_resources(const std::vector<ObjectExtent>& objects, in
   return e;
 }
 
-std::optional<MemoryLimit> available_memory() {
+std::optional<MemoryLimit> available_memory(bool render) {
   std::optional<MemoryLimit> best;
   if (auto a = meminfo("MemAvailable")) consider(best, *a, "MemAvailable");
   const std::string v2 = cgroup_v2_dir();
@@ -109,12 +128,24 @@ std::optional<MemoryLimit> available_memory() {
              "cgroup memory.limit_in_bytes");
   rlimit as{};
   if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
-    consider(best, static_cast<double>(as.rlim_cur), "RLIMIT_AS");
+    // What the process maps already (libraries, llvmpipe, thread stacks) counts against it.
+    consider(best,
+             static_cast<double>(as.rlim_cur) - mapped_bytes().value_or(0) -
+                 (render ? kRendererAddressSpace : 0.0),
+             render ? "RLIMIT_AS less the address space in use and the renderer's reserve"
+                    : "RLIMIT_AS less the address space in use");
   return best;
 }
 
 void check_memory(const ResourceEstimate& estimate, const std::optional<MemoryLimit>& limit,
                   const std::string& job_path) {
+  {
+    std::lock_guard lock(g_note_mutex);
+    g_note = job_path + " was estimated to need " + format_bytes(estimate.total_bytes()) + " (" +
+             estimate.str() + ")" +
+             (limit ? ", with " + format_bytes(limit->bytes) + " available (" + limit->source + ")"
+                    : std::string());
+  }
   if (!limit || !(estimate.total_bytes() > limit->bytes)) return;
   throw InputError(job_path + ": the job needs an estimated " +
                    format_bytes(estimate.total_bytes()) + " of memory (" + estimate.str() +
@@ -123,4 +154,11 @@ void check_memory(const ResourceEstimate& estimate, const std::optional<MemoryLi
                    "): use a larger phyxel_spacing or surfel_spacing, or a smaller frame");
 }
 
+}  // namespace pba
+
+namespace pba {
+std::string memory_estimate_note() {
+  std::lock_guard lock(g_note_mutex);
+  return g_note;
+}
 }  // namespace pba

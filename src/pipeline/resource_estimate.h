@@ -40,9 +40,13 @@ struct MemoryLimit {
 };
 
 // The smallest of MemAvailable (/proc/meminfo), the cgroup's remaining limit (v2 memory.max
-// minus memory.current, or v1 limit_in_bytes minus usage_in_bytes) and RLIMIT_AS; nullopt if
-// none can be read.
-std::optional<MemoryLimit> available_memory();
+// minus memory.current, or v1 limit_in_bytes minus usage_in_bytes) and RLIMIT_AS less the
+// address space the process has mapped already (VmSize: libraries alone are about 400 MiB);
+// nullopt if none can be read.
+// `render`: under RLIMIT_AS, also keep kRendererAddressSpace free for llvmpipe, the encoder and
+// their threads (their stacks and malloc arenas are address space, not resident memory).
+std::optional<MemoryLimit> available_memory(bool render = false);
+constexpr double kRendererAddressSpace = 256.0 * 1024 * 1024;
 
 // Throws InputError naming `job_path`, the estimate and the limit when the estimate exceeds it.
 void check_memory(const ResourceEstimate& estimate, const std::optional<MemoryLimit>& limit,
@@ -50,5 +54,9 @@ void check_memory(const ResourceEstimate& estimate, const std::optional<MemoryLi
 
 // 1536 -> "1.5 KiB".
 std::string format_bytes(double bytes);
+
+// What the last check_memory estimated and found available, for an out-of-memory message
+// ("" before any check).
+std::string memory_estimate_note();
 
 }  // namespace pba

@@ -13,13 +13,13 @@
 #include "pipeline/bounded_queue.h"
 #include "pipeline/fault_injection.h"
 #include "pipeline/frame_builder.h"
-#include "pipeline/interrupt.h"
 #include "pipeline/phyxel_export.h"
 #include "pipeline/progress.h"
 #include "pipeline/scene_builder.h"
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
+#include "util/interrupt.h"
 #include "util/output_paths.h"
 #include "video/atomic_file.h"
 #include "video/png_io.h"
@@ -40,15 +40,16 @@ void make_parent_dirs(const std::string& file) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec)
-    throw InputError(file + ": cannot create output directory '" + dir.string() +
-                     "': " + ec.message());
+    throw_cannot_create(file + ": cannot create output directory '" + dir.string() + "'",
+                        ec.value());  // a full disk (no inodes left) is exit 1
 }
 
 void make_dir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
+  if (ec) throw_cannot_create(dir + ": cannot create output directory", ec.value());
+  if (!std::filesystem::is_directory(dir))
+    throw InputError(dir + ": cannot create output directory");
 }
 
 void fill_sim_stats(const Simulator& sim, const Scene& scene, RunStats& s) {
@@ -76,6 +77,8 @@ class FirstError {
       std::rethrow_exception(error_);
     } catch (const Interrupted&) {
       throw;
+    } catch (const std::bad_alloc&) {
+      throw;  // main reports it with the memory estimate
     } catch (const InputError& e) {
       throw InputError(stage_ + " stage: " + e.what());
     } catch (const SimulationError& e) {
@@ -90,10 +93,6 @@ class FirstError {
   std::exception_ptr error_;
   std::string stage_;
 };
-
-void check_interrupt() {
-  if (int sig = interrupt_signal()) throw Interrupted(sig);
-}
 
 // Simulates up to frame k. The simulator names the substep, time, phyxel and quantity of a
 // numerical fault; the frame is the pipeline's, so it is added here.
@@ -152,8 +151,8 @@ std::string describe_job(const JobSpec& job) {
       << " phyxels have coplanar or collinear neighbours (thin parts): regularised MLS fit\n";
   const double frame_dt = 1.0 / job.render.fps;
   o << "  time step " << sim.time_step() << " s (CFL limit " << sim.cfl_time_step() << " s), "
-    << static_cast<long>(std::ceil(frame_dt / sim.time_step() - 1e-9)) << " substeps per frame, "
-    << job.frame_count() << " frames\n";
+    << std::ceil(frame_dt / sim.time_step() - 1e-9) << " substeps per frame, " << job.frame_count()
+    << " frames\n";
   o << "  stages:";
   for (const std::string& s : sim.stage_names()) o << " " << s;
   o << "\n";
@@ -169,26 +168,40 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const std::optional<NanInjection> nan = nan_injection_from_env();
   const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
-  sim.set_abort_check(check_interrupt);
-  if (!opt.export_dir.empty()) make_dir(opt.export_dir);
+  sim.set_abort_check(throw_if_interrupted);
+  defer_interrupts();  // outputs from here on: stop between frames and say what stays
+  const bool exporting = !opt.export_dir.empty();
+  if (exporting) make_dir(opt.export_dir), begin_phyxel_export(opt.export_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
   Watchdog watchdog(sim);
   const int frames = job.frame_count();
   Progress progress("simulate", frames, !opt.quiet);
   double export_seconds = 0;
-  for (int k = 0; k < frames; ++k) {
-    check_interrupt();
-    advance_to_frame(sim, k, job.render.fps, nan);
-    const std::vector<Mat3> f = sim.deformation_gradients();
-    watchdog.check(sim, k, f);
-    if (!opt.export_dir.empty()) {
-      const auto te = Clock::now();
-      write_phyxel_ply(phyxel_frame_path(opt.export_dir, k), sim.phyxels(), f);
-      export_seconds += since(te);
+  int exported = 0;
+  try {
+    for (int k = 0; k < frames; ++k) {
+      throw_if_interrupted();
+      advance_to_frame(sim, k, job.render.fps, nan);
+      const std::vector<Mat3> f = sim.deformation_gradients();
+      watchdog.check(sim, k, f);
+      if (exporting) {
+        const auto te = Clock::now();
+        write_phyxel_ply(phyxel_frame_path(opt.export_dir, k), sim.phyxels(), f);
+        export_seconds += since(te);
+        ++exported;
+      }
+      progress.update(k + 1, sim.time());
     }
-    progress.update(k + 1, sim.time());
+  } catch (const Interrupted& e) {
+    if (!exporting || exported == 0) throw;
+    throw Interrupted(e.signal, std::to_string(exported) + " of " + std::to_string(frames) +
+                                    " frames stay in '" + opt.export_dir + "' without " +
+                                    phyxel_manifest_path(opt.export_dir) +
+                                    ", which marks a complete export");
   }
+  if (exporting)
+    finish_phyxel_export(opt.export_dir, frames, job.render.fps, sim.phyxels().size(), job.path);
   progress.finish();
   RunStats s;
   fill_sim_stats(sim, scene, s);
@@ -230,18 +243,19 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
   const std::optional<NanInjection> nan = nan_injection_from_env();
   split_threads(opt.sim_threads);
+  // Until the first output is made a signal ends the process at once (util/interrupt.h): the
+  // slow set-up (sampling, neighbourhoods, surfel weights) needs no polling.
   const Scene scene = build_scene(job);
-  check_interrupt();  // sampling a big scene takes a while: stop before anything is created
+  Simulator sim(scene.sim);
+  sim.set_abort_check(throw_if_interrupted);
+  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                       scene.multi_surface);
+  Watchdog watchdog(sim);
+  defer_interrupts();  // outputs from here on: every stage stops cleanly on a signal
   if (!video.empty()) make_parent_dirs(video);
   if (!png_dir.empty()) make_dir(png_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
-
-  Simulator sim(scene.sim);
-  sim.set_abort_check(check_interrupt);
-  FrameBuilder builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                       scene.multi_surface);
-  Watchdog watchdog(sim);
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);
   BoundedQueue<ImagePacket> images(opt.queue_capacity);
@@ -252,6 +266,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     images.abort();
   };
   double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
+  int done = 0;  // frames encoded and written
 
   // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
   // with the default team (all cores, spinning against llvmpipe) whatever --threads says.
@@ -260,7 +275,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     omp_set_num_threads(sim_team);
     try {
       for (int k = 0; k < last; ++k) {
-        check_interrupt();
+        throw_if_interrupted();
         const auto ts = Clock::now();
         advance_to_frame(sim, k, job.render.fps, nan);
         const std::vector<Mat3> f = sim.deformation_gradients();
@@ -282,7 +297,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     try {
       SplatRenderer renderer(scene.render);
       while (std::optional<FramePacket> f = frames.pop()) {
-        check_interrupt();
+        throw_if_interrupted();
         const auto tr = Clock::now();
         ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene.camera)};
         render_busy += since(tr);
@@ -299,9 +314,8 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
       std::optional<VideoEncoder> encoder;
       if (!video.empty()) encoder.emplace(vs);
       Progress progress("render", last - first, !opt.quiet);
-      int done = 0;
       while (std::optional<ImagePacket> img = images.pop()) {
-        check_interrupt();
+        throw_if_interrupted();
         const auto te = Clock::now();
         if (encoder) encoder->write(img->image);
         if (!png_dir.empty()) {
@@ -323,7 +337,13 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   simulate.join();
   render.join();
   encode.join();
-  error.rethrow();
+  try {
+    error.rethrow();
+  } catch (const Interrupted& e) {
+    if (png_dir.empty() || done == 0) throw;
+    throw Interrupted(e.signal, std::to_string(done) + " completed PNG frames stay in '" + png_dir +
+                                    "'" + (video.empty() ? "" : "; no video was left"));
+  }
 
   RunStats s;
   fill_sim_stats(sim, scene, s);

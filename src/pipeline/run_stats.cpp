@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "util/error.h"
+#include "video/atomic_file.h"
 
 namespace pba {
 
@@ -43,23 +44,13 @@ std::string RunStats::to_json() const {
 }
 
 void write_stats(const std::string& path, const RunStats& stats) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path + ": cannot write stats file: " + std::strerror(errno));
-    out << stats.to_json();
-    out.close();  // a full disk often shows only when the buffer is flushed
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      std::remove(tmp.c_str());
-      throw InternalError(path + ": writing the stats file failed: " + reason);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InternalError(path + ": cannot rename the finished stats file into place: " + reason);
-  }
+  TemporaryFile tmp(path);
+  std::ofstream out(tmp.path());
+  if (!out) throw_cannot_create(path + ": cannot write stats file", errno);
+  out << stats.to_json();
+  out.close();  // a full disk often shows only when the buffer is flushed
+  if (!out) throw InternalError(path + ": writing the stats file failed: " + std::strerror(errno));
+  tmp.commit();
 }
 
 }  // namespace pba

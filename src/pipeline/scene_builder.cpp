@@ -12,6 +12,7 @@
 #include "pipeline/resource_estimate.h"
 #include "sim/clamp_mirror.h"
 #include "util/error.h"
+#include "util/text.h"
 
 namespace pba {
 
@@ -89,7 +90,8 @@ double primitive_area(const ObjectSpec& o) {
   return 0;
 }
 
-std::unique_ptr<Solid> make_solid(const ObjectSpec& o, double* area) {
+// `key` ("object[0].mesh") names the job key in mesh errors.
+std::unique_ptr<Solid> make_solid(const ObjectSpec& o, const std::string& key, double* area) {
   const auto& s = o.size;
   *area = primitive_area(o);
   switch (o.shape) {
@@ -103,11 +105,15 @@ std::unique_ptr<Solid> make_solid(const ObjectSpec& o, double* area) {
       return make_torus(s[0], s[1]);
     case ShapeKind::Capsule:
       return make_capsule(s[0], s[1]);
-    case ShapeKind::Mesh: {
-      TriangleMesh mesh = load_mesh(o.mesh);
-      *area = mesh_area(mesh, o.scale);
-      return make_mesh_solid(std::move(mesh), o.scale, o.mesh);
-    }
+    case ShapeKind::Mesh:
+      try {
+        TriangleMesh mesh = load_mesh(o.mesh);
+        *area = mesh_area(mesh, o.scale);
+        return make_mesh_solid(std::move(mesh), o.scale, o.mesh);
+      } catch (const InputError& e) {
+        // The mesh's own file and line stay in the message; the job's place comes first.
+        throw InputError(o.mesh_loc, key + ": " + e.what());
+      }
   }
   throw InternalError("unknown shape");
 }
@@ -197,8 +203,14 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
     body.melting = MeltingParams{g.start, g.end, g.liquid_stiffness, g.viscosity, g.bulk_modulus};
   }
   body.solid_volume = solid->volume();
-  const std::vector<Vec3> local = sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter,
-                                                object_seed(job.simulation.seed, index, 1));
+  const std::vector<Vec3> local = [&] {
+    try {
+      return sample_volume(*solid, o.phyxel_spacing, kPhyxelJitter,
+                           object_seed(job.simulation.seed, index, 1));
+    } catch (const InputError& e) {  // the sampler knows no job: name the object
+      throw InputError(o.loc, "object '" + shorten(o.name) + "': " + e.what());
+    }
+  }();
   if (local.size() < 5) {
     std::ostringstream m;
     m << "object '" << o.name << "': only " << local.size() << " phyxels at phyxel_spacing "
@@ -299,13 +311,14 @@ Scene build_scene(const JobSpec& job, bool render) {
   // the sampling, which is what a too-fine spacing would make gigantic.
   std::vector<std::unique_ptr<Solid>> solids;
   std::vector<ObjectExtent> extents;
-  for (const ObjectSpec& o : job.objects) {
+  for (std::size_t i = 0; i < job.objects.size(); ++i) {
+    const ObjectSpec& o = job.objects[i];
     double area = 0;
-    solids.push_back(make_solid(o, &area));
+    solids.push_back(make_solid(o, "object[" + std::to_string(i) + "].mesh", &area));
     extents.push_back({o.name, solids.back()->volume(), area, o.phyxel_spacing, surfel_spacing(o)});
   }
   check_memory(estimate_resources(extents, job.render.width, job.render.height, render),
-               available_memory(), job.path);
+               available_memory(render), job.path);
 
   Scene scene;
   scene.sim.gravity = vec(job.simulation.gravity);

@@ -192,7 +192,16 @@ void Simulator::advance_to(double t) {
   const double span = t - time_;
   if (span <= 0) return;
   timed("time_step", [&] { update_time_step(4); });
-  long steps = std::max(1L, static_cast<long>(std::ceil(span / dt_ - 1e-9)));
+  // A count beyond a long (a subnormal step) would be undefined behaviour when converted.
+  const double count = std::ceil(span / dt_ - 1e-9);
+  if (!(count <= 1e9)) {  // 1e9 substeps would never finish anyway
+    std::ostringstream o;
+    o << "time step " << dt_ << " s would need " << count << " substeps to advance " << span
+      << " s (more than 1e9): the time step is too small for this job (stiffness, phyxel spacing "
+         "or time_step)";
+    throw SimulationError(o.str());
+  }
+  long steps = std::max(1L, static_cast<long>(count));
   double h = span / steps;
   for (long k = 0; k < steps; ++k) {
     if (abort_check_) abort_check_();

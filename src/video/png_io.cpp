@@ -111,11 +111,11 @@ void write_png(const std::string& path, const Image& image) {
     throw InternalError("write_png '" + path + "': inconsistent image " +
                         std::to_string(image.width) + "x" + std::to_string(image.height));
   check_output_directory(path);
-  const std::string temp = temporary_path_for(path);
-  FilePtr file(std::fopen(temp.c_str(), "wb"));
+  TemporaryFile temp(path);
+  FilePtr file(std::fopen(temp.path().c_str(), "wb"));
   if (!file)
-    throw InputError("cannot write PNG '" + path + "' (temporary file '" + temp +
-                     "'): " + std::strerror(errno));
+    throw_cannot_create("cannot write PNG '" + path + "' (temporary file '" + temp.path() + "')",
+                        errno);
 
   PngErrorState state;
   png_structp png =
@@ -123,8 +123,6 @@ void write_png(const std::string& path, const Image& image) {
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
     png_destroy_write_struct(&png, nullptr);
-    file.reset();
-    remove_quietly(temp);
     throw InternalError("libpng: out of memory writing '" + path + "'");
   }
   std::vector<png_bytep> rows(static_cast<size_t>(image.height));
@@ -133,17 +131,10 @@ void write_png(const std::string& path, const Image& image) {
   const bool ok = write_guarded(png, info, file.get(), state, image, rows);
   png_destroy_write_struct(&png, &info);
   const bool closed = std::fclose(file.release()) == 0;
-  if (!ok || !closed) {
-    remove_quietly(temp);
+  if (!ok || !closed)
     throw InternalError("cannot write PNG '" + path +
                         "': " + (ok ? std::string(std::strerror(errno)) : state.message));
-  }
-  try {
-    commit_temporary(temp, path);
-  } catch (...) {
-    remove_quietly(temp);
-    throw;
-  }
+  temp.commit();
 }
 
 }  // namespace pba

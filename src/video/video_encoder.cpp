@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <filesystem>
+#include <optional>
 #include <utility>
 
 #include "util/error.h"
@@ -94,8 +95,10 @@ void validate_video_settings(const VideoSettings& s) {
 struct VideoEncoder::Impl {
   VideoSettings settings;
   const CodecChoice* choice = nullptr;
+  // Declared before the muxer, so it is removed after the muxer closed it, also when the
+  // constructor throws after the file was opened (a full disk at write_header).
+  std::optional<TemporaryFile> temp;
   std::string temp_path;
-  bool file_created = false;
   bool finished = false;
   int frames = 0;
 
@@ -136,6 +139,8 @@ VideoEncoder::Impl::Impl(const VideoSettings& s) : settings(s) {
   check(avformat_alloc_output_context2(&raw, nullptr, choice->muxer, temp_path.c_str()),
         "allocating the muxer");
   muxer.reset(raw);
+  // Bit-exact output: no random Matroska UIDs, no library version strings.
+  muxer->flags |= AVFMT_FLAG_BITEXACT;
   stream = avformat_new_stream(muxer.get(), nullptr);
   if (!stream) check(AVERROR(ENOMEM), "creating the stream");
 
@@ -191,6 +196,7 @@ void VideoEncoder::Impl::open_codec(const AVCodec* enc) {
     c->color_range = AVCOL_RANGE_JPEG;
   }
   if (muxer->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  c->flags |= AV_CODEC_FLAG_BITEXACT;
 
   AVDictionary* opts = nullptr;
   if (choice->pix_fmt == AV_PIX_FMT_YUV420P) {
@@ -208,11 +214,12 @@ void VideoEncoder::Impl::open_codec(const AVCodec* enc) {
 }
 
 void VideoEncoder::Impl::open_file() {
+  temp.emplace(settings.path);
   const int err = avio_open(&muxer->pb, temp_path.c_str(), AVIO_FLAG_WRITE);
   if (err < 0)
-    throw InputError("cannot write video '" + settings.path + "' (temporary file '" + temp_path +
-                     "'): " + ff::error_string(err));
-  file_created = true;
+    throw_cannot_create(
+        "cannot write video '" + settings.path + "' (temporary file '" + temp_path + "')",
+        AVUNERROR(err));
   AVDictionary* opts = nullptr;
   // faststart: the muxer moves the index (moov) before the data so players can stream it.
   if (std::string(choice->muxer) == "mp4") av_dict_set(&opts, "movflags", "+faststart", 0);
@@ -266,8 +273,7 @@ void VideoEncoder::Impl::release() noexcept {
 }
 
 VideoEncoder::Impl::~Impl() {
-  release();
-  if (!finished && file_created) remove_quietly(temp_path);
+  release();  // closes the file before `temp` removes it
 }
 
 VideoEncoder::VideoEncoder(const VideoSettings& settings)
@@ -301,7 +307,7 @@ void VideoEncoder::finish() {
   m.check(av_write_trailer(m.muxer.get()), "writing the trailer");
   m.check(avio_closep(&m.muxer->pb), "closing the file");
   m.release();
-  commit_temporary(m.temp_path, m.settings.path);
+  m.temp->commit();
   m.finished = true;
 }
 

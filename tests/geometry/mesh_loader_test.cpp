@@ -63,7 +63,7 @@ TEST(MeshLoader, ObjIndexOutOfRange) {
 
 TEST(MeshLoader, ObjNaN) {
   expect_input_error([] { load_mesh(geometry_data("cube_nan.obj")); },
-                     {"cube_nan.obj:7:", "not finite"});
+                     {"cube_nan.obj:7:", "is not a number"});
 }
 
 TEST(MeshLoader, ObjGarbageNumber) {

@@ -233,7 +233,7 @@ TEST(JobParser, OutOfRangeMessagesPointAtTheValue) {
   expect_error("[simulation]\ncfl = 0.95\n[[object]]\n", 2, 7,
                "simulation.cfl: expected a number in (0, 0.9], got 0.95");
   expect_error("[simulation]\nair_temperature = 0\n[[object]]\n", 2, 19,
-               "simulation.air_temperature: expected a number > 0, got 0");
+               "simulation.air_temperature: expected a number in (0, 1e+06], got 0");
   expect_error("[[object]]\n[[object]]\nneighbors = 65\n", 3, 13,
                "object[1].neighbors: expected an integer in [6, 64], got 65");
   expect_error("[[object]]\n[render]\nheight = 8193\n", 3, 10,

@@ -94,15 +94,21 @@ inline std::string join(const std::vector<std::string>& v) {
 
 struct ProcessResult {
   int exit_code = -1;  // exit status, or 128 + signal if the child was killed by a signal
+  bool killed = false;  // killed by a signal (no handler ran), not exited
   std::string out, err;
   double seconds = 0;
 };
 
-// What else a child gets: a working directory, and a file size limit (RLIMIT_FSIZE, with
-// SIGXFSZ ignored so a write past it fails with EFBIG, like a full disk).
+// What else a child gets: a working directory, and resource limits: a file size limit
+// (RLIMIT_FSIZE; with SIGXFSZ ignored by default, so a write past it fails with EFBIG like a
+// full disk; pba itself must cope with SIGXFSZ too), an address-space limit (RLIMIT_AS) and
+// an open-file limit (RLIMIT_NOFILE).
 struct ChildOptions {
   fs::path cwd;                   // empty: the test's own
   long long max_file_bytes = -1;  // < 0: unlimited
+  bool ignore_sigxfsz = true;
+  long long max_address_bytes = -1;  // < 0: unlimited
+  long long max_open_files = -1;     // < 0: unlimited
 };
 
 // A child process running PBA_BINARY with `args`; stdout/stderr go to files in `capture_dir`.
@@ -136,10 +142,16 @@ class Child {
       if (null_in >= 0) ::dup2(null_in, 0);
       if (!options.cwd.empty() && ::chdir(options.cwd.c_str()) != 0) ::_exit(125);
       if (options.max_file_bytes >= 0) {
-        ::signal(SIGXFSZ, SIG_IGN);
+        if (options.ignore_sigxfsz) ::signal(SIGXFSZ, SIG_IGN);
         const rlimit limit{static_cast<rlim_t>(options.max_file_bytes),
                            static_cast<rlim_t>(options.max_file_bytes)};
         if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(124);
+      }
+      for (const auto& [resource, value] :
+           {std::pair{RLIMIT_AS, options.max_address_bytes},
+            std::pair{RLIMIT_NOFILE, options.max_open_files}}) {
+        const rlimit limit{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
+        if (value >= 0 && ::setrlimit(resource, &limit) != 0) ::_exit(124);
       }
       std::vector<char*> argv;
       for (auto& a : argv_s) argv.push_back(a.data());
@@ -160,6 +172,23 @@ class Child {
 
   pid_t pid() const { return pid_; }
   void signal(int sig) const { ::kill(pid_, sig); }
+
+  // Whether the child has a handler for `sig` (SigCgt in /proc/PID/status). pba installs its
+  // handlers first thing in main, once the dynamic loader has mapped its ~200 libraries (a
+  // fraction of a second, more on a loaded machine): before that a signal kills it.
+  bool catches(int sig) const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::string key;
+    while (in >> key) {
+      if (key == "SigCgt:") {
+        std::string hex;
+        in >> hex;
+        return (std::stoull(hex, nullptr, 16) >> (sig - 1)) & 1u;
+      }
+      std::getline(in, key);
+    }
+    return false;
+  }
 
   // Whether the child is still running (reaps it if it has exited).
   bool running() {
@@ -188,6 +217,7 @@ class Child {
     ProcessResult r;
     r.seconds = std::chrono::duration<double>(end_ - start_).count();
     r.exit_code = WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+    r.killed = WIFSIGNALED(status_);
     r.out = read_text(out_path_);
     r.err = read_text(err_path_);
     return r;
@@ -216,7 +246,7 @@ inline ProcessResult run_pba(const std::vector<std::string>& args, const fs::pat
 // For assertion messages.
 inline std::string describe(const ProcessResult& r) {
   std::ostringstream o;
-  o << "exit " << r.exit_code << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err;
+  o << "exit " << r.exit_code << (r.killed ? " (killed by the signal)" : "") << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err;
   return o.str();
 }
 

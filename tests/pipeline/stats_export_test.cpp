@@ -180,11 +180,11 @@ TEST(PlyExport, EveryFrameWithRestStateAtFrameZero) {
       {"simulate", job, "--export", dir.string(), "--stats", stats, "--quiet"}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << describe(r);
 
-  std::string expected_names;
+  std::string expected_names = "phyxels.json";  // the manifest of a complete export
   for (int k = 0; k < kFrames; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "phyxels_%05d.ply", k);
-    expected_names += (k ? " " : "") + std::string(name);
+    expected_names += " " + std::string(name);
   }
   ASSERT_EQ(e2e::join(e2e::list_dir(dir)), expected_names);
 
@@ -200,7 +200,7 @@ TEST(PlyExport, EveryFrameWithRestStateAtFrameZero) {
                                           "float vy", "float vz", "float detJ", "float strain"};
   Ply first;
   for (int k = 0; k < kFrames; ++k) {
-    Ply p = read_ply((dir / e2e::list_dir(dir)[k]).string());
+    Ply p = read_ply((dir / e2e::list_dir(dir)[k + 1]).string());  // [0]: phyxels.json
     SCOPED_TRACE("frame " + std::to_string(k));
     EXPECT_EQ(p.format, "binary_little_endian 1.0");
     EXPECT_EQ(p.vertices, n);

@@ -1,0 +1,190 @@
+// Signals outside the render loop (tests/app/interrupt_test.cpp has the render loop): SIGTERM
+// while the scene is being built (validate, render) ends pba at once with 128 + signal and the
+// "interrupted" message, a second signal ends it at once even while a stage would finish its
+// step first, and an interrupted export says what stays and leaves no manifest.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <string>
+#include <thread>
+
+#include "../pipeline/e2e_util.h"
+
+namespace pba {
+namespace {
+
+using e2e::describe;
+using e2e::TempDir;
+namespace fs = std::filesystem;
+
+// About 350k phyxels: sampling and the rest-state neighbourhoods take seconds, far longer than
+// the test waits before it sends the signal.
+const char* kSlowSceneJob = R"(
+[[object]]
+shape = "sphere"
+size = [0.1]
+phyxel_spacing = 0.0025
+neighbors = 12
+[camera]
+position = [0.0, 0.3, 0.8]
+target = [0.0, 0.0, 0.0]
+[render]
+width = 64
+height = 48
+)";
+
+void wait_seconds(double s) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(s));
+}
+
+// Until pba runs its main (handlers installed), then a little longer: inside the slow set-up.
+void wait_until_running_main(e2e::Child& child) {
+  while (child.elapsed() < 120 && child.running() && !child.catches(SIGTERM)) wait_seconds(0.01);
+  wait_seconds(0.3);
+}
+
+TEST(Signal, SigtermDuringValidateEndsItAtOnce) {
+  TempDir tmp;
+  const std::string job = tmp.file("slow.toml");
+  e2e::write_text(job, kSlowSceneJob);
+  e2e::Child child({"validate", job}, tmp.path());
+  wait_until_running_main(child);
+  ASSERT_TRUE(child.running()) << describe(child.wait());
+  child.signal(SIGTERM);
+  const e2e::ProcessResult r = child.wait(300);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << describe(r);
+  EXPECT_FALSE(r.killed) << "the handler must end pba, not the default action";
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
+  EXPECT_EQ(r.out, "") << "validate must not have finished";
+}
+
+TEST(Signal, SigintWhileRenderBuildsTheSceneLeavesNothing) {
+  TempDir tmp;
+  const std::string job = tmp.file("slow.toml");
+  e2e::write_text(job, kSlowSceneJob);
+  const fs::path out = tmp.path() / "out";
+  e2e::Child child({"render", job, "-o", (out / "v.mp4").string(), "--quiet"}, tmp.path());
+  wait_until_running_main(child);
+  ASSERT_TRUE(child.running()) << describe(child.wait());
+  child.signal(SIGINT);
+  const e2e::ProcessResult r = child.wait(300);
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << describe(r);
+  EXPECT_FALSE(r.killed) << describe(r);
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
+  EXPECT_FALSE(fs::exists(out)) << "nothing may be created before the scene is built";
+}
+
+// 40k phyxels at fps 1: each frame is many substeps, so the render is inside the simulation
+// (signals only set a flag there) when the signals arrive.
+const char* kLongFramesJob = R"(
+[simulation]
+duration = 30.0
+[[object]]
+shape = "sphere"
+size = [0.1]
+position = [0.0, 0.3, 0.0]
+phyxel_spacing = 0.005
+neighbors = 12
+[[collider]]
+type = "plane"
+[camera]
+position = [0.0, 0.3, 0.8]
+target = [0.0, 0.15, 0.0]
+[render]
+width = 64
+height = 48
+fps = 1
+)";
+
+TEST(Signal, SecondSignalEndsTheRunAtOnce) {
+  TempDir tmp;
+  const std::string job = tmp.file("long.toml");
+  e2e::write_text(job, kLongFramesJob);
+  const fs::path png = tmp.path() / "png";
+  e2e::Child child({"render", job, "--png-dir", png.string(), "--quiet", "--threads", "1"},
+                   tmp.path());
+  while (child.elapsed() < 300 && child.running() && e2e::list_dir(png).empty()) wait_seconds(0.02);
+  ASSERT_TRUE(child.running()) << describe(child.wait());
+  // Two different signals are both delivered (two SIGINTs may merge into one pending signal):
+  // the first only asks the stages to stop, the second must end pba in its handler.
+  child.signal(SIGINT);
+  child.signal(SIGTERM);
+  const e2e::ProcessResult r = child.wait(child.elapsed() + 120);
+  EXPECT_TRUE(r.exit_code == 128 + SIGTERM || r.exit_code == 128 + SIGINT) << describe(r);
+  EXPECT_FALSE(r.killed) << describe(r);
+  EXPECT_NE(r.err.find("interrupted again"), std::string::npos) << describe(r);
+  for (const std::string& f : e2e::list_dir(png))
+    EXPECT_EQ(f.find(".partial"), std::string::npos) << "temporary file left: " << f;
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// llvmpipe aborts when it runs out of address space ("LLVM ERROR: Unable to allocate section
+// memory"); here the abort is sent from outside, mid-render.
+TEST(Signal, AbortInALibraryIsExitOneWithoutTemporaries) {
+  if (kSanitized) GTEST_SKIP() << "sanitizer builds leave SIGABRT and SIGSEGV to the sanitizer";
+  TempDir tmp;
+  const std::string job = tmp.file("long.toml");
+  e2e::write_text(job, kLongFramesJob);
+  const fs::path out = tmp.path() / "out";
+  e2e::Child child({"render", job, "-o", (out / "v.mp4").string(), "--quiet", "--threads", "1"},
+                   tmp.path());
+  while (child.elapsed() < 300 && child.running() && e2e::list_dir(out).empty()) wait_seconds(0.02);
+  ASSERT_TRUE(child.running()) << describe(child.wait());
+  child.signal(SIGABRT);
+  const e2e::ProcessResult r = child.wait(child.elapsed() + 60);
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_FALSE(r.killed) << describe(r);
+  EXPECT_NE(r.err.find("internal error"), std::string::npos) << describe(r);
+  EXPECT_EQ(e2e::join(e2e::list_dir(out)), "") << "the temporary video must be removed";
+}
+
+const char* kExportJob = R"(
+[simulation]
+duration = 20.0
+[[object]]
+shape = "sphere"
+size = [0.1]
+position = [0.0, 0.3, 0.0]
+phyxel_spacing = 0.02
+neighbors = 12
+[[collider]]
+type = "plane"
+[render]
+fps = 30
+)";
+
+TEST(Signal, InterruptedExportSaysWhatStaysAndLeavesNoManifest) {
+  TempDir tmp;
+  const std::string job = tmp.file("export.toml");
+  e2e::write_text(job, kExportJob);
+  const fs::path dir = tmp.path() / "ply";
+  e2e::Child child({"simulate", job, "--export", dir.string(), "--quiet", "--threads", "1"},
+                   tmp.path());
+  while (child.elapsed() < 120 && child.running() && e2e::list_dir(dir).size() < 3)
+    wait_seconds(0.02);
+  ASSERT_TRUE(child.running()) << describe(child.wait());
+  child.signal(SIGINT);
+  const e2e::ProcessResult r = child.wait(child.elapsed() + 60);
+  EXPECT_EQ(r.exit_code, 128 + SIGINT) << describe(r);
+  EXPECT_EQ(r.err.find("no output was left"), std::string::npos)
+      << "complete frames stay: the message must say so\n"
+      << describe(r);
+  EXPECT_NE(r.err.find("frames stay in '" + dir.string() + "'"), std::string::npos) << describe(r);
+  EXPECT_FALSE(fs::exists(dir / "phyxels.json")) << "an interrupted export has no manifest";
+  for (const std::string& f : e2e::list_dir(dir))
+    EXPECT_EQ(f.find(".partial"), std::string::npos) << "temporary file left: " << f;
+}
+
+}  // namespace
+}  // namespace pba
