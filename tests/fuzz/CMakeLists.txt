@@ -6,7 +6,8 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                -fno-omit-frame-pointer -g)
-file(GLOB job_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/job/*.cpp)
+file(GLOB job_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/job/*.cpp
+                                     ${CMAKE_SOURCE_DIR}/src/util/*.cpp)
 set(mesh_srcs ${CMAKE_SOURCE_DIR}/src/geometry/mesh_loader.cpp
               ${CMAKE_SOURCE_DIR}/src/geometry/ply_reader.cpp
               ${CMAKE_SOURCE_DIR}/src/geometry/mesh_check.cpp
