@@ -17,6 +17,7 @@
 #include <string>
 
 #include "../pipeline/e2e_util.h"
+#include "sanitizer_build.h"
 
 namespace pba {
 namespace {
@@ -28,17 +29,8 @@ namespace fs = std::filesystem;
 
 const std::string kSphere = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
 
-#if defined(__SANITIZE_THREAD__)
-constexpr bool kThreadSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-constexpr bool kThreadSanitizer = true;
-#else
-constexpr bool kThreadSanitizer = false;
-#endif
-#else
-constexpr bool kThreadSanitizer = false;
-#endif
+using test::kAddressSanitizer;
+using test::kThreadSanitizer;
 
 class FullDisk : public ::testing::Test {
  protected:
@@ -143,9 +135,7 @@ long long mapped_bytes() {
 
 TEST(ResourceLimits, AddressSpaceLimitNeverCrashesOrLeavesTemporaries) {
   if (kThreadSanitizer) GTEST_SKIP() << "ThreadSanitizer reserves terabytes of address space";
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space";
-#endif
+  if (kAddressSanitizer) GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space";
   // From just above what the libraries take (below that the dynamic loader itself fails) to
   // enough: each limit ends in success, a refusal (exit 2, the estimate names RLIMIT_AS) or a
   // clean internal error (exit 1), never SIGSEGV or abort (llvmpipe), and leaves no temporary.
@@ -176,9 +166,7 @@ TEST(ResourceLimits, AddressSpaceLimitNeverCrashesOrLeavesTemporaries) {
 
 TEST(ResourceLimits, AddressSpaceBelowTheEstimateIsRefusedWithTheEstimate) {
   if (kThreadSanitizer) GTEST_SKIP() << "ThreadSanitizer reserves terabytes of address space";
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space";
-#endif
+  if (kAddressSanitizer) GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space";
   // 100 MiB above the libraries, 300k phyxels (about 280 MiB): what the process maps already
   // must count, or the check would pass and the run fail later.
   TempDir tmp;

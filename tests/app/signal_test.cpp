@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "../pipeline/e2e_util.h"
+#include "sanitizer_build.h"
 
 namespace pba {
 namespace {
@@ -117,22 +118,11 @@ TEST(Signal, SecondSignalEndsTheRunAtOnce) {
     EXPECT_EQ(f.find(".partial"), std::string::npos) << "temporary file left: " << f;
 }
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 // llvmpipe aborts when it runs out of address space ("LLVM ERROR: Unable to allocate section
 // memory"); here the abort is sent from outside, mid-render.
 TEST(Signal, AbortInALibraryIsExitOneWithoutTemporaries) {
-  if (kSanitized) GTEST_SKIP() << "sanitizer builds leave SIGABRT and SIGSEGV to the sanitizer";
+  if (test::kAddressSanitizer || test::kThreadSanitizer)
+    GTEST_SKIP() << "sanitizer builds leave SIGABRT and SIGSEGV to the sanitizer";
   TempDir tmp;
   const std::string job = tmp.file("long.toml");
   e2e::write_text(job, kLongFramesJob);
