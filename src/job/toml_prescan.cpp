@@ -43,7 +43,9 @@ class Scanner {
       if (c == '\n' && nesting.empty()) {
         key = true, prev = '\n';
       } else if (c == '=') {
-        key = false, prev = c;
+        // Only the separator after a key may be followed by a string: a second '=' is part
+        // of a bare value ("a = 1.=\"..."), which toml++ reads on over.
+        prev = key ? c : 'x', key = false;
       } else if (c == '{') {
         nesting += '{', key = true, prev = c;
       } else if (c == '[') {

@@ -43,6 +43,8 @@ TEST(TomlPrescan, NonAsciiElsewhereIsALocatedError) {
   // A quote after a bare value opens no string: toml++ reads on over it.
   EXPECT_NE(error_of("x = 0.0\"\"\"\xcb\x99\n").find("U+02D9"), std::string::npos);
   EXPECT_NE(error_of("x = 1.\"\xcb\x99\"\n").find("U+02D9"), std::string::npos);
+  // Nor one after a second '=' (found by fuzz_job: toml++ reached TOML_UNREACHABLE).
+  EXPECT_NE(error_of("a = 1.=\"\xcb\x99\x02\n").find("U+02D9"), std::string::npos);
   EXPECT_NE(error_of("s = \"\"\"\\\n\xc2\xa7\"\"\"\n")
                 .find("job.toml:2:1: TOML syntax error: a "
                       "non-ASCII character U+00A7 right after "
