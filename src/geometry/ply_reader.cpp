@@ -259,6 +259,11 @@ TriangleMesh read_ply(const std::string& path) {
         if (!(count >= 0.0) || count != std::floor(count))
           throw InputError(path + ": invalid list length in " + what + " record " +
                            std::to_string(r));
+        // Every item takes at least a byte: a longer list cannot be in the file (and 1e300
+        // would not fit the loop counter).
+        if (count > static_cast<double>(data.size()))
+          throw InputError(path + ": list length " + format_limit(count) + " in " + what +
+                           " record " + std::to_string(r) + " is longer than the file");
         polygon.clear();
         for (long i = 0; i < static_cast<long>(count); ++i) {
           const double v = body.read(p.type, what.c_str());

@@ -86,6 +86,15 @@ TEST(MeshLoader, PlyGarbageNumberHasLine) {
                      {"cube_garbage.ply:11:", "'zz' is not a number"});
 }
 
+TEST(MeshLoader, PlyListLongerThanTheFile) {
+  // Found by fuzz_ply: an ASCII list length of 1e300 (an unknown element, so not a face) was
+  // converted to the loop's long counter: undefined behaviour.
+  const std::string path =
+      std::string(PBA_SOURCE_DIR) + "/tests/fuzz/corpus/ply/regress_list_length_1e300.ply";
+  expect_input_error([&] { load_mesh(path); }, {"regress_list_length_1e300.ply",
+                                                "list length 1e+300", "longer than the file"});
+}
+
 TEST(MeshLoader, PlyTruncated) {
   expect_input_error([] { load_mesh(geometry_data("cube_truncated.ply")); },
                      {"cube_truncated.ply", "unexpected end of file"});
