@@ -104,11 +104,20 @@ class Scanner {
                      "TOML syntax error: " + what + " (only strings and comments may hold one)");
   }
 
+  // toml++ tests the character after a backslash for whitespace (a line-ending backslash may
+  // have spaces after it): a non-ASCII one is its undefined behaviour, and no valid escape.
+  void no_non_ascii_escape() const {
+    if (i_ < t_.size() && static_cast<unsigned char>(t_[i_]) >= 0x80)
+      throw InputError(FileLoc{path_, line_, column_},
+                       "TOML syntax error: a non-ASCII character " + code_point() +
+                           " right after a backslash (not an escape sequence)");
+  }
+
   // Up to the closing quote or the end of the line (toml++ reports an unterminated string).
   void single_line(char quote) {
     while (i_ < t_.size() && t_[i_] != '\n') {
       if (t_[i_] == quote) return advance();
-      if (quote == '"' && t_[i_] == '\\') advance();
+      if (quote == '"' && t_[i_] == '\\') advance(), no_non_ascii_escape();
       if (i_ < t_.size() && t_[i_] != '\n') advance();
     }
   }
@@ -138,6 +147,7 @@ class Scanner {
                                  "of the backslash or escape it)");
           continue;
         }
+        no_non_ascii_escape();
         if (i_ < t_.size()) advance();  // the escaped character
         continue;
       }

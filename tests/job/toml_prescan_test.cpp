@@ -45,6 +45,15 @@ TEST(TomlPrescan, NonAsciiElsewhereIsALocatedError) {
   EXPECT_NE(error_of("x = 1.\"\xcb\x99\"\n").find("U+02D9"), std::string::npos);
   // Nor one after a second '=' (found by fuzz_job: toml++ reached TOML_UNREACHABLE).
   EXPECT_NE(error_of("a = 1.=\"\xcb\x99\x02\n").find("U+02D9"), std::string::npos);
+  // Nor a non-ASCII character right after a backslash in a string (fuzz_job: toml++ tests it
+  // for whitespace).
+  EXPECT_NE(error_of("s = \"\"\"x\\\xef\xbb\xaf\"\"\"\n")
+                .find("job.toml:1:10: TOML syntax error: a "
+                      "non-ASCII character U+FEEF right "
+                      "after a backslash"),
+            std::string::npos);
+  EXPECT_NE(error_of("s = \"x\\\xc3\xa9\"\n").find("U+00E9 right after a backslash"),
+            std::string::npos);
   EXPECT_NE(error_of("s = \"\"\"\\\n\xc2\xa7\"\"\"\n")
                 .find("job.toml:2:1: TOML syntax error: a "
                       "non-ASCII character U+00A7 right after "
