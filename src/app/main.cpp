@@ -8,13 +8,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "app/cli_support.h"
 #include "app/thread_plan.h"
 #include "job/job_parser.h"
 #include "pipeline/figure.h"
 #include "pipeline/frame_selection.h"
-#include "pipeline/interrupt.h"
 #include "pipeline/resource_estimate.h"
 #include "pipeline/run_job.h"
 #include "render/render_settings.h"
@@ -23,6 +23,7 @@
 #include "tools/stress_suite.h"
 #include "util/error.h"
 #include "util/version.h"
+#include "util/interrupt.h"
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
 #include "video/png_io.h"
@@ -271,7 +272,6 @@ void run_figure(Command& c, const Summary& summary) {
 // Runs the parsed command; pba's exceptions propagate to main.
 int run(Command& c) {
   pba::quiet_ffmpeg_log();
-  pba::install_interrupt_handlers();
   const int threads = pba::parse_count(c.jo.threads, "--threads");
   const pba::ThreadUse use =
       *c.render ? (c.from_cache.empty() ? pba::ThreadUse::SimAndRender : pba::ThreadUse::RenderOnly)
@@ -300,6 +300,7 @@ int run(Command& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  pba::install_interrupt_handlers();  // before anything slow: loading a job can take a while
   CLI::App app{"pba: point-based animation of elastic, plastic and melting objects"};
   Command c;
   define_cli(app, c);
@@ -332,7 +333,9 @@ int main(int argc, char** argv) {
     return run(c);
   } catch (const pba::Interrupted& e) {
     const std::vector<std::string> left = pba::files_left(c.kept_dirs, started);
-    if (left.empty()) {
+    if (!e.left.empty()) {
+      std::cerr << "pba: interrupted; " << e.left << "\n";
+    } else if (left.empty()) {
       std::cerr << "pba: interrupted; no output was left under the requested names\n";
     } else {
       std::cerr << "pba: interrupted; unfinished outputs were removed; "
@@ -343,6 +346,11 @@ int main(int argc, char** argv) {
   } catch (const pba::InputError& e) {
     std::cerr << "pba: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    const std::string note = pba::memory_estimate_note();
+    std::cerr << "pba: internal error: out of memory" << (note.empty() ? "" : ": " + note)
+              << "; use a larger phyxel_spacing or surfel_spacing, or a smaller frame\n";
+    return 1;
   } catch (const pba::SimulationError& e) {
     std::cerr << "pba: " << e.what() << "\n";
     return 1;

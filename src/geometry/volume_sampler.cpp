@@ -7,6 +7,7 @@
 #include <string>
 
 #include "util/error.h"
+#include "util/text.h"
 
 namespace pba {
 
@@ -60,7 +61,7 @@ VolumeSamples sample_volume(const Solid& solid, double spacing,
                             const VolumeSamplerOptions& options) {
   if (!(spacing > 0.0) || !std::isfinite(spacing))
     throw InputError("volume sample spacing must be positive and finite, got " +
-                     std::to_string(spacing));
+                     format_limit(spacing));
   if (options.subsamples < 1) throw InternalError("volume sampler: subsamples must be >= 1");
   const Aabb box = solid.bounds();
   const Vec3 extent = box.max - box.min;
@@ -71,8 +72,9 @@ VolumeSamples sample_volume(const Solid& solid, double spacing,
     const double count = std::max(1.0, std::round(extent[a] / spacing));
     total *= count;
     if (!(total < 2147483648.0))
-      throw InputError("volume sample spacing " + std::to_string(spacing) +
-                       " gives too many lattice cells for the object");
+      throw InputError("phyxel_spacing " + format_limit(spacing) + " gives more than 2^31 " +
+                       "lattice cells in the object's bounding box " + format_limit(extent[0]) +
+                       " x " + format_limit(extent[1]) + " x " + format_limit(extent[2]) + " m");
     n[a] = static_cast<int>(count);
     h[a] = extent[a] / count;
   }

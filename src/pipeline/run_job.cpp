@@ -11,7 +11,6 @@
 
 #include "pipeline/bounded_queue.h"
 #include "pipeline/frame_builder.h"
-#include "pipeline/interrupt.h"
 #include "pipeline/phyxel_export.h"
 #include "pipeline/progress.h"
 #include "pipeline/run_estimate.h"
@@ -21,6 +20,7 @@
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
+#include "util/interrupt.h"
 #include "util/output_paths.h"
 #include "video/atomic_file.h"
 #include "video/png_io.h"
@@ -41,15 +41,16 @@ void make_parent_dirs(const std::string& file) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec)
-    throw InputError(file + ": cannot create output directory '" + dir.string() +
-                     "': " + ec.message());
+    throw_cannot_create(file + ": cannot create output directory '" + dir.string() + "'",
+                        ec.value());  // a full disk (no inodes left) is exit 1
 }
 
 void make_dir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError(dir + ": cannot create output directory" + (ec ? ": " + ec.message() : ""));
+  if (ec) throw_cannot_create(dir + ": cannot create output directory", ec.value());
+  if (!std::filesystem::is_directory(dir))
+    throw InputError(dir + ": cannot create output directory");
 }
 
 void fill_sim_stats(const Simulator& sim, const Scene& scene, RunStats& s) {
@@ -77,6 +78,8 @@ class FirstError {
       std::rethrow_exception(error_);
     } catch (const Interrupted&) {
       throw;
+    } catch (const std::bad_alloc&) {
+      throw;  // main reports it with the memory estimate
     } catch (const InputError& e) {
       throw InputError(stage_ + " stage: " + e.what());
     } catch (const SimulationError& e) {
@@ -91,10 +94,6 @@ class FirstError {
   std::exception_ptr error_;
   std::string stage_;
 };
-
-void check_interrupt() {
-  if (int sig = interrupt_signal()) throw Interrupted(sig);
-}
 
 // Simulates up to frame k. The simulator names the substep, time, phyxel and quantity of a
 // numerical fault; the frame is the pipeline's, so it is added here.
@@ -139,8 +138,8 @@ std::string describe_job(const JobSpec& job) {
       << " phyxels have coplanar or collinear neighbours (thin parts): regularised MLS fit\n";
   const double frame_dt = 1.0 / job.render.fps;
   o << "  time step " << sim.time_step() << " s (CFL limit " << sim.cfl_time_step() << " s), "
-    << static_cast<long>(std::ceil(frame_dt / sim.time_step() - 1e-9)) << " substeps per frame, "
-    << job.frame_count() << " frames\n";
+    << std::ceil(frame_dt / sim.time_step() - 1e-9) << " substeps per frame, " << job.frame_count()
+    << " frames\n";
   o << "  stages:";
   for (const std::string& s : sim.stage_names()) o << " " << s;
   o << "\n";
@@ -162,8 +161,10 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
   const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
-  sim.set_abort_check(check_interrupt);
-  if (!opt.export_dir.empty()) make_dir(opt.export_dir);
+  sim.set_abort_check(throw_if_interrupted);
+  defer_interrupts();  // outputs from here on: stop between frames and say what stays
+  const bool exporting = !opt.export_dir.empty();
+  if (exporting) make_dir(opt.export_dir), begin_phyxel_export(opt.export_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
   Watchdog watchdog(sim);
@@ -179,38 +180,49 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const int frames = job.frame_count();
   Progress progress("simulate", frames, !opt.quiet);
   double export_seconds = 0, cache_seconds = 0;
-  for (int k = 0; k < frames; ++k) {
-    check_interrupt();
-    advance_to_frame(sim, k, job.render.fps, opt.before_frame);
-    const std::vector<Mat3> f = sim.deformation_gradients();
-    watchdog.check(sim, k, f);
-    SplatFrame splats;
-    if (builder) splats = builder->build(sim, f);
-    if (!opt.export_dir.empty()) {
-      const auto te = Clock::now();
-      const std::string path = phyxel_frame_path(opt.export_dir, k);
-      write_phyxel_ply(path, sim.phyxels(), f);
-      phyxel_files.push_back(std::filesystem::path(path).filename().string());
-      if (surfels) {
-        const std::string sp = surfel_frame_path(opt.export_dir, k);
-        write_surfel_ply(sp, splats);
-        surfel_files.push_back(std::filesystem::path(sp).filename().string());
+  int exported = 0;
+  try {
+    for (int k = 0; k < frames; ++k) {
+      throw_if_interrupted();
+      advance_to_frame(sim, k, job.render.fps, opt.before_frame);
+      const std::vector<Mat3> f = sim.deformation_gradients();
+      watchdog.check(sim, k, f);
+      SplatFrame splats;
+      if (builder) splats = builder->build(sim, f);
+      if (exporting) {
+        const auto te = Clock::now();
+        const std::string path = phyxel_frame_path(opt.export_dir, k);
+        write_phyxel_ply(path, sim.phyxels(), f);
+        phyxel_files.push_back(std::filesystem::path(path).filename().string());
+        if (surfels) {
+          const std::string sp = surfel_frame_path(opt.export_dir, k);
+          write_surfel_ply(sp, splats);
+          surfel_files.push_back(std::filesystem::path(sp).filename().string());
+        }
+        times.push_back(sim.time());
+        export_seconds += since(te);
+        ++exported;
       }
-      times.push_back(sim.time());
-      export_seconds += since(te);
+      if (cache) {
+        const auto tc = Clock::now();
+        cache->write({k, sim.time(), std::move(splats)});
+        cache_seconds += since(tc);
+      }
+      progress.update(k + 1, sim.time());
     }
-    if (cache) {
-      const auto tc = Clock::now();
-      cache->write({k, sim.time(), std::move(splats)});
-      cache_seconds += since(tc);
-    }
-    progress.update(k + 1, sim.time());
+  } catch (const Interrupted& e) {
+    if (!exporting || exported == 0) throw;
+    throw Interrupted(e.signal, std::to_string(exported) + " of " + std::to_string(frames) +
+                                    " frames stay in '" + opt.export_dir + "' without " +
+                                    phyxel_manifest_path(opt.export_dir) +
+                                    ", which marks a complete export");
   }
   if (cache) cache->finish();
-  if (!opt.export_dir.empty()) {  // the series files: ParaView opens each as a time series
+  if (exporting) {  // the series files (ParaView opens each as a time series), the manifest last
     const std::filesystem::path dir(opt.export_dir);
     write_series_file((dir / "phyxels.ply.series").string(), phyxel_files, times);
     if (surfels) write_series_file((dir / "surfels.ply.series").string(), surfel_files, times);
+    finish_phyxel_export(opt.export_dir, frames, job.render.fps, sim.phyxels().size(), job.path);
   }
   progress.finish();
   RunStats s;
@@ -263,7 +275,6 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     set_render_view(job, from_cache->ground_y(), scene.render, scene.camera);
   else
     scene = build_scene(job);
-  check_interrupt();  // sampling a big scene takes a while: stop before anything is created
   std::optional<CacheWriter> to_cache;
   if (!opt.cache_dir.empty() && !from_cache)
     to_cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
@@ -281,10 +292,11 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
           builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
                   scene.multi_surface),
           watchdog(sim) {
-      sim.set_abort_check(check_interrupt);
+      sim.set_abort_check(throw_if_interrupted);
     }
   };
   std::unique_ptr<Live> live = from_cache ? nullptr : std::make_unique<Live>(scene, job);
+  defer_interrupts();  // outputs from here on: every stage stops cleanly on a signal
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);
   BoundedQueue<ImagePacket> images(opt.queue_capacity);
@@ -295,6 +307,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     images.abort();
   };
   double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
+  int done = 0;  // frames encoded and written
 
   // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
   // with the default team (all cores, spinning against llvmpipe) whatever the plan says.
@@ -303,7 +316,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     omp_set_num_threads(sim_team);
     try {
       for (int k = from_cache ? first : 0; k < last; ++k) {
-        check_interrupt();
+        throw_if_interrupted();
         const auto ts = Clock::now();
         if (from_cache) {
           CachedFrame c = from_cache->read(k);
@@ -334,7 +347,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     try {
       SplatRenderer renderer(scene.render);
       while (std::optional<FramePacket> f = frames.pop()) {
-        check_interrupt();
+        throw_if_interrupted();
         const auto tr = Clock::now();
         ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene.camera)};
         render_busy += since(tr);
@@ -351,9 +364,8 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
       std::optional<VideoEncoder> encoder;
       if (!video.empty()) encoder.emplace(vs);
       Progress progress("render", last - first, !opt.quiet);
-      int done = 0;
       while (std::optional<ImagePacket> img = images.pop()) {
-        check_interrupt();
+        throw_if_interrupted();
         const auto te = Clock::now();
         if (encoder) encoder->write(img->image);
         if (!png_dir.empty()) {
@@ -375,7 +387,13 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   simulate.join();
   render.join();
   encode.join();
-  error.rethrow();
+  try {
+    error.rethrow();
+  } catch (const Interrupted& e) {
+    if (png_dir.empty() || done == 0) throw;
+    throw Interrupted(e.signal, std::to_string(done) + " completed PNG frames stay in '" + png_dir +
+                                    "'" + (video.empty() ? "" : "; no video was left"));
+  }
 
   RunStats s;
   if (live) fill_sim_stats(live->sim, scene, s);

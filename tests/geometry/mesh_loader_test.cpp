@@ -63,7 +63,7 @@ TEST(MeshLoader, ObjIndexOutOfRange) {
 
 TEST(MeshLoader, ObjNaN) {
   expect_input_error([] { load_mesh(geometry_data("cube_nan.obj")); },
-                     {"cube_nan.obj:7:", "not finite"});
+                     {"cube_nan.obj:7:", "is not a number"});
 }
 
 TEST(MeshLoader, ObjGarbageNumber) {
@@ -84,6 +84,15 @@ TEST(MeshLoader, PlyIndexOutOfRange) {
 TEST(MeshLoader, PlyGarbageNumberHasLine) {
   expect_input_error([] { load_mesh(geometry_data("cube_garbage.ply")); },
                      {"cube_garbage.ply:11:", "'zz' is not a number"});
+}
+
+TEST(MeshLoader, PlyListLongerThanTheFile) {
+  // Found by fuzz_ply: an ASCII list length of 1e300 (an unknown element, so not a face) was
+  // converted to the loop's long counter: undefined behaviour.
+  const std::string path =
+      std::string(PBA_SOURCE_DIR) + "/tests/fuzz/corpus/ply/regress_list_length_1e300.ply";
+  expect_input_error([&] { load_mesh(path); }, {"regress_list_length_1e300.ply",
+                                                "list length 1e+300", "longer than the file"});
 }
 
 TEST(MeshLoader, PlyTruncated) {

@@ -181,7 +181,8 @@ TEST(PlyExport, EveryFrameWithRestStateAtFrameZero) {
       {"simulate", job, "--export", dir.string(), "--stats", stats, "--quiet"}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << describe(r);
 
-  std::string expected_names = "phyxels.ply.series";  // ParaView's time series index
+  // the manifest of a complete export and ParaView's time series index
+  std::string expected_names = "phyxels.json phyxels.ply.series";
   for (int k = 0; k < kFrames; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "phyxels_%05d.ply", k);
