@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       if (sim.phyxels().pinned[i]) sim.mutable_phyxels().volume[i] = 0;
   const double length = beam.length, a = kH / n_h;
   const pba::beam::TipProbe tip(sim.phyxels(), length, a);
-  const auto tip_y = [&] { return tip.displacement_y(); };
+  const auto tip_y = [&] { return tip.displacement(); };
   const double dt = sim.time_step();
   double simulated = 0, reference = 0;
   long steps = 0;

@@ -39,21 +39,23 @@ struct StaticTip {
   int quarters = 0;       // quarter periods until settled; 0 = did not settle
 };
 
-// The phyxels within one spacing of the free end, and their mean vertical displacement
-// (positive up): the tip probe of the static and the vibration studies.
+// The phyxels within one spacing of the free end (beam along x), and their mean displacement
+// along `direction` (unit; default up): the tip probe of the static and the vibration studies.
 struct TipProbe {
-  TipProbe(const Phyxels& p, double length, double spacing) : p_(p) {
+  TipProbe(const Phyxels& p, double length, double spacing, const Vec3& direction = Vec3::UnitY())
+      : direction_(direction), p_(p) {
     for (std::size_t i = 0; i < p.size(); ++i)
       if (p.rest[i].x() > length - spacing) index.push_back(i);
   }
-  double displacement_y() const {
+  double displacement() const {
     double u = 0;
-    for (std::size_t i : index) u += p_.position[i].y() - p_.rest[i].y();
+    for (std::size_t i : index) u += direction_.dot(p_.position[i] - p_.rest[i]);
     return u / index.size();
   }
   std::vector<std::size_t> index;
 
  private:
+  Vec3 direction_;
   const Phyxels& p_;
 };
 
@@ -61,9 +63,11 @@ struct TipProbe {
 // section, root at x = 0: mass-proportional velocity damping v *= exp(-c dt), c = 1.6 omega_1 of
 // beam theory, about critical (c = 2 omega) for the somewhat softer discrete beam; it changes
 // only the path, not the static equilibrium. Runs until the tip moves less than 1e-4 of its
-// deflection over a quarter period (at least 6 quarters).
+// deflection over a quarter period (at least 6 quarters). The deflection is measured along
+// `down` (unit: the direction of the load).
 inline StaticTip relax_to_static_tip(Simulator& sim, const MaterialParams& m, double side,
-                                     double length, double spacing, int max_quarters) {
+                                     double length, double spacing, int max_quarters,
+                                     const Vec3& down = -Vec3::UnitY()) {
   const double inertia = std::pow(side, 4) / 12, area = side * side;
   const double omega1 =
       1.8751 * 1.8751 / (length * length) * std::sqrt(m.young * inertia / (m.density * area));
@@ -71,14 +75,14 @@ inline StaticTip relax_to_static_tip(Simulator& sim, const MaterialParams& m, do
   const double keep = std::exp(-1.6 * omega1 * dt);
   const long chunk = static_cast<long>(std::ceil(0.5 * M_PI / omega1 / dt));
   const Phyxels& p = sim.phyxels();
-  const TipProbe tip(p, length, spacing);
+  const TipProbe tip(p, length, spacing, down);
   StaticTip r;
   for (int c = 1; c <= max_quarters; ++c) {
     for (long k = 0; k < chunk; ++k) {
       sim.step(dt);
       for (Vec3& v : sim.mutable_phyxels().velocity) v *= keep;
     }
-    const double now = -tip.displacement_y();
+    const double now = tip.displacement();
     const bool settled = c >= 6 && std::abs(now - r.deflection) < 1e-4 * std::abs(now);
     r.deflection = now;
     if (settled) {
