@@ -1,5 +1,7 @@
 #include "tools/stress_cases.h"
 
+#include "tools/stress_drops.h"
+
 #include <cmath>
 #include <random>
 
@@ -202,17 +204,23 @@ void inverted(bool quick, Cases& out) {
   out.push_back(std::move(c));
 }
 
+// Drops of job files a newcomer writes first (tools/stress_drops.h).
+void drops(bool quick, Cases& out) {
+  for (const DropSpec& d : drop_grid(quick)) out.push_back(drop_case(d, PBA_SOURCE_DIR));
+}
+
 // The groups of the suite, in report order.
-constexpr void (*kGroups[])(bool, Cases&) = {grid,   sparse,   thin,    squash,
-                                             impact, rotation, inverted};
+constexpr void (*kGroups[])(bool, Cases&) = {grid,   sparse,   thin,     squash,
+                                             impact, rotation, inverted, drops};
 
 }  // namespace
 
 std::vector<StressCase> stress_cases(bool quick) {
   Cases cases;
   for (auto group : kGroups) group(quick, cases);
-  if (quick)
-    for (StressCase& c : cases) c.max_substeps = std::min(c.max_substeps, 300);
+  if (quick)  // drops run to their end (a stop at the impact is what they look for)
+    for (StressCase& c : cases)
+      if (c.group != "drop") c.max_substeps = std::min(c.max_substeps, 300);
   return cases;
 }
 

@@ -9,6 +9,7 @@ namespace pba {
 struct StressOptions {
   bool quick = false;
   std::string output_dir;  // writes stress.md and stress.csv here; empty = print only
+  std::string group;       // only this group's cases and no step searches; empty = all
   bool quiet = false;
 };
 

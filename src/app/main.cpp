@@ -22,8 +22,8 @@
 #include "tools/fault_injection.h"
 #include "tools/stress_suite.h"
 #include "util/error.h"
-#include "util/version.h"
 #include "util/interrupt.h"
+#include "util/version.h"
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
 #include "video/png_io.h"
@@ -179,6 +179,8 @@ void define_cli(CLI::App& app, Command& c) {
       app.add_subcommand("stress", "Stability stress suite; exit 1 if any case explodes");
   str->add_flag("--quick", c.sopt.quick, "The short subset the test suite runs");
   str->add_option("-o,--output", c.sopt.output_dir, "Write stress.md and stress.csv into DIR");
+  str->add_option("--group", c.sopt.group,
+                  "Only this group of cases (e.g. drop), no step searches");
   str->add_option("--threads", c.jo.threads, "OpenMP threads (default 1: the bodies are small)");
   str->add_flag("--quiet", c.jo.quiet, "No progress output");
 
@@ -210,9 +212,8 @@ void run_simulate(Command& c, const Summary& summary) {
                                       {c.export_dir, c.export_surfels ? "surfels_" : "phyxels_"},
                                       {c.cache_dir, "frame_"}});
   c.kept_dirs = {c.export_dir, c.cache_dir};
-  const pba::SimulateOptions o{c.export_dir,     c.stats,
-                               c.jo.quiet,       c.cache_dir,
-                               c.export_surfels, pba::nan_injection_hook()};
+  const pba::SimulateOptions o{c.export_dir, c.stats,          c.jo.quiet,
+                               c.cache_dir,  c.export_surfels, pba::nan_injection_hook()};
   const pba::RunStats s = pba::simulate_job(job, o);
   summary(
       "simulated " + std::to_string(s.frames) + " frames of " + std::to_string(s.phyxels) +
@@ -333,13 +334,13 @@ int main(int argc, char** argv) {
     return run(c);
   } catch (const pba::Interrupted& e) {
     const std::vector<std::string> left = pba::files_left(c.kept_dirs, started);
-    if (!e.left.empty()) {
-      std::cerr << "pba: interrupted; " << e.left << "\n";
-    } else if (left.empty()) {
-      std::cerr << "pba: interrupted; no output was left under the requested names\n";
+    if (!e.left.empty()) std::cerr << "pba: interrupted; " << e.left << "\n";
+    if (left.empty()) {
+      if (e.left.empty())
+        std::cerr << "pba: interrupted; no output was left under the requested names\n";
     } else {
-      std::cerr << "pba: interrupted; unfinished outputs were removed; "
-                   "finished files remain in\n";
+      std::cerr << (e.left.empty() ? "pba: interrupted; " : "pba: ")
+                << "unfinished outputs were removed; finished files remain in\n";
       for (const std::string& l : left) std::cerr << "  " << l << "\n";
     }
     return 128 + e.signal;

@@ -88,7 +88,7 @@ TEST(RepeatRuns, ShorterReExportLeavesOnlyItsFramesAndAManifest) {
       tmp.path());
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_EQ(e2e::join(e2e::list_dir(dir)),
-            "phyxels.json phyxels_00000.ply phyxels_00001.ply phyxels_00002.ply")
+            "phyxels.json phyxels.ply.series phyxels_00000.ply phyxels_00001.ply phyxels_00002.ply")
       << "the first export's frame 3 must be gone";
   const std::string manifest = e2e::read_text((dir / "phyxels.json").string());
   EXPECT_NE(manifest.find("\"frames\": 3"), std::string::npos) << manifest;

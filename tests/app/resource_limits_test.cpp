@@ -113,7 +113,8 @@ TEST_F(FullDisk, SigxfszDoesNotKillAnyOutput) {
       {"png", {"render", kSphere, "--png-dir", (out_ / "png").string()}},
       {"export", {"simulate", kSphere, "--export", (out_ / "ply").string(), "--threads", "1"}}};
   for (const auto& [name, args] : cases) {
-    const ProcessResult r = run(args, 4096, /*ignore_sigxfsz=*/false);
+    // The mp4 of this job is 3.5 kB; libpng names no OS error for a write it cannot finish.
+    const ProcessResult r = run(args, name == "mp4" ? 2048 : 4096, /*ignore_sigxfsz=*/false);
     EXPECT_EQ(r.exit_code, 1) << name << "\n" << describe(r);
     EXPECT_FALSE(r.killed) << name << "\n" << describe(r);
     EXPECT_NE(r.err.find("File too large"), std::string::npos) << name << "\n" << describe(r);

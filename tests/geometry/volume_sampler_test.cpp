@@ -151,7 +151,7 @@ TEST(GeomVolumeSampler, BunnyPhyxelCountMatchesVolume) {
 TEST(GeomVolumeSampler, RejectsBadArguments) {
   const auto box = make_box({1.0, 1.0, 1.0});
   test::expect_input_error([&] { sample_volume(*box, 0.0); }, {"spacing"});
-  test::expect_input_error([&] { sample_volume(*box, 1e-4); }, {"too many"});
+  test::expect_input_error([&] { sample_volume(*box, 1e-4); }, {"more than 2^31"});
 }
 
 }  // namespace
