@@ -89,7 +89,8 @@ TEST(SelfContained, NoTrackedFileRefersOutsideTheRepository) {
   const std::vector<std::string> names = {
       std::string("../") + "shared", std::string("PAPER") + ".md", std::string("DESIGN") + ".md",
       std::string("docs/architecture") + ".md"};
-  const std::vector<std::string> roots = {"/work/", "/home/", "/tmp/", "/root/", "/Users/"};
+  const std::vector<std::string> roots = {std::string("/wo") + "rk/", "/home/", "/tmp/", "/root/",
+                                          "/Users/"};
   std::vector<Hit> hits;
   std::size_t files = 0;
   for (const std::string& file : tracked_files()) {
