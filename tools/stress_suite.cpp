@@ -14,6 +14,7 @@ int run_stress(const StressOptions& opt) {
   std::vector<StressResult> results;
   for (const StressCase& c : stress_cases(opt.quick)) {
     if (!opt.group.empty() && c.group != opt.group) continue;
+    if (!opt.name.empty() && c.name.find(opt.name) == std::string::npos) continue;
     results.push_back(run_stress_case(c));
     const StressResult& r = results.back();
     if (!opt.quiet)
@@ -22,7 +23,7 @@ int run_stress(const StressOptions& opt) {
   }
   std::vector<StepSearch> searches;
   for (const StressCase& c : step_search_cases(opt.quick)) {
-    if (!opt.group.empty()) break;
+    if (!opt.group.empty() || !opt.name.empty()) break;
     searches.push_back(largest_stable_step(c, opt.quick ? 3 : 7));
     if (!opt.quiet)
       std::fprintf(stderr, "largest stable step %-40s %.3g s\n", c.name.c_str(),

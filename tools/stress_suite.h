@@ -10,6 +10,7 @@ struct StressOptions {
   bool quick = false;
   std::string output_dir;  // writes stress.md and stress.csv here; empty = print only
   std::string group;       // only this group's cases and no step searches; empty = all
+  std::string name;        // only cases whose name contains this (and no step searches)
   bool quiet = false;
 };
 

@@ -181,6 +181,7 @@ void define_cli(CLI::App& app, Command& c) {
   str->add_option("-o,--output", c.sopt.output_dir, "Write stress.md and stress.csv into DIR");
   str->add_option("--group", c.sopt.group,
                   "Only this group of cases (e.g. drop), no step searches");
+  str->add_option("--case", c.sopt.name, "Only cases whose name contains TEXT, no step searches");
   str->add_option("--threads", c.jo.threads, "OpenMP threads (default 1: the bodies are small)");
   str->add_flag("--quiet", c.jo.quiet, "No progress output");
 
