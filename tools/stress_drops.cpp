@@ -59,12 +59,14 @@ StressCase drop_case(const DropSpec& d, const std::string& root) {
   const double lift = spacing - lowest, speed = std::sqrt(2 * 9.81 * d.height);
   for (Vec3& x : b.rest) x.y() += lift;
   b.velocity.assign(b.rest.size(), Vec3(0, -speed, 0));
+  const double cfl =
+      scene.sim.cfl;  // read before the setup is moved (argument order is unspecified)
   StressCase c =
       stress::make_case("drop",
                         std::string(shape->name) + " E=" + format_number("%.0e", d.young) +
                             " from " + format_number("%.1f", d.height) + " m, " +
                             std::to_string(d.across) + " across" + (d.rotated ? ", rotated" : ""),
-                        std::move(scene.sim), scene.sim.cfl);
+                        std::move(scene.sim), cfl);
   c.max_time = spacing / speed + 0.3;
   c.max_substeps = 1 << 30;  // every drop runs to its end
   return c;
