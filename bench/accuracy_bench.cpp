@@ -9,6 +9,7 @@
 // scripts/plots draws error against wall time.
 // Usage: accuracy_bench [--quick] [-o DIR] [--threads N] [--only cantilever|vibration|plate|sweeps]
 //        [--n-h N]  (every study at N phyxels through the thickness only)
+//        [--model stvk|neo_hookean]  (every run with this material model; default stvk)
 #include <omp.h>
 
 #include <chrono>
@@ -40,6 +41,7 @@ struct Settings {
   double cfl = 0;
   double volume_stiffness = 0;  // times E
   double hourglass = 0;
+  ElasticModel model = ElasticModel::StVK;  // every run's material model (--model)
 };
 
 struct Row {
@@ -60,6 +62,7 @@ Row measure(const Settings& s, bool vibration) {
   if (s.cfl > 0) job.simulation.cfl = s.cfl;
   o.material.volume_stiffness = s.volume_stiffness * o.material.young;
   o.material.hourglass = s.hourglass;
+  o.material.model = s.model;
   const double support = s.support_factor;
   const beam::Adjust adjust = [support](SimulationSetup& setup) {
     setup.rest.support_factor = support;
@@ -115,6 +118,7 @@ int main(int argc, char** argv) {
   bool quick = false;
   int only_n = 0;
   std::string dir = ".", only;
+  ElasticModel model = ElasticModel::StVK;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick"))
       quick = true;
@@ -126,11 +130,14 @@ int main(int argc, char** argv) {
       only = argv[++i];
     else if (!std::strcmp(argv[i], "--n-h") && i + 1 < argc)
       only_n = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--model") && i + 1 < argc &&
+             (!std::strcmp(argv[i + 1], "stvk") || !std::strcmp(argv[i + 1], "neo_hookean")))
+      model = !std::strcmp(argv[++i], "stvk") ? ElasticModel::StVK : ElasticModel::NeoHookean;
     else {
       std::fprintf(
           stderr,
           "usage: %s [--quick] [-o DIR] [--threads N] [--only cantilever|vibration|plate|sweeps] "
-          "[--n-h N]\n",
+          "[--n-h N] [--model stvk|neo_hookean]\n",
           argv[0]);
       return 2;
     }
@@ -160,6 +167,7 @@ int main(int argc, char** argv) {
     Settings s;
     s.job = job;
     s.n_h = only_n > 0 ? only_n : n_h;
+    s.model = model;
     return s;
   };
   // The spacing studies' n_h, or only --n-h.

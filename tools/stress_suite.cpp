@@ -12,9 +12,15 @@ namespace pba {
 
 int run_stress(const StressOptions& opt) {
   std::vector<StressResult> results;
-  for (const StressCase& c : stress_cases(opt.quick)) {
-    if (!opt.group.empty() && c.group != opt.group) continue;
-    if (!opt.name.empty() && c.name.find(opt.name) == std::string::npos) continue;
+  const auto with_model = [&](StressCase c) {
+    if (opt.model)
+      for (BodySetup& b : c.setup.bodies) b.material.model = *opt.model;
+    return c;
+  };
+  for (const StressCase& case_as_built : stress_cases(opt.quick)) {
+    if (!opt.group.empty() && case_as_built.group != opt.group) continue;
+    if (!opt.name.empty() && case_as_built.name.find(opt.name) == std::string::npos) continue;
+    const StressCase c = with_model(case_as_built);
     results.push_back(run_stress_case(c));
     const StressResult& r = results.back();
     if (!opt.quiet)
@@ -24,7 +30,7 @@ int run_stress(const StressOptions& opt) {
   std::vector<StepSearch> searches;
   for (const StressCase& c : step_search_cases(opt.quick)) {
     if (!opt.group.empty() || !opt.name.empty()) break;
-    searches.push_back(largest_stable_step(c, opt.quick ? 3 : 7));
+    searches.push_back(largest_stable_step(with_model(c), opt.quick ? 3 : 7));
     if (!opt.quiet)
       std::fprintf(stderr, "largest stable step %-40s %.3g s\n", c.name.c_str(),
                    searches.back().largest_stable);

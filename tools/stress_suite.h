@@ -2,7 +2,10 @@
 // the Markdown report and optionally writes it (and the CSV) into a directory.
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include "sim/elastic_model.h"
 
 namespace pba {
 
@@ -12,6 +15,7 @@ struct StressOptions {
   std::string group;       // only this group's cases and no step searches; empty = all
   std::string name;        // only cases whose name contains this (and no step searches)
   bool quiet = false;
+  std::optional<ElasticModel> model;  // every body's material model; empty = each case's own
 };
 
 // Returns the number of exploded cases.

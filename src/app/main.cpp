@@ -182,6 +182,13 @@ void define_cli(CLI::App& app, Command& c) {
   str->add_option("--group", c.sopt.group,
                   "Only this group of cases (e.g. drop), no step searches");
   str->add_option("--case", c.sopt.name, "Only cases whose name contains TEXT, no step searches");
+  str->add_option_function<std::string>(
+         "--model",
+         [&c](const std::string& v) {
+           c.sopt.model = v == "stvk" ? pba::ElasticModel::StVK : pba::ElasticModel::NeoHookean;
+         },
+         "Every case with this material model (stvk, neo_hookean; default each case's own)")
+      ->check(CLI::IsMember({"stvk", "neo_hookean"}));
   str->add_option("--threads", c.jo.threads, "OpenMP threads (default 1: the bodies are small)");
   str->add_flag("--quiet", c.jo.quiet, "No progress output");
 

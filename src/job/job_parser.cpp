@@ -122,6 +122,8 @@ void read_material(TableReader& r, MaterialSpec& m) {
   m.volume_stiffness = r.number("volume_stiffness", m.volume_stiffness, at_least(0));
   m.damping = r.number("damping", m.damping, at_least(0));
   m.hourglass = r.number("hourglass", m.hourglass, at_least(0));
+  m.model = r.choice<ElasticModel>(
+      "model", m.model, {{"stvk", ElasticModel::StVK}, {"neo_hookean", ElasticModel::NeoHookean}});
   if (const toml::table* t = r.table("plasticity")) {
     TableReader pr(*t, r.path_of("plasticity"), r.file());
     m.plasticity = read_plasticity(pr);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/elastic_model.h"
 #include "util/error.h"
 #include "util/vec.h"
 
@@ -33,12 +34,13 @@ struct PlasticitySpec {
 };
 
 struct MaterialSpec {
-  double density = 1000.0;        // kg/m^3, > 0
-  double young = 1.0e7;           // Pa, > 0
-  double poisson = 0.3;           // [0, 0.5)
-  double volume_stiffness = 0.0;  // Pa (k_v), >= 0; 0 = off
-  double damping = 0.02;          // s, strain-rate damping, >= 0
-  double hourglass = 0.0;         // >= 0; 0 = off
+  ElasticModel model = ElasticModel::StVK;  // "stvk" | "neo_hookean"
+  double density = 1000.0;                  // kg/m^3, > 0
+  double young = 1.0e7;                     // Pa, > 0
+  double poisson = 0.3;                     // [0, 0.5)
+  double volume_stiffness = 0.0;            // Pa (k_v), >= 0; 0 = off
+  double damping = 0.02;                    // s, strain-rate damping, >= 0
+  double hourglass = 0.0;                   // >= 0; 0 = off
 
   // Absent = elastic.
   std::optional<PlasticitySpec> plasticity;

@@ -131,6 +131,7 @@ std::uint64_t object_seed(std::uint64_t job_seed, std::size_t index, std::uint64
 
 MaterialParams material(const MaterialSpec& m) {
   MaterialParams p;
+  p.model = m.model;
   p.density = m.density;
   p.young = m.young;
   p.poisson = m.poisson;

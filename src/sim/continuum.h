@@ -1,7 +1,10 @@
 // Pointwise continuum mechanics (docs/method.md "Strain, stress, forces"): Green-Saint-Venant
-// strain, isotropic Hooke stress (St. Venant-Kirchhoff), the volume term, all per unit rest
-// volume.
+// strain, isotropic Hooke stress (St. Venant-Kirchhoff), stable neo-Hookean, the volume term, all
+// per unit rest volume.
 #pragma once
+
+#include <algorithm>
+#include <cmath>
 
 #include "sim/phyxels.h"
 
@@ -30,6 +33,33 @@ inline Mat3 cofactor(const Mat3& f) {
   c.col(1) = f.col(2).cross(f.col(0));
   c.col(2) = f.col(0).cross(f.col(1));
   return c;
+}
+
+// Stable neo-Hookean (Smith, de Goes and Kim 2018, without the log term) on the elastic part of
+// the deformation, with Lame parameters mapped so it linearises to the same Hooke law as StVK:
+//   Psi = mu/2 (tr C_e - 3) + l/2 (J_e - a)^2 - mu^2 / (2 l),  l = lambda + mu,  a = 1 + mu / l,
+// with tr C_e = tr(F^T F) - 2 tr(eps_p) and J_e = det(F) g, g = det(I + 2 eps_p)^-1/2 the volume
+// the plastic strain took (1 without plasticity). The J term is defined for J_e <= 0 too, and its
+// force keeps pointing towards J_e = a: an inverted phyxel is pushed back.
+struct NeoHookean {
+  double mu, l, a;
+  NeoHookean(double lambda, double mu_) : mu(mu_), l(lambda + mu_), a(1 + mu_ / (lambda + mu_)) {}
+  // dPsi/dF.
+  Mat3 piola(const Mat3& f, double g) const {
+    return mu * f + l * (f.determinant() * g - a) * g * cofactor(f);
+  }
+  double energy_density(const Mat3& f, double trace_plastic, double g) const {
+    const double dj = f.determinant() * g - a;
+    return 0.5 * mu * ((f.transpose() * f).trace() - 2 * trace_plastic - 3) + 0.5 * l * dj * dj -
+           mu * mu / (2 * l);
+  }
+};
+
+// g of NeoHookean for the plastic strain eps_p: det(I + 2 eps_p)^-1/2 (the bound on |eps_p| keeps
+// the determinant positive; the floor is a guard, never reached by the plasticity stage).
+inline double plastic_volume_factor(const Mat3& plastic_strain) {
+  const double det = (Mat3::Identity() + 2.0 * plastic_strain).determinant();
+  return 1.0 / std::sqrt(std::max(det, 1e-6));
 }
 
 }  // namespace pba

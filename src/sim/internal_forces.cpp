@@ -168,6 +168,30 @@ inline double rest_jacobian(const Phyxels& p, std::size_t i) {
   return p.rest_jacobian.empty() ? 1.0 : p.rest_jacobian[i];
 }
 
+// dPsi/dF and Psi of phyxel i's elastic model at F = f, on the elastic part of the strain
+// (plasticity.h): StVK F S(E - eps_p), or neo-Hookean (continuum.h).
+inline Mat3 elastic_piola(const Phyxels& p, const MaterialParams& m, std::size_t i, const Mat3& f) {
+  const bool plastic = !p.plastic_strain.empty();
+  if (m.model == ElasticModel::NeoHookean)
+    return NeoHookean(m.lambda(), m.mu())
+        .piola(f, plastic ? plastic_volume_factor(p.plastic_strain[i]) : 1.0);
+  Mat3 strain = green_strain(f);
+  if (plastic) strain -= p.plastic_strain[i];
+  return f * hooke_stress(strain, m.lambda(), m.mu());
+}
+inline double elastic_energy_density(const Phyxels& p, const MaterialParams& m, std::size_t i,
+                                     const Mat3& f) {
+  const bool plastic = !p.plastic_strain.empty();
+  if (m.model == ElasticModel::NeoHookean) {
+    if (!plastic) return NeoHookean(m.lambda(), m.mu()).energy_density(f, 0, 1);
+    const Mat3& ep = p.plastic_strain[i];
+    return NeoHookean(m.lambda(), m.mu()).energy_density(f, ep.trace(), plastic_volume_factor(ep));
+  }
+  Mat3 strain = green_strain(f);
+  if (plastic) strain -= p.plastic_strain[i];
+  return strain_energy_density(strain, hooke_stress(strain, m.lambda(), m.mu()));
+}
+
 // Per-phyxel factor on E from melting (sim/heat.h); 1 without heat, which multiplies exactly.
 inline double stiffness_scale(const Phyxels& p, std::size_t i) {
   return p.stiffness_scale.empty() ? 1.0 : p.stiffness_scale[i];
@@ -254,9 +278,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       continue;
     }
     const Mat3 f = Mat3::Identity() + mls_gradient(p, i, position, true);
-    Mat3 strain = green_strain(f);
-    if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];  // elastic part (plasticity.h)
-    Mat3 piola = f * hooke_stress(strain, m.lambda(), m.mu());
+    Mat3 piola = elastic_piola(p, m, i, f);
     if (m.volume_stiffness > 0)
       piola += m.volume_stiffness * (f.determinant() * rest_jacobian(p, i) - 1.0) * cofactor(f);
     if (!p.stiffness_scale.empty()) piola *= p.stiffness_scale[i];  // melting (sim/heat.h)
@@ -403,11 +425,8 @@ EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> wei
     if (!is_ghost_.empty() && is_ghost_[i]) return EnergyParts{};
     if (!weight.empty() && weight[i] == 0) return EnergyParts{};
     const Mat3 f = gradient(p, position, i);
-    Mat3 strain = green_strain(f);
-    if (!p.plastic_strain.empty()) strain -= p.plastic_strain[i];
     EnergyParts u;
-    u.elastic =
-        p.volume[i] * strain_energy_density(strain, hooke_stress(strain, m.lambda(), m.mu()));
+    u.elastic = p.volume[i] * elastic_energy_density(p, m, i, f);
     if (m.volume_stiffness > 0) {
       // Per volume of the stress-free state v_i / J_r: U = v/J_r k_v/2 (J J_r - 1)^2.
       const double jr = rest_jacobian(p, i);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/elastic_model.h"
 #include "sim/kernel.h"
 
 namespace pba {
@@ -27,6 +28,7 @@ struct PlasticityParams {
 
 // Per-object material in simulator units (Lamé parameters precomputed).
 struct MaterialParams {
+  ElasticModel model = ElasticModel::StVK;
   double density = 1000.0;        // kg/m^3
   double young = 1.0e7;           // Pa
   double poisson = 0.3;           // -

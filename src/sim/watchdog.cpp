@@ -72,7 +72,7 @@ void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& g
       m << "simulation failed at frame " << frame << " (t = " << t << " s): phyxel " << i
         << " of object '" << sim.setup().bodies[p.body[i]].name
         << "' has stayed inverted (det F = " << det << ") for " << t - inverted_since_[i]
-        << " s; enable volume_stiffness to push inverted phyxels back";
+        << " s; model = \"neo_hookean\" (or volume_stiffness) pushes inverted phyxels back";
       throw SimulationError(m.str());
     }
   }

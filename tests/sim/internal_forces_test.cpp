@@ -14,8 +14,10 @@
 namespace pba {
 namespace {
 
-Simulator make_sim(double kv = 0, double hourglass = 0, double jitter = 0.2) {
+Simulator make_sim(double kv = 0, double hourglass = 0, double jitter = 0.2,
+                   ElasticModel model = ElasticModel::StVK) {
   BodySetup b = test::lattice_box(6, 5, 4, 0.1, jitter);
+  b.material.model = model;
   b.material.volume_stiffness = kv;
   b.material.hourglass = hourglass;
   return Simulator(test::single_body(b));
@@ -83,8 +85,10 @@ TEST(MlsPatchTest, BendingFieldGivesExactGradientOnFaces) {
   EXPECT_LE(second.edges, plain.edges * (1 + 1e-9));
 }
 
-TEST(InternalForces, RigidMotionHasNoStrainAndNoForce) {
-  Simulator sim = make_sim(1e5, 0.5);
+class RigidMotion : public ::testing::TestWithParam<ElasticModel> {};
+
+TEST_P(RigidMotion, HasNoStrainAndNoForce) {
+  Simulator sim = make_sim(1e5, 0.5, 0.2, GetParam());
   const Mat3 r = Eigen::AngleAxisd(1.1, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
   deform(sim.mutable_phyxels(), [&](const Vec3& x) { return Vec3(r * x + Vec3(3, -1, 2)); });
   Phyxels& p = sim.mutable_phyxels();
@@ -94,16 +98,29 @@ TEST(InternalForces, RigidMotionHasNoStrainAndNoForce) {
   double fmax = 0;
   for (const Vec3& v : f) fmax = std::max(fmax, v.norm());
   EXPECT_LT(fmax, 1e-9);
-  EXPECT_LT(forces.energy(p).total(), 1e-12);
+  EXPECT_LT(std::abs(forces.energy(p).total()), 1e-12);
 }
 
-class ForceEnergyConsistency : public ::testing::TestWithParam<std::tuple<double, double>> {};
+INSTANTIATE_TEST_SUITE_P(Models, RigidMotion,
+                         ::testing::Values(ElasticModel::StVK, ElasticModel::NeoHookean));
+
+// k_v, hourglass, model, plastic strain.
+using ForceTerms = std::tuple<double, double, ElasticModel, bool>;
+class ForceEnergyConsistency : public ::testing::TestWithParam<ForceTerms> {};
 
 TEST_P(ForceEnergyConsistency, ForcesAreMinusEnergyGradient) {
-  const auto [kv, hg] = GetParam();
-  Simulator sim = make_sim(kv, hg);
+  const auto [kv, hg, model, plastic] = GetParam();
+  Simulator sim = make_sim(kv, hg, 0.2, model);
   Phyxels& p = sim.mutable_phyxels();
   std::mt19937_64 rng(3);
+  if (plastic) {  // a deviatoric-plus-volumetric plastic strain of a few per cent
+    std::uniform_real_distribution<double> u(-0.03, 0.03);
+    p.plastic_strain.resize(p.size());
+    for (Mat3& e : p.plastic_strain) {
+      e << u(rng), u(rng), u(rng), 0, u(rng), u(rng), 0, 0, u(rng);
+      e = (0.5 * (e + e.transpose())).eval();
+    }
+  }
   std::normal_distribution<double> noise(0, 0.02);  // 20% of the spacing: large deformation
   const Mat3 r = Eigen::AngleAxisd(0.7, Vec3(0, 1, 1).normalized()).toRotationMatrix();
   deform(p, [&](const Vec3& x) {
@@ -118,9 +135,13 @@ TEST_P(ForceEnergyConsistency, ForcesAreMinusEnergyGradient) {
   EXPECT_LE(worst, 1e-6) << "k_v " << kv << ", hourglass " << hg;
 }
 
-INSTANTIATE_TEST_SUITE_P(Terms, ForceEnergyConsistency,
-                         ::testing::Values(std::make_tuple(0.0, 0.0), std::make_tuple(2e5, 0.0),
-                                           std::make_tuple(0.0, 0.3), std::make_tuple(2e5, 0.3)));
+constexpr ElasticModel kStVK = ElasticModel::StVK, kNeo = ElasticModel::NeoHookean;
+INSTANTIATE_TEST_SUITE_P(
+    Terms, ForceEnergyConsistency,
+    ::testing::Values(ForceTerms{0.0, 0.0, kStVK, false}, ForceTerms{2e5, 0.0, kStVK, false},
+                      ForceTerms{0.0, 0.3, kStVK, false}, ForceTerms{2e5, 0.3, kStVK, false},
+                      ForceTerms{0.0, 0.0, kStVK, true}, ForceTerms{0.0, 0.0, kNeo, false},
+                      ForceTerms{2e5, 0.3, kNeo, false}, ForceTerms{0.0, 0.0, kNeo, true}));
 
 TEST(InternalForces, ConserveLinearAndAngularMomentum) {
   Simulator sim = make_sim(2e5, 0.3);
