@@ -11,6 +11,9 @@
 #include <new>
 
 #include "app/cli_support.h"
+#include "app/pieces.h"
+#include "app/sweep.h"
+#include "app/sweep_collect.h"
 #include "app/thread_plan.h"
 #include "job/job_parser.h"
 #include "pipeline/figure.h"
@@ -27,6 +30,7 @@
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
 #include "video/png_io.h"
+#include "video/video_concat.h"
 #include "video/video_probe.h"
 
 namespace {
@@ -103,7 +107,8 @@ std::string outputs_text(const std::vector<std::string>& outputs) {
 // Everything the command line can say, filled by define_cli.
 struct Command {
   CLI::App *sim = nullptr, *render = nullptr, *validate = nullptr, *cmp = nullptr, *fig = nullptr,
-           *str = nullptr, *inf = nullptr;
+           *str = nullptr, *inf = nullptr, *sweep = nullptr, *sweep_task = nullptr,
+           *sweep_collect = nullptr, *concat = nullptr, *pieces = nullptr;
   JobOptions jo;
   std::string stats, export_dir, cache_dir, from_cache;
   bool export_surfels = false;
@@ -116,8 +121,79 @@ struct Command {
   pba::FigureOptions fopt;
   std::string fig_at, fig_frames, fig_background = "job";
   pba::StressOptions sopt;
+  std::vector<std::string> varies;  // sweep
+  std::string sweep_dir, jobs = "0", cpus = "0";
+  bool slurm = false;
+  int task_index = 0;
+  std::vector<std::string> concat_inputs;  // concat
+  pba::ConcatSettings copt;
+  pba::PiecesOptions popt;             // render-pieces
   std::vector<std::string> kept_dirs;  // where an interrupted run may leave finished files
 };
+
+void define_sweep_cli(CLI::App& app, Command& c) {
+  auto* sw = c.sweep = app.add_subcommand(
+      "sweep", "Simulate a job once per combination of --vary values; one CSV of the results");
+  add_job_options(sw, c.jo, "OpenMP threads of each variant (0 = the cores split by --jobs)");
+  sw->add_option("--vary", c.varies, "key.path=v1,v2,... (repeatable: every combination)")
+      ->required();
+  sw->add_option("-o,--output", c.sweep_dir, "Folder of the variants and results.csv")->required();
+  sw->add_option("--jobs", c.jobs, "Variants run at once here (0 = one per core)");
+  sw->add_flag("--slurm", c.slurm, "Submit a Slurm job array instead (sbatch), and a collect job");
+  sw->add_option("--cpus", c.cpus, "With --slurm: CPUs per task (0 = from pba's estimate)");
+  auto* st = c.sweep_task = app.add_subcommand(
+      "sweep-task", "Run variant INDEX of a prepared sweep (a Slurm array task)");
+  st->add_option("dir", c.sweep_dir, "The sweep's folder")->required();
+  st->add_option("index", c.task_index, "The variant's index in DIR/manifest.tsv")->required();
+  st->add_option("--threads", c.jo.threads, "OpenMP threads (0 = all cores)");
+  auto* sc = c.sweep_collect = app.add_subcommand(
+      "sweep-collect", "Write DIR/results.csv from a sweep's variants (the Slurm collect job)");
+  sc->add_option("dir", c.sweep_dir, "The sweep's folder")->required();
+
+  auto* cat = c.concat = app.add_subcommand(
+      "concat", "Join videos rendered in pieces (--from-cache --frames A:B) into one");
+  cat->add_option("pieces", c.concat_inputs, "The pieces, in order (FFV1 .mkv)")->required();
+  cat->add_option("-o,--output", c.copt.output, "The video: .mp4 (H.264) or .mkv (FFV1)")
+      ->required();
+  cat->add_option("--crf", c.copt.crf, "H.264 quality, as [output] crf (default 18)");
+  cat->add_option("--preset", c.copt.preset, "x264 preset, as [output] preset (default medium)");
+  cat->add_flag("--quiet", c.jo.quiet, "No closing summary");
+  cat->add_flag("-n,--no-clobber", c.jo.no_clobber, "Refuse to overwrite the output");
+
+  auto* pc = c.pieces = app.add_subcommand(
+      "render-pieces", "Render a clip from its cache in pieces, then join them (here or on Slurm)");
+  pc->add_option("job", c.popt.job, "Job file (TOML)")->required();
+  pc->add_option("--set", c.popt.sets, "Change a job key (repeatable; passed to every step)");
+  pc->add_option("--cache", c.popt.cache, "The simulation cache (simulated first when missing)")
+      ->required();
+  pc->add_option("--pieces", c.popt.pieces, "Number of pieces (frame ranges)");
+  pc->add_option("-o,--output", c.popt.output, "The joined video (.mp4 or .mkv)")->required();
+  pc->add_option("--work", c.popt.work, "Folder of the pieces (default OUTPUT.pieces)");
+  pc->add_option("--jobs", c.jobs, "Pieces rendered at once here (0 = one per core)");
+  pc->add_flag("--slurm", c.popt.slurm, "Submit Slurm jobs: simulation, piece array, concat");
+  pc->add_option("--cpus", c.cpus, "With --slurm: CPUs per piece (0 = 2)");
+  pc->add_flag("--quiet", c.popt.quiet, "No closing summary");
+}
+
+int run_sweep_command(Command& c, int threads) {
+  if (*c.sweep_task)
+    return pba::run_sweep_task(c.sweep_dir, c.task_index,
+                               threads > 0 ? threads : omp_get_num_procs());
+  if (*c.sweep_collect) return pba::report_sweep(c.sweep_dir, false);
+  if (c.jo.no_clobber)  // a sweep folder is otherwise resumed
+    pba::check_no_clobber({c.sweep_dir + "/manifest.tsv", c.sweep_dir + "/results.csv"}, {});
+  pba::SweepOptions o;
+  o.job = c.jo.job;
+  o.sets = overrides(c.jo, "", "");
+  for (const std::string& v : c.varies) o.varies.push_back(pba::parse_vary(v));
+  o.dir = c.sweep_dir;
+  o.jobs = pba::parse_count(c.jobs, "--jobs");
+  o.threads = threads;
+  o.cpus = pba::parse_count(c.cpus, "--cpus");
+  o.slurm = c.slurm;
+  o.quiet = c.jo.quiet;
+  return pba::run_sweep(o);
+}
 
 void define_cli(CLI::App& app, Command& c) {
   app.require_subcommand(1);
@@ -186,6 +262,7 @@ void define_cli(CLI::App& app, Command& c) {
   str->add_flag("--quiet", c.jo.quiet, "No progress output");
 
   c.inf = app.add_subcommand("info", "Print the GL renderer and the available encoders");
+  define_sweep_cli(app, c);
 }
 
 // The closing line: what was done, in how long, and where it went (stderr, even
@@ -284,6 +361,21 @@ int run(Command& c) {
       pba::plan_threads(threads, use, omp_get_num_procs(), std::getenv("LP_NUM_THREADS"));
   pba::apply_thread_plan(plan);
   const Summary summary(c.jo.quiet);
+  if (*c.sweep || *c.sweep_task || *c.sweep_collect) return run_sweep_command(c, threads);
+  if (*c.pieces) {
+    c.popt.jobs = pba::parse_count(c.jobs, "--jobs");
+    c.popt.cpus = pba::parse_count(c.cpus, "--cpus");
+    return pba::run_pieces(c.popt);
+  }
+  if (*c.concat) {
+    if (c.jo.no_clobber) pba::check_no_clobber({c.copt.output}, {});
+    pba::defer_interrupts();
+    const int n = pba::concat_videos(c.concat_inputs, c.copt);
+    summary("joined " + std::to_string(c.concat_inputs.size()) + " pieces, " + std::to_string(n) +
+                " frames",
+            {c.copt.output});
+    return 0;
+  }
   if (*c.sim) run_simulate(c, summary);
   if (*c.render) run_render(c, plan, summary);
   if (*c.fig) run_figure(c, summary);

@@ -23,6 +23,10 @@ ThreadPlan plan_threads(int requested, ThreadUse use, int cores, const char* lp_
   return plan;
 }
 
+int pool_threads(int jobs, int cores) {
+  return std::max(1, std::max(1, cores) / std::max(1, jobs));
+}
+
 void apply_thread_plan(const ThreadPlan& plan) {
   setenv("LP_NUM_THREADS", std::to_string(plan.raster).c_str(), 1);
   omp_set_num_threads(plan.sim);

@@ -27,6 +27,10 @@ struct ThreadPlan {
 // (more than 2 cores measured faster, docs/performance.md). An explicit value always wins.
 ThreadPlan plan_threads(int requested, ThreadUse use, int cores, const char* lp_env);
 
+// OpenMP threads for each of `jobs` pba processes run side by side on `cores` (a sweep's pool):
+// the cores split evenly, at least one each. The children plan their own threads from it.
+int pool_threads(int jobs, int cores);
+
 // Sets LP_NUM_THREADS and this thread's OpenMP count. Call before any GL context exists.
 void apply_thread_plan(const ThreadPlan& plan);
 

@@ -500,7 +500,7 @@ JobSpec parse_job(std::string_view toml_text, const std::string& path,
   return job;
 }
 
-JobSpec load_job(const std::string& path, const std::vector<Override>& overrides) {
+std::string read_job_text(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw InputError(FileLoc{path}, "cannot read job file: it is a directory");
@@ -518,7 +518,11 @@ JobSpec load_job(const std::string& path, const std::vector<Override>& overrides
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(FileLoc{path}, "cannot read job file: read error");
-  return parse_job(text.str(), path, overrides);
+  return text.str();
+}
+
+JobSpec load_job(const std::string& path, const std::vector<Override>& overrides) {
+  return parse_job(read_job_text(path), path, overrides);
 }
 
 }  // namespace pba

@@ -11,6 +11,7 @@ namespace pba {
 RunEstimate estimate_run(std::size_t phyxels, long substeps, int threads, std::size_t state_bytes) {
   RunEstimate e;
   e.threads = std::max(1, threads);
+  e.phyxels = static_cast<double>(phyxels);
   e.phyxel_steps = static_cast<double>(phyxels) * static_cast<double>(std::max(0L, substeps));
   e.seconds = e.phyxel_steps / (kPhyxelStepsPerSecondPerThread * e.threads);
   e.state_bytes = static_cast<double>(state_bytes);

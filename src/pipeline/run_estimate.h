@@ -13,6 +13,7 @@ namespace pba {
 constexpr double kPhyxelStepsPerSecondPerThread = 0.45e6;
 
 struct RunEstimate {
+  double phyxels = 0;
   double phyxel_steps = 0;
   double seconds = 0;  // simulation only
   double state_bytes = 0;

@@ -117,7 +117,18 @@ struct ImagePacket {
   Image image;
 };
 
+RunEstimate estimate_for(const JobSpec& job, const Simulator& sim, int threads) {
+  const long substeps = static_cast<long>(std::ceil(1.0 / job.render.fps / sim.time_step() - 1e-9));
+  return estimate_run(sim.phyxels().size(), substeps * (job.frame_count() - 1), threads,
+                      sim.state_bytes());
+}
+
 }  // namespace
+
+RunEstimate estimate_job(const JobSpec& job, int threads) {
+  const Scene scene = build_scene(job, /*render=*/false);
+  return estimate_for(job, Simulator(scene.sim), threads);
+}
 
 std::string describe_job(const JobSpec& job) {
   const Scene scene = build_scene(job);
@@ -143,9 +154,7 @@ std::string describe_job(const JobSpec& job) {
   o << "  stages:";
   for (const std::string& s : sim.stage_names()) o << " " << s;
   o << "\n";
-  const long substeps = static_cast<long>(std::ceil(frame_dt / sim.time_step() - 1e-9));
-  const RunEstimate e = estimate_run(sim.phyxels().size(), substeps * (job.frame_count() - 1),
-                                     omp_get_max_threads(), sim.state_bytes());
+  const RunEstimate e = estimate_for(job, sim, omp_get_max_threads());
   o << "  estimate: " << e.str() << "\n";
   if (e.seconds > 3600)
     o << "warning: the simulation alone is estimated at " << format_duration(e.seconds)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "job/job_spec.h"
+#include "pipeline/run_estimate.h"
 #include "pipeline/run_stats.h"
 #include "sim/simulator.h"
 
@@ -41,6 +42,10 @@ struct RenderOptions {
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& options);
 RunStats render_job(const JobSpec& job, const RenderOptions& options);
+
+// What validate estimates for the job's simulation on `threads` OpenMP threads (builds the
+// scene, does not simulate): pba sweep --slurm sizes its array tasks with it.
+RunEstimate estimate_job(const JobSpec& job, int threads);
 
 // Everything validate reports: builds the scene without simulating.
 std::string describe_job(const JobSpec& job);

@@ -11,13 +11,18 @@
 
 namespace pba {
 
+constexpr int kEncoderThreads = 4;
+
 struct VideoSettings {
   std::string path;  // .mp4 for h264, .mkv for ffv1
   int width = 0, height = 0, fps = 30;
   std::string codec = "h264";     // h264 | ffv1
   int crf = 18;                   // h264 only: 0..51, lower is better
   std::string preset = "medium";  // h264 only: an x264 preset name
-  int threads = 0;                // 0 = auto
+  // Encoder threads. x264's output depends on its thread count, so a fixed count (not one per
+  // core) makes the same frames encode to the same bytes on any machine: a clip rendered in
+  // pieces on a cluster and joined (video/video_concat.h) equals a render in one go. 0 = auto.
+  int threads = kEncoderThreads;
 };
 
 // Checks codec, size, fps, crf, preset and extension (InputError), but not the directory:

@@ -80,7 +80,7 @@ std::string name_or_unknown(const char* s) {
 
 }  // namespace
 
-VideoInfo probe_video(const std::string& path) {
+VideoInfo probe_video(const std::string& path, bool count_frames) {
   Decoder d(path);
   VideoInfo info;
   const AVCodecParameters* par = d.stream->codecpar;
@@ -94,13 +94,22 @@ VideoInfo probe_video(const std::string& path) {
     info.duration_s = static_cast<double>(d.stream->duration) * av_q2d(d.stream->time_base);
   else if (d.input->duration != AV_NOPTS_VALUE)
     info.duration_s = static_cast<double>(d.input->duration) / AV_TIME_BASE;
-  d.decode_all([&](const AVFrame&) { ++info.frames; });
+  info.fps = av_q2d(d.stream->avg_frame_rate);
+  if (count_frames)
+    d.decode_all([&](const AVFrame&) { ++info.frames; });
+  else
+    info.frames = -1;
   return info;
 }
 
 std::vector<Image> decode_video_frames(const std::string& path) {
-  Decoder d(path);
   std::vector<Image> frames;
+  for_each_video_frame(path, [&](Image& img) { frames.push_back(std::move(img)); });
+  return frames;
+}
+
+void for_each_video_frame(const std::string& path, const std::function<void(Image&)>& on_frame) {
+  Decoder d(path);
   ff::SwsPtr sws;
   int sws_w = 0, sws_h = 0, sws_fmt = -1;
   d.decode_all([&](const AVFrame& f) {
@@ -139,9 +148,8 @@ std::vector<Image> decode_video_frames(const std::string& path) {
     const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(static_cast<AVPixelFormat>(f.format));
     if (!desc || !(desc->flags & AV_PIX_FMT_FLAG_ALPHA))
       for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-    frames.push_back(std::move(img));
+    on_frame(img);
   });
-  return frames;
 }
 
 std::vector<std::string> available_encoders() {
