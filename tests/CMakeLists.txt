@@ -10,3 +10,9 @@ target_compile_definitions(pba_tests PRIVATE
   PBA_BINARY="$<TARGET_FILE:pba>")
 add_dependencies(pba_tests pba)
 gtest_discover_tests(pba_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# A real one-node Slurm cluster on localhost (tests/slurm/run_local_cluster.sh): a sweep and a
+# clip in pieces through sbatch, checked against local runs. Exit 77 = skipped (no Slurm).
+add_test(NAME SlurmLocalCluster
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_local_cluster.sh $<TARGET_FILE:pba>)
+set_tests_properties(SlurmLocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 540)
