@@ -45,7 +45,6 @@ done
 
 # --- a cluster of its own in a temporary folder ---
 tmp="$(mktemp -d -t pba-slurm.XXXXXX)"
-pids=()
 cleanup() {
   [ -f "$tmp/slurm.conf" ] && SLURM_CONF="$tmp/slurm.conf" scancel --quiet --user="$(id -un)" 2>/dev/null
   for f in "$tmp"/slurmd.pid "$tmp"/slurmctld.pid "$tmp"/munged.pid; do
@@ -55,7 +54,11 @@ cleanup() {
   for f in "$tmp"/slurmd.pid "$tmp"/slurmctld.pid "$tmp"/munged.pid; do
     [ -f "$f" ] && kill -9 "$(cat "$f")" 2>/dev/null
   done
-  [ -n "${PBA_KEEP_TEST_OUTPUT:-}" ] && echo "run_local_cluster: kept $tmp" >&2 || rm -rf "$tmp"
+  if [ -n "${PBA_KEEP_TEST_OUTPUT:-}" ]; then
+    echo "run_local_cluster: kept $tmp" >&2
+  else
+    rm -rf "$tmp"
+  fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -158,7 +161,8 @@ ids="$("$pba" render-pieces "$job" --cache cache --pieces 4 -o slurm.mp4 --slurm
 # shellcheck disable=SC2086
 wait_jobs $ids || fail "the pieces' jobs ($ids) did not finish in 4 minutes"
 [ -f slurm.mp4 ] || fail "no slurm.mp4; logs: $(tail -n 5 slurm.mp4.pieces/slurm/*.out 2>/dev/null)"
-[ "$(ls slurm.mp4.pieces/piece_*.mkv | wc -l)" -eq 4 ] || fail "not 4 pieces"
+pieces=(slurm.mp4.pieces/piece_*.mkv)
+[ ${#pieces[@]} -eq 4 ] || fail "not 4 pieces: ${pieces[*]}"
 "$pba" render "$job" -o single.mp4 --quiet || fail "the local render failed"
 cmp slurm.mp4 single.mp4 >&2 || fail "the video joined on Slurm differs from a render in one go"
 echo "run_local_cluster: clip in 4 pieces on Slurm = one local render ($ids)" >&2

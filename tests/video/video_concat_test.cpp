@@ -1,7 +1,10 @@
 // A clip rendered in pieces from its cache and joined (pba render-pieces, pba concat) decodes to
-// exactly the frames of the same clip rendered in one go; pieces that do not fit together are
-// refused.
+// exactly the frames of the same clip rendered in one go, on any number of cores; pieces that do
+// not fit together are refused.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <thread>
 
 #include "../pipeline/e2e_util.h"
 #include "video/video_probe.h"
@@ -51,6 +54,23 @@ TEST(Concat, PiecesJoinToTheFramesOfOneRender) {
               tmp.path());
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   expect_same_frames(tmp.file("single.mkv"), tmp.file("joined.mkv"));
+}
+
+// What lets a concat on a cluster node equal a render on a workstation: x264's output depends
+// on its thread count, so the encoder's is fixed, not one per core. One visible core (taskset)
+// and all of them give the same bytes (with one thread per core they differed on 2 cores).
+TEST(Concat, VideoBytesDoNotDependOnTheCores) {
+  if (std::thread::hardware_concurrency() < 2 || std::system("taskset -c 0 true") != 0)
+    GTEST_SKIP() << "needs 2 cores and taskset";
+  TempDir tmp;
+  const std::string job = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
+  const std::string all = tmp.file("all.mp4"), one = tmp.file("one.mp4");
+  const ProcessResult r = run_pba({"render", job, "-o", all, "--quiet"}, tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const std::string cmd =
+      "taskset -c 0 '" + e2e::pba_binary() + "' render '" + job + "' -o '" + one + "' --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_EQ(e2e::read_text(all), e2e::read_text(one));
 }
 
 TEST(Concat, RefusesPiecesThatDoNotFit) {
