@@ -128,6 +128,25 @@ TEST(Sweep, RerunSkipsCompleteVariantsAndRetriesFailedOnes) {
   EXPECT_NE(again.err.find("4 to run, 0 complete"), std::string::npos) << again.err;
 }
 
+// A variant the simulator stops (a NaN injected by the test hook, as an instability would be)
+// is exit 1 with the message naming frame, time and phyxel.
+TEST(Sweep, UnstableVariantIsReportedWithItsMessage) {
+  TempDir tmp;
+  const ProcessResult r =
+      run_pba({"sweep", kTiny, "--vary", "object[0].material.young=2e4,6e4", "-o", tmp.file("sw")},
+              tmp.path(), {{"PBA_TEST_INJECT_NAN", "3:5"}}, 300);
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  const auto rows = read_csv(tmp.file("sw/results.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][column(rows[0], "status")], "failed");
+    EXPECT_EQ(rows[i][column(rows[0], "exit_code")], "1");
+    EXPECT_EQ(rows[i][column(rows[0], "error")].rfind("frame 3: simulation became unstable", 0), 0u)
+        << rows[i][column(rows[0], "error")];
+    EXPECT_EQ(rows[i][column(rows[0], "phyxels")], "");
+  }
+}
+
 TEST(Sweep, BadVaryIsRefusedBeforeAnythingRuns) {
   TempDir tmp;
   struct Case {
