@@ -33,18 +33,16 @@ struct RigidSums {
 }  // namespace
 
 ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_iterations,
-                                 bool warm_start)
+                                 bool warm_start, bool extrapolate)
     : tolerance_(tolerance),
       total_mass_(deterministic_sum<double>(p.size(), [&](std::size_t i) { return p.mass[i]; })),
       max_iterations_(max_iterations),
       r_(p.size()),
-      z_(p.size()),
       d_(p.size()),
       ad_(p.size()),
-      tmp_(p.size()),
       delta_(p.size(), Vec3::Zero()),
-      y_(p.size(), Vec3::Zero()),
-      warm_start_(warm_start) {
+      warm_start_(warm_start),
+      extrapolate_(extrapolate && warm_start) {
   std::size_t bodies = 0;
   for (std::uint16_t b : p.body) bodies = std::max<std::size_t>(bodies, b + 1u);
   body_pinned_.assign(bodies, 0);
@@ -55,16 +53,15 @@ ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_ite
 // out = (M + dt K_v) x, zero at pinned phyxels (their velocity is prescribed).
 void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, double dt,
                                      std::span<const Vec3> x, std::span<Vec3> out) {
-  forces.viscous(p, x, tmp_);
+  forces.viscous(p, x, out);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-    out[i] = p.pinned[i] ? Vec3::Zero() : Vec3(p.mass[i] * x[i] - dt * tmp_[i]);
+    out[i] = p.pinned[i] ? Vec3::Zero() : Vec3(p.mass[i] * x[i] - dt * out[i]);
 }
 
 // Removes from delta_ the rigid motion of every body without pins or collider contacts, mass
 // weighted about its current centre of mass (afterwards sum m delta = 0 and
-// sum m (x - c) x delta = 0), and the same motion times M from y_: A maps rigid motion to M
-// times it (it has no strain rate). A held body's momentum is not conserved (the pins and the
+// sum m (x - c) x delta = 0). A held body's momentum is not conserved (the pins and the
 // colliders push it), so its correction is kept whole.
 void ImplicitDamping::remove_rigid_part(const Phyxels& p, std::span<const Vec3> contact) {
   body_held_ = body_pinned_;
@@ -113,33 +110,32 @@ void ImplicitDamping::remove_rigid_part(const Phyxels& p, std::span<const Vec3> 
     if (body_held_[body] || p.pinned[i]) continue;
     const Vec3 rigid = lin[body] + ang[body].cross(p.position[i] - centre[body]);
     delta_[i] -= rigid;
-    y_[i] -= p.mass[i] * rigid;
   }
 }
 
-double ImplicitDamping::norm(const Phyxels& p, std::span<const Vec3> r) const {
-  return std::sqrt(deterministic_sum<double>(
-      p.size(), [&](std::size_t i) { return r[i].squaredNorm() / p.mass[i]; }));
-}
-
-// Warm start: the first guess is the last solve's correction delta (its rigid part removed,
-// so CG's conservation of momentum and angular momentum still holds exactly). The stopping
-// test stays relative to the cold residual r_c = dt f_visc(v*) = r_0 + A delta_0, estimated
-// as r_0 + y with y = A delta carried along by the iterations (y += alpha A d), and computed
-// exactly (one more operator application) every kExactReference solves, which also resets y.
+// Warm start: the first guess delta_0 is the linear extrapolation 2 delta_n - delta_n-1 of the
+// last two solves' corrections (the last one alone after the first solve), its rigid part
+// removed so CG's conservation of momentum and angular momentum still holds exactly.
+//
+// Stopping test: |r|_M^-1 <= tolerance |delta|_M for the current correction delta = v - v*.
+// A = M + dt K_v >= M, so the velocity error e = A^-1 r has |e|_M <= |r|_M^-1: the correction
+// is within `tolerance` of itself in the kinetic-energy norm. (The test needs no reference
+// residual, so the warm start costs no operator application beyond CG's own.)
 DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, double dt,
                                     std::span<Vec3> v, std::span<const Vec3> contact) {
-  constexpr int kExactReference = 8;
   const Index n = static_cast<Index>(p.size());
   const bool warm = warm_start_ && solves_ > 0;
-  const bool exact = !warm || solves_ % kExactReference == 0;
   if (warm) {
-    remove_rigid_part(p, contact);
-    if (exact) {
-      forces.viscous(p, v, tmp_);  // the cold residual, into y for now
+    if (extrapolate_) {
+      if (solves_ == 1) last_delta_ = delta_;
 #pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) y_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i]);
+      for (Index i = 0; i < n; ++i) {
+        const Vec3 d = delta_[i];
+        delta_[i] = 2 * d - last_delta_[i];
+        last_delta_[i] = d;
+      }
     }
+    remove_rigid_part(p, contact);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       filter(contact, i, delta_[i]);
@@ -147,45 +143,49 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
     }
   }
   // r = b - A v0 = dt f_visc(v0) - M (v0 - v*)
-  forces.viscous(p, v, tmp_);
+  forces.viscous(p, v, r_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     if (!warm || p.pinned[i]) delta_[i].setZero();
-    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * tmp_[i] - p.mass[i] * delta_[i]);
+    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * r_[i] - p.mass[i] * delta_[i]);
     filter(contact, i, r_[i]);
-    if (!warm) y_[i].setZero();
-    if (warm && exact) y_[i] -= r_[i];  // A delta_0 = r_c - r_0
-    tmp_[i] = r_[i] + y_[i];            // r_c (estimated unless exact)
-    filter(contact, i, tmp_[i]);
-    z_[i] = r_[i] / p.mass[i];
-    d_[i] = z_[i];
+    d_[i] = r_[i] / p.mass[i];
   }
-  double rz = dot(p, r_, z_);
-  // Converge the damping correction (v - v*) to `tolerance` of the cold residual, with a floor
-  // of 1e-6 m/s so a body at rest does not chase round-off. CG keeps sum m v and sum x x m v
-  // unchanged at every iteration (the residual carries no net force or torque), so stopping
-  // early never breaks momentum conservation.
+  // rz = r^T M^-1 r and |delta|_M^2, in one pass.
+  const auto sums = [&] {
+    return deterministic_sum<Eigen::Vector2d>(
+        p.size(),
+        [&](std::size_t i) {
+          return Eigen::Vector2d(r_[i].dot(r_[i] / p.mass[i]), p.mass[i] * delta_[i].squaredNorm());
+        },
+        Eigen::Vector2d::Zero());
+  };
+  // A floor of 1e-6 m/s, so a body at rest does not chase round-off. CG keeps sum m v and
+  // sum x x m v unchanged at every iteration (the residual carries no net force or torque), so
+  // stopping early never breaks momentum conservation.
+  const double floor = 1e-6 * std::sqrt(total_mass_);
+  const auto done = [&](const Eigen::Vector2d& s) {
+    return std::sqrt(std::max(s[0], 0.0)) <= std::max(tolerance_ * std::sqrt(s[1]), floor);
+  };
   DampingSolve out;
-  const double goal = std::max(tolerance_ * norm(p, tmp_), 1e-6 * std::sqrt(total_mass_));
-  while (std::sqrt(std::max(rz, 0.0)) > goal && out.iterations < max_iterations_) {
+  Eigen::Vector2d s = sums();
+  while (!done(s) && out.iterations < max_iterations_) {
     apply_operator(forces, p, dt, d_, ad_);
     const double dad = dot(p, d_, ad_);
     if (!(dad > 0)) break;
-    const double alpha = rz / dad;
+    const double alpha = s[0] / dad;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       v[i] += alpha * d_[i];
       delta_[i] += alpha * d_[i];
-      y_[i] += alpha * ad_[i];
       r_[i] -= alpha * ad_[i];
       filter(contact, i, r_[i]);
-      z_[i] = r_[i] / p.mass[i];
     }
-    const double rz_new = dot(p, r_, z_);
-    const double beta = rz_new / rz;
-    rz = rz_new;
+    const Eigen::Vector2d s_new = sums();
+    const double beta = s_new[0] / s[0];
+    s = s_new;
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) d_[i] = z_[i] + beta * d_[i];
+    for (Index i = 0; i < n; ++i) d_[i] = r_[i] / p.mass[i] + beta * d_[i];
     ++out.iterations;
   }
   ++solves_;
@@ -193,7 +193,7 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
 }
 
 std::size_t ImplicitDamping::state_bytes() const {
-  return capacity_bytes(r_, z_, d_, ad_, tmp_, delta_, y_);
+  return capacity_bytes(r_, d_, ad_, delta_, last_delta_);
 }
 
 }  // namespace pba

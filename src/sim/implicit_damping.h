@@ -17,9 +17,15 @@ struct DampingSolve {
 
 class ImplicitDamping {
  public:
-  // warm_start: start from the last solve's correction (see apply); false = from v*.
-  explicit ImplicitDamping(const Phyxels& p, double tolerance = 1e-2, int max_iterations = 200,
-                           bool warm_start = true);
+  // The default stopping point: |r|_M^-1 <= kTolerance |v - v*|_M, i.e. the velocity error at
+  // most this fraction of the damping correction in the kinetic-energy norm (see apply;
+  // tests/sim/damping_decay_test.cpp measures what it costs in dissipated energy).
+  static constexpr double kTolerance = 1e-1;
+  // warm_start: start from the last solves' corrections (see apply); false = from v*.
+  // extrapolate (with warm_start): from their linear extrapolation; false = the last one.
+  explicit ImplicitDamping(const Phyxels& p, double tolerance = kTolerance,
+                           int max_iterations = 200, bool warm_start = true,
+                           bool extrapolate = true);
   // `contact` (empty = none): per phyxel, the outward normal of a collider it touches, or zero;
   // the normal velocity of those phyxels is held as it is (filtered CG, Baraff & Witkin 1998).
   DampingSolve apply(InternalForces& forces, const Phyxels& p, double dt, std::span<Vec3> velocity,
@@ -30,16 +36,15 @@ class ImplicitDamping {
   void apply_operator(InternalForces& forces, const Phyxels& p, double dt, std::span<const Vec3> x,
                       std::span<Vec3> out);
   void remove_rigid_part(const Phyxels& p, std::span<const Vec3> contact);
-  double norm(const Phyxels& p, std::span<const Vec3> r) const;  // sqrt(r^T M^-1 r)
   double tolerance_;
   double total_mass_;  // masses are fixed for the whole run
   int max_iterations_;
-  std::vector<Vec3> r_, z_, d_, ad_, tmp_;
-  std::vector<Vec3> delta_;  // v - v* of the last solve: the next one's first guess
-  std::vector<Vec3> y_;      // A delta_ (estimated between exact references)
+  std::vector<Vec3> r_, d_, ad_;
+  std::vector<Vec3> delta_;       // v - v* of the last solve: the next one's first guess
+  std::vector<Vec3> last_delta_;  // the one of the solve before (extrapolation only)
   std::vector<std::uint8_t> body_pinned_;
   std::vector<std::uint8_t> body_held_;  // pinned, or touching a collider in this solve
-  bool warm_start_;
+  bool warm_start_, extrapolate_;
   std::size_t solves_ = 0;
 };
 

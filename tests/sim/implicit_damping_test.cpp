@@ -84,8 +84,8 @@ TEST(ImplicitDamping, WarmStartKeepsTheEnergyDecayOfTheColdSolve) {
     worst_cold = std::max(worst_cold, std::abs(lost(cold, k) - ref) / ref);
     worst_warm = std::max(worst_warm, std::abs(lost(warm, k) - ref) / ref);
   }
-  // Both stop at 1% of the cold residual; the dissipated energy then differs from the
-  // converged solve's by well under 1% (measured: docs/performance.md).
+  // Both stop with the residual at 1% of the correction; the dissipated energy then differs
+  // from the converged solve's by well under 1% (measured: docs/performance.md).
   EXPECT_LT(worst_cold, 0.01);
   EXPECT_LT(worst_warm, 0.01);
   EXPECT_LT(warm.iterations, 0.8 * cold.iterations);
@@ -100,7 +100,7 @@ TEST(ImplicitDamping, WarmStartKeepsTheEnergyDecayOfTheColdSolve) {
 // resists a rigid rotation of a body whose bonds are off the affine fit), so the solve must
 // keep angular momentum; the warm start's rigid part is removed for that.
 TEST(ImplicitDamping, WarmStartKeepsMomentumAndAngularMomentum) {
-  const DampedRun warm = vibrate(1e-2, true, 0.0);
+  const DampedRun warm = vibrate(ImplicitDamping::kTolerance, true, 0.0);
   EXPECT_LT((warm.momentum - warm.momentum0).norm(), 1e-12 * warm.momentum0.norm());
   EXPECT_LT((warm.angular - warm.angular0).norm(), 1e-10 * warm.angular0.norm());
   std::printf("relative change: momentum %.2e, angular momentum %.2e\n",
