@@ -23,16 +23,20 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
   const std::vector<Vec3> saved = p.position;
   double spacing = 0;
   for (double r : p.mean_spacing) spacing = std::max(spacing, r);
-  std::vector<Vec3> kx(n), f_plus(n), f_minus(n);
+  std::vector<Vec3> kx(n), f0(n), f_plus(n);
   if (x.size() != n) {
     x.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       x[i] = p.pinned[i] ? Vec3::Zero()
                          : Vec3(hash_unit(3 * i), hash_unit(3 * i + 1), hash_unit(3 * i + 2));
   }
+  // K x by forward differences from the forces at the current positions: one force evaluation
+  // per iteration. The step of 1e-7 of the spacing leaves a relative error of about 1e-7 (the
+  // next Taylor term), far under what the CFL factor leaves free.
+  forces.compute(p, f0);
   double lambda = 0;
   for (int it = 0; it < iterations; ++it) {
-    // Normalise in the mass norm, then K x by central differences of the forces.
+    // Normalise in the mass norm, then K x.
     const double norm = std::sqrt(deterministic_sum<double>(
         n, [&](std::size_t i) { return p.mass[i] * x[i].squaredNorm(); }));
     if (!(norm > 0)) return 0.0;
@@ -41,10 +45,8 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
     const double eps = 1e-7 * spacing / xmax;
     for (std::size_t i = 0; i < n; ++i) p.position[i] = saved[i] + eps * x[i];
     forces.compute(p, f_plus);
-    for (std::size_t i = 0; i < n; ++i) p.position[i] = saved[i] - eps * x[i];
-    forces.compute(p, f_minus);
     for (std::size_t i = 0; i < n; ++i)
-      kx[i] = p.pinned[i] ? Vec3::Zero() : Vec3(-(f_plus[i] - f_minus[i]) / (2 * eps));
+      kx[i] = p.pinned[i] ? Vec3::Zero() : Vec3(-(f_plus[i] - f0[i]) / eps);
     lambda = deterministic_sum<double>(n, [&](std::size_t i) { return x[i].dot(kx[i]); });
     for (std::size_t i = 0; i < n; ++i) x[i] = kx[i] / p.mass[i];
   }
