@@ -11,6 +11,7 @@ out vec2 v_st;                // splat parameters; the ellipse is |st| <= 1
 out float v_z_eye;
 flat out vec3 v_color;
 flat out vec3 v_normal;       // eye space, unit
+flat out vec3 v_clip0, v_clip1;  // clip lines in (s, t): keep a·s + b·t <= c
 flat out vec2 v_center_px;    // window coordinates of the centre
 
 void cull() {
@@ -22,6 +23,8 @@ void cull() {
   v_color = vec3(0.0);
   v_normal = vec3(0.0);
   v_center_px = vec2(0.0);
+  v_clip0 = vec3(0.0);
+  v_clip1 = vec3(0.0);
 }
 
 void main() {
@@ -57,4 +60,5 @@ void main() {
   v_color = vec3(colors[i], colors[i + 1], colors[i + 2]);
   v_normal = n / length(n);
   v_center_px = center_px;
+  clip_lines(i, v_clip0, v_clip1);
 }

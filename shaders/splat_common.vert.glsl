@@ -5,6 +5,8 @@ layout(std430, binding = 0) readonly buffer Centers { float centers[]; };
 layout(std430, binding = 1) readonly buffer AxesU { float axes_u[]; };
 layout(std430, binding = 2) readonly buffer AxesV { float axes_v[]; };
 layout(std430, binding = 3) readonly buffer Colors { float colors[]; };
+// Two clip lines (a, b, c) per splat, read only if u_clipped: keep a·s + b·t <= c.
+layout(std430, binding = 10) readonly buffer Clips { float clips[]; };
 
 uniform mat4 u_view;
 uniform mat4 u_proj;
@@ -13,6 +15,7 @@ uniform vec2 u_viewport;        // pixels
 uniform float u_prefilter_px;   // screen-space prefilter radius R_f in pixels
 uniform float u_depth_offset;   // visibility pass: push back by this many splat radii
 uniform vec4 u_frustum[6];      // eye-space planes, normals pointing inside
+uniform bool u_clipped;         // the frame has clip lines (storage buffer 10)
 
 const float kMaxInflate = 16.0;  // grazing splats are not stretched without bound
 
@@ -25,6 +28,16 @@ void eye_space_splat(int i, out vec3 c, out vec3 u, out vec3 v, out vec3 n) {
   u = linear * vec3(axes_u[i], axes_u[i + 1], axes_u[i + 2]);
   v = linear * vec3(axes_v[i], axes_v[i + 1], axes_v[i + 2]);
   n = cross(u, v);
+}
+
+// The clip lines of splat i (i = 3 × its index); (0, 0, 0) clips nothing.
+void clip_lines(int i, out vec3 line0, out vec3 line1) {
+  line0 = vec3(0.0);
+  line1 = vec3(0.0);
+  if (!u_clipped) return;
+  int k = 2 * i;
+  line0 = vec3(clips[k], clips[k + 1], clips[k + 2]);
+  line1 = vec3(clips[k + 3], clips[k + 4], clips[k + 5]);
 }
 
 // True if the splat is degenerate or faces away from the viewer.

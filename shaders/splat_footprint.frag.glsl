@@ -13,10 +13,11 @@ in vec2 v_st;
 in float v_z_eye;
 #endif
 flat in vec2 v_center_px;
+flat in vec3 v_clip0, v_clip1;
 
 uniform float u_prefilter_px;
 
-// False outside the splat's footprint; else r2 = min(r_3d², r_2d²) (BHZK05's approximation
+// False outside the splat's footprint (or beyond one of its clip lines); else r2 = min(r_3d², r_2d²) (BHZK05's approximation
 // of the EWA screen-space prefilter) and the fragment's eye depth.
 bool in_footprint(out float r2, out float z_eye) {
   vec2 d = gl_FragCoord.xy - v_center_px;
@@ -28,7 +29,8 @@ bool in_footprint(out float r2, out float z_eye) {
   z_eye = v_z_eye;
 #endif
   r2 = min(dot(st, st), dot(d, d) / (u_prefilter_px * u_prefilter_px));
-  bool outside = r2 > 1.0;
+  // Clipped splats (a sharp edge: the other face's plane) end at their clip lines.
+  bool outside = r2 > 1.0 || dot(v_clip0.xy, st) > v_clip0.z || dot(v_clip1.xy, st) > v_clip1.z;
 #if PBA_POINTS
   outside = outside || any(greaterThan(abs(st), v_quad));  // cut to the quad's footprint
 #endif

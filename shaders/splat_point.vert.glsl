@@ -10,6 +10,7 @@
 
 flat out vec3 v_color;
 flat out vec3 v_normal;         // eye space, unit
+flat out vec3 v_clip0, v_clip1;  // clip lines in (s, t): keep a·s + b·t <= c
 flat out vec2 v_center_px;      // window coordinates of the centre
 flat out vec4 v_inv_jacobian;   // (s, t) = mat2(v_inv_jacobian) · (pixel − centre)
 flat out vec3 v_depth;          // eye z = v_depth.x + dot((s, t), v_depth.yz), pushed back
@@ -21,6 +22,8 @@ void cull() {
   v_color = vec3(0.0);
   v_normal = vec3(0.0);
   v_center_px = vec2(0.0);
+  v_clip0 = vec3(0.0);
+  v_clip1 = vec3(0.0);
   v_inv_jacobian = vec4(0.0);
   v_depth = vec3(0.0);
   v_quad = vec2(0.0);
@@ -68,6 +71,7 @@ void main() {
   v_color = vec3(colors[i], colors[i + 1], colors[i + 2]);
   v_normal = n / length(n);
   v_center_px = center_px;
+  clip_lines(i, v_clip0, v_clip1);
   v_inv_jacobian = vec4(inverse_jacobian[0], inverse_jacobian[1]);
   v_depth = depth;
   v_quad = quad;

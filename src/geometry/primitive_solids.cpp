@@ -65,6 +65,18 @@ class Box final : public Solid {
       return point(position, normal);
     });
   }
+  // The two other face pairs: the nearer face of each within reach.
+  std::vector<ClipPlane> sharp_edges(const Vector3d& p, const Vector3d& n,
+                                     double reach) const override {
+    std::vector<ClipPlane> planes;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(n[k]) > 0.5 || half_[k] - std::abs(p[k]) >= reach) continue;
+      Vector3d m = Vector3d::Zero();
+      m[k] = p[k] < 0 ? -1.0 : 1.0;
+      planes.push_back({m, half_[k]});
+    }
+    return planes;
+  }
 
  private:
   Vector3d half_;
@@ -119,6 +131,18 @@ class Cylinder final : public Solid {
       const double r = radius_ * std::sqrt(rng.uniform());  // area-uniform on the disc
       return point({r * c, sign * half_height_, r * s}, {0.0, sign, 0.0});
     });
+  }
+  // The rims: a side point near a cap meets the cap's plane; a cap point near the rim meets
+  // the side's tangent plane where the radius through it crosses the rim.
+  std::vector<ClipPlane> sharp_edges(const Vector3d& p, const Vector3d& n,
+                                     double reach) const override {
+    const double rho = std::hypot(p.x(), p.z());
+    if (std::abs(n.y()) < 0.5) {
+      if (half_height_ - std::abs(p.y()) >= reach) return {};
+      return {{Vector3d(0.0, p.y() < 0 ? -1.0 : 1.0, 0.0), half_height_}};
+    }
+    if (radius_ - rho >= reach || rho <= 0.0) return {};
+    return {{Vector3d(p.x() / rho, 0.0, p.z() / rho), radius_}};
   }
 
  private:

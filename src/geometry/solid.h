@@ -17,6 +17,12 @@ struct Aabb {
   Eigen::Vector3d min, max;
 };
 
+// A half-space m·x <= h of a solid's own frame (m unit): a sharp edge's other face.
+struct ClipPlane {
+  Eigen::Vector3d m;
+  double h = 0;
+};
+
 struct SurfacePoint {
   Eigen::Vector3d position;
   Eigen::Vector3d normal;  // unit, outward
@@ -36,6 +42,14 @@ class Solid {
   // surface point within about `spacing` of a sample (density about 0.7 / spacing^2),
   // area-uniform; deterministic for a seed.
   virtual std::vector<SurfacePoint> sample_surface(double spacing, std::uint64_t seed) const = 0;
+  // The faces that meet the face of surface point (p, n) at a sharp edge within `reach` of p,
+  // as planes the surface lies behind (at most two: a box corner): the clip planes of a splat
+  // there (render/splat_frame.h). None on smooth solids.
+  virtual std::vector<ClipPlane> sharp_edges(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                                             double reach) const {
+    (void)p, (void)n, (void)reach;
+    return {};
+  }
 };
 
 // === Primitives (all dimensions in metres, centred at the origin)

@@ -13,6 +13,18 @@ glm::vec3 g(const Vec3& v) {
 glm::vec3 g(const Color& c) {
   return glm::vec3(c.x(), c.y(), c.z());
 }
+SplatClip g(const ClipLines& c) {
+  return {g(c[0]), g(c[1])};
+}
+// The clips of `surfels` after the splats already in `frame` (none clipped where the frame or
+// the surfels have no clips).
+void append_clips(const Surfels& surfels, SplatFrame& frame) {
+  const std::size_t before = frame.centers.size() - surfels.size();
+  if (surfels.clip.empty() && frame.clips.empty()) return;
+  frame.clips.resize(before);
+  for (std::size_t s = 0; s < surfels.size(); ++s)
+    frame.clips.push_back(surfels.clip.empty() ? SplatClip{} : g(surfels.clip[s]));
+}
 }  // namespace
 
 Color diverging_color(double t) {
@@ -57,6 +69,7 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
       displaced_only_.axis_v.push_back(surfels.axis_v[s]);
       displaced_only_.color.push_back(surfels.color[s]);
       displaced_only_.body.push_back(surfels.body[s]);
+      if (!surfels.clip.empty()) displaced_only_.clip.push_back(surfels.clip[s]);
     }
     surfels_ = &displaced_only_;
     multi_ =
@@ -116,6 +129,7 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
       frame.axis_v[s] = g(deformed_.axis_v[s]);
       frame.colors[s] = g(surfels_->color[s]);
     }
+    append_clips(*surfels_, frame);
     if (multi_) {
       multi_->update(p, rest, *f);
       const Surfels& m = multi_->surfels();
@@ -125,6 +139,7 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
         frame.axis_v.push_back(g(m.axis_v[s]));
         frame.colors.push_back(g(m.color[s]));
       }
+      append_clips(m, frame);
     }
     append_static(frame);
     return frame;
@@ -161,6 +176,7 @@ void FrameBuilder::append_static(SplatFrame& frame) const {
     frame.axis_v.push_back(g(static_surfels_.axis_v[s]));
     frame.colors.push_back(g(static_surfels_.color[s]));
   }
+  append_clips(static_surfels_, frame);
 }
 
 }  // namespace pba

@@ -138,6 +138,25 @@ double silhouette_error(const std::vector<std::uint8_t>& a, const std::vector<st
   return outline > 0 ? static_cast<double>(differ) / static_cast<double>(outline) : 0.0;
 }
 
+// The pixels within 2 px of an edge of the reference: a step of more than 12 luma levels to
+// the right or lower neighbour (the outline against the ground or background, a box's edges
+// between faces of different shading) where either pixel lies on the object.
+std::vector<std::uint8_t> edge_band(const Image& reference,
+                                    const std::vector<std::uint8_t>& object) {
+  const int w = reference.width, h = reference.height;
+  const std::vector<float> l = luma(reference);
+  std::vector<std::uint8_t> not_near(object.size(), 1);
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      for (const size_t j : {i + 1, i + static_cast<size_t>(w)})
+        if ((object[i] || object[j]) && std::abs(l[i] - l[j]) > 12.0f) not_near[i] = 0;
+    }
+  std::vector<std::uint8_t> band = erode(not_near, w, h, 2);
+  for (std::uint8_t& v : band) v = !v;
+  return band;
+}
+
 }  // namespace
 
 SplatFrame reference_frame(const JobSpec& job) {
@@ -165,14 +184,15 @@ SplatFrame reference_frame(const JobSpec& job) {
   return f;
 }
 
-QualityReport measure_quality(const JobSpec& job, int frame, int samples) {
+QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip) {
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   const Surfels no_colliders;
   FrameBuilder builder(sim, scene.surfels, no_colliders, job.render, object_colors(job),
                        scene.multi_surface);
   if (frame > 0) sim.advance_to(static_cast<double>(frame) / job.render.fps);
-  const SplatFrame splats = builder.build(sim, sim.deformation_gradients());
+  SplatFrame splats = builder.build(sim, sim.deformation_gradients());
+  if (!clip) splats.clips.clear();
   const int n = samples > 0 ? samples : scene.render.samples;
 
   QualityReport q;
@@ -197,6 +217,9 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples) {
   if (q.has_reference) {
     q.psnr_db = psnr_db(q.splats, q.reference, q.box);
     q.ssim = ssim(q.splats, q.reference, q.box);
+    const std::vector<std::uint8_t> band = edge_band(q.reference, object);
+    q.edge_psnr_db = psnr_db(q.splats, q.reference, band);
+    for (std::uint8_t v : band) q.edge_pixels += v;
   }
   // Inside: the object's mask eroded by 2 px, so that no 5×5 window of an outline pixel's
   // median reaches the background.
@@ -205,6 +228,8 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples) {
   for (std::uint8_t v : inside) q.inside_pixels += v;
   std::vector<std::uint8_t> marks;
   q.speckles = count_speckles(q.splats, inside, kSpeckleThreshold, &marks);
+  if (q.has_reference)
+    q.reference_speckles = count_speckles(q.reference, inside, kSpeckleThreshold);
   q.speckle_map = q.splats;
   for (size_t i = 0; i < marks.size(); ++i)
     if (marks[i]) {

@@ -24,7 +24,13 @@ struct QualityReport {
   // Silhouette error: pixels where exactly one of the two images shows an object, per pixel of
   // the reference's outline (about the mean distance between the outlines, in pixels).
   double silhouette_px = 0;
+  // PSNR over the pixels within 2 px of an edge of the reference (its outline and the steps in
+  // shading between a box's faces), and how many they are.
+  double edge_psnr_db = 0;
+  int edge_pixels = 0;
   int speckles = 0;                      // inside the object (its mask eroded by 2 px)
+  int reference_speckles = 0;            // the same count on the reference (a real thin dark
+                                         // line, e.g. a shadowed seam, counts in both)
   int inside_pixels = 0;                 // the pixels where speckles are counted
   PixelBox box;                          // the objects' bounding box in the image, plus 8 px
   Image splats, reference, speckle_map;  // speckle_map: the splat image, speckles in red
@@ -36,7 +42,8 @@ SplatFrame reference_frame(const JobSpec& job);
 
 // Simulates the job to output frame `frame` (0 = the rest state) and measures its splat image;
 // against the reference at frame 0 when there is one, else only the speckles (the mask from
-// the splats). `samples` overrides the job's [render] samples when > 0.
-QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0);
+// the splats). `samples` overrides the job's [render] samples when > 0. `clip` = false draws
+// the splats without their clip lines (the sharp edges' before, docs/render-quality.md).
+QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true);
 
 }  // namespace pba

@@ -159,21 +159,30 @@ Collider collider(const ColliderSpec& c) {
   return out;
 }
 
-// Surfels from surface samples placed by rotation r and translation t; splat radii for
-// hole-free coverage; the sample's own colour where the mesh has one, else `color`.
-void append_surfels(const std::vector<SurfacePoint>& samples, const Mat3& r, const Vec3& t,
-                    const Color& color, std::size_t body, Surfels& out) {
+// Surfels from surface samples of `solid` placed by rotation r and translation t; splat radii
+// for hole-free coverage; the sample's own colour where the mesh has one, else `color`; clip
+// lines where a splat reaches over one of the solid's sharp edges.
+void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples, const Mat3& r,
+                    const Vec3& t, const Color& color, std::size_t body, Surfels& out) {
   std::vector<Vec3> centers;
   for (const SurfacePoint& s : samples) centers.push_back(r * s.position + t);
   const std::vector<double> radii = coverage_radii(centers);
   for (std::size_t k = 0; k < samples.size(); ++k) {
+    const SurfacePoint& p = samples[k];
     Vec3 u, v;
-    tangent_axes(r * samples[k].normal, radii[k], &u, &v);
+    tangent_axes(r * p.normal, radii[k], &u, &v);
+    ClipLines clip{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+    // The splat's quad reaches past its disc by the prefilter's stretch: two radii.
+    const std::vector<ClipPlane> planes = solid.sharp_edges(p.position, p.normal, 2 * radii[k]);
+    for (std::size_t j = 0; j < std::min<std::size_t>(planes.size(), 2); ++j)
+      clip[j] =
+          clip_line(p.position, r.transpose() * u, r.transpose() * v, planes[j].m, planes[j].h);
     out.center.push_back(centers[k]);
     out.axis_u.push_back(u);
     out.axis_v.push_back(v);
-    out.color.push_back(samples[k].has_color ? samples[k].color : color);
+    out.color.push_back(p.has_color ? p.color : color);
     out.body.push_back(static_cast<std::uint16_t>(body));
+    out.clip.push_back(clip);
   }
 }
 
@@ -243,7 +252,8 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
   const double spacing = surfel_spacing(o);
   const std::vector<SurfacePoint> samples =
       solid->sample_surface(spacing, object_seed(job.simulation.seed, index, 2));
-  append_surfels(samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index, scene.surfels);
+  append_surfels(*solid, samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index,
+                 scene.surfels);
   summary.surfels = samples.size();
   scene.multi_surface.push_back(o.surface == SurfaceKind::Multi);
   scene.objects.push_back(summary);
@@ -266,7 +276,7 @@ void add_collider_surfels(const ColliderSpec& c, std::uint64_t seed, Surfels& ou
   const Aabb b = solid->bounds();
   const double spacing = std::clamp((b.max - b.min).minCoeff() / 12.0, 0.002, 0.02);
   const std::vector<SurfacePoint> samples = solid->sample_surface(spacing, seed);
-  append_surfels(samples, Mat3::Identity(), centre, Color(0.55f, 0.56f, 0.58f), 0, out);
+  append_surfels(*solid, samples, Mat3::Identity(), centre, Color(0.55f, 0.56f, 0.58f), 0, out);
 }
 
 }  // namespace

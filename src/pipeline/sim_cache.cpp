@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[4] = {'P', 'B', 'A', 'C'};
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;
 constexpr const char* kManifestHead = "pba-sim-cache 1";
 
 // Look keys: what render --from-cache may change. Prefixes end in '.' or '['.
@@ -118,6 +118,14 @@ std::string encode(const CachedFrame& f) {
   put_vecs(b, s.sphere_centers);
   put_vecs(b, s.sphere_colors);
   b.append(reinterpret_cast<const char*>(s.sphere_radii.data()), s.sphere_radii.size() * 4);
+  // Clip lines of the clipped splats only (those at sharp edges): their indices, then the lines.
+  std::vector<std::uint32_t> clipped;
+  for (std::size_t i = 0; i < s.clips.size(); ++i)
+    if (s.clips[i].a != glm::vec3(0.0f) || s.clips[i].b != glm::vec3(0.0f))
+      clipped.push_back(static_cast<std::uint32_t>(i));
+  put(b, static_cast<std::uint64_t>(clipped.size()));
+  b.append(reinterpret_cast<const char*>(clipped.data()), clipped.size() * 4);
+  for (std::uint32_t i : clipped) put(b, s.clips[i]);
   return b;
 }
 
@@ -153,6 +161,17 @@ CachedFrame decode(const std::string& bytes, const std::string& path) {
   in.get(s.sphere_centers, m);
   in.get(s.sphere_colors, m);
   in.get(s.sphere_radii, m);
+  const auto k = in.get<std::uint64_t>();
+  if (k > n) throw InputError(path + ": truncated cache frame");
+  std::vector<std::uint32_t> clipped;
+  std::vector<SplatClip> lines;
+  in.get(clipped, k);
+  in.get(lines, k);
+  if (k > 0) s.clips.resize(n);
+  for (std::size_t j = 0; j < k; ++j) {
+    if (clipped[j] >= n) throw InputError(path + ": bad clip index in cache frame");
+    s.clips[clipped[j]] = lines[j];
+  }
   if (!in.done()) throw InputError(path + ": trailing bytes in cache frame");
   return f;
 }

@@ -10,6 +10,7 @@ void SplatArrays::clear() {
   axis_u.clear();
   axis_v.clear();
   colors.clear();
+  clips.clear();
 }
 
 void SplatArrays::push_back(const SplatFrame& f, size_t i) {
@@ -17,6 +18,7 @@ void SplatArrays::push_back(const SplatFrame& f, size_t i) {
   axis_u.push_back(f.axis_u[i]);
   axis_v.push_back(f.axis_v[i]);
   colors.push_back(f.colors[i]);
+  if (!f.clips.empty()) clips.push_back(f.clips[i]);
 }
 
 namespace {

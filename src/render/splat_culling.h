@@ -17,6 +17,7 @@ namespace pba {
 
 struct SplatArrays {
   std::vector<glm::vec3> centers, axis_u, axis_v, colors;
+  std::vector<SplatClip> clips;  // empty where the frame has none
   size_t size() const { return centers.size(); }
   void clear();
   void push_back(const SplatFrame& frame, size_t i);

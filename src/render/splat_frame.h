@@ -7,10 +7,17 @@
 
 namespace pba {
 
+struct SplatClip {
+  glm::vec3 a{0.0f}, b{0.0f};
+};
+
 struct SplatFrame {
   // Per splat: centre, tangent axes already scaled by the radii (the ellipse is
   // c + s·u + t·v with s² + t² ≤ 1), linear RGB colour. normal = normalize(cross(u, v)).
   std::vector<glm::vec3> centers, axis_u, axis_v, colors;
+  // Per splat two clip lines (a, b, c) in its parameters: the splat keeps a·s + b·t <= c;
+  // (0, 0, 0) clips nothing (surface/surfels.h ClipLines). Empty: no splat is clipped.
+  std::vector<SplatClip> clips;
   // Optional small shaded spheres (phyxel debug view).
   std::vector<glm::vec3> sphere_centers, sphere_colors;
   std::vector<float> sphere_radii;

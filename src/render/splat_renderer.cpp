@@ -76,6 +76,7 @@ struct SplatRenderer::Gl {
   std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
   std::array<GLuint, 3> mesh_vbo{};    // storage buffers 7–9: vertices, normals, colors
+  GLuint clip_vbo = 0;                 // storage buffer 10: clip lines (if the frame has any)
   int scale = 1;                       // supersampling: scale × scale samples per pixel
   int width = 0, height = 0;           // the render targets: the image times `scale`
   GLuint quad_indices = 0;             // 6 indices (2 triangles) per quad
@@ -149,6 +150,7 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   glGenBuffers(4, g.splat_vbo.data());
   glGenBuffers(3, g.sphere_vbo.data());
   glGenBuffers(3, g.mesh_vbo.data());
+  glGenBuffers(1, &g.clip_vbo);
   glGenBuffers(1, &g.quad_indices);
   glGenVertexArrays(1, &g.splat_vao);
   glBindVertexArray(g.splat_vao);
@@ -234,6 +236,7 @@ SplatRenderer::~SplatRenderer() {
   glDeleteBuffers(4, g.splat_vbo.data());
   glDeleteBuffers(3, g.sphere_vbo.data());
   glDeleteBuffers(3, g.mesh_vbo.data());
+  glDeleteBuffers(1, &g.clip_vbo);
   glDeleteBuffers(1, &g.quad_indices);
   const GLuint fbos[3] = {g.accum_fbo, g.output_fbo, g.shadow_fbo};
   glDeleteFramebuffers(3, fbos);
@@ -288,6 +291,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   PBA_CHECK_EQ(frame.axis_u.size(), n);
   PBA_CHECK_EQ(frame.axis_v.size(), n);
   PBA_CHECK_EQ(frame.colors.size(), n);
+  PBA_CHECK(frame.clips.empty() || frame.clips.size() == n);
   const size_t n_spheres = frame.sphere_centers.size();
   PBA_CHECK_EQ(frame.sphere_radii.size(), n_spheres);
   PBA_CHECK_EQ(frame.sphere_colors.size(), n_spheres);
@@ -312,8 +316,9 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     slot = ms_since(t);
   };
 
-  // Uploads the splats of `frame` facing view `v` into storage buffers 0–3, the points first,
-  // then the quads; returns both counts.
+  // Uploads the splats of `frame` facing view `v` into storage buffers 0–3 (and their clip
+  // lines into 10), the points first, then the quads; returns both counts.
+  const bool clipped = !frame.clips.empty();
   struct Counts {
     size_t points = 0, quads = 0;
   };
@@ -327,6 +332,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     upload(g.splat_vbo[1], 1, sel.points.axis_u, sel.quads.axis_u);
     upload(g.splat_vbo[2], 2, sel.points.axis_v, sel.quads.axis_v);
     upload(g.splat_vbo[3], 3, sel.points.colors, sel.quads.colors);
+    upload(g.clip_vbo, 10, sel.points.clips, sel.quads.clips);  // empty: 16 bytes
     return Counts{sel.points.size(), sel.quads.size()};
   };
   upload(g.sphere_vbo[0], 4, frame.sphere_centers);
@@ -362,6 +368,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     for (GLuint program : {point_program, quad_program}) {
       set_view(program, v);
       set(program, "u_depth_offset", depth_offset);
+      set(program, "u_clipped", clipped);
     }
     glBindVertexArray(g.splat_vao);
     if (count.points > 0) {

@@ -14,6 +14,10 @@ void tangent_axes(const Vec3& n, double r, Vec3* u, Vec3* v) {
   *v = r * n.cross(t);  // u x v = r^2 (t x (n x t)) = r^2 n
 }
 
+Eigen::Vector3f clip_line(const Vec3& c, const Vec3& u, const Vec3& v, const Vec3& m, double h) {
+  return Eigen::Vector3d(m.dot(u), m.dot(v), h - m.dot(c)).cast<float>();
+}
+
 std::vector<double> coverage_radii(const std::vector<Vec3>& centers, int rank, double factor) {
   std::vector<double> r(centers.size(), 0.0);
   if (centers.size() < 2) return r;

@@ -2,6 +2,7 @@
 // Rest-state data only; the deformed copy is made per output frame by SurfelDeformer.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "sim/phyxels.h"
@@ -10,12 +11,20 @@ namespace pba {
 
 using Color = Eigen::Vector3f;
 
+// Up to two clip lines of a splat in its own parameters (s, t), the ellipse c + s·u + t·v:
+// the splat keeps a·s + b·t <= c for each line (a, b, c); (0, 0, 0) clips nothing. A line in
+// (s, t) is carried by any linear map of the axes, so the rest state's lines hold for the
+// deformed splat.
+using ClipLines = std::array<Eigen::Vector3f, 2>;
+
 struct Surfels {
   std::vector<Vec3> center;  // m_s, world space
   std::vector<Vec3> axis_u;  // tangent axes scaled by the splat radii
   std::vector<Vec3> axis_v;  // (cross(u, v) points out of the surface)
   std::vector<Color> color;  // linear RGB
   std::vector<std::uint16_t> body;
+  // Per surfel, or empty: none is clipped (the multi surface's surfels, which it resamples).
+  std::vector<ClipLines> clip;
 
   std::size_t size() const { return center.size(); }
 };
@@ -37,6 +46,9 @@ std::size_t compact(const std::vector<std::uint8_t>& keep, Arrays&... arrays) {
 // Tangent axes for a surfel with outward normal n and radius r: an orthonormal pair with
 // cross(u, v) = n, scaled by r.
 void tangent_axes(const Vec3& n, double r, Vec3* u, Vec3* v);
+
+// The clip line of the splat (c, u, v) against the half-space m·x <= h: (m·u, m·v, h - m·c).
+Eigen::Vector3f clip_line(const Vec3& c, const Vec3& u, const Vec3& v, const Vec3& m, double h);
 
 // Splat radius per surfel for hole-free coverage: `factor` times the distance to the
 // `rank`-th nearest surfel of the same set.

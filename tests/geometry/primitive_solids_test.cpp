@@ -59,6 +59,34 @@ TEST(GeomPrimitive, BoundsAndContains) {
   EXPECT_TRUE(cylinder->contains({0.3, 0.49, 0.3}));
 }
 
+TEST(GeomPrimitive, SharpEdgesOfBoxAndCylinder) {
+  using V = Eigen::Vector3d;
+  const auto box = make_box({2.0, 1.0, 0.5});                       // half extents 1, 0.5, 0.25
+  const V up(0, 1, 0);                                              // the top face y = 0.5
+  EXPECT_TRUE(box->sharp_edges({0.0, 0.5, 0.0}, up, 0.1).empty());  // mid-face
+  const auto edge = box->sharp_edges({0.95, 0.5, 0.0}, up, 0.1);    // near the x = 1 face
+  ASSERT_EQ(edge.size(), 1u);
+  EXPECT_EQ(edge[0].m, V(1, 0, 0));
+  EXPECT_EQ(edge[0].h, 1.0);
+  const auto corner = box->sharp_edges({-0.95, 0.5, -0.2}, up, 0.1);  // near x = -1, z = -0.25
+  ASSERT_EQ(corner.size(), 2u);
+  EXPECT_EQ(corner[0].m, V(-1, 0, 0));
+  EXPECT_EQ(corner[1].m, V(0, 0, -1));
+  EXPECT_EQ(corner[1].h, 0.25);
+  EXPECT_TRUE(box->sharp_edges({0.85, 0.5, 0.0}, up, 0.1).empty());  // beyond reach
+
+  const auto cylinder = make_cylinder(0.5, 1.0);
+  const auto side = cylinder->sharp_edges({0.5, -0.45, 0.0}, V(1, 0, 0), 0.1);
+  ASSERT_EQ(side.size(), 1u);
+  EXPECT_EQ(side[0].m, V(0, -1, 0));
+  EXPECT_EQ(side[0].h, 0.5);
+  const auto cap = cylinder->sharp_edges({0.0, 0.5, 0.45}, up, 0.1);
+  ASSERT_EQ(cap.size(), 1u);
+  EXPECT_NEAR((cap[0].m - V(0, 0, 1)).norm(), 0.0, 1e-15);
+  EXPECT_TRUE(cylinder->sharp_edges({0.0, 0.5, 0.3}, up, 0.1).empty());
+  EXPECT_TRUE(make_sphere(0.5)->sharp_edges({0.5, 0, 0}, V(1, 0, 0), 0.1).empty());
+}
+
 TEST(GeomPrimitive, RejectsBadDimensions) {
   test::expect_input_error([] { make_sphere(-1.0); }, {"sphere radius", "positive"});
   test::expect_input_error([] { make_box({1.0, 0.0, 1.0}); }, {"box extent"});

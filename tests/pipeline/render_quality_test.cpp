@@ -1,5 +1,5 @@
 // Picture quality against the exact reference (docs/render-quality.md): the sphere and the
-// close-up bunny at rest (tests/quality/*.toml) within 35 dB of their reference inside the
+// close-up bunny at rest and a box (tests/quality/*.toml) within 35 dB of their reference inside the
 // object and free of speckles. Over the whole box the outline dominates the error (the splats'
 // one-pixel prefilter widens it by about a pixel): those bounds only guard the measured
 // values against getting worse.
@@ -36,6 +36,23 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   EXPECT_GE(q.psnr_db, 26.0);         // 27.0
   EXPECT_GE(q.ssim, 0.93);            // 0.946
   EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
+}
+
+// A box's edges: the splats near an edge carry the other face's plane as a clip line and end
+// there; without the lines their discs stand out past the edge in round bumps.
+TEST(RenderQuality, BoxAtRestKeepsItsEdgesSharp) {
+  const JobSpec job = load_job(quality_job("box_rest"));
+  const QualityReport q = measure_quality(job, 0);
+  ASSERT_TRUE(q.has_reference);
+  EXPECT_GT(q.edge_pixels, 2000);
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 45.7 dB measured
+  EXPECT_GE(q.psnr_db, 38.0);         // 42.7
+  EXPECT_GE(q.edge_psnr_db, 32.0);    // 34.9
+  EXPECT_LT(q.silhouette_px, 0.5);    // 0.05
+  EXPECT_LE(q.speckles, 2);           // 1
+  const QualityReport unclipped = measure_quality(job, 0, 0, false);
+  EXPECT_LT(unclipped.edge_psnr_db, 25.0);  // 22.2
+  EXPECT_GT(unclipped.silhouette_px, 2.0);  // 3.80
 }
 
 // The reference is not the splat image again: with a coarse surfel spacing (big splats, a
