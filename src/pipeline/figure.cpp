@@ -10,13 +10,13 @@
 
 #include "pipeline/caption_font.h"
 #include "pipeline/frame_builder.h"
-#include "util/interrupt.h"
 #include "pipeline/progress.h"
 #include "pipeline/scene_builder.h"
 #include "pipeline/sim_cache.h"
 #include "render/splat_renderer.h"
 #include "sim/watchdog.h"
 #include "util/error.h"
+#include "util/interrupt.h"
 #include "video/atomic_file.h"
 #include "video/png_io.h"
 

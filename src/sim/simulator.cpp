@@ -337,7 +337,6 @@ EnergyReport Simulator::energy() const {
   return e;
 }
 
-
 double Simulator::stiffening_energy(const std::vector<double>& before) const {
   const std::vector<double>& now = p_.stiffness_scale;
   if (before.size() != now.size() || now.empty()) return 0.0;

@@ -93,7 +93,7 @@ inline std::string join(const std::vector<std::string>& v) {
 }
 
 struct ProcessResult {
-  int exit_code = -1;  // exit status, or 128 + signal if the child was killed by a signal
+  int exit_code = -1;   // exit status, or 128 + signal if the child was killed by a signal
   bool killed = false;  // killed by a signal (no handler ran), not exited
   std::string out, err;
   double seconds = 0;
@@ -147,9 +147,8 @@ class Child {
                            static_cast<rlim_t>(options.max_file_bytes)};
         if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(124);
       }
-      for (const auto& [resource, value] :
-           {std::pair{RLIMIT_AS, options.max_address_bytes},
-            std::pair{RLIMIT_NOFILE, options.max_open_files}}) {
+      for (const auto& [resource, value] : {std::pair{RLIMIT_AS, options.max_address_bytes},
+                                            std::pair{RLIMIT_NOFILE, options.max_open_files}}) {
         const rlimit limit{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
         if (value >= 0 && ::setrlimit(resource, &limit) != 0) ::_exit(124);
       }
@@ -246,7 +245,9 @@ inline ProcessResult run_pba(const std::vector<std::string>& args, const fs::pat
 // For assertion messages.
 inline std::string describe(const ProcessResult& r) {
   std::ostringstream o;
-  o << "exit " << r.exit_code << (r.killed ? " (killed by the signal)" : "") << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err;
+  o << "exit " << r.exit_code << (r.killed ? " (killed by the signal)" : "") << "\n--- stdout ---\n"
+    << r.out << "--- stderr ---\n"
+    << r.err;
   return o.str();
 }
 

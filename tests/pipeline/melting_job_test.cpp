@@ -55,7 +55,7 @@ TEST(MeltingJob, WaxBoxOnAHotPlateMeltsToTheEndWithoutAWatchdogStop) {
   double top = -INFINITY, liquid = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     top = std::max(top, p.position[i].y()), liquid = std::max(liquid, p.liquid_fraction[i]);
-  EXPECT_GT(liquid, 0.99);      // the bottom has melted
+  EXPECT_GT(liquid, 0.99);       // the bottom has melted
   EXPECT_LT(top, top0 - 0.005);  // and the box has slumped
 }
 

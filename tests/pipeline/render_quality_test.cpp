@@ -1,6 +1,6 @@
 // Picture quality against the exact reference (docs/render-quality.md): the sphere and the
-// close-up bunny at rest and a box (tests/quality/*.toml) within 35 dB of their reference inside the
-// object and free of speckles. Over the whole box the outline dominates the error (the splats'
+// close-up bunny at rest and a box (tests/quality/*.toml) within 35 dB of their reference inside
+// the object and free of speckles. Over the whole box the outline dominates the error (the splats'
 // one-pixel prefilter widens it by about a pixel): those bounds only guard the measured
 // values against getting worse.
 #include <gtest/gtest.h>
