@@ -18,14 +18,18 @@ class Scanner {
   // follows a bare value, "0.0\"\"\"x", so treating every quote as a string would be wrong):
   // at the start of a key (line start, after '{', after ',' in an inline table, after '.' in
   // a key, in a table header) or of a value (after '=', '[' or ',' in an array).
+  // A bare value (a number, date or boolean) runs to a value terminator (whitespace, ',', ']',
+  // '}', '#'): toml++ reads on over anything else, '[' '{' '=' and quotes included
+  // ("a = [-[[[\"..."), so none of those opens an array, table or string inside it.
   void run() {
     bool key = true;      // in a key: a '.' may be followed by a quoted part
+    bool bare = false;    // in a bare value
     char prev = '\n';     // last significant character outside strings and comments
     std::string nesting;  // 'h' table header, 'a' array, '{' inline table
     while (i_ < t_.size()) {
       const char c = t_[i_];
-      const bool string_may_start = prev == '\n' || prev == '=' || prev == '[' || prev == '{' ||
-                                    prev == ',' || (prev == '.' && key);
+      const bool string_may_start = !bare && (prev == '\n' || prev == '=' || prev == '[' ||
+                                              prev == '{' || prev == ',' || (prev == '.' && key));
       if (c == '#') {
         while (i_ < t_.size() && t_[i_] != '\n') advance();
         continue;
@@ -40,6 +44,14 @@ class Scanner {
       }
       if (static_cast<unsigned char>(c) >= 0x80)
         fail("a non-ASCII character " + code_point() + " outside a string or comment");
+      const bool terminator =
+          c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == ',' || c == ']' || c == '}';
+      if (bare && !terminator) {
+        prev = 'x';  // part of the bare value
+        advance();
+        continue;
+      }
+      bare = !key && !terminator && c != '[' && c != '{' && c != '=' && c != '"' && c != '\'';
       if (c == '\n' && nesting.empty()) {
         key = true, prev = '\n';
       } else if (c == '=') {

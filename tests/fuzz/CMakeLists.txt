@@ -22,6 +22,9 @@ target_include_directories(pba_fuzz_code PUBLIC ${CMAKE_SOURCE_DIR}/src ${toml_i
 target_compile_definitions(pba_fuzz_code PUBLIC TOML_HEADER_ONLY=1 TINYOBJLOADER_USE_DOUBLE)
 target_compile_options(pba_fuzz_code PUBLIC ${fuzz_flags})
 target_link_libraries(pba_fuzz_code PUBLIC Eigen3::Eigen)
+# Source properties are per directory: the top level's PBA_VERSION does not reach this one.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/util/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS PBA_VERSION="${PROJECT_VERSION}")
 
 function(pba_fuzzer name source)
   add_executable(${name} ${source})

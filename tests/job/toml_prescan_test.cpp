@@ -22,14 +22,19 @@ std::string error_of(const std::string& text) {
 
 TEST(TomlPrescan, NonAsciiInStringsAndCommentsPasses) {
   for (const char* doc : {
-           "name = \"caf\xc3\xa9\" # \xc3\xa9t\xc3\xa9\n", "name = 'caf\xc3\xa9'\n",
-           "\"k\xc3\xa9y\" = 1\n", "a.\"k\xc3\xa9y\".b = 1\n", "[t.\"\xc3\xa9\"]\nx = 1\n",
+           "name = \"caf\xc3\xa9\" # \xc3\xa9t\xc3\xa9\n",
+           "name = 'caf\xc3\xa9'\n",
+           "\"k\xc3\xa9y\" = 1\n",
+           "a.\"k\xc3\xa9y\".b = 1\n",
+           "[t.\"\xc3\xa9\"]\nx = 1\n",
            "x = [\n  \"\xc3\xa9\", # \xc3\xa9\n  '\xd0\xaa',\n]\n",
            "t = { \"\xc3\xa9\" = \"\xc3\xa9\", b = '\xc3\xa9' }\n",
            "s = \"\"\"\nmulti \xc3\xa9 \\\" \"\"\"\nl = '''\xc3\xa9\n'''\n",
            "s = \"\"\"\\\n  ascii first \xc3\xa9\"\"\"\n",
            "s = \"ends with quotes \"\"\"\"\" x = 1\n",
            "\xef\xbb\xbfx = 1\n",  // a byte order mark
+           "x = [-1, \"\xc3\xa9\", [2.5e3,\"\xc3\xa9\"], {a = 1, b = \"\xc3\xa9\"}]\n",
+           "d = 1979-05-27 07:32:00 # \xc3\xa9\nt = true\n",
        })
     EXPECT_EQ(error_of(doc), "") << doc;
 }
@@ -60,6 +65,13 @@ TEST(TomlPrescan, NonAsciiElsewhereIsALocatedError) {
                       "a line-ending backslash"),
             std::string::npos);
   EXPECT_NE(error_of("k\xc3\xa9y = 1\n").find("U+00E9"), std::string::npos);
+  // Nor a quote after brackets inside a bare value (fuzz_job, issue 13: toml++ reads "-[[[" on
+  // as one value, then tests the character in the quotes for whitespace).
+  EXPECT_NE(error_of("a = [-[[[\"\xc3\xa9\"]]]\n")
+                .find("job.toml:1:11: TOML syntax error: a "
+                      "non-ASCII character U+00E9"),
+            std::string::npos);
+  EXPECT_NE(error_of("a = 1{\"\xc3\xa9\"}\n").find("U+00E9"), std::string::npos);
 }
 
 }  // namespace
