@@ -81,8 +81,14 @@ file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 list(REMOVE_ITEM app_srcs ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
 add_library(pba_app STATIC ${app_srcs})
 target_link_libraries(pba_app PUBLIC pba_pipeline)
-add_executable(pba src/app/main.cpp)
-target_link_libraries(pba PRIVATE pba_app pba_tools CLI11::CLI11)
+add_executable(pba_core src/app/main.cpp)
+set_target_properties(pba_core PROPERTIES OUTPUT_NAME pba-core)
+target_link_libraries(pba_core PRIVATE pba_app pba_tools CLI11::CLI11)
+# `pba` is a launcher that blocks SIGINT / SIGTERM until pba-core's main has its handlers
+# (src/launcher/launcher.c); it runs the pba-core next to it.
+add_executable(pba src/launcher/launcher.c)
+target_compile_definitions(pba PRIVATE _GNU_SOURCE)
+add_dependencies(pba pba_core)
 
 if(PBA_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -107,6 +107,8 @@ struct Command {
   JobOptions jo;
   std::string stats, export_dir, cache_dir, from_cache;
   bool export_surfels = false;
+  bool resume = false;  // simulate, render: --resume, --checkpoint-every
+  int checkpoint_every = pba::kDefaultCheckpointEvery;
   std::string frames, video, png_dir;  // render
   pba::RenderOptions ropt;
   std::string img_a, img_b, diff_path;  // compare
@@ -118,6 +120,15 @@ struct Command {
   pba::StressOptions sopt;
   std::vector<std::string> kept_dirs;  // where an interrupted run may leave finished files
 };
+
+void add_resume_options(CLI::App* sub, Command& c) {
+  sub->add_flag("--resume", c.resume,
+                "Continue the interrupted run whose --cache DIR holds a checkpoint");
+  sub->add_option("--checkpoint-every", c.checkpoint_every,
+                  "With --cache: checkpoint every N frames (0 = only when interrupted; default " +
+                      std::to_string(pba::kDefaultCheckpointEvery) + ")")
+      ->check(CLI::Range(0, 1000000));
+}
 
 void define_cli(CLI::App& app, Command& c) {
   app.require_subcommand(1);
@@ -133,6 +144,7 @@ void define_cli(CLI::App& app, Command& c) {
                 "surfels.ply.series");
   sim->add_option("--stats", c.stats, "Write run statistics as JSON");
   sim->add_option("--cache", c.cache_dir, "Keep every frame for render --from-cache in DIR");
+  add_resume_options(sim, c);
 
   auto* render = c.render =
       app.add_subcommand("render", "Simulate and render a job to video and/or PNG frames");
@@ -144,6 +156,7 @@ void define_cli(CLI::App& app, Command& c) {
   render->add_option("--cache", c.cache_dir, "Also keep the rendered frames as a cache in DIR");
   render->add_option("--from-cache", c.from_cache,
                      "Render from the cache in DIR instead of simulating (same physics)");
+  add_resume_options(render, c);
 
   c.validate = app.add_subcommand("validate", "Check a job file and its meshes without running it");
   add_job_options(c.validate, c.jo, "OpenMP threads for sampling (0 = all cores)");
@@ -211,10 +224,12 @@ void run_simulate(Command& c, const Summary& summary) {
   if (c.jo.no_clobber)
     pba::check_no_clobber({c.stats}, {{c.export_dir, "phyxels_"},
                                       {c.export_dir, c.export_surfels ? "surfels_" : "phyxels_"},
-                                      {c.cache_dir, "frame_"}});
+                                      {c.resume ? "" : c.cache_dir, "frame_"}});
   c.kept_dirs = {c.export_dir, c.cache_dir};
-  const pba::SimulateOptions o{c.export_dir, c.stats,          c.jo.quiet,
-                               c.cache_dir,  c.export_surfels, pba::nan_injection_hook()};
+  const pba::SimulateOptions o{c.export_dir,     c.stats,
+                               c.jo.quiet,       c.cache_dir,
+                               c.export_surfels, c.checkpoint_every,
+                               c.resume,         pba::nan_injection_hook()};
   const pba::RunStats s = pba::simulate_job(job, o);
   summary(
       "simulated " + std::to_string(s.frames) + " frames of " + std::to_string(s.phyxels) +
@@ -238,10 +253,12 @@ void run_render(Command& c, const pba::ThreadPlan& plan, const Summary& summary)
   }
   if (c.jo.no_clobber)
     pba::check_no_clobber({job.output.video, c.stats},
-                          {{job.output.frames, "frame_"}, {c.cache_dir, "frame_"}});
+                          {{job.output.frames, "frame_"}, {c.resume ? "" : c.cache_dir, "frame_"}});
   c.kept_dirs = {job.output.frames, c.cache_dir};
   o.cache_dir = c.cache_dir;
   o.from_cache = c.from_cache;
+  o.checkpoint_every = c.checkpoint_every;
+  o.resume = c.resume;
   o.stats_path = c.stats;
   o.sim_threads = plan.sim;
   o.quiet = c.jo.quiet;

@@ -154,6 +154,16 @@ SplatFrame FrameBuilder::build(const Simulator& sim, const std::vector<Mat3>& gr
   return frame;
 }
 
+std::vector<std::uint16_t> FrameBuilder::splat_bodies() const {
+  std::vector<std::uint16_t> b;
+  if (deformer_) {
+    b = surfels_->body;
+    if (multi_) b.insert(b.end(), multi_->surfels().body.begin(), multi_->surfels().body.end());
+  }
+  b.resize(b.size() + static_surfels_.size(), kStaticBody);
+  return b;
+}
+
 void FrameBuilder::append_static(SplatFrame& frame) const {
   for (std::size_t s = 0; s < static_surfels_.size(); ++s) {
     frame.centers.push_back(g(static_surfels_.center[s]));

@@ -24,6 +24,16 @@ class FrameBuilder {
                const std::vector<std::uint8_t>& multi_surface = {});
   // `gradients` = sim.deformation_gradients() for the current state.
   SplatFrame build(const Simulator& sim, const std::vector<Mat3>& gradients);
+  // The object index of each splat of the last frame built, in its order; kStaticBody for the
+  // collider surfels (the surfel export's `body` property).
+  static constexpr std::uint16_t kStaticBody = 65535;
+  std::vector<std::uint16_t> splat_bodies() const;
+  // What it carries from frame to frame (sim/state_archive.h): the multi surface's state; the
+  // displacement surfels follow the phyxels alone.
+  template <class A>
+  void state(A& a) {
+    if (multi_) a(*multi_);
+  }
 
  private:
   void append_static(SplatFrame& frame) const;

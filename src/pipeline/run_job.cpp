@@ -3,17 +3,14 @@
 #include <omp.h>
 
 #include <chrono>
-#include <cmath>
 #include <filesystem>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "pipeline/bounded_queue.h"
 #include "pipeline/frame_builder.h"
 #include "pipeline/phyxel_export.h"
 #include "pipeline/progress.h"
-#include "pipeline/run_estimate.h"
 #include "pipeline/scene_builder.h"
 #include "pipeline/sim_cache.h"
 #include "pipeline/surfel_export.h"
@@ -106,6 +103,33 @@ void advance_to_frame(Simulator& sim, int k, int fps, const FrameHook& before_fr
   }
 }
 
+// --resume needs the cache to resume and no output it cannot resume (`other`, the option
+// `other_option`): checked before the scene is built.
+void check_resume(bool resume, const std::string& cache_dir, const std::string& other,
+                  const char* other_option) {
+  if (resume && cache_dir.empty())
+    throw InputError("--resume: needs --cache DIR (the cache and checkpoint to continue)");
+  if (resume && !other.empty()) throw InputError(std::string("--resume: not with ") + other_option);
+}
+
+// Checkpoints of a run with a cache (pipeline/checkpoint.h).
+std::optional<Checkpointer> make_checkpointer(const JobSpec& job, const std::string& cache_dir,
+                                              int every, bool resume) {
+  if (cache_dir.empty()) return std::nullopt;
+  if (!resume) remove_quietly(checkpoint_path(cache_dir));  // an older run's: this one starts over
+  // A signal lets the frame under way finish, so that it can be checkpointed.
+  defer_interrupts(
+      "pba: interrupted; finishing the frame to save a checkpoint (interrupt again to stop at "
+      "once)\n");
+  return std::optional<Checkpointer>(std::in_place, cache_dir, job, every);
+}
+
+std::string resume_note(const std::optional<Checkpointer>& c, const std::string& dir) {
+  if (!c || c->saved() < 0) return "";
+  return "frames up to " + std::to_string(c->saved()) + " and a checkpoint stay in '" + dir +
+         "': run again with --resume (and the same --cache) to continue";
+}
+
 struct FramePacket {
   int frame = 0;
   double time = 0;
@@ -119,62 +143,34 @@ struct ImagePacket {
 
 }  // namespace
 
-std::string describe_job(const JobSpec& job) {
-  const Scene scene = build_scene(job);
-  Simulator sim(scene.sim);
-  std::ostringstream o;
-  o << job.path << ": valid\n";
-  for (std::size_t b = 0; b < scene.objects.size(); ++b) {
-    const ObjectSummary& s = scene.objects[b];
-    o << "  object '" << s.name << "': " << s.phyxels << " phyxels (" << s.pinned << " pinned), "
-      << s.surfels << " surfels, volume " << s.volume << " m^3, mass " << s.mass << " kg\n";
-  }
-  const RestStateReport& r = sim.rest_report();
-  o << "  neighbours per phyxel: mean " << r.neighbors_mean << ", min " << r.neighbors_min
-    << ", max " << r.neighbors_max << "\n";
-  if (r.grown) o << "  " << r.grown << " phyxels needed a larger support for a well-posed fit\n";
-  if (r.regularized)
-    o << "  " << r.regularized
-      << " phyxels have coplanar or collinear neighbours (thin parts): regularised MLS fit\n";
-  const double frame_dt = 1.0 / job.render.fps;
-  o << "  time step " << sim.time_step() << " s (CFL limit " << sim.cfl_time_step() << " s), "
-    << std::ceil(frame_dt / sim.time_step() - 1e-9) << " substeps per frame, " << job.frame_count()
-    << " frames\n";
-  o << "  stages:";
-  for (const std::string& s : sim.stage_names()) o << " " << s;
-  o << "\n";
-  const long substeps = static_cast<long>(std::ceil(frame_dt / sim.time_step() - 1e-9));
-  const RunEstimate e = estimate_run(sim.phyxels().size(), substeps * (job.frame_count() - 1),
-                                     omp_get_max_threads(), sim.state_bytes());
-  o << "  estimate: " << e.str() << "\n";
-  if (e.seconds > 3600)
-    o << "warning: the simulation alone is estimated at " << format_duration(e.seconds)
-      << " (over an hour): a coarser phyxel_spacing or a shorter duration is faster\n";
-  return o.str();
-}
-
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const auto t0 = Clock::now();
   for (const auto& [path, problem] :
        {std::pair{opt.export_dir, output_dir_problem(opt.export_dir)},
         std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
+  const bool exporting = !opt.export_dir.empty();
+  check_resume(opt.resume, opt.cache_dir, opt.export_dir, "--export (export in another run)");
   const Scene scene = build_scene(job, /*render=*/false);
   Simulator sim(scene.sim);
   sim.set_abort_check(throw_if_interrupted);
   defer_interrupts();  // outputs from here on: stop between frames and say what stays
-  const bool exporting = !opt.export_dir.empty();
   if (exporting) make_dir(opt.export_dir), begin_phyxel_export(opt.export_dir);
   if (!opt.stats_path.empty())
     make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
   Watchdog watchdog(sim);
   std::optional<CacheWriter> cache;
   std::optional<FrameBuilder> builder;
+  std::optional<Checkpointer> checkpoints =
+      make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
+  if (checkpoints) sim.set_abort_check(nullptr);  // a frame is finished, then checkpointed
   if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
   const bool surfels = opt.export_surfels && !opt.export_dir.empty();
-  if (cache || surfels)
+  if (cache || surfels)  // built from the first frame's state, also when resuming
     builder.emplace(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
                     scene.multi_surface);
+  const int start =
+      opt.resume ? checkpoints->resume(sim, watchdog, *builder, *cache, opt.quiet) : 0;
   std::vector<std::string> phyxel_files, surfel_files;
   std::vector<double> times;
   const int frames = job.frame_count();
@@ -182,7 +178,9 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   double export_seconds = 0, cache_seconds = 0;
   int exported = 0;
   try {
-    for (int k = 0; k < frames; ++k) {
+    for (int k = start; k < frames; ++k) {
+      if (checkpoints && k > start && interrupt_signal())  // the last frame, if not yet saved
+        checkpoints->frame_done(k - 1, sim, watchdog, *builder, *cache);
       throw_if_interrupted();
       advance_to_frame(sim, k, job.render.fps, opt.before_frame);
       const std::vector<Mat3> f = sim.deformation_gradients();
@@ -196,7 +194,7 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
         phyxel_files.push_back(std::filesystem::path(path).filename().string());
         if (surfels) {
           const std::string sp = surfel_frame_path(opt.export_dir, k);
-          write_surfel_ply(sp, splats);
+          write_surfel_ply(sp, splats, builder->splat_bodies());
           surfel_files.push_back(std::filesystem::path(sp).filename().string());
         }
         times.push_back(sim.time());
@@ -206,18 +204,22 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
       if (cache) {
         const auto tc = Clock::now();
         cache->write({k, sim.time(), std::move(splats)});
+        if (checkpoints) checkpoints->frame_done(k, sim, watchdog, *builder, *cache);
         cache_seconds += since(tc);
       }
       progress.update(k + 1, sim.time());
     }
   } catch (const Interrupted& e) {
-    if (!exporting || exported == 0) throw;
-    throw Interrupted(e.signal, std::to_string(exported) + " of " + std::to_string(frames) +
-                                    " frames stay in '" + opt.export_dir + "' without " +
-                                    phyxel_manifest_path(opt.export_dir) +
-                                    ", which marks a complete export");
+    std::string left = resume_note(checkpoints, opt.cache_dir);
+    if (exporting && exported > 0)
+      left = std::to_string(exported) + " of " + std::to_string(frames) + " frames stay in '" +
+             opt.export_dir + "' without " + phyxel_manifest_path(opt.export_dir) +
+             ", which marks a complete export" + (left.empty() ? "" : "; " + left);
+    if (left.empty()) throw;
+    throw Interrupted(e.signal, left);
   }
   if (cache) cache->finish();
+  if (checkpoints) checkpoints->finish();
   if (exporting) {  // the series files (ParaView opens each as a time series), the manifest last
     const std::filesystem::path dir(opt.export_dir);
     write_series_file((dir / "phyxels.ply.series").string(), phyxel_files, times);
@@ -247,6 +249,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const int last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
   if (first >= last)
     throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
+  check_resume(opt.resume, opt.cache_dir, opt.from_cache, "--from-cache (nothing is simulated)");
   VideoSettings vs;
   vs.path = video;
   vs.width = job.render.width;
@@ -297,6 +300,14 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   };
   std::unique_ptr<Live> live = from_cache ? nullptr : std::make_unique<Live>(scene, job);
   defer_interrupts();  // outputs from here on: every stage stops cleanly on a signal
+  std::optional<Checkpointer> checkpoints;
+  int start = 0;  // frames before it are in the cache (--resume)
+  if (live) {
+    checkpoints = make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
+    if (checkpoints) live->sim.set_abort_check(nullptr);  // a frame is finished, checkpointed
+    if (opt.resume)
+      start = checkpoints->resume(live->sim, live->watchdog, live->builder, *to_cache, opt.quiet);
+  }
 
   BoundedQueue<FramePacket> frames(opt.queue_capacity);
   BoundedQueue<ImagePacket> images(opt.queue_capacity);
@@ -316,10 +327,19 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
     omp_set_num_threads(sim_team);
     try {
       for (int k = from_cache ? first : 0; k < last; ++k) {
+        if (checkpoints && k > start && interrupt_signal())  // the last frame, if not yet saved
+          checkpoints->frame_done(k - 1, live->sim, live->watchdog, live->builder, *to_cache);
         throw_if_interrupted();
         const auto ts = Clock::now();
         if (from_cache) {
           CachedFrame c = from_cache->read(k);
+          sim_busy += since(ts);
+          if (!frames.push({k, c.time, std::move(c.splats)})) return;
+          continue;
+        }
+        if (k < start) {  // resumed: simulated before, the frame is in the cache
+          if (k < first) continue;
+          CachedFrame c = to_cache->reread(k);
           sim_busy += since(ts);
           if (!frames.push({k, c.time, std::move(c.splats)})) return;
           continue;
@@ -333,10 +353,18 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
         const auto tf = Clock::now();
         FramePacket packet{k, sim.time(), live->builder.build(sim, f)};
         if (to_cache) to_cache->write({k, packet.time, packet.splats});
+        if (checkpoints) checkpoints->frame_done(k, sim, live->watchdog, live->builder, *to_cache);
         surfel_busy += since(tf);
-        if (!frames.push(std::move(packet))) return;
+        if (!frames.push(std::move(packet))) {
+          // Stopped while waiting to hand the frame on (a signal stopped the other stages):
+          // the frame is cached, so it is checkpointed now.
+          if (checkpoints)
+            checkpoints->frame_done(k, sim, live->watchdog, live->builder, *to_cache);
+          return;
+        }
       }
       if (to_cache) to_cache->finish();
+      if (checkpoints) checkpoints->finish();
       frames.close();
     } catch (...) {
       fail("simulation");
@@ -390,9 +418,14 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   try {
     error.rethrow();
   } catch (const Interrupted& e) {
-    if (png_dir.empty() || done == 0) throw;
+    const std::string note = resume_note(checkpoints, opt.cache_dir);
+    if (png_dir.empty() || done == 0) {
+      if (note.empty()) throw;
+      throw Interrupted(e.signal, note + (video.empty() ? "" : "; no video was left"));
+    }
     throw Interrupted(e.signal, std::to_string(done) + " completed PNG frames stay in '" + png_dir +
-                                    "'" + (video.empty() ? "" : "; no video was left"));
+                                    "'" + (video.empty() ? "" : "; no video was left") +
+                                    (note.empty() ? "" : "; " + note));
   }
 
   RunStats s;

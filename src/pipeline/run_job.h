@@ -6,6 +6,7 @@
 #include <string>
 
 #include "job/job_spec.h"
+#include "pipeline/checkpoint.h"
 #include "pipeline/run_stats.h"
 #include "sim/simulator.h"
 
@@ -21,6 +22,9 @@ struct SimulateOptions {
   bool quiet = false;
   std::string cache_dir;        // empty = none; else the simulation cache (pipeline/sim_cache.h)
   bool export_surfels = false;  // also DIR/surfels_NNNNN.ply (pipeline/surfel_export.h)
+  // With a cache: checkpoints every this many frames, and --resume (pipeline/checkpoint.h).
+  int checkpoint_every = kDefaultCheckpointEvery;
+  bool resume = false;
   FrameHook before_frame;
 };
 
@@ -36,6 +40,8 @@ struct RenderOptions {
   int sim_threads = 0;
   std::string cache_dir;   // also keep the rendered frames' splats as a simulation cache
   std::string from_cache;  // render from this cache instead of simulating
+  int checkpoint_every = kDefaultCheckpointEvery;  // with cache_dir, as in SimulateOptions
+  bool resume = false;
   FrameHook before_frame;
 };
 

@@ -308,10 +308,9 @@ void set_render_view(const JobSpec& job, double ground_y, RenderSettings& rs, Ca
   camera.fov_y_degrees = static_cast<float>(job.camera.fov);
 }
 
-Scene build_scene(const JobSpec& job, bool render) {
-  // Every solid first (meshes are loaded and checked), then the memory estimate, and only then
-  // the sampling, which is what a too-fine spacing would make gigantic.
-  std::vector<std::unique_ptr<Solid>> solids;
+namespace {
+std::vector<ObjectExtent> extents_of(const JobSpec& job,
+                                     std::vector<std::unique_ptr<Solid>>& solids) {
   std::vector<ObjectExtent> extents;
   for (std::size_t i = 0; i < job.objects.size(); ++i) {
     const ObjectSpec& o = job.objects[i];
@@ -319,6 +318,20 @@ Scene build_scene(const JobSpec& job, bool render) {
     solids.push_back(make_solid(o, "object[" + std::to_string(i) + "].mesh", &area));
     extents.push_back({o.name, solids.back()->volume(), area, o.phyxel_spacing, surfel_spacing(o)});
   }
+  return extents;
+}
+}  // namespace
+
+std::vector<ObjectExtent> object_extents(const JobSpec& job) {
+  std::vector<std::unique_ptr<Solid>> solids;
+  return extents_of(job, solids);
+}
+
+Scene build_scene(const JobSpec& job, bool render) {
+  // Every solid first (meshes are loaded and checked), then the memory estimate, and only then
+  // the sampling, which is what a too-fine spacing would make gigantic.
+  std::vector<std::unique_ptr<Solid>> solids;
+  const std::vector<ObjectExtent> extents = extents_of(job, solids);
   check_memory(
       estimate_resources(extents, job.render.width, job.render.height * job.render.samples, render),
       available_memory(render), job.path);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "job/job_spec.h"
+#include "pipeline/resource_estimate.h"
 #include "render/camera.h"
 #include "render/render_settings.h"
 #include "sim/simulation_setup.h"
@@ -34,6 +35,9 @@ struct Scene {
 // estimated memory (frame buffers too when `render`) exceeds what is available
 // (pipeline/resource_estimate.h), checked before anything is sampled.
 Scene build_scene(const JobSpec& job, bool render = true);
+// Each object's volume, area and spacings (meshes are loaded and checked), without sampling:
+// what the memory estimate and validate's estimate of a huge job start from.
+std::vector<ObjectExtent> object_extents(const JobSpec& job);
 
 // The renderer's settings and camera from the job. `ground_y` places the ground when no plane
 // collider faces up: lowest_rest_y(scene.sim), which the simulation cache keeps, so a render

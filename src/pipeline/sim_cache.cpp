@@ -1,16 +1,14 @@
 #include "pipeline/sim_cache.h"
 
-#include <zlib.h>
-
 #include <array>
 #include <bit>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "pipeline/atomic_write.h"
+#include "pipeline/file_bytes.h"
 #include "util/error.h"
 #include "util/output_paths.h"
 #include "util/version.h"
@@ -39,10 +37,6 @@ bool is_look_key(const std::string& key) {
     if (prefix ? key.rfind(k, 0) == 0 : key == k) return true;
   }
   return false;
-}
-
-unsigned long crc_of(const std::string& bytes) {
-  return crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()));
 }
 
 std::string manifest_path(const std::string& dir) {
@@ -157,14 +151,6 @@ CachedFrame decode(const std::string& bytes, const std::string& path) {
   return f;
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 std::map<std::string, std::string> physics_keys(const JobSpec& job) {
@@ -172,6 +158,24 @@ std::map<std::string, std::string> physics_keys(const JobSpec& job) {
   for (const auto& [k, v] : job.keys)
     if (!is_look_key(k)) keys[k] = v;
   return keys;
+}
+
+std::string physics_difference(const std::map<std::string, std::string>& stored, const JobSpec& job,
+                               const std::string& stored_name) {
+  const std::map<std::string, std::string> now = physics_keys(job);
+  auto a = stored.begin();
+  auto b = now.begin();
+  while (a != stored.end() || b != now.end()) {
+    if (b == now.end() || (a != stored.end() && a->first < b->first))
+      return a->first + " is " + a->second + " in " + stored_name + ", not set in " + job.path;
+    if (a == stored.end() || b->first < a->first)
+      return b->first + " is " + b->second + " in " + job.path + ", not set in " + stored_name;
+    if (a->second != b->second)
+      return a->first + " is " + a->second + " in " + stored_name + ", " + b->second + " in " +
+             job.path;
+    ++a, ++b;
+  }
+  return "";
 }
 
 std::string cache_frame_path(const std::string& dir, int frame) {
@@ -192,10 +196,38 @@ CacheWriter::CacheWriter(std::string dir, const JobSpec& job, double ground_y)
   remove_quietly(manifest_path(dir_));
 }
 
+void CacheWriter::resume(std::vector<Entry> entries) {
+  bytes_ = 0;
+  for (const Entry& e : entries) {
+    const std::string path = cache_frame_path(dir_, e.frame);
+    const std::string bytes = read_file_bytes(path);
+    if (bytes.size() != e.bytes || crc32_of(bytes) != e.crc)
+      throw InputError(path +
+                       ": does not match the checkpoint (changed or damaged); start again "
+                       "without --resume");
+    bytes_ += e.bytes;
+  }
+  entries_ = std::move(entries);
+}
+
+CachedFrame CacheWriter::reread(int frame) const {
+  for (const Entry& e : entries_)
+    if (e.frame == frame) {
+      const std::string path = cache_frame_path(dir_, frame);
+      const std::string bytes = read_file_bytes(path);
+      if (bytes.size() != e.bytes || crc32_of(bytes) != e.crc)
+        throw InputError(path + ": changed while pba ran");
+      return decode(bytes, path);
+    }
+  throw InputError(dir_ + ": frame " + std::to_string(frame) +
+                   " is not in the cache (the run that wrote it had other --frames); start again "
+                   "without --resume");
+}
+
 void CacheWriter::write(const CachedFrame& f) {
   const std::string bytes = encode(f);
   write_file_atomically(cache_frame_path(dir_, f.frame), bytes, "the cache");
-  entries_.push_back({f.frame, f.time, bytes.size(), crc_of(bytes)});
+  entries_.push_back({f.frame, f.time, bytes.size(), crc32_of(bytes)});
   bytes_ += bytes.size();
 }
 
@@ -205,7 +237,7 @@ void CacheWriter::finish() {
   std::ostringstream m;
   m.precision(17);
   m << kManifestHead << "\nversion " << pba_version() << "\nphysics " << std::hex
-    << crc_of(keys.str()) << std::dec << "\nfps " << fps_ << "\nground_y " << ground_y_
+    << crc32_of(keys.str()) << std::dec << "\nfps " << fps_ << "\nground_y " << ground_y_
     << "\nframes " << entries_.size() << "\n"
     << keys.str();
   for (const Entry& e : entries_)
@@ -218,7 +250,7 @@ CacheReader::CacheReader(std::string dir, const JobSpec& job) : dir_(std::move(d
   const std::string where = "--from-cache " + dir_;
   std::error_code ec;
   if (!fs::is_directory(dir_, ec)) throw InputError(where + ": no such directory");
-  const std::string text = read_file(manifest_path(dir_));
+  const std::string text = read_file_bytes(manifest_path(dir_));
   if (text.empty()) {
     bool frames = false;
     for (const auto& e : fs::directory_iterator(dir_, ec))
@@ -265,22 +297,8 @@ CacheReader::CacheReader(std::string dir, const JobSpec& job) : dir_(std::move(d
   if (entries_.size() != frames || frames == 0)
     throw InputError(where + ": incomplete manifest (" + std::to_string(entries_.size()) + " of " +
                      std::to_string(frames) + " frames listed)");
-  // Same physics: the first key (in sorted order) whose value differs, or that only one has.
-  const std::map<std::string, std::string> now = physics_keys(job);
-  auto a = keys.begin();
-  auto b = now.begin();
-  while (a != keys.end() || b != now.end()) {
-    if (b == now.end() || (a != keys.end() && a->first < b->first))
-      throw InputError(where + ": made from other physics: " + a->first + " is " + a->second +
-                       " in the cache, not set in " + job.path);
-    if (a == keys.end() || b->first < a->first)
-      throw InputError(where + ": made from other physics: " + b->first + " is " + b->second +
-                       " in " + job.path + ", not set in the cache");
-    if (a->second != b->second)
-      throw InputError(where + ": made from other physics: " + a->first + " is " + a->second +
-                       " in the cache, " + b->second + " in " + job.path);
-    ++a, ++b;
-  }
+  if (const std::string d = physics_difference(keys, job, "the cache"); !d.empty())
+    throw InputError(where + ": made from other physics: " + d);
   if (fps != job.render.fps)
     throw InputError(where + ": made at " + std::to_string(fps) + " fps, the job has " +
                      std::to_string(job.render.fps));
@@ -298,8 +316,8 @@ std::string CacheReader::checked_bytes(int frame) const {
     throw InputError("--from-cache " + dir_ + ": frame " + std::to_string(frame) +
                      " is not in the cache");
   const std::string path = cache_frame_path(dir_, frame);
-  std::string bytes = read_file(path);
-  if (bytes.size() != it->second.bytes || crc_of(bytes) != it->second.crc)
+  std::string bytes = read_file_bytes(path);
+  if (bytes.size() != it->second.bytes || crc32_of(bytes) != it->second.crc)
     throw InputError(path +
                      ": does not match the cache's manifest (changed or damaged); "
                      "simulate again");

@@ -28,6 +28,11 @@ struct CachedFrame {
 // lights, output and the render keys that only change the look (size, background, ground,
 // shadows). A key added to the format counts as physics until it is listed here as a look key.
 std::map<std::string, std::string> physics_keys(const JobSpec& job);
+// The first physics key (in sorted order) whose value differs between `stored` (named
+// `stored_name` in the text, "the cache") and `job`, or that only one sets: "KEY is A in the
+// cache, B in JOB"; "" when they agree.
+std::string physics_difference(const std::map<std::string, std::string>& stored, const JobSpec& job,
+                               const std::string& stored_name);
 
 class CacheWriter {
  public:
@@ -39,17 +44,24 @@ class CacheWriter {
   void finish();
   std::size_t bytes() const { return bytes_; }
 
- private:
-  std::string dir_;
-  std::map<std::string, std::string> keys_;
-  int fps_ = 0;
-  double ground_y_ = 0;
   struct Entry {
     int frame;
     double time;
     std::size_t bytes;
     unsigned long crc;
   };
+  // The frames written so far, in order (a checkpoint keeps them: pipeline/checkpoint.h).
+  const std::vector<Entry>& entries() const { return entries_; }
+  // Resuming: takes the frames an earlier run wrote; InputError unless each file still matches.
+  void resume(std::vector<Entry> entries);
+  // A frame this writer has written (or resumed), read back and checked.
+  CachedFrame reread(int frame) const;
+
+ private:
+  std::string dir_;
+  std::map<std::string, std::string> keys_;
+  int fps_ = 0;
+  double ground_y_ = 0;
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
 };

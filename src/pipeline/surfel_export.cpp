@@ -33,16 +33,19 @@ std::string surfel_frame_path(const std::string& dir, int frame) {
   return (std::filesystem::path(dir) / name).string();
 }
 
-void write_surfel_ply(const std::string& path, const SplatFrame& f) {
+void write_surfel_ply(const std::string& path, const SplatFrame& f,
+                      const std::vector<std::uint16_t>& bodies) {
   const std::size_t n = f.centers.size();
+  if (bodies.size() != n) throw InternalError("surfel export: one body per splat expected");
   std::ostringstream head;
   head << "ply\nformat binary_little_endian 1.0\ncomment pba " << pba_version()
        << " surfels\nelement vertex " << n
        << "\nproperty float x\nproperty float y\nproperty float z\n"
           "property float nx\nproperty float ny\nproperty float nz\nproperty float radius\n"
-          "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+          "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty ushort body\n"
+          "end_header\n";
   std::string b = head.str();
-  b.reserve(b.size() + n * 31);
+  b.reserve(b.size() + n * 33);
   auto put = [&](float v) { b.append(reinterpret_cast<const char*>(&v), 4); };
   for (std::size_t i = 0; i < n; ++i) {
     const glm::vec3 c = f.centers[i], u = f.axis_u[i], v = f.axis_v[i];
@@ -53,6 +56,7 @@ void write_surfel_ply(const std::string& path, const SplatFrame& f) {
     for (int k = 0; k < 3; ++k) put(normal[k]);
     put(std::sqrt(glm::length(u) * glm::length(v)));
     for (int k = 0; k < 3; ++k) b.push_back(static_cast<char>(srgb_byte(f.colors[i][k])));
+    b.append(reinterpret_cast<const char*>(&bodies[i]), 2);
   }
   write_file_atomically(path, b, "the surfel export");
 }

@@ -45,6 +45,12 @@ class BodyContact {
   std::size_t rebuilds() const { return rebuilds_; }
   std::size_t candidate_count() const { return candidates_.edge_count(); }
 
+  // Its evolving state (sim/state_archive.h): the lists of the last build.
+  template <class A>
+  void state(A& a) {
+    a(radius_, stale_, skin_, built_at_, rebuilds_, hash_, candidates_);
+  }
+
  private:
   void rebuild(const Phyxels& p);
   // Same-body pair that the contact skips: no self-contact for the body, or rest neighbours.

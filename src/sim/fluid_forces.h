@@ -42,6 +42,12 @@ class FluidForces {
   // rho_i for the current positions (SPH sum over nb's lists).
   static void compute_density(const Phyxels& p, const SphNeighbors& nb, std::vector<double>& out);
 
+  // Its evolving state (sim/state_archive.h).
+  template <class A>
+  void state(A& a) {
+    a(rest_density_, density_, pressure_, stable_step_);
+  }
+
  private:
   std::vector<double> bulk_;       // K_i, Pa (0 for bodies that never melt)
   std::vector<double> viscosity_;  // mu_i, Pa s

@@ -51,6 +51,12 @@ class Heat {
   void set_collider_temperature(std::size_t k, double t) { collider_heat_.at(k).temperature = t; }
   std::size_t diffusion_substeps() const { return substeps_; }
 
+  // Its evolving state (sim/state_archive.h).
+  template <class A>
+  void state(A& a) {
+    a(conductivity_, capacity_, touch_radius_, own_scale_, edge_k_, flux_, substeps_);
+  }
+
  private:
   void exchange(Phyxels& p, const SphNeighbors& nb, double dt);
 

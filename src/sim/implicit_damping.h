@@ -26,6 +26,12 @@ class ImplicitDamping {
                      std::span<const Vec3> contact = {});
   std::size_t state_bytes() const;  // capacity of the CG vectors
 
+  // Its evolving state (sim/state_archive.h): the warm start.
+  template <class A>
+  void state(A& a) {
+    a(delta_, y_, body_held_, warm_start_, solves_);
+  }
+
  private:
   void apply_operator(InternalForces& forces, const Phyxels& p, double dt, std::span<const Vec3> x,
                       std::span<Vec3> out);

@@ -65,6 +65,11 @@ struct Neighborhoods {
   std::vector<std::uint32_t> reverse_edge;    // the forward edge i -> j (its `weight`)
 
   std::size_t edge_count() const { return index.size(); }
+  template <class A>
+  void state(A& a) {  // sim/state_archive.h: a reference update rewrites all of it
+    a(offset, index, weight, moment_inverse, weight_scale, quadratic_row, quadratic, mls_sum,
+      reverse_offset, reverse_source, reverse_edge);
+  }
   // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).
   static double kernel_shape(double r2, double h2) { return poly6_falloff(h2 - r2); }
   // d_ij for phyxel i and its neighbour j (rest positions `rest`, supports `support`).
@@ -110,6 +115,11 @@ struct Phyxels {
   std::vector<double> stiffness_scale;  // multiplies E (and k_v, hourglass) in InternalForces
 
   std::size_t size() const { return rest.size(); }
+  template <class A>
+  void state(A& a) {  // sim/state_archive.h (the ghosts are fixed)
+    a(rest, mass, volume, support, mean_spacing, body, pinned, position, velocity, force,
+      plastic_strain, rest_jacobian, temperature, liquid_fraction, stiffness_scale);
+  }
 };
 
 }  // namespace pba

@@ -51,6 +51,12 @@ class Plasticity {
   static Mat3 flow(const Mat3& strain, const Mat3& plastic, double yield, double creep, double max,
                    double dt, const Mat3& baseline = Mat3::Zero());
 
+  // Its evolving state (sim/state_archive.h): melting lowers the yield.
+  template <class A>
+  void state(A& a) {
+    a(limits_.yield, limits_.creep, limits_.max);
+  }
+
  private:
   Limits limits_;
   std::vector<double> solid_yield_;  // the material's yield, before melting

@@ -23,6 +23,10 @@ struct NeighborList {
   std::vector<std::uint32_t> index;
   std::size_t size() const { return offset.empty() ? 0 : offset.size() - 1; }
   std::size_t edge_count() const { return index.size(); }
+  template <class A>
+  void state(A& a) {  // sim/state_archive.h
+    a(offset, index);
+  }
 };
 
 class PointHash {
@@ -54,6 +58,15 @@ class PointHash {
   const Vec3& point(std::size_t i) const { return points_[i]; }
   std::size_t size() const { return points_.size(); }
   double cell() const { return cell_; }
+  // Its state (sim/state_archive.h): the points and the cell; read back, it is built again.
+  template <class A>
+  void state(A& a) {
+    a(points_, cell_);
+    if constexpr (A::reading) {
+      const std::vector<Vec3> points = points_;
+      build(points, cell_);
+    }
+  }
 
  private:
   // Calls visit(index, squared distance) for the points strictly within `radius` of p, in cell

@@ -84,6 +84,12 @@ class ReferenceUpdate {
   const std::vector<RebaseRecord>& records() const { return records_; }
   std::vector<RebaseRecord>& mutable_records() { return records_; }
 
+  // Its evolving state (sim/state_archive.h).
+  template <class A>
+  void state(A& a) {
+    a(origin_, origin_gradient_, baseline_, volume0_, last_rebase_, rebases_, rebuilt_, records_);
+  }
+
  private:
   std::vector<MaterialParams> materials_;
   std::vector<std::size_t> body_begin_;

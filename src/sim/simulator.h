@@ -82,6 +82,23 @@ class Simulator {
   std::size_t damping_iterations() const { return damping_iterations_; }
   // Bytes held by all per-phyxel and per-edge arrays (capacities), for the memory benchmark.
   std::size_t state_bytes() const;
+  // The whole evolving state (sim/state_archive.h), for checkpoints: read into a simulator
+  // built from the same setup, it continues bit-identically. Stage timings are not state.
+  template <class A>
+  void state(A& a) {
+    bool has_reference = reference_.has_value();  // the only stage a run may add
+    a(has_reference);
+    if constexpr (A::reading)
+      if (has_reference && !reference_)
+        reference_.emplace(p_, materials_, body_begin_, melting_bodies());
+    a(p_, nb_, contact_radius_, contact_normal_, rebased_, rebase_energy_, time_, dt_, dt_cfl_,
+      omega_max_, dt_wave_, power_direction_, substeps_, damping_iterations_);
+    const auto stage = [&](auto& s) {
+      if (s) a(*s);
+    };
+    stage(damping_), stage(contact_), stage(sph_), stage(heat_), stage(fluid_);
+    stage(plasticity_), stage(reference_);
+  }
 
  private:
   void check_finite() const;

@@ -30,6 +30,12 @@ class SphNeighbors {
   }
   double min_support() const { return min_support_; }
 
+  // Its evolving state (sim/state_archive.h): the list of the last build.
+  template <class A>
+  void state(A& a) {
+    a(support_, min_support_, max_support_, skin_, built_at_, rebuilds_, hash_, list_);
+  }
+
  private:
   std::vector<double> support_;
   void rebuild(const Phyxels& p);

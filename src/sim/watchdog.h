@@ -25,6 +25,12 @@ class Watchdog {
   // Call after each output frame with the frame's deformation gradients.
   void check(const Simulator& sim, int frame, const std::vector<Mat3>& gradients);
 
+  // Its evolving state (sim/state_archive.h).
+  template <class A>
+  void state(A& a) {
+    a(e0_, scale_, stiffening_, last_stiffness_, inverted_since_);
+  }
+
  private:
   WatchdogSettings s_;
   double e0_ = 0, scale_ = 0;

@@ -109,6 +109,13 @@ class MultiSurface {
   // Target surfel spacing of a body (median nearest-neighbour distance at rest).
   double spacing(std::size_t body) const { return ctx_.spacing[body]; }
 
+  // What it carries from frame to frame (sim/state_archive.h), for checkpoints: the surfels and
+  // their anchors; the rest is set up from the rest state or measured anew each frame.
+  template <class A>
+  void state(A& a) {
+    a(track_);
+  }
+
  private:
   // Per-surfel arrays, one entry per surfel of `surfels` and in its order.
   struct Track {
@@ -130,6 +137,11 @@ class MultiSurface {
     std::vector<std::uint8_t> touched, blended;
 
     std::size_t size() const { return surfels.size(); }
+    template <class A>
+    void state(A& a) {
+      a(surfels, anchor, anchor_u, anchor_v, row, implicit_left, phi_ref, weight_ref, anchor_state,
+        checked_min, checked_max, stretch_min, stretch_max, touched, blended);
+    }
     void resize(std::size_t n);
     // Keeps surfel s where keep[s] != 0, in order (every array).
     void compact(const std::vector<std::uint8_t>& keep);

@@ -21,6 +21,10 @@ struct BindingRow {
   std::array<std::uint32_t, kBindingRow> phyxel{};
   std::array<double, kBindingRow> weight{};
   std::uint8_t count = 0;
+  template <class A>
+  void state(A& a) {  // sim/state_archive.h: member by member, without the padding
+    a(phyxel, weight, count);
+  }
 };
 
 // A row from candidate (phyxel, weight) pairs of positive weight: the strongest kBindingRow

@@ -18,6 +18,10 @@ struct Surfels {
   std::vector<std::uint16_t> body;
 
   std::size_t size() const { return center.size(); }
+  template <class A>
+  void state(A& a) {  // sim/state_archive.h
+    a(center, axis_u, axis_v, color, body);
+  }
 };
 
 // Keeps element i of every array where keep[i] != 0, in order (all arrays as long as `keep`);

@@ -12,6 +12,7 @@ namespace {
 
 std::atomic<int> g_signal{0};
 std::atomic<bool> g_deferred{false};
+std::atomic<const char*> g_note{nullptr};  // said when a first signal is deferred
 
 // Fixed slots, so the handlers touch no allocator: `ready` is set once the path is complete.
 constexpr int kSlots = 64;
@@ -35,7 +36,10 @@ void say(const char* text) {
 
 extern "C" void on_signal(int sig) {
   const bool again = g_signal.exchange(sig) != 0;
-  if (!again && g_deferred.load()) return;
+  if (!again && g_deferred.load()) {
+    if (const char* note = g_note.load()) say(note);
+    return;
+  }
   remove_tracked();
   say(again ? "pba: interrupted again; stopped at once, temporary files removed\n"
             : "pba: interrupted; no output was left under the requested names\n");
@@ -79,9 +83,17 @@ void install_interrupt_handlers() {
     for (const int sig : {SIGABRT, SIGSEGV, SIGBUS}) sigaction(sig, &sa, nullptr);
   }
   std::signal(SIGXFSZ, SIG_IGN);
+  // The launcher (src/launcher/launcher.c) blocked them until now: one that arrived while the
+  // libraries were loaded is delivered here, to the handler.
+  sigset_t blocked;
+  sigemptyset(&blocked);
+  sigaddset(&blocked, SIGINT);
+  sigaddset(&blocked, SIGTERM);
+  sigprocmask(SIG_UNBLOCK, &blocked, nullptr);
 }
 
-void defer_interrupts() {
+void defer_interrupts(const char* note) {
+  if (note) g_note.store(note);
   g_deferred.store(true);
 }
 
@@ -92,6 +104,7 @@ int interrupt_signal() {
 void reset_interrupt() {
   g_signal.store(0);
   g_deferred.store(false);
+  g_note.store(nullptr);
 }
 
 void throw_if_interrupted() {

@@ -14,10 +14,12 @@
 namespace pba {
 
 // Installs the handlers and ignores SIGXFSZ, so a write beyond RLIMIT_FSIZE fails with EFBIG and
-// is reported like a full disk (idempotent; main calls it first thing).
+// is reported like a full disk (idempotent; main calls it first thing). Then unblocks SIGINT and
+// SIGTERM, which the launcher blocks while the libraries load (src/launcher/launcher.c).
 void install_interrupt_handlers();
-// From now on a first SIGINT / SIGTERM only sets the flag.
-void defer_interrupts();
+// From now on a first SIGINT / SIGTERM only sets the flag, and writes `note` (a string literal)
+// to stderr if given.
+void defer_interrupts(const char* note = nullptr);
 // The signal number received, or 0.
 int interrupt_signal();
 // For tests: clears the flag and goes back to ending at once.

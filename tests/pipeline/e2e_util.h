@@ -93,7 +93,7 @@ inline std::string join(const std::vector<std::string>& v) {
 }
 
 struct ProcessResult {
-  int exit_code = -1;  // exit status, or 128 + signal if the child was killed by a signal
+  int exit_code = -1;   // exit status, or 128 + signal if the child was killed by a signal
   bool killed = false;  // killed by a signal (no handler ran), not exited
   std::string out, err;
   double seconds = 0;
@@ -147,9 +147,8 @@ class Child {
                            static_cast<rlim_t>(options.max_file_bytes)};
         if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(124);
       }
-      for (const auto& [resource, value] :
-           {std::pair{RLIMIT_AS, options.max_address_bytes},
-            std::pair{RLIMIT_NOFILE, options.max_open_files}}) {
+      for (const auto& [resource, value] : {std::pair{RLIMIT_AS, options.max_address_bytes},
+                                            std::pair{RLIMIT_NOFILE, options.max_open_files}}) {
         const rlimit limit{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
         if (value >= 0 && ::setrlimit(resource, &limit) != 0) ::_exit(124);
       }
@@ -174,21 +173,11 @@ class Child {
   void signal(int sig) const { ::kill(pid_, sig); }
 
   // Whether the child has a handler for `sig` (SigCgt in /proc/PID/status). pba installs its
-  // handlers first thing in main, once the dynamic loader has mapped its ~200 libraries (a
-  // fraction of a second, more on a loaded machine): before that a signal kills it.
-  bool catches(int sig) const {
-    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
-    std::string key;
-    while (in >> key) {
-      if (key == "SigCgt:") {
-        std::string hex;
-        in >> hex;
-        return (std::stoull(hex, nullptr, 16) >> (sig - 1)) & 1u;
-      }
-      std::getline(in, key);
-    }
-    return false;
-  }
+  // handlers first thing in main, once the dynamic loader has mapped its ~150 libraries (a
+  // fraction of a second, more on a loaded machine); until then the launcher keeps SIGINT and
+  // SIGTERM blocked (`blocks`: SigBlk).
+  bool catches(int sig) const { return in_signal_set("SigCgt:", sig); }
+  bool blocks(int sig) const { return in_signal_set("SigBlk:", sig); }
 
   // Whether the child is still running (reaps it if it has exited).
   bool running() {
@@ -229,6 +218,19 @@ class Child {
   }
 
  private:
+  bool in_signal_set(const std::string& field, int sig) const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::string key;
+    while (in >> key) {
+      if (key == field) {
+        std::string hex;
+        in >> hex;
+        return (std::stoull(hex, nullptr, 16) >> (sig - 1)) & 1u;
+      }
+      std::getline(in, key);
+    }
+    return false;
+  }
   pid_t pid_ = -1;
   bool reaped_ = false;
   int status_ = 0;
@@ -246,7 +248,9 @@ inline ProcessResult run_pba(const std::vector<std::string>& args, const fs::pat
 // For assertion messages.
 inline std::string describe(const ProcessResult& r) {
   std::ostringstream o;
-  o << "exit " << r.exit_code << (r.killed ? " (killed by the signal)" : "") << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err;
+  o << "exit " << r.exit_code << (r.killed ? " (killed by the signal)" : "") << "\n--- stdout ---\n"
+    << r.out << "--- stderr ---\n"
+    << r.err;
   return o.str();
 }
 

@@ -40,11 +40,12 @@ for f in files:
     kind = os.path.basename(f["name"]).split("_")[0]
     if kind == "surfels":
         assert props == [["float", p] for p in ["x", "y", "z", "nx", "ny", "nz", "radius"]] + \
-            [["uchar", c] for c in ["red", "green", "blue"]], props
-        rec = struct.Struct("<7f3B")
+            [["uchar", c] for c in ["red", "green", "blue"]] + [["ushort", "body"]], props
+        rec = struct.Struct("<7f3BH")
         assert len(data) - end == n * rec.size, (len(data) - end, n)
         for i in range(n):
-            x, y, z, nx, ny, nz, r, red, green, blue = rec.unpack_from(data, end + i * rec.size)
+            x, y, z, nx, ny, nz, r, red, green, blue, body = rec.unpack_from(data, end + i * rec.size)
+            assert body == 0 or body == 65535, body  # the sphere, or the ground's surfels
             assert abs(math.sqrt(nx * nx + ny * ny + nz * nz) - 1) < 1e-4, (i, nx, ny, nz)
             assert 0 < r < 0.05, r
             assert all(map(math.isfinite, (x, y, z)))
@@ -88,10 +89,10 @@ TEST(SurfelExport, NormalAndRadiusFromTheAxes) {
   f.axis_u = {{0.02f, 0, 0}};
   f.axis_v = {{0, 0, -0.005f}};     // u x v = +y; area radius sqrt(0.02 * 0.005) = 0.01
   f.colors = {{1, 0, 0.2158605f}};  // linear 0.2159 -> sRGB 128 / 255
-  write_surfel_ply(tmp.file("s.ply"), f);
+  write_surfel_ply(tmp.file("s.ply"), f, {7});
   const std::string b = e2e::read_text(tmp.file("s.ply"));
   const std::size_t end = b.find("end_header\n") + 11;
-  ASSERT_EQ(b.size() - end, 31u);
+  ASSERT_EQ(b.size() - end, 33u);
   float v[7];
   std::memcpy(v, b.data() + end, sizeof v);
   EXPECT_EQ(v[0], 1);
@@ -102,6 +103,9 @@ TEST(SurfelExport, NormalAndRadiusFromTheAxes) {
   EXPECT_EQ(static_cast<unsigned char>(b[end + 28]), 255);
   EXPECT_EQ(static_cast<unsigned char>(b[end + 29]), 0);
   EXPECT_EQ(static_cast<unsigned char>(b[end + 30]), 128);
+  std::uint16_t body = 0;
+  std::memcpy(&body, b.data() + end + 31, 2);
+  EXPECT_EQ(body, 7);
 }
 
 }  // namespace
