@@ -159,6 +159,14 @@ class Scanner {
                                  "of the backslash or escape it)");
           continue;
         }
+        // A backslash and whitespace: toml++ consumes the whitespace, testing each character,
+        // before it finds that the line does not end there.
+        if (j > i_ && j < t_.size() && static_cast<unsigned char>(t_[j]) >= 0x80) {
+          while (i_ < j) advance();
+          throw InputError(FileLoc{path_, line_, column_},
+                           "TOML syntax error: a non-ASCII character " + code_point() +
+                               " after a backslash and whitespace (not an escape sequence)");
+        }
         no_non_ascii_escape();
         if (i_ < t_.size()) advance();  // the escaped character
         continue;

@@ -72,6 +72,11 @@ TEST(TomlPrescan, NonAsciiElsewhereIsALocatedError) {
                       "non-ASCII character U+00E9"),
             std::string::npos);
   EXPECT_NE(error_of("a = 1{\"\xc3\xa9\"}\n").find("U+00E9"), std::string::npos);
+  // Nor one after a backslash and a tab in a multi-line string (fuzz_job, this session: toml++
+  // consumes the whitespace after a backslash, testing each character).
+  EXPECT_NE(
+      error_of("s = \"\"\"x\\\t\xc3\xa9\"\"\"\n").find("U+00E9 after a backslash and whitespace"),
+      std::string::npos);
 }
 
 }  // namespace
