@@ -88,6 +88,10 @@ std::string self_executable() {
   std::error_code ec;
   const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw InternalError("cannot find the pba executable (/proc/self/exe): " + ec.message());
+  // This is pba-core; its children (sweep variants, Slurm tasks) go through the launcher beside
+  // it, so a signal while they start is handled (src/launcher/launcher.c).
+  const std::filesystem::path launcher = p.parent_path() / "pba";
+  if (p.filename() == "pba-core" && std::filesystem::exists(launcher, ec)) return launcher.string();
   return p.string();
 }
 

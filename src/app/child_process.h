@@ -21,7 +21,8 @@ struct ChildTask {
 // thrown. InternalError when a child cannot be started.
 void run_children(std::vector<ChildTask>& tasks, int jobs);
 
-// The path of the running executable (/proc/self/exe), for starting pba again.
+// The executable to start pba again with: the launcher `pba` beside the running pba-core, or
+// the running executable itself (/proc/self/exe).
 std::string self_executable();
 
 // Runs `argv` to the end and returns its stdout; InputError naming the program when it cannot be

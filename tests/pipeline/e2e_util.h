@@ -173,21 +173,11 @@ class Child {
   void signal(int sig) const { ::kill(pid_, sig); }
 
   // Whether the child has a handler for `sig` (SigCgt in /proc/PID/status). pba installs its
-  // handlers first thing in main, once the dynamic loader has mapped its ~200 libraries (a
-  // fraction of a second, more on a loaded machine): before that a signal kills it.
-  bool catches(int sig) const {
-    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
-    std::string key;
-    while (in >> key) {
-      if (key == "SigCgt:") {
-        std::string hex;
-        in >> hex;
-        return (std::stoull(hex, nullptr, 16) >> (sig - 1)) & 1u;
-      }
-      std::getline(in, key);
-    }
-    return false;
-  }
+  // handlers first thing in main, once the dynamic loader has mapped its ~150 libraries (a
+  // fraction of a second, more on a loaded machine); until then the launcher keeps SIGINT and
+  // SIGTERM blocked (`blocks`: SigBlk).
+  bool catches(int sig) const { return in_signal_set("SigCgt:", sig); }
+  bool blocks(int sig) const { return in_signal_set("SigBlk:", sig); }
 
   // Whether the child is still running (reaps it if it has exited).
   bool running() {
@@ -228,6 +218,19 @@ class Child {
   }
 
  private:
+  bool in_signal_set(const std::string& field, int sig) const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::string key;
+    while (in >> key) {
+      if (key == field) {
+        std::string hex;
+        in >> hex;
+        return (std::stoull(hex, nullptr, 16) >> (sig - 1)) & 1u;
+      }
+      std::getline(in, key);
+    }
+    return false;
+  }
   pid_t pid_ = -1;
   bool reaped_ = false;
   int status_ = 0;
