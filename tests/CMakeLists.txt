@@ -2,12 +2,16 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test binary: every tests/**/*_test.cpp, mirroring src/ (test_main.cpp sets the threads).
 file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# The two paths the tests need live in one generated file (see test_paths.h).
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp CONTENT
+  "#include \"tests/test_paths.h\"
+const char* pba::test_paths::source_dir() { return \"${CMAKE_SOURCE_DIR}\"; }
+const char* pba::test_paths::pba_binary() { return \"$<TARGET_FILE:pba>\"; }
+")
 add_executable(pba_tests ${test_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp
-                         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)
+                         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp
+                         ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
 target_link_libraries(pba_tests PRIVATE pba_app pba_tools GTest::gtest)
-target_compile_definitions(pba_tests PRIVATE
-  PBA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  PBA_BINARY="$<TARGET_FILE:pba>")
 add_dependencies(pba_tests pba)
 gtest_discover_tests(pba_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 

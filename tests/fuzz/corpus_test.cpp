@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fuzz_targets.h"
+#include "tests/test_paths.h"
 
 namespace pba::fuzz {
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
+#include "tests/test_paths.h"
 #include "util/error.h"
 
 namespace pba::test {

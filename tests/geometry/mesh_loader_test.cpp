@@ -4,6 +4,7 @@
 
 #include "geometry/mesh_check.h"
 #include "geometry_test_util.h"
+#include "tests/test_paths.h"
 
 namespace pba {
 namespace {

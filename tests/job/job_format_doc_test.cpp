@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "job/job_parser.h"
+#include "tests/test_paths.h"
 
 namespace pba {
 namespace {

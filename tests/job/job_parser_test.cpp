@@ -9,6 +9,7 @@
 #include <string>
 
 #include "job/suggest.h"
+#include "tests/test_paths.h"
 
 namespace pba {
 namespace {

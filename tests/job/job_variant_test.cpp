@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "job/job_parser.h"
+#include "tests/test_paths.h"
 #include "util/error.h"
 
 namespace pba {

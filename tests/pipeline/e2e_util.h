@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/test_paths.h"
 
 namespace pba::e2e {
 

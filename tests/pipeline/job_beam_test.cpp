@@ -8,6 +8,7 @@
 #include <string>
 
 #include "job_beam.h"
+#include "tests/test_paths.h"
 
 namespace pba {
 namespace {

@@ -9,6 +9,7 @@
 
 #include "job/job_parser.h"
 #include "pipeline/render_quality.h"
+#include "tests/test_paths.h"
 
 namespace pba {
 namespace {

@@ -10,6 +10,7 @@
 #include "render/shader_source.h"
 #include "render/splat_renderer.h"
 #include "render_test_util.h"
+#include "tests/test_paths.h"
 #include "util/error.h"
 
 namespace pba {

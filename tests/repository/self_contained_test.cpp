@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "tests/test_paths.h"
 
 namespace pba {
 namespace {
