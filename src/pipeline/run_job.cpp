@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <initializer_list>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -112,6 +114,22 @@ void check_resume(bool resume, const std::string& cache_dir, const std::string& 
   if (resume && !other.empty()) throw InputError(std::string("--resume: not with ") + other_option);
 }
 
+// Refuses outputs that cannot be written (path, problem), before the scene is built.
+void refuse_unwritable(std::initializer_list<std::pair<std::string, std::string>> outputs) {
+  for (const auto& [path, problem] : outputs)
+    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
+}
+
+// The --stats file's directory, made and checked with the other outputs.
+void make_stats_dir(const std::string& path) {
+  if (!path.empty()) make_parent_dirs(path), check_output_directory(path);
+}
+
+void finish_stats(RunStats& s, Clock::time_point t0, const std::string& path) {
+  s.wall_seconds = since(t0);
+  if (!path.empty()) write_stats(path, s);
+}
+
 // Checkpoints of a run with a cache (pipeline/checkpoint.h).
 std::optional<Checkpointer> make_checkpointer(const JobSpec& job, const std::string& cache_dir,
                                               int every, bool resume) {
@@ -124,10 +142,115 @@ std::optional<Checkpointer> make_checkpointer(const JobSpec& job, const std::str
   return std::optional<Checkpointer>(std::in_place, cache_dir, job, every);
 }
 
-std::string resume_note(const std::optional<Checkpointer>& c, const std::string& dir) {
-  if (!c || c->saved() < 0) return "";
-  return "frames up to " + std::to_string(c->saved()) + " and a checkpoint stay in '" + dir +
+// A simulation under way and what checks and keeps its frames: the watchdog, the surfels (when
+// something needs them), the cache (the caller's) and its checkpoints.
+struct Live {
+  Simulator sim;
+  std::optional<FrameBuilder> builder;
+  Watchdog watchdog;
+  CacheWriter* cache = nullptr;
+  std::optional<Checkpointer> checkpoints;
+
+  explicit Live(const Scene& scene) : sim(scene.sim), watchdog(sim) {
+    sim.set_abort_check(throw_if_interrupted);
+  }
+  // Built from the first frame's state, also when resuming.
+  void build_surfels(const Scene& scene, const JobSpec& job) {
+    builder.emplace(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
+                    scene.multi_surface);
+  }
+  void start_checkpoints(const JobSpec& job, const std::string& cache_dir, int every, bool resume) {
+    checkpoints = make_checkpointer(job, cache_dir, every, resume);
+    if (checkpoints) sim.set_abort_check(nullptr);  // a frame is finished, then checkpointed
+  }
+  // --resume: the state of the checkpoint; the first frame still to simulate.
+  int resume(bool quiet) { return checkpoints->resume(sim, watchdog, *builder, *cache, quiet); }
+  void checkpoint(int k) {
+    if (checkpoints) checkpoints->frame_done(k, sim, watchdog, *builder, *cache);
+  }
+  // A signal before frame k: the last frame, if not yet saved, is checkpointed.
+  void checkpoint_if_interrupted(int k, int start) {
+    if (checkpoints && k > start && interrupt_signal()) checkpoint(k - 1);
+  }
+  // Simulates up to frame k and checks it; its deformation gradients.
+  std::vector<Mat3> advance(int k, int fps, const FrameHook& before_frame) {
+    advance_to_frame(sim, k, fps, before_frame);
+    std::vector<Mat3> f = sim.deformation_gradients();
+    watchdog.check(sim, k, f);
+    return f;
+  }
+  void finish() {
+    if (cache) cache->finish();
+    if (checkpoints) checkpoints->finish();
+  }
+};
+
+std::string resume_note(const Live* live, const std::string& dir) {
+  if (!live || !live->checkpoints || live->checkpoints->saved() < 0) return "";
+  return "frames up to " + std::to_string(live->checkpoints->saved()) +
+         " and a checkpoint stay in '" + dir +
          "': run again with --resume (and the same --cache) to continue";
+}
+
+// simulate --export: a phyxel PLY (with --surfels also a surfel PLY) per frame, then the series
+// files (ParaView opens each as a time series) and, last, the manifest that marks it complete.
+class PlyExport {
+ public:
+  PlyExport(std::string dir, bool surfels) : dir_(std::move(dir)), surfels_(surfels) {
+    make_dir(dir_);
+    begin_phyxel_export(dir_);
+  }
+
+  void write(int k, const Simulator& sim, const std::vector<Mat3>& f, const SplatFrame& splats,
+             const std::optional<FrameBuilder>& builder) {
+    const auto te = Clock::now();
+    const std::string path = phyxel_frame_path(dir_, k);
+    write_phyxel_ply(path, sim.phyxels(), f);
+    phyxel_files_.push_back(std::filesystem::path(path).filename().string());
+    if (surfels_) {
+      const std::string sp = surfel_frame_path(dir_, k);
+      write_surfel_ply(sp, splats, builder->splat_bodies());
+      surfel_files_.push_back(std::filesystem::path(sp).filename().string());
+    }
+    times_.push_back(sim.time());
+    seconds_ += since(te);
+  }
+
+  void finish(const JobSpec& job, int frames, std::size_t phyxels) const {
+    const std::filesystem::path dir(dir_);
+    write_series_file((dir / "phyxels.ply.series").string(), phyxel_files_, times_);
+    if (surfels_) write_series_file((dir / "surfels.ply.series").string(), surfel_files_, times_);
+    finish_phyxel_export(dir_, frames, job.render.fps, phyxels, job.path);
+  }
+
+  // What an interrupted export leaves; empty if nothing was written.
+  std::string left(int frames) const {
+    if (times_.empty()) return "";
+    return std::to_string(times_.size()) + " of " + std::to_string(frames) + " frames stay in '" +
+           dir_ + "' without " + phyxel_manifest_path(dir_) + ", which marks a complete export";
+  }
+  double seconds() const { return seconds_; }
+
+ private:
+  std::string dir_;
+  bool surfels_;
+  std::vector<std::string> phyxel_files_, surfel_files_;
+  std::vector<double> times_;
+  double seconds_ = 0;
+};
+
+// simulate: frame k, exported and cached; the seconds spent caching it.
+double simulate_frame(Live& live, int k, int fps, const FrameHook& before_frame,
+                      std::optional<PlyExport>& ply) {
+  const std::vector<Mat3> f = live.advance(k, fps, before_frame);
+  SplatFrame splats;
+  if (live.builder) splats = live.builder->build(live.sim, f);
+  if (ply) ply->write(k, live.sim, f, splats, live.builder);
+  if (!live.cache) return 0;
+  const auto tc = Clock::now();
+  live.cache->write({k, live.sim.time(), std::move(splats)});
+  live.checkpoint(k);
+  return since(tc);
 }
 
 struct FramePacket {
@@ -147,6 +270,228 @@ RunEstimate estimate_for(const JobSpec& job, const Simulator& sim, int threads) 
                       sim.state_bytes());
 }
 
+// render's outputs and frames, checked before anything is built or made.
+struct RenderPlan {
+  std::string video, png_dir;
+  int first = 0, last = 0;  // frames [first, last)
+  VideoSettings vs;
+};
+
+VideoSettings video_settings(const JobSpec& job, const std::string& video) {
+  VideoSettings vs;
+  vs.path = video;
+  vs.width = job.render.width;
+  vs.height = job.render.height;
+  vs.fps = job.render.fps;
+  vs.codec = job.output.codec;
+  vs.crf = job.output.crf;
+  vs.preset = job.output.preset;
+  return vs;
+}
+
+RenderPlan plan_render(const JobSpec& job, const RenderOptions& opt) {
+  RenderPlan p;
+  p.video = !opt.video.empty() ? opt.video : job.output.video;
+  p.png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
+  if (p.video.empty() && p.png_dir.empty())
+    throw InputError(job.path +
+                     ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
+  const int total = job.frame_count();
+  p.first = std::clamp(opt.first_frame, 0, total);
+  p.last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
+  if (p.first >= p.last)
+    throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
+  check_resume(opt.resume, opt.cache_dir, opt.from_cache, "--from-cache (nothing is simulated)");
+  p.vs = video_settings(job, p.video);
+  // Everything that can be rejected (settings, meshes, memory) is checked before any
+  // directory is made.
+  if (!p.video.empty()) validate_video_settings(p.vs);
+  // Impossible outputs (-o, --png-dir and --stats too) are refused before the scene is built.
+  refuse_unwritable({{p.video, output_file_problem(p.video)},
+                     {p.png_dir, output_dir_problem(p.png_dir)},
+                     {opt.stats_path, output_file_problem(opt.stats_path)}});
+  return p;
+}
+
+// render --from-cache: the cache, with the selected frames verified before anything is written.
+std::optional<CacheReader> open_from_cache(const JobSpec& job, const std::string& dir,
+                                           const RenderPlan& plan) {
+  if (dir.empty()) return std::nullopt;
+  std::optional<CacheReader> cache(std::in_place, dir, job);
+  for (int k = plan.first; k < plan.last; ++k) cache->verify(k);
+  return cache;
+}
+
+// From a cache only the view is built (no sampling, no simulator).
+Scene view_scene(const JobSpec& job, const CacheReader& cache) {
+  Scene scene;
+  set_render_view(job, cache.ground_y(), scene.render, scene.camera);
+  return scene;
+}
+
+// render's three stages, each on its own thread, joined by bounded queues: simulate (or read
+// the cache) -> render -> encode and write. The first error of any stage stops all three.
+class RenderPipeline {
+ public:
+  RenderPipeline(const JobSpec& job, const RenderOptions& opt, const RenderPlan& plan,
+                 const Scene& scene, const CacheReader* from_cache, Live* live, int start)
+      : job_(job),
+        opt_(opt),
+        plan_(plan),
+        scene_(scene),
+        from_cache_(from_cache),
+        live_(live),
+        start_(start),
+        frames_(opt.queue_capacity),
+        images_(opt.queue_capacity) {}
+
+  void run() {
+    // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
+    // with the default team (all cores, spinning against llvmpipe) whatever the plan says.
+    sim_team_ = opt_.sim_threads > 0 ? opt_.sim_threads : omp_get_max_threads();
+    std::thread simulate([this] { simulate_stage(); });
+    std::thread render([this] { render_stage(); });
+    std::thread encode([this] { encode_stage(); });
+    simulate.join();
+    render.join();
+    encode.join();
+    try {
+      error_.rethrow();
+    } catch (const Interrupted& e) {
+      const std::string note = interrupted_note();
+      if (note.empty()) throw;
+      throw Interrupted(e.signal, note);
+    }
+  }
+
+  RunStats stats() const {
+    RunStats s;
+    if (live_) fill_sim_stats(live_->sim, scene_, s);
+    if (live_ && live_->cache) s.cache_bytes = live_->cache->bytes();
+    s.frames = plan_.last - plan_.first;
+    if (live_) s.stages["surfels"] = surfel_busy_;
+    s.pipeline["simulate"] = sim_busy_ + surfel_busy_;
+    s.pipeline["render"] = render_busy_;
+    s.pipeline["encode"] = encode_busy_;
+    return s;
+  }
+
+ private:
+  void fail(const char* stage) {
+    error_.set(stage, std::current_exception());
+    frames_.abort();
+    images_.abort();
+  }
+
+  void simulate_stage() {
+    omp_set_num_threads(sim_team_);
+    try {
+      for (int k = from_cache_ ? plan_.first : 0; k < plan_.last; ++k) {
+        if (live_) live_->checkpoint_if_interrupted(k, start_);
+        throw_if_interrupted();
+        if (!next_frame(k)) return;
+      }
+      if (live_) live_->finish();
+      frames_.close();
+    } catch (...) {
+      fail("simulation");
+    }
+  }
+
+  // Frame k, read or simulated, handed on if selected; false once the pipeline stopped.
+  bool next_frame(int k) {
+    const auto ts = Clock::now();
+    if (from_cache_) return hand_on(k, from_cache_->read(k), ts);
+    if (k < start_) {  // resumed: simulated before, the frame is in the cache
+      if (k < plan_.first) return true;
+      return hand_on(k, live_->cache->reread(k), ts);
+    }
+    Simulator& sim = live_->sim;
+    const std::vector<Mat3> f = live_->advance(k, job_.render.fps, opt_.before_frame);
+    sim_busy_ += since(ts);
+    if (k < plan_.first) return true;
+    const auto tf = Clock::now();
+    FramePacket packet{k, sim.time(), live_->builder->build(sim, f)};
+    if (live_->cache) live_->cache->write({k, packet.time, packet.splats});
+    live_->checkpoint(k);
+    surfel_busy_ += since(tf);
+    if (frames_.push(std::move(packet))) return true;
+    // Stopped while waiting to hand the frame on (a signal stopped the other stages): the
+    // frame is cached, so it is checkpointed now.
+    live_->checkpoint(k);
+    return false;
+  }
+
+  bool hand_on(int k, CachedFrame c, Clock::time_point ts) {
+    sim_busy_ += since(ts);
+    return frames_.push({k, c.time, std::move(c.splats)});
+  }
+
+  void render_stage() {
+    try {
+      SplatRenderer renderer(scene_.render);
+      while (std::optional<FramePacket> f = frames_.pop()) {
+        throw_if_interrupted();
+        const auto tr = Clock::now();
+        ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene_.camera)};
+        render_busy_ += since(tr);
+        if (!images_.push(std::move(packet))) return;
+      }
+      images_.close();
+    } catch (...) {
+      fail("render");
+    }
+  }
+
+  void encode_stage() {
+    try {
+      std::optional<VideoEncoder> encoder;
+      if (!plan_.video.empty()) encoder.emplace(plan_.vs);
+      Progress progress("render", plan_.last - plan_.first, !opt_.quiet);
+      while (std::optional<ImagePacket> img = images_.pop()) {
+        throw_if_interrupted();
+        const auto te = Clock::now();
+        if (encoder) encoder->write(img->image);
+        if (!plan_.png_dir.empty()) {
+          char name[32];
+          std::snprintf(name, sizeof name, "frame_%05d.png", img->frame);
+          write_png((std::filesystem::path(plan_.png_dir) / name).string(), img->image);
+        }
+        encode_busy_ += since(te);
+        progress.update(++done_, img->time);
+      }
+      progress.finish();
+      // Only a complete run renames the video into place; otherwise ~VideoEncoder deletes it.
+      if (done_ == plan_.last - plan_.first && encoder) encoder->finish();
+    } catch (...) {
+      fail("encode");
+    }
+  }
+
+  // What an interrupted render leaves: PNG frames, a checkpoint; empty if nothing.
+  std::string interrupted_note() const {
+    const std::string note = resume_note(live_, opt_.cache_dir);
+    const std::string no_video = plan_.video.empty() ? "" : "; no video was left";
+    if (plan_.png_dir.empty() || done_ == 0) return note.empty() ? "" : note + no_video;
+    return std::to_string(done_) + " completed PNG frames stay in '" + plan_.png_dir + "'" +
+           no_video + (note.empty() ? "" : "; " + note);
+  }
+
+  const JobSpec& job_;
+  const RenderOptions& opt_;
+  const RenderPlan& plan_;
+  const Scene& scene_;
+  const CacheReader* from_cache_;
+  Live* live_;
+  const int start_;  // frames before it are in the cache (--resume)
+  int sim_team_ = 0;
+  BoundedQueue<FramePacket> frames_;
+  BoundedQueue<ImagePacket> images_;
+  FirstError error_;
+  double sim_busy_ = 0, surfel_busy_ = 0, render_busy_ = 0, encode_busy_ = 0;
+  int done_ = 0;  // frames encoded and written
+};
+
 }  // namespace
 
 RunEstimate estimate_job(const JobSpec& job, int threads) {
@@ -156,299 +501,83 @@ RunEstimate estimate_job(const JobSpec& job, int threads) {
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const auto t0 = Clock::now();
-  for (const auto& [path, problem] :
-       {std::pair{opt.export_dir, output_dir_problem(opt.export_dir)},
-        std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
-    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  const bool exporting = !opt.export_dir.empty();
+  refuse_unwritable({{opt.export_dir, output_dir_problem(opt.export_dir)},
+                     {opt.stats_path, output_file_problem(opt.stats_path)}});
   check_resume(opt.resume, opt.cache_dir, opt.export_dir, "--export (export in another run)");
   const Scene scene = build_scene(job, /*render=*/false);
-  Simulator sim(scene.sim);
-  sim.set_abort_check(throw_if_interrupted);
+  Live live(scene);
   defer_interrupts();  // outputs from here on: stop between frames and say what stays
-  if (exporting) make_dir(opt.export_dir), begin_phyxel_export(opt.export_dir);
-  if (!opt.stats_path.empty())
-    make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
-  Watchdog watchdog(sim);
-  std::optional<CacheWriter> cache;
-  std::optional<FrameBuilder> builder;
-  std::optional<Checkpointer> checkpoints =
-      make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
-  if (checkpoints) sim.set_abort_check(nullptr);  // a frame is finished, then checkpointed
-  if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
   const bool surfels = opt.export_surfels && !opt.export_dir.empty();
-  if (cache || surfels)  // built from the first frame's state, also when resuming
-    builder.emplace(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                    scene.multi_surface);
-  const int start =
-      opt.resume ? checkpoints->resume(sim, watchdog, *builder, *cache, opt.quiet) : 0;
-  std::vector<std::string> phyxel_files, surfel_files;
-  std::vector<double> times;
+  std::optional<PlyExport> ply;
+  if (!opt.export_dir.empty()) ply.emplace(opt.export_dir, surfels);
+  make_stats_dir(opt.stats_path);
+  live.start_checkpoints(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
+  std::optional<CacheWriter> cache;
+  if (!opt.cache_dir.empty())
+    cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim)), live.cache = &*cache;
+  if (cache || surfels) live.build_surfels(scene, job);
+  const int start = opt.resume ? live.resume(opt.quiet) : 0;
+
   const int frames = job.frame_count();
   Progress progress("simulate", frames, !opt.quiet);
-  double export_seconds = 0, cache_seconds = 0;
-  int exported = 0;
+  double cache_seconds = 0;
   try {
     for (int k = start; k < frames; ++k) {
-      if (checkpoints && k > start && interrupt_signal())  // the last frame, if not yet saved
-        checkpoints->frame_done(k - 1, sim, watchdog, *builder, *cache);
+      live.checkpoint_if_interrupted(k, start);
       throw_if_interrupted();
-      advance_to_frame(sim, k, job.render.fps, opt.before_frame);
-      const std::vector<Mat3> f = sim.deformation_gradients();
-      watchdog.check(sim, k, f);
-      SplatFrame splats;
-      if (builder) splats = builder->build(sim, f);
-      if (exporting) {
-        const auto te = Clock::now();
-        const std::string path = phyxel_frame_path(opt.export_dir, k);
-        write_phyxel_ply(path, sim.phyxels(), f);
-        phyxel_files.push_back(std::filesystem::path(path).filename().string());
-        if (surfels) {
-          const std::string sp = surfel_frame_path(opt.export_dir, k);
-          write_surfel_ply(sp, splats, builder->splat_bodies());
-          surfel_files.push_back(std::filesystem::path(sp).filename().string());
-        }
-        times.push_back(sim.time());
-        export_seconds += since(te);
-        ++exported;
-      }
-      if (cache) {
-        const auto tc = Clock::now();
-        cache->write({k, sim.time(), std::move(splats)});
-        if (checkpoints) checkpoints->frame_done(k, sim, watchdog, *builder, *cache);
-        cache_seconds += since(tc);
-      }
-      progress.update(k + 1, sim.time());
+      cache_seconds += simulate_frame(live, k, job.render.fps, opt.before_frame, ply);
+      progress.update(k + 1, live.sim.time());
     }
   } catch (const Interrupted& e) {
-    std::string left = resume_note(checkpoints, opt.cache_dir);
-    if (exporting && exported > 0)
-      left = std::to_string(exported) + " of " + std::to_string(frames) + " frames stay in '" +
-             opt.export_dir + "' without " + phyxel_manifest_path(opt.export_dir) +
-             ", which marks a complete export" + (left.empty() ? "" : "; " + left);
+    std::string left = resume_note(&live, opt.cache_dir);
+    if (ply && !ply->left(frames).empty())
+      left = ply->left(frames) + (left.empty() ? "" : "; " + left);
     if (left.empty()) throw;
     throw Interrupted(e.signal, left);
   }
-  if (cache) cache->finish();
-  if (checkpoints) checkpoints->finish();
-  if (exporting) {  // the series files (ParaView opens each as a time series), the manifest last
-    const std::filesystem::path dir(opt.export_dir);
-    write_series_file((dir / "phyxels.ply.series").string(), phyxel_files, times);
-    if (surfels) write_series_file((dir / "surfels.ply.series").string(), surfel_files, times);
-    finish_phyxel_export(opt.export_dir, frames, job.render.fps, sim.phyxels().size(), job.path);
-  }
+  live.finish();
+  if (ply) ply->finish(job, frames, live.sim.phyxels().size());
   progress.finish();
+
   RunStats s;
-  fill_sim_stats(sim, scene, s);
+  fill_sim_stats(live.sim, scene, s);
   s.frames = frames;
-  if (!opt.export_dir.empty()) s.stages["export"] = export_seconds;
+  if (ply) s.stages["export"] = ply->seconds();
   if (cache) s.stages["cache"] = cache_seconds, s.cache_bytes = cache->bytes();
-  s.wall_seconds = since(t0);
-  if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
+  finish_stats(s, t0, opt.stats_path);
   return s;
 }
 
 RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const auto t0 = Clock::now();
-  const std::string video = !opt.video.empty() ? opt.video : job.output.video;
-  const std::string png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
-  if (video.empty() && png_dir.empty())
-    throw InputError(job.path +
-                     ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
-  const int total = job.frame_count();
-  const int first = std::clamp(opt.first_frame, 0, total);
-  const int last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
-  if (first >= last)
-    throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
-  check_resume(opt.resume, opt.cache_dir, opt.from_cache, "--from-cache (nothing is simulated)");
-  VideoSettings vs;
-  vs.path = video;
-  vs.width = job.render.width;
-  vs.height = job.render.height;
-  vs.fps = job.render.fps;
-  vs.codec = job.output.codec;
-  vs.crf = job.output.crf;
-  vs.preset = job.output.preset;
-  // Everything that can be rejected (settings, meshes, memory) is checked before any
-  // directory is made.
-  if (!video.empty()) validate_video_settings(vs);
-  // Impossible outputs (-o, --png-dir and --stats too) are refused before the scene is built.
-  for (const auto& [path, problem] :
-       {std::pair{video, output_file_problem(video)},
-        std::pair{png_dir, output_dir_problem(png_dir)},
-        std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
-    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  // From a cache: only the view is built (no sampling, no simulator).
-  std::optional<CacheReader> from_cache;
-  if (!opt.from_cache.empty()) {
-    from_cache.emplace(opt.from_cache, job);
-    for (int k = first; k < last; ++k) from_cache->verify(k);  // before anything is written
-  }
-  Scene scene;
-  if (from_cache)
-    set_render_view(job, from_cache->ground_y(), scene.render, scene.camera);
-  else
-    scene = build_scene(job);
+  const RenderPlan plan = plan_render(job, opt);
+  const std::optional<CacheReader> from_cache = open_from_cache(job, opt.from_cache, plan);
+  const Scene scene = from_cache ? view_scene(job, *from_cache) : build_scene(job);
   std::optional<CacheWriter> to_cache;
   if (!opt.cache_dir.empty() && !from_cache)
     to_cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
-  if (!video.empty()) make_parent_dirs(video);
-  if (!png_dir.empty()) make_dir(png_dir);
-  if (!opt.stats_path.empty())
-    make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
+  if (!plan.video.empty()) make_parent_dirs(plan.video);
+  if (!plan.png_dir.empty()) make_dir(plan.png_dir);
+  make_stats_dir(opt.stats_path);
 
-  struct Live {  // what a direct render simulates with
-    Simulator sim;
-    FrameBuilder builder;
-    Watchdog watchdog;
-    Live(const Scene& scene, const JobSpec& job)
-        : sim(scene.sim),
-          builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                  scene.multi_surface),
-          watchdog(sim) {
-      sim.set_abort_check(throw_if_interrupted);
-    }
-  };
-  std::unique_ptr<Live> live = from_cache ? nullptr : std::make_unique<Live>(scene, job);
+  std::unique_ptr<Live> live;  // what a direct render simulates with
+  if (!from_cache) {
+    live = std::make_unique<Live>(scene);
+    live->build_surfels(scene, job);
+    if (to_cache) live->cache = &*to_cache;
+  }
   defer_interrupts();  // outputs from here on: every stage stops cleanly on a signal
-  std::optional<Checkpointer> checkpoints;
-  int start = 0;  // frames before it are in the cache (--resume)
+  int start = 0;       // frames before it are in the cache (--resume)
   if (live) {
-    checkpoints = make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
-    if (checkpoints) live->sim.set_abort_check(nullptr);  // a frame is finished, checkpointed
-    if (opt.resume)
-      start = checkpoints->resume(live->sim, live->watchdog, live->builder, *to_cache, opt.quiet);
+    live->start_checkpoints(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
+    if (opt.resume) start = live->resume(opt.quiet);
   }
 
-  BoundedQueue<FramePacket> frames(opt.queue_capacity);
-  BoundedQueue<ImagePacket> images(opt.queue_capacity);
-  FirstError error;
-  auto fail = [&](const char* stage) {
-    error.set(stage, std::current_exception());
-    frames.abort();
-    images.abort();
-  };
-  double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
-  int done = 0;  // frames encoded and written
-
-  // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
-  // with the default team (all cores, spinning against llvmpipe) whatever the plan says.
-  const int sim_team = opt.sim_threads > 0 ? opt.sim_threads : omp_get_max_threads();
-  std::thread simulate([&] {
-    omp_set_num_threads(sim_team);
-    try {
-      for (int k = from_cache ? first : 0; k < last; ++k) {
-        if (checkpoints && k > start && interrupt_signal())  // the last frame, if not yet saved
-          checkpoints->frame_done(k - 1, live->sim, live->watchdog, live->builder, *to_cache);
-        throw_if_interrupted();
-        const auto ts = Clock::now();
-        if (from_cache) {
-          CachedFrame c = from_cache->read(k);
-          sim_busy += since(ts);
-          if (!frames.push({k, c.time, std::move(c.splats)})) return;
-          continue;
-        }
-        if (k < start) {  // resumed: simulated before, the frame is in the cache
-          if (k < first) continue;
-          CachedFrame c = to_cache->reread(k);
-          sim_busy += since(ts);
-          if (!frames.push({k, c.time, std::move(c.splats)})) return;
-          continue;
-        }
-        Simulator& sim = live->sim;
-        advance_to_frame(sim, k, job.render.fps, opt.before_frame);
-        const std::vector<Mat3> f = sim.deformation_gradients();
-        live->watchdog.check(sim, k, f);
-        sim_busy += since(ts);
-        if (k < first) continue;
-        const auto tf = Clock::now();
-        FramePacket packet{k, sim.time(), live->builder.build(sim, f)};
-        if (to_cache) to_cache->write({k, packet.time, packet.splats});
-        if (checkpoints) checkpoints->frame_done(k, sim, live->watchdog, live->builder, *to_cache);
-        surfel_busy += since(tf);
-        if (!frames.push(std::move(packet))) {
-          // Stopped while waiting to hand the frame on (a signal stopped the other stages):
-          // the frame is cached, so it is checkpointed now.
-          if (checkpoints)
-            checkpoints->frame_done(k, sim, live->watchdog, live->builder, *to_cache);
-          return;
-        }
-      }
-      if (to_cache) to_cache->finish();
-      if (checkpoints) checkpoints->finish();
-      frames.close();
-    } catch (...) {
-      fail("simulation");
-    }
-  });
-
-  std::thread render([&] {
-    try {
-      SplatRenderer renderer(scene.render);
-      while (std::optional<FramePacket> f = frames.pop()) {
-        throw_if_interrupted();
-        const auto tr = Clock::now();
-        ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene.camera)};
-        render_busy += since(tr);
-        if (!images.push(std::move(packet))) return;
-      }
-      images.close();
-    } catch (...) {
-      fail("render");
-    }
-  });
-
-  std::thread encode([&] {
-    try {
-      std::optional<VideoEncoder> encoder;
-      if (!video.empty()) encoder.emplace(vs);
-      Progress progress("render", last - first, !opt.quiet);
-      while (std::optional<ImagePacket> img = images.pop()) {
-        throw_if_interrupted();
-        const auto te = Clock::now();
-        if (encoder) encoder->write(img->image);
-        if (!png_dir.empty()) {
-          char name[32];
-          std::snprintf(name, sizeof name, "frame_%05d.png", img->frame);
-          write_png((std::filesystem::path(png_dir) / name).string(), img->image);
-        }
-        encode_busy += since(te);
-        progress.update(++done, img->time);
-      }
-      progress.finish();
-      // Only a complete run renames the video into place; otherwise ~VideoEncoder deletes it.
-      if (done == last - first && encoder) encoder->finish();
-    } catch (...) {
-      fail("encode");
-    }
-  });
-
-  simulate.join();
-  render.join();
-  encode.join();
-  try {
-    error.rethrow();
-  } catch (const Interrupted& e) {
-    const std::string note = resume_note(checkpoints, opt.cache_dir);
-    if (png_dir.empty() || done == 0) {
-      if (note.empty()) throw;
-      throw Interrupted(e.signal, note + (video.empty() ? "" : "; no video was left"));
-    }
-    throw Interrupted(e.signal, std::to_string(done) + " completed PNG frames stay in '" + png_dir +
-                                    "'" + (video.empty() ? "" : "; no video was left") +
-                                    (note.empty() ? "" : "; " + note));
-  }
-
-  RunStats s;
-  if (live) fill_sim_stats(live->sim, scene, s);
-  if (to_cache) s.cache_bytes = to_cache->bytes();
-  s.frames = last - first;
-  if (live) s.stages["surfels"] = surfel_busy;
-  s.pipeline["simulate"] = sim_busy + surfel_busy;
-  s.pipeline["render"] = render_busy;
-  s.pipeline["encode"] = encode_busy;
-  s.wall_seconds = since(t0);
-  if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
+  RenderPipeline pipeline(job, opt, plan, scene, from_cache ? &*from_cache : nullptr, live.get(),
+                          start);
+  pipeline.run();
+  RunStats s = pipeline.stats();
+  finish_stats(s, t0, opt.stats_path);
   return s;
 }
 
