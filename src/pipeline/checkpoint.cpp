@@ -7,6 +7,7 @@
 
 #include "pipeline/atomic_write.h"
 #include "pipeline/file_bytes.h"
+#include "pipeline/header_lines.h"
 #include "sim/state_archive.h"
 #include "util/error.h"
 #include "util/interrupt.h"
@@ -38,7 +39,7 @@ void Checkpointer::save(int k, const Simulator& sim, const Watchdog& watchdog,
   h.precision(17);
   h << kHead << "\nversion " << pba_version() << "\nframe " << k << "\nstate "
     << state.bytes().size() << " " << std::hex << crc32_of(state.bytes()) << std::dec << "\n";
-  for (const auto& [key, value] : physics_keys(*job_)) h << "key " << key << " = " << value << "\n";
+  h << key_lines(physics_keys(*job_));
   for (const CacheWriter::Entry& e : cache.entries())
     h << "cached " << e.frame << " " << e.time << " " << e.bytes << " " << std::hex << e.crc
       << std::dec << "\n";
@@ -73,37 +74,29 @@ int Checkpointer::resume(Simulator& sim, Watchdog& watchdog, FrameBuilder& build
   const std::size_t end = file.find("\nend\n");
   if (file.rfind(std::string(kHead) + "\n", 0) != 0 || end == std::string::npos)
     throw InputError(path + ": not a pba checkpoint" + again);
-  std::istringstream in(file.substr(0, end));
-  std::string line;
-  std::getline(in, line);
+  HeaderLines h(file.substr(0, end));
   int frame = -1;
   std::size_t bytes = 0;
   unsigned long crc = 0;
   std::map<std::string, std::string> keys;
   std::vector<CacheWriter::Entry> entries;
-  while (std::getline(in, line)) {
-    std::istringstream l(line);
-    std::string word;
-    l >> word;
+  while (h.next()) {
+    const std::string& word = h.word();
     if (word == "version") {
-      std::string v;
-      l >> v;
-      if (v != pba_version())
-        throw InputError(path + ": written by pba " + v + ", this is pba " + pba_version() + again);
+      if (const std::string v = h.version_mismatch(); !v.empty())
+        throw InputError(path + ": written by " + v + again);
     } else if (word == "frame") {
-      l >> frame;
+      h.values() >> frame;
     } else if (word == "state") {
-      l >> bytes >> std::hex >> crc;
+      h.values() >> bytes >> std::hex >> crc;
     } else if (word == "key") {
-      const std::size_t eq = line.find(" = ");
-      if (eq == std::string::npos) throw InputError(path + ": bad line: " + line + again);
-      keys[line.substr(4, eq - 4)] = line.substr(eq + 3);
+      if (!h.read_key(keys)) throw InputError(path + ": bad line: " + h.line() + again);
     } else if (word == "cached") {
       CacheWriter::Entry e{};
-      l >> e.frame >> e.time >> e.bytes >> std::hex >> e.crc;
+      h.values() >> e.frame >> e.time >> e.bytes >> std::hex >> e.crc;
       entries.push_back(e);
     }
-    if (!l) throw InputError(path + ": bad line: " + line + again);
+    if (!h.values()) throw InputError(path + ": bad line: " + h.line() + again);
   }
   if (const std::string d = physics_difference(keys, *job_, "the checkpoint"); !d.empty())
     throw InputError(path + ": a checkpoint of another job: " + d + again);

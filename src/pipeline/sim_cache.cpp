@@ -9,6 +9,7 @@
 
 #include "pipeline/atomic_write.h"
 #include "pipeline/file_bytes.h"
+#include "pipeline/header_lines.h"
 #include "util/error.h"
 #include "util/output_paths.h"
 #include "util/version.h"
@@ -251,14 +252,13 @@ void CacheWriter::write(const CachedFrame& f) {
 }
 
 void CacheWriter::finish() {
-  std::ostringstream keys;
-  for (const auto& [k, v] : keys_) keys << "key " << k << " = " << v << "\n";
+  const std::string keys = key_lines(keys_);
   std::ostringstream m;
   m.precision(17);
-  m << kManifestHead << "\nversion " << pba_version() << "\nphysics " << std::hex
-    << crc32_of(keys.str()) << std::dec << "\nfps " << fps_ << "\nground_y " << ground_y_
-    << "\nframes " << entries_.size() << "\n"
-    << keys.str();
+  m << kManifestHead << "\nversion " << pba_version() << "\nphysics " << std::hex << crc32_of(keys)
+    << std::dec << "\nfps " << fps_ << "\nground_y " << ground_y_ << "\nframes " << entries_.size()
+    << "\n"
+    << keys;
   for (const Entry& e : entries_)
     m << "frame " << e.frame << " " << e.time << " " << e.bytes << " " << std::hex << e.crc
       << std::dec << "\n";
@@ -278,38 +278,29 @@ CacheReader::CacheReader(std::string dir, const JobSpec& job) : dir_(std::move(d
                                        "simulation did not finish); run pba simulate again"
                                      : ": not a pba cache (no manifest.txt)"));
   }
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  if (line != kManifestHead) throw InputError(where + ": not a pba cache (manifest.txt)");
+  HeaderLines h(text);
+  if (h.line() != kManifestHead) throw InputError(where + ": not a pba cache (manifest.txt)");
   std::map<std::string, std::string> keys;
   std::size_t frames = 0;
   int fps = 0;
-  while (std::getline(in, line)) {
-    std::istringstream l(line);
-    std::string word;
-    l >> word;
+  while (h.next()) {
+    const std::string& word = h.word();
     if (word == "version") {
-      std::string v;
-      l >> v;
-      if (v != pba_version())
-        throw InputError(where + ": made by pba " + v + ", this is pba " + pba_version() +
-                         "; simulate again");
+      if (const std::string v = h.version_mismatch(); !v.empty())
+        throw InputError(where + ": made by " + v + "; simulate again");
     } else if (word == "fps") {
-      l >> fps;
+      h.values() >> fps;
     } else if (word == "ground_y") {
-      l >> ground_y_;
+      h.values() >> ground_y_;
     } else if (word == "frames") {
-      l >> frames;
+      h.values() >> frames;
     } else if (word == "key") {
-      const std::size_t eq = line.find(" = ");
-      if (eq == std::string::npos) throw InputError(where + ": bad manifest line: " + line);
-      keys[line.substr(4, eq - 4)] = line.substr(eq + 3);
+      if (!h.read_key(keys)) throw InputError(where + ": bad manifest line: " + h.line());
     } else if (word == "frame") {
       int k = 0;
       Entry e{};
-      l >> k >> e.time >> e.bytes >> std::hex >> e.crc;
-      if (!l) throw InputError(where + ": bad manifest line: " + line);
+      h.values() >> k >> e.time >> e.bytes >> std::hex >> e.crc;
+      if (!h.values()) throw InputError(where + ": bad manifest line: " + h.line());
       entries_[k] = e;
     }
   }
