@@ -20,3 +20,9 @@ gtest_discover_tests(pba_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_T
 add_test(NAME SlurmLocalCluster
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_local_cluster.sh $<TARGET_FILE:pba>)
 set_tests_properties(SlurmLocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 540)
+
+# No function in src/ over 100 lines (scripts/check-function-length, with its allow-list), and
+# a check that the script fails on a 101-line function.
+add_test(NAME FunctionLength COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-function-length)
+add_test(NAME FunctionLengthCheckFails
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repository/check_function_length_test.sh)
