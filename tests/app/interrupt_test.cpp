@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "../pipeline/e2e_util.h"
+#include "../pipeline/test_jobs.h"
 
 namespace pba {
 namespace {
@@ -16,38 +17,9 @@ namespace fs = std::filesystem;
 
 // A job that takes far longer than the test waits (601 frames), so the signal always lands
 // in the middle of the run.
-const char* kLongJob = R"(
-[simulation]
-duration = 20.0
-[[object]]
-shape = "sphere"
-size = [0.1]
-position = [0.0, 0.3, 0.0]
-phyxel_spacing = 0.025
-neighbors = 12
-[object.material]
-young = 5.0e4
-damping = 0.0
-[[collider]]
-type = "plane"
-restitution = 0.5
-[camera]
-position = [0.0, 0.3, 0.8]
-target = [0.0, 0.15, 0.0]
-[render]
-width = 160
-height = 120
-fps = 30
-[output]
-preset = "ultrafast"
-)";
-
-std::vector<std::string> partial_files(const fs::path& dir) {
-  std::vector<std::string> found;
-  for (const std::string& f : e2e::list_dir(dir))
-    if (f.find(".partial") != std::string::npos) found.push_back(f);
-  return found;
-}
+const std::string kLongJob = test::falling_sphere_job(
+    "20.0", "0.025", test::kSoftUndamped, "restitution = 0.5\n",
+    test::sphere_view("160", "120", "30") + "[output]\npreset = \"ultrafast\"\n");
 
 void interrupt_render(int sig, bool with_pngs) {
   TempDir tmp;
@@ -62,11 +34,12 @@ void interrupt_render(int sig, bool with_pngs) {
   // Wait until the encoder has its temporary file open and the first PNG is written (so there
   // is something to clean up), and at least 1 s has passed.
   bool started = false;
-  while (child.elapsed() < 30 && child.running()) {
-    started = !partial_files(out).empty() && (!with_pngs || !e2e::list_dir(png).empty());
-    if (started && child.elapsed() >= 1.0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  child.wait_until(
+      [&] {
+        started = !e2e::partial_files(out).empty() && (!with_pngs || !e2e::list_dir(png).empty());
+        return started && child.elapsed() >= 1.0;
+      },
+      30);
   ASSERT_TRUE(child.running()) << "pba ended before it was interrupted\n"
                                << e2e::describe(child.wait());
   ASSERT_TRUE(started) << "no temporary video file (or PNG frame) appeared: " << out << ": "
@@ -80,7 +53,7 @@ void interrupt_render(int sig, bool with_pngs) {
   EXPECT_NE(r.err.find("interrupted"), std::string::npos) << e2e::describe(r);
   EXPECT_EQ(e2e::join(e2e::list_dir(out)), "") << "files left in the output directory";
   if (with_pngs) {
-    EXPECT_EQ(e2e::join(partial_files(png)), "") << "temporary PNG files left";
+    EXPECT_EQ(e2e::join(e2e::partial_files(png)), "") << "temporary PNG files left";
   }
 }
 
@@ -96,28 +69,8 @@ TEST(Interrupt, SigtermStopsRenderAndLeavesNoVideoOrPartialPng) {
 // (about 6 s of work on one core), so the signal lands inside advance_to and must stop it between
 // substeps, not at the next frame. PNG output only: the finished frame 0 stays, nothing partial
 // does.
-const char* kLongFrameJob = R"(
-[simulation]
-duration = 20.0
-[[object]]
-shape = "sphere"
-size = [0.1]
-position = [0.0, 0.3, 0.0]
-phyxel_spacing = 0.007
-neighbors = 12
-[object.material]
-young = 5.0e4
-damping = 0.0
-[[collider]]
-type = "plane"
-[camera]
-position = [0.0, 0.3, 0.8]
-target = [0.0, 0.15, 0.0]
-[render]
-width = 64
-height = 48
-fps = 1
-)";
+const std::string kLongFrameJob = test::falling_sphere_job("20.0", "0.007", test::kSoftUndamped, "",
+                                                           test::sphere_view("64", "48", "1"));
 
 TEST(Interrupt, SigintInsideALongFrameStopsPngRenderBetweenSubsteps) {
   TempDir tmp;
@@ -128,8 +81,7 @@ TEST(Interrupt, SigintInsideALongFrameStopsPngRenderBetweenSubsteps) {
                    tmp.path());
   // Frame 0 (the rest state) is written at once; then frame 1 takes seconds.
   // (Generous: sampling and GL start-up are slow under ThreadSanitizer on a loaded machine.)
-  while (child.elapsed() < 300 && child.running() && e2e::list_dir(png).empty())
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  child.wait_until([&] { return !e2e::list_dir(png).empty(); }, 300);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(child.running()) << e2e::describe(child.wait());
   ASSERT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png")

@@ -66,7 +66,9 @@ void expect_same_files(const fs::path& expected, const fs::path& actual) {
   EXPECT_EQ(e2e::join(e2e::list_dir(expected)), e2e::join(e2e::list_dir(actual)));
   for (const auto& [name, bytes] : a) {
     const auto it = b.find(name);
-    if (it != b.end()) EXPECT_TRUE(it->second == bytes) << name << " differs";
+    if (it != b.end()) {
+      EXPECT_TRUE(it->second == bytes) << name << " differs";
+    }
   }
 }
 
@@ -129,9 +131,8 @@ TEST(Resume, InterruptedRenderResumesToTheSameVideoAndFrames) {
 
   e2e::Child child(render("run", false), tmp.path());
   const fs::path cache = tmp.path() / "run" / "cache";
-  while (child.elapsed() < 300 && child.running() && e2e::list_dir(cache).size() < 8)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(child.running()) << describe(child.wait());
+  ASSERT_TRUE(child.wait_until([&] { return e2e::list_dir(cache).size() >= 8; }, 300, 0.005))
+      << describe(child.wait());
   child.signal(SIGINT);
   const e2e::ProcessResult r1 = child.wait(child.elapsed() + 120);
   EXPECT_EQ(r1.exit_code, 128 + SIGINT) << describe(r1);
@@ -156,9 +157,8 @@ TEST(Resume, CheckpointOfAnotherJobIsRefused) {
   e2e::write_text(job, kTinyJob);
   const fs::path dir = tmp.path() / "cache";
   e2e::Child child({"simulate", job, "--cache", dir.string(), "--threads", "1"}, tmp.path());
-  while (child.elapsed() < 300 && child.running() && e2e::list_dir(dir).size() < 4)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(child.running()) << describe(child.wait());
+  ASSERT_TRUE(child.wait_until([&] { return e2e::list_dir(dir).size() >= 4; }, 300, 0.005))
+      << describe(child.wait());
   child.signal(SIGTERM);
   ASSERT_EQ(child.wait(child.elapsed() + 120).exit_code, 128 + SIGTERM);
   ASSERT_TRUE(fs::exists(dir / "checkpoint.pbak"));

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "../pipeline/e2e_util.h"
+#include "../pipeline/test_jobs.h"
 #include "sanitizer_build.h"
 
 namespace pba {
@@ -40,7 +41,7 @@ void wait_seconds(double s) {
 
 // Until pba runs its main (handlers installed), then a little longer: inside the slow set-up.
 void wait_until_running_main(e2e::Child& child) {
-  while (child.elapsed() < 120 && child.running() && !child.catches(SIGTERM)) wait_seconds(0.01);
+  child.wait_until([&] { return child.catches(SIGTERM); }, 120, 0.01);
   wait_seconds(0.3);
 }
 
@@ -55,8 +56,7 @@ TEST(Signal, SignalWhileTheLibrariesLoadEndsThroughTheHandler) {
   for (const double delay : {0.0, 0.0, 0.01, 0.03}) {
     for (const int sig : {SIGTERM, SIGINT}) {
       e2e::Child child({"validate", job}, tmp.path());
-      while (child.elapsed() < 60 && child.running() && !child.blocks(sig) && !child.catches(sig))
-        wait_seconds(0.0002);
+      child.wait_until([&] { return child.blocks(sig) || child.catches(sig); }, 60, 0.0002);
       wait_seconds(delay);
       early += !child.catches(sig);
       child.signal(sig);
@@ -79,9 +79,7 @@ TEST(Signal, SigtermDuringValidateEndsItAtOnce) {
   ASSERT_TRUE(child.running()) << describe(child.wait());
   child.signal(SIGTERM);
   const e2e::ProcessResult r = child.wait(300);
-  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << describe(r);
-  EXPECT_FALSE(r.killed) << "the handler must end pba, not the default action";
-  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
+  e2e::expect_interrupted(r, SIGTERM);
   EXPECT_EQ(r.out, "") << "validate must not have finished";
 }
 
@@ -95,33 +93,14 @@ TEST(Signal, SigintWhileRenderBuildsTheSceneLeavesNothing) {
   ASSERT_TRUE(child.running()) << describe(child.wait());
   child.signal(SIGINT);
   const e2e::ProcessResult r = child.wait(300);
-  EXPECT_EQ(r.exit_code, 128 + SIGINT) << describe(r);
-  EXPECT_FALSE(r.killed) << describe(r);
-  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
+  e2e::expect_interrupted(r, SIGINT);
   EXPECT_FALSE(fs::exists(out)) << "nothing may be created before the scene is built";
 }
 
 // 40k phyxels at fps 1: each frame is many substeps, so the render is inside the simulation
 // (signals only set a flag there) when the signals arrive.
-const char* kLongFramesJob = R"(
-[simulation]
-duration = 30.0
-[[object]]
-shape = "sphere"
-size = [0.1]
-position = [0.0, 0.3, 0.0]
-phyxel_spacing = 0.005
-neighbors = 12
-[[collider]]
-type = "plane"
-[camera]
-position = [0.0, 0.3, 0.8]
-target = [0.0, 0.15, 0.0]
-[render]
-width = 64
-height = 48
-fps = 1
-)";
+const std::string kLongFramesJob =
+    test::falling_sphere_job("30.0", "0.005", "", "", test::sphere_view("64", "48", "1"));
 
 TEST(Signal, SecondSignalEndsTheRunAtOnce) {
   TempDir tmp;
@@ -130,8 +109,8 @@ TEST(Signal, SecondSignalEndsTheRunAtOnce) {
   const fs::path png = tmp.path() / "png";
   e2e::Child child({"render", job, "--png-dir", png.string(), "--quiet", "--threads", "1"},
                    tmp.path());
-  while (child.elapsed() < 300 && child.running() && e2e::list_dir(png).empty()) wait_seconds(0.02);
-  ASSERT_TRUE(child.running()) << describe(child.wait());
+  ASSERT_TRUE(child.wait_until([&] { return !e2e::list_dir(png).empty(); }, 300))
+      << describe(child.wait());
   // Two different signals are both delivered (two SIGINTs may merge into one pending signal):
   // the first only asks the stages to stop, the second must end pba in its handler.
   child.signal(SIGINT);
@@ -140,8 +119,7 @@ TEST(Signal, SecondSignalEndsTheRunAtOnce) {
   EXPECT_TRUE(r.exit_code == 128 + SIGTERM || r.exit_code == 128 + SIGINT) << describe(r);
   EXPECT_FALSE(r.killed) << describe(r);
   EXPECT_NE(r.err.find("interrupted again"), std::string::npos) << describe(r);
-  for (const std::string& f : e2e::list_dir(png))
-    EXPECT_EQ(f.find(".partial"), std::string::npos) << "temporary file left: " << f;
+  EXPECT_EQ(e2e::join(e2e::partial_files(png)), "") << "temporary files left";
 }
 
 // llvmpipe aborts when it runs out of address space ("LLVM ERROR: Unable to allocate section
@@ -155,8 +133,8 @@ TEST(Signal, AbortInALibraryIsExitOneWithoutTemporaries) {
   const fs::path out = tmp.path() / "out";
   e2e::Child child({"render", job, "-o", (out / "v.mp4").string(), "--quiet", "--threads", "1"},
                    tmp.path());
-  while (child.elapsed() < 300 && child.running() && e2e::list_dir(out).empty()) wait_seconds(0.02);
-  ASSERT_TRUE(child.running()) << describe(child.wait());
+  ASSERT_TRUE(child.wait_until([&] { return !e2e::list_dir(out).empty(); }, 300))
+      << describe(child.wait());
   child.signal(SIGABRT);
   const e2e::ProcessResult r = child.wait(child.elapsed() + 60);
   EXPECT_EQ(r.exit_code, 1) << describe(r);
@@ -165,20 +143,8 @@ TEST(Signal, AbortInALibraryIsExitOneWithoutTemporaries) {
   EXPECT_EQ(e2e::join(e2e::list_dir(out)), "") << "the temporary video must be removed";
 }
 
-const char* kExportJob = R"(
-[simulation]
-duration = 20.0
-[[object]]
-shape = "sphere"
-size = [0.1]
-position = [0.0, 0.3, 0.0]
-phyxel_spacing = 0.02
-neighbors = 12
-[[collider]]
-type = "plane"
-[render]
-fps = 30
-)";
+const std::string kExportJob =
+    test::falling_sphere_job("20.0", "0.02", "", "", "[render]\nfps = 30\n");
 
 TEST(Signal, InterruptedExportSaysWhatStaysAndLeavesNoManifest) {
   TempDir tmp;
@@ -187,9 +153,8 @@ TEST(Signal, InterruptedExportSaysWhatStaysAndLeavesNoManifest) {
   const fs::path dir = tmp.path() / "ply";
   e2e::Child child({"simulate", job, "--export", dir.string(), "--quiet", "--threads", "1"},
                    tmp.path());
-  while (child.elapsed() < 120 && child.running() && e2e::list_dir(dir).size() < 3)
-    wait_seconds(0.02);
-  ASSERT_TRUE(child.running()) << describe(child.wait());
+  ASSERT_TRUE(child.wait_until([&] { return e2e::list_dir(dir).size() >= 3; }, 120))
+      << describe(child.wait());
   child.signal(SIGINT);
   const e2e::ProcessResult r = child.wait(child.elapsed() + 60);
   EXPECT_EQ(r.exit_code, 128 + SIGINT) << describe(r);
@@ -198,8 +163,7 @@ TEST(Signal, InterruptedExportSaysWhatStaysAndLeavesNoManifest) {
       << describe(r);
   EXPECT_NE(r.err.find("frames stay in '" + dir.string() + "'"), std::string::npos) << describe(r);
   EXPECT_FALSE(fs::exists(dir / "phyxels.json")) << "an interrupted export has no manifest";
-  for (const std::string& f : e2e::list_dir(dir))
-    EXPECT_EQ(f.find(".partial"), std::string::npos) << "temporary file left: " << f;
+  EXPECT_EQ(e2e::join(e2e::partial_files(dir)), "") << "temporary files left";
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "sim/simulator.h"
 #include "sim/state_archive.h"
 #include "sim/watchdog.h"
+#include "test_jobs.h"
 
 namespace pba {
 namespace {
@@ -64,34 +65,9 @@ max = [0.32, 0.1, 0.08]
 fps = 20
 )";
 
-const char* kWaxOnAHotPlate = R"(
-[simulation]
-air_temperature = 300.0
-[[object]]
-shape = "box"
-size = [0.08, 0.08, 0.08]
-position = [0.0, 0.04, 0.0]
-phyxel_spacing = 0.02
-surfel_spacing = 0.012
-surface = "multi"
-[object.material]
-density = 900.0
-young = 2.0e5
-[object.material.heat]
-conductivity = 5000.0
-heat_capacity = 2500.0
-temperature = 300.0
-[object.material.melting]
-start = 318.0
-end = 328.0
-viscosity = 30.0
-[[collider]]
-type = "plane"
-temperature = 430.0
-heat_transfer = 100000.0
-[render]
-fps = 10
-)";
+// The multi surface on the melting wax (its splats are part of the state).
+const std::string kWaxOnAHotPlate = test::wax_box_on_a_hot_plate(
+    "surfel_spacing = 0.012\nsurface = \"multi\"\n", "[render]\nfps = 10\n");
 
 // What a run carries: the simulator, its watchdog and the frame builder, built as run_job does.
 struct Runner {
@@ -124,7 +100,7 @@ bool same_bytes(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof a[0]) == 0;
 }
 
-void expect_resumes_exactly(const char* toml, int checkpoint_frame, int frames) {
+void expect_resumes_exactly(std::string_view toml, int checkpoint_frame, int frames) {
   const JobSpec job = parse_job(toml, "job.toml");
   Runner original(job);
   for (int k = 0; k <= checkpoint_frame; ++k) original.frame(k);

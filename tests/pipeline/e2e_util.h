@@ -213,6 +213,15 @@ class Child {
     return r;
   }
 
+  // Waits until `ready()` holds, the child has ended or `timeout_s` have passed since its start,
+  // looking every `poll_s`; whether the child is still running.
+  template <typename Ready>
+  bool wait_until(Ready ready, double timeout_s, double poll_s = 0.02) {
+    while (elapsed() < timeout_s && running() && !ready())
+      std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+    return running();
+  }
+
   // Seconds since the child was started.
   double elapsed() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -253,6 +262,22 @@ inline std::string describe(const ProcessResult& r) {
     << r.out << "--- stderr ---\n"
     << r.err;
   return o.str();
+}
+
+// Temporary files (".partial") in a directory, which no run may leave.
+inline std::vector<std::string> partial_files(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const std::string& f : list_dir(dir))
+    if (f.find(".partial") != std::string::npos) found.push_back(f);
+  return found;
+}
+
+// A run ended by signal `sig` through pba's handler: exit 128 + sig and the "interrupted"
+// message, not the signal's default action.
+inline void expect_interrupted(const ProcessResult& r, int sig) {
+  EXPECT_EQ(r.exit_code, 128 + sig) << describe(r);
+  EXPECT_FALSE(r.killed) << "the handler must end pba, not the default action\n" << describe(r);
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
 }
 
 }  // namespace pba::e2e

@@ -10,37 +10,12 @@
 #include "pipeline/scene_builder.h"
 #include "sim/simulator.h"
 #include "sim/watchdog.h"
+#include "test_jobs.h"
 
 namespace pba {
 namespace {
 
-const char* kWaxBox = R"(
-[simulation]
-air_temperature = 300.0
-[[object]]
-name = "wax"
-shape = "box"
-size = [0.08, 0.08, 0.08]
-position = [0.0, 0.04, 0.0]
-phyxel_spacing = 0.02
-[object.material]
-density = 900.0
-young = 2.0e5
-[object.material.heat]
-conductivity = 5000.0
-heat_capacity = 2500.0
-temperature = 300.0
-[object.material.melting]
-start = 318.0
-end = 328.0
-viscosity = 30.0
-[[collider]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-temperature = 430.0
-heat_transfer = 100000.0
-)";
+const std::string kWaxBox = test::wax_box_on_a_hot_plate("name = \"wax\"\n");
 
 TEST(MeltingJob, WaxBoxOnAHotPlateMeltsToTheEndWithoutAWatchdogStop) {
   Simulator sim(build_scene(parse_job(kWaxBox, "wax.toml"), false).sim);
