@@ -54,23 +54,7 @@ height = 48
 fps = 20
 )";
 
-// Every file of `dir`, name and bytes; "" marks a missing directory.
-std::map<std::string, std::string> contents(const fs::path& dir) {
-  std::map<std::string, std::string> m;
-  for (const std::string& f : e2e::list_dir(dir)) m[f] = e2e::read_text((dir / f).string());
-  return m;
-}
-
-void expect_same_files(const fs::path& expected, const fs::path& actual) {
-  const auto a = contents(expected), b = contents(actual);
-  EXPECT_EQ(e2e::join(e2e::list_dir(expected)), e2e::join(e2e::list_dir(actual)));
-  for (const auto& [name, bytes] : a) {
-    const auto it = b.find(name);
-    if (it != b.end()) {
-      EXPECT_TRUE(it->second == bytes) << name << " differs";
-    }
-  }
-}
+using e2e::expect_same_files;
 
 std::vector<std::string> args(std::vector<std::string> base, bool resume) {
   if (resume) base.push_back("--resume");

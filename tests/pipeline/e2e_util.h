@@ -93,6 +93,16 @@ inline std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
+// The same files, byte for byte, in two directories (a must have some).
+inline void expect_same_files(const fs::path& a, const fs::path& b) {
+  const std::vector<std::string> names = list_dir(a);
+  ASSERT_FALSE(names.empty()) << a;
+  EXPECT_EQ(join(names), join(list_dir(b)));
+  for (const std::string& n : names)
+    EXPECT_TRUE(read_text((a / n).string()) == read_text((b / n).string()))
+        << n << " differs between " << a << " and " << b;
+}
+
 struct ProcessResult {
   int exit_code = -1;   // exit status, or 128 + signal if the child was killed by a signal
   bool killed = false;  // killed by a signal (no handler ran), not exited

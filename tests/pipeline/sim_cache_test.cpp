@@ -21,14 +21,7 @@ namespace fs = std::filesystem;
 
 const std::string kSphere = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
 
-void expect_same_files(const fs::path& a, const fs::path& b) {
-  const std::vector<std::string> names = e2e::list_dir(a);
-  ASSERT_FALSE(names.empty()) << a;
-  EXPECT_EQ(e2e::join(names), e2e::join(e2e::list_dir(b)));
-  for (const std::string& n : names)
-    EXPECT_TRUE(e2e::read_text((a / n).string()) == e2e::read_text((b / n).string()))
-        << n << " differs between " << a << " and " << b;
-}
+using e2e::expect_same_files;
 
 ProcessResult pba(std::vector<std::string> args, const TempDir& tmp) {
   args.push_back("--quiet");
