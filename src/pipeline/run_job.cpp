@@ -150,7 +150,7 @@ RunEstimate estimate_for(const JobSpec& job, const Simulator& sim, int threads) 
 }  // namespace
 
 RunEstimate estimate_job(const JobSpec& job, int threads) {
-  const Scene scene = build_scene(job, /*render=*/false);
+  const Scene scene = build_scene(job, /*render=*/false, /*surfels=*/false);
   return estimate_for(job, Simulator(scene.sim), threads);
 }
 
@@ -162,7 +162,9 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
     if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
   const bool exporting = !opt.export_dir.empty();
   check_resume(opt.resume, opt.cache_dir, opt.export_dir, "--export (export in another run)");
-  const Scene scene = build_scene(job, /*render=*/false);
+  const bool surfels = opt.export_surfels && exporting;
+  // The cache and the surfel export need the surfels; else sampling them is wasted set-up.
+  const Scene scene = build_scene(job, /*render=*/false, !opt.cache_dir.empty() || surfels);
   Simulator sim(scene.sim);
   sim.set_abort_check(throw_if_interrupted);
   defer_interrupts();  // outputs from here on: stop between frames and say what stays
@@ -176,7 +178,6 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
       make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
   if (checkpoints) sim.set_abort_check(nullptr);  // a frame is finished, then checkpointed
   if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
-  const bool surfels = opt.export_surfels && !opt.export_dir.empty();
   if (cache || surfels)  // built from the first frame's state, also when resuming
     builder.emplace(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
                     scene.multi_surface);

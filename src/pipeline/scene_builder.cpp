@@ -191,7 +191,8 @@ double surfel_spacing(const ObjectSpec& o) {
   return o.surfel_spacing > 0 ? o.surfel_spacing : o.phyxel_spacing / 3.0;
 }
 
-void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene& scene) {
+void add_object(const JobSpec& job, std::size_t index, const Solid* solid, bool surfels,
+                Scene& scene) {
   const ObjectSpec& o = job.objects[index];
   const Mat3 r = rotation(o.rotation);
   const Vec3 t = vec(o.position), v0 = vec(o.velocity), w0 = vec(o.angular_velocity);
@@ -250,12 +251,13 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
   }
   add_clamp_ghosts(o, sampled.cell.maxCoeff(), body);
 
-  const double spacing = surfel_spacing(o);
-  const std::vector<SurfacePoint> samples =
-      solid->sample_surface(spacing, object_seed(job.simulation.seed, index, 2));
-  append_surfels(*solid, samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index,
-                 scene.surfels);
-  summary.surfels = samples.size();
+  if (surfels) {
+    const std::vector<SurfacePoint> samples =
+        solid->sample_surface(surfel_spacing(o), object_seed(job.simulation.seed, index, 2));
+    append_surfels(*solid, samples, r, t, Color(o.color[0], o.color[1], o.color[2]), index,
+                   scene.surfels);
+    summary.surfels = samples.size();
+  }
   scene.multi_surface.push_back(o.surface == SurfaceKind::Multi);
   scene.objects.push_back(summary);
   scene.sim.bodies.push_back(std::move(body));
@@ -338,7 +340,7 @@ std::vector<ObjectExtent> object_extents(const JobSpec& job) {
   return extents_of(job, solids);
 }
 
-Scene build_scene(const JobSpec& job, bool render) {
+Scene build_scene(const JobSpec& job, bool render, bool surfels) {
   // Every solid first (meshes are loaded and checked), then the memory estimate, and only then
   // the sampling, which is what a too-fine spacing would make gigantic.
   std::vector<std::unique_ptr<Solid>> solids;
@@ -354,13 +356,15 @@ Scene build_scene(const JobSpec& job, bool render) {
   scene.sim.contact_friction = job.simulation.contact_friction;
   scene.sim.air_temperature = job.simulation.air_temperature;
   scene.sim.air_heat_transfer = job.simulation.air_heat_transfer;
-  for (std::size_t i = 0; i < job.objects.size(); ++i) add_object(job, i, solids[i].get(), scene);
+  for (std::size_t i = 0; i < job.objects.size(); ++i)
+    add_object(job, i, solids[i].get(), surfels, scene);
   for (std::size_t k = 0; k < job.colliders.size(); ++k) {
     scene.sim.colliders.push_back(collider(job.colliders[k]));
     if (const auto& t = job.colliders[k].temperature)
       scene.sim.collider_heat.push_back({k, *t, job.colliders[k].heat_transfer});
-    add_collider_surfels(job.colliders[k], object_seed(job.simulation.seed, k, 3),
-                         scene.static_surfels);
+    if (surfels)
+      add_collider_surfels(job.colliders[k], object_seed(job.simulation.seed, k, 3),
+                           scene.static_surfels);
   }
   set_render_view(job, lowest_rest_y(scene.sim), scene.render, scene.camera);
   return scene;

@@ -33,8 +33,10 @@ struct Scene {
 // Samples every object (phyxels inside the solid, surfels on its surface). Bad meshes and
 // objects too small for their spacing are InputErrors naming the object; so is a job whose
 // estimated memory (frame buffers too when `render`) exceeds what is available
-// (pipeline/resource_estimate.h), checked before anything is sampled.
-Scene build_scene(const JobSpec& job, bool render = true);
+// (pipeline/resource_estimate.h), checked before anything is sampled. Without `surfels` no
+// surface is sampled (a run that neither renders nor exports it): Scene::surfels, static_surfels
+// and every ObjectSummary::surfels stay empty / 0.
+Scene build_scene(const JobSpec& job, bool render = true, bool surfels = true);
 // Each object's volume, area and spacings (meshes are loaded and checked), without sampling:
 // what the memory estimate and validate's estimate of a huge job start from.
 std::vector<ObjectExtent> object_extents(const JobSpec& job);

@@ -75,5 +75,28 @@ TEST(SceneSampling, PhyxelsCarryTheMassDistributionRotatedAndNot) {
   }
 }
 
+// `simulate` without the cache or the surfel export samples no surfels (set-up time): the
+// simulator's input is the same either way, and nothing is left half-sampled.
+TEST(SceneSampling, WithoutSurfelsTheSimulationSetupIsTheSame) {
+  const JobSpec job = parse_job(
+      "[[object]]\nshape = \"torus\"\nsize = [0.1, 0.03]\nposition = [0, 0.5, 0]\n"
+      "phyxel_spacing = 0.01\n[[collider]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\n"
+      "radius = 0.1\n",
+      "job.toml");
+  const Scene with = build_scene(job, false, true), without = build_scene(job, false, false);
+  EXPECT_GT(with.surfels.size(), 100u);
+  EXPECT_GT(with.static_surfels.size(), 100u);
+  EXPECT_EQ(without.surfels.size(), 0u);
+  EXPECT_EQ(without.static_surfels.size(), 0u);
+  EXPECT_EQ(without.objects.at(0).surfels, 0u);
+  ASSERT_EQ(with.sim.bodies.size(), without.sim.bodies.size());
+  const BodySetup &a = with.sim.bodies[0], &b = without.sim.bodies[0];
+  EXPECT_GT(a.rest.size(), 100u);
+  EXPECT_EQ(a.rest, b.rest);
+  EXPECT_EQ(a.velocity, b.velocity);
+  EXPECT_EQ(a.volume, b.volume);
+  EXPECT_EQ(with.sim.colliders.size(), without.sim.colliders.size());
+}
+
 }  // namespace
 }  // namespace pba
