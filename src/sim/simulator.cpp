@@ -108,7 +108,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     throw InputError("cannot choose a time step: phyxels have no neighbours");
   if (fluid_) dt_cfl_ = std::min(dt_cfl_, setup_.cfl * fluid_->stable_step());
   dt_wave_ = dt_cfl_;
-  update_time_step(40);
+  update_time_step(24);  // shifted at rest (sim/stable_step.h)
   for (const std::string& s : stage_names()) stage_seconds_[s] = 0.0;
 }
 

@@ -15,6 +15,17 @@ double hash_unit(std::uint64_t i) {
   x ^= x >> 31;
   return static_cast<double>(x >> 11) * 0x1.0p-53 * 2.0 - 1.0;
 }
+
+// At the rest state without pre-stress (no plastic strain, no carried volume change) the
+// stress is zero, so K has no geometric part and is positive semi-definite.
+bool unstressed(const Phyxels& p) {
+  if (p.position != p.rest) return false;
+  for (const Mat3& e : p.plastic_strain)
+    if (!e.isZero(0)) return false;
+  for (double j : p.rest_jacobian)
+    if (j != 1) return false;
+  return true;
+}
 }  // namespace
 
 double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<Vec3>& x,
@@ -34,6 +45,13 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
   // per iteration. The step of 1e-7 of the spacing leaves a relative error of about 1e-7 (the
   // next Taylor term), far under what the CFL factor leaves free.
   forces.compute(p, f0);
+  // With K >= 0 the iteration runs on M^-1 K - c I, c = kShift lambda_k <= kShift lambda_max:
+  // its dominant eigenvalue is still lambda_max - c (|0 - c| < lambda_max - c), and the gaps to
+  // the next ones, relative to it, are about twice as large, so it converges in about half the
+  // iterations (the 32k block: 24 shifted reach 0.42 % under lambda_max, 40 unshifted 0.53 %).
+  // A deformed state can have negative eigenvalues, which a shift would bring forward.
+  constexpr double kShift = 0.45;
+  const bool shifted = unstressed(p);
   double lambda = 0;
   for (int it = 0; it < iterations; ++it) {
     // Normalise in the mass norm, then K x.
@@ -48,7 +66,8 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
     for (std::size_t i = 0; i < n; ++i)
       kx[i] = p.pinned[i] ? Vec3::Zero() : Vec3(-(f_plus[i] - f0[i]) / eps);
     lambda = deterministic_sum<double>(n, [&](std::size_t i) { return x[i].dot(kx[i]); });
-    for (std::size_t i = 0; i < n; ++i) x[i] = kx[i] / p.mass[i];
+    const double c = shifted ? kShift * lambda : 0.0;
+    for (std::size_t i = 0; i < n; ++i) x[i] = kx[i] / p.mass[i] - c * x[i];
   }
   p.position = saved;
   return lambda;

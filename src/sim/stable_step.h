@@ -10,7 +10,8 @@ namespace pba {
 
 // Largest omega^2 of M^-1 K at the current positions by power iteration with the Rayleigh
 // quotient (converges from below; one force evaluation per iteration and one more). `direction`
-// carries the iterate between calls (warm start): empty on the first call.
+// carries the iterate between calls (warm start): empty on the first call. At an unstressed
+// rest state (the set-up) the iteration is shifted and needs about half the iterations.
 double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<Vec3>& direction,
                                 int iterations);
 
