@@ -22,61 +22,59 @@ struct Row {
   Mat36 kept_quadratic;
 };
 
-RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size_t>& body_begin,
-                      const std::vector<int>& body_k, const RestStateSettings& s,
-                      const std::vector<std::uint8_t>* rebuild) {
-  const std::size_t n = p.size();
-  if (!rebuild) {
-    p.support.assign(n, 0.0);
-    p.mean_spacing.assign(n, 0.0);
-  }
-  std::vector<Row> rows(n);
-
-  for (std::size_t b = 0; b + 1 < body_begin.size(); ++b) {
-    const std::size_t first = body_begin[b], last = body_begin[b + 1];
-    if (rebuild && !(*rebuild)[b]) {
-      for (std::size_t i = first; i < last; ++i) {
-        Row& row = rows[i];
-        row.kept = true;
-        row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
-        row.kept_moment_inverse = nb.moment_inverse[i];
-        row.kept_weight_scale = nb.weight_scale[i];
-        if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
-          row.kept_second_order = true;
-          row.kept_quadratic = nb.quadratic[quad];
-        }
-      }
-      continue;
+// A body the reference update leaves alone keeps its rows as they are in `nb`.
+void keep_rows(const Neighborhoods& nb, std::size_t first, std::size_t last,
+               std::vector<Row>& rows) {
+  for (std::size_t i = first; i < last; ++i) {
+    Row& row = rows[i];
+    row.kept = true;
+    row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
+    row.kept_moment_inverse = nb.moment_inverse[i];
+    row.kept_weight_scale = nb.weight_scale[i];
+    if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
+      row.kept_second_order = true;
+      row.kept_quadratic = nb.quadratic[quad];
     }
-    std::span<const Vec3> pts(p.rest.data() + first, last - first);
-    PointIndex index(pts);
-    const int k = body_k[b];
+  }
+}
+
+// The neighbour search of one body [first, last): r_bar over its k nearest, then the support
+// grown until A is well-posed (or max_growth), A^-1 and, where the first-order fit is biased,
+// the second-order stencil. Rows are independent: in parallel, each writes its own.
+void find_rows(Phyxels& p, std::size_t first, std::size_t last, int k, const RestStateSettings& s,
+               std::vector<Row>& rows) {
+  std::span<const Vec3> pts(p.rest.data() + first, last - first);
+  PointIndex index(pts);
 #pragma omp parallel for schedule(dynamic, 64)
-    for (std::ptrdiff_t li = 0; li < static_cast<std::ptrdiff_t>(pts.size()); ++li) {
-      const std::size_t i = first + li;
-      const std::vector<double> dist = index.nearest_distances(pts[li], k, li);
-      const double rbar =
-          dist.empty() ? 0.0 : std::accumulate(dist.begin(), dist.end(), 0.0) / dist.size();
-      double h = s.support_factor * rbar;
-      Row& row = rows[i];
-      for (int attempt = 0;; ++attempt) {
-        index.within(pts[li], h, li, row.j);
-        for (auto& j : row.j) j += first;
-        row.inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
-        if (!row.inv.regularized || attempt == s.max_growth || h <= 0) break;
-        h *= s.growth;
-        row.grown = true;
-      }
-      if (s.second_order && !row.inv.regularized)
-        row.second =
-            second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
-                                 s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
-      p.mean_spacing[i] = rbar;
-      p.support[i] = h;
+  for (std::ptrdiff_t li = 0; li < static_cast<std::ptrdiff_t>(pts.size()); ++li) {
+    const std::size_t i = first + li;
+    const std::vector<double> dist = index.nearest_distances(pts[li], k, li);
+    const double rbar =
+        dist.empty() ? 0.0 : std::accumulate(dist.begin(), dist.end(), 0.0) / dist.size();
+    double h = s.support_factor * rbar;
+    Row& row = rows[i];
+    for (int attempt = 0;; ++attempt) {
+      index.within(pts[li], h, li, row.j);
+      for (auto& j : row.j) j += first;
+      row.inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
+      if (!row.inv.regularized || attempt == s.max_growth || h <= 0) break;
+      h *= s.growth;
+      row.grown = true;
     }
+    if (s.second_order && !row.inv.regularized)
+      row.second =
+          second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
+                               s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
+    p.mean_spacing[i] = rbar;
+    p.support[i] = h;
   }
+}
 
-  RestStateReport report;
+// The forward arrays: offsets, neighbours, w~_ij, M_i and 1 / sum_j w~_ij, then the
+// second-order rows' N_i.
+void assemble_rows(const Phyxels& p, const std::vector<Row>& rows, Neighborhoods& nb,
+                   RestStateReport& report) {
+  const std::size_t n = rows.size();
   nb.offset.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) nb.offset[i + 1] = nb.offset[i] + rows[i].j.size();
   const std::size_t edges = nb.offset[n];
@@ -117,8 +115,11 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
       nb.quadratic.push_back(rows[i].kept ? rows[i].kept_quadratic : rows[i].second.quadratic);
       report.second_order += !rows[i].kept;
     }
+}
 
-  // sum_j d_ij = M_i sum_j w~_ij x_ij + N_i sum_j w~_ij q(x_ij) = -d_ii, for the own forces.
+// sum_j d_ij = M_i sum_j w~_ij x_ij + N_i sum_j w~_ij q(x_ij) = -d_ii, for the own forces.
+void set_mls_sums(const Phyxels& p, Neighborhoods& nb) {
+  const std::size_t n = p.size();
   nb.mls_sum.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
@@ -133,10 +134,13 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
     if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
       nb.mls_sum[i] += nb.quadratic[quad] * wq;
   }
+}
 
-  // Reverse adjacency, grouped by target j; in each group the sources i with linear rows
-  // first, then those with second-order rows, each ascending (counting sort, two passes), so
-  // the gather's pairs of entries are all of one kind but one.
+// Reverse adjacency, grouped by target j; in each group the sources i with linear rows
+// first, then those with second-order rows, each ascending (counting sort, two passes), so
+// the gather's pairs of entries are all of one kind but one.
+void set_reverse_adjacency(Neighborhoods& nb) {
+  const std::size_t n = nb.offset.size() - 1, edges = nb.edge_count();
   nb.reverse_offset.assign(n + 1, 0);
   for (std::size_t e = 0; e < edges; ++e) ++nb.reverse_offset[nb.index[e] + 1];
   for (std::size_t j = 0; j < n; ++j) nb.reverse_offset[j + 1] += nb.reverse_offset[j];
@@ -152,7 +156,11 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
         nb.reverse_edge[r] = e;
       }
     }
+}
 
+// Neighbour counts, grown and regularised rows of the rows built anew (kept ones left out).
+void count_rows(const std::vector<Row>& rows, RestStateReport& report) {
+  const std::size_t n = rows.size();
   std::size_t total = 0;
   report.neighbors_min = n ? SIZE_MAX : 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -171,6 +179,28 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   for (const Row& row : rows) counted += !row.kept;
   if (counted == 0) report.neighbors_min = 0;
   report.neighbors_mean = counted ? static_cast<double>(total) / counted : 0.0;
+}
+
+RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size_t>& body_begin,
+                      const std::vector<int>& body_k, const RestStateSettings& s,
+                      const std::vector<std::uint8_t>* rebuild) {
+  const std::size_t n = p.size();
+  if (!rebuild) {
+    p.support.assign(n, 0.0);
+    p.mean_spacing.assign(n, 0.0);
+  }
+  std::vector<Row> rows(n);
+  for (std::size_t b = 0; b + 1 < body_begin.size(); ++b) {
+    if (rebuild && !(*rebuild)[b])
+      keep_rows(nb, body_begin[b], body_begin[b + 1], rows);
+    else
+      find_rows(p, body_begin[b], body_begin[b + 1], body_k[b], s, rows);
+  }
+  RestStateReport report;
+  assemble_rows(p, rows, nb, report);
+  set_mls_sums(p, nb);
+  set_reverse_adjacency(nb);
+  count_rows(rows, report);
   return report;
 }
 }  // namespace
