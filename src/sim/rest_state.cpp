@@ -1,6 +1,7 @@
 #include "sim/rest_state.h"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 
 #include "sim/kernel.h"
@@ -10,16 +11,17 @@
 namespace pba {
 
 namespace {
+// What the search found for one phyxel, until it is copied into Neighborhoods. Small (a 1M
+// phyxel job holds a million of them next to the arrays): N_i only for second-order rows, and
+// the neighbours freed once copied.
 struct Row {
-  std::vector<std::uint32_t> j;  // global indices
-  MomentInverse inv;
-  SecondOrderStencil second;
-  bool grown = false;
-  bool kept = false;  // copied from the previous rest state (rebuild_rest_state)
-  Mat3 kept_moment_inverse;
+  std::vector<std::uint32_t> j;      // global indices
+  Mat3 moment_inverse;               // M_i
+  std::unique_ptr<Mat36> quadratic;  // N_i of a second-order row; null for a linear one
   double kept_weight_scale = 0;
-  bool kept_second_order = false;  // a kept second-order row keeps its N_i too
-  Mat36 kept_quadratic;
+  std::uint32_t count = 0;  // neighbours (j.size() before j is freed)
+  bool grown = false, regularized = false;
+  bool kept = false;  // copied from the previous rest state (rebuild_rest_state)
 };
 
 // A body the reference update leaves alone keeps its rows as they are in `nb`.
@@ -29,12 +31,10 @@ void keep_rows(const Neighborhoods& nb, std::size_t first, std::size_t last,
     Row& row = rows[i];
     row.kept = true;
     row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
-    row.kept_moment_inverse = nb.moment_inverse[i];
+    row.moment_inverse = nb.moment_inverse[i];
     row.kept_weight_scale = nb.weight_scale[i];
-    if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
-      row.kept_second_order = true;
-      row.kept_quadratic = nb.quadratic[quad];
-    }
+    if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+      row.quadratic = std::make_unique<Mat36>(nb.quadratic[quad]);
   }
 }
 
@@ -53,18 +53,23 @@ void find_rows(Phyxels& p, std::size_t first, std::size_t last, int k, const Res
         dist.empty() ? 0.0 : std::accumulate(dist.begin(), dist.end(), 0.0) / dist.size();
     double h = s.support_factor * rbar;
     Row& row = rows[i];
+    MomentInverse inv;
     for (int attempt = 0;; ++attempt) {
       index.within(pts[li], h, li, row.j);
       for (auto& j : row.j) j += first;
-      row.inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
-      if (!row.inv.regularized || attempt == s.max_growth || h <= 0) break;
+      inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
+      if (!inv.regularized || attempt == s.max_growth || h <= 0) break;
       h *= s.growth;
       row.grown = true;
     }
-    if (s.second_order && !row.inv.regularized)
-      row.second =
-          second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
-                               s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
+    SecondOrderStencil second;
+    if (s.second_order && !inv.regularized)
+      second = second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
+                                    s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
+    // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
+    row.moment_inverse = second.used ? second.linear : poly6_constant(h) * inv.a_inv;
+    if (second.used) row.quadratic = std::make_unique<Mat36>(second.quadratic);
+    row.regularized = inv.regularized;
     p.mean_spacing[i] = rbar;
     p.support[i] = h;
   }
@@ -72,7 +77,7 @@ void find_rows(Phyxels& p, std::size_t first, std::size_t last, int k, const Res
 
 // The forward arrays: offsets, neighbours, w~_ij, M_i and 1 / sum_j w~_ij, then the
 // second-order rows' N_i.
-void assemble_rows(const Phyxels& p, const std::vector<Row>& rows, Neighborhoods& nb,
+void assemble_rows(const Phyxels& p, std::vector<Row>& rows, Neighborhoods& nb,
                    RestStateReport& report) {
   const std::size_t n = rows.size();
   nb.offset.assign(n + 1, 0);
@@ -84,7 +89,7 @@ void assemble_rows(const Phyxels& p, const std::vector<Row>& rows, Neighborhoods
   nb.weight_scale.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
-    const Row& row = rows[i];
+    Row& row = rows[i];
     // The force pass reads w~_ij instead of re-deriving it every step (kept rows too: their
     // edges move in the arrays).
     const double h2 = p.support[i] * p.support[i];
@@ -96,23 +101,18 @@ void assemble_rows(const Phyxels& p, const std::vector<Row>& rows, Neighborhoods
       nb.weight[nb.offset[i] + k] = w;
       wsum += w;
     }
-    if (row.kept) {
-      nb.moment_inverse[i] = row.kept_moment_inverse;
-      nb.weight_scale[i] = row.kept_weight_scale;
-      continue;
-    }
-    // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
-    nb.moment_inverse[i] =
-        row.second.used ? row.second.linear : poly6_constant(p.support[i]) * row.inv.a_inv;
-    nb.weight_scale[i] = wsum > 0 ? 1.0 / wsum : 0.0;
+    row.count = static_cast<std::uint32_t>(row.j.size());
+    std::vector<std::uint32_t>().swap(row.j);
+    nb.moment_inverse[i] = row.moment_inverse;
+    nb.weight_scale[i] = row.kept ? row.kept_weight_scale : wsum > 0 ? 1.0 / wsum : 0.0;
   }
 
   nb.quadratic_row.assign(n, Neighborhoods::kNoQuadratic);
   nb.quadratic.clear();
   for (std::size_t i = 0; i < n; ++i)
-    if (rows[i].second.used || rows[i].kept_second_order) {
+    if (rows[i].quadratic) {
       nb.quadratic_row[i] = static_cast<std::uint32_t>(nb.quadratic.size());
-      nb.quadratic.push_back(rows[i].kept ? rows[i].kept_quadratic : rows[i].second.quadratic);
+      nb.quadratic.push_back(*rows[i].quadratic);
       report.second_order += !rows[i].kept;
     }
 }
@@ -165,12 +165,12 @@ void count_rows(const std::vector<Row>& rows, RestStateReport& report) {
   report.neighbors_min = n ? SIZE_MAX : 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (rows[i].kept) continue;
-    const std::size_t c = rows[i].j.size();
+    const std::size_t c = rows[i].count;
     total += c;
     report.neighbors_min = std::min(report.neighbors_min, c);
     report.neighbors_max = std::max(report.neighbors_max, c);
     if (rows[i].grown) ++report.grown;
-    if (rows[i].inv.regularized) {
+    if (rows[i].regularized) {
       ++report.regularized;
       if (report.regularized_ids.size() < 8) report.regularized_ids.push_back(i);
     }
@@ -198,9 +198,10 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   }
   RestStateReport report;
   assemble_rows(p, rows, nb, report);
+  count_rows(rows, report);
+  std::vector<Row>().swap(rows);  // before the reverse arrays: a lower peak of memory
   set_mls_sums(p, nb);
   set_reverse_adjacency(nb);
-  count_rows(rows, report);
   return report;
 }
 }  // namespace
