@@ -48,7 +48,7 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
   // With K >= 0 the iteration runs on M^-1 K - c I, c = kShift lambda_k <= kShift lambda_max:
   // its dominant eigenvalue is still lambda_max - c (|0 - c| < lambda_max - c), and the gaps to
   // the next ones, relative to it, are about twice as large, so it converges in about half the
-  // iterations (the 32k block: 24 shifted reach 0.42 % under lambda_max, 40 unshifted 0.53 %).
+  // iterations (StableStep.*: 24 shifted land closer to omega_max than 40 unshifted did).
   // A deformed state can have negative eigenvalues, which a shift would bring forward.
   constexpr double kShift = 0.45;
   const bool shifted = unstressed(p);
