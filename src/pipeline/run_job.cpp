@@ -193,7 +193,7 @@ Scene view_scene(const JobSpec& job, const CacheReader& cache) {
 }  // namespace
 
 RunEstimate estimate_job(const JobSpec& job, int threads) {
-  const Scene scene = build_scene(job, /*render=*/false);
+  const Scene scene = build_scene(job, /*render=*/false, /*surfels=*/false);
   return estimate_for(job, Simulator(scene.sim), threads);
 }
 
@@ -202,10 +202,11 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   refuse_unwritable({{opt.export_dir, output_dir_problem(opt.export_dir)},
                      {opt.stats_path, output_file_problem(opt.stats_path)}});
   check_resume(opt.resume, opt.cache_dir, opt.export_dir, "--export (export in another run)");
-  const Scene scene = build_scene(job, /*render=*/false);
+  const bool surfels = opt.export_surfels && !opt.export_dir.empty();
+  // The cache and the surfel export need the surfels; else sampling them is wasted set-up.
+  const Scene scene = build_scene(job, /*render=*/false, !opt.cache_dir.empty() || surfels);
   LiveSim live(scene);
   defer_interrupts();  // outputs from here on: stop between frames and say what stays
-  const bool surfels = opt.export_surfels && !opt.export_dir.empty();
   std::optional<PlyExport> ply;
   if (!opt.export_dir.empty()) ply.emplace(opt.export_dir, surfels);
   make_stats_dir(opt.stats_path);
