@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   pba::JobSpec job = pba::load_job(argv[1]);
   pba::Scene scene = pba::build_scene(job, false);
   for (pba::BodySetup& b : scene.sim.bodies)
-    if (flow >= 0 && b.material.plasticity.enabled()) b.material.plasticity.flow = flow;
+    if (flow >= 0 && b.material.plasticity) b.material.plasticity->flow = flow;
   pba::Simulator sim(scene.sim);
   const double fps = job.render.fps;
   std::size_t shown = 0;

@@ -49,6 +49,7 @@ pba::SimulationSetup box_setup(int nx, int ny, int nz, Variant v) {
   const double a = 0.01;
   pba::BodySetup b;
   b.name = "box";
+  b.material.damping = 0;  // undamped unless the variant sets damping
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> jitter(-0.2 * a, 0.2 * a);
   for (int i = 0; i < nx; ++i)

@@ -25,6 +25,7 @@ pba::BodySetup box(int n, Vec3 offset, double v0, unsigned seed) {
   const double a = 0.01;
   pba::BodySetup b;
   b.name = "box" + std::to_string(seed);
+  b.material.damping = 0;  // undamped unless the case sets damping
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.2 * a, 0.2 * a);
   const double half = 0.5 * n * a;

@@ -21,6 +21,7 @@ BodySetup lattice(int nx, int ny, int nz, double jitter, double lift, unsigned s
                             (k + 0.5) * kSpacing + u(rng));
   b.solid_volume = nx * ny * nz * std::pow(kSpacing, 3);
   b.material.density = 1000;
+  b.material.damping = 0;  // the cases are undamped unless they set damping
   return b;
 }
 

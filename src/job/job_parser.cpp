@@ -75,8 +75,8 @@ void read_simulation(TableReader& r, SimulationSpec& s) {
 
 // === [[object]]
 
-PlasticitySpec read_plasticity(TableReader& r) {
-  PlasticitySpec p;
+PlasticityParams read_plasticity(TableReader& r) {
+  PlasticityParams p;
   p.yield = r.number("yield", p.yield, at_least(0));
   p.creep = r.number("creep", p.creep, greater(0));
   p.max = r.number("max", p.max, greater(0));
@@ -94,7 +94,7 @@ PlasticitySpec read_plasticity(TableReader& r) {
 void read_heat_tables(TableReader& r, MaterialSpec& m) {
   if (const toml::table* t = r.table("heat")) {
     TableReader hr(*t, r.path_of("heat"), r.file());
-    MaterialSpec::Heat h;
+    ThermalParams h;
     h.conductivity = hr.number("conductivity", h.conductivity, at_least(0));
     h.heat_capacity = hr.number("heat_capacity", h.heat_capacity, greater(0));
     h.temperature = hr.number("temperature", h.temperature, temperature_range());
@@ -103,7 +103,7 @@ void read_heat_tables(TableReader& r, MaterialSpec& m) {
   }
   if (const toml::table* t = r.table("melting")) {
     TableReader mr(*t, r.path_of("melting"), r.file());
-    MaterialSpec::Melting g;
+    MeltingParams g;
     g.start = mr.number("start", g.start, temperature_range());
     g.end = mr.number("end", g.end, open_closed(g.start, kMaxTemperature));
     g.liquid_stiffness = mr.number("liquid_stiffness", g.liquid_stiffness, closed(0, 1));
@@ -111,7 +111,7 @@ void read_heat_tables(TableReader& r, MaterialSpec& m) {
     g.bulk_modulus = mr.number("bulk_modulus", g.bulk_modulus, at_least(0));
     mr.finish();
     m.melting = g;
-    if (!m.heat) m.heat = MaterialSpec::Heat{};
+    if (!m.heat) m.heat = ThermalParams{};
   }
 }
 

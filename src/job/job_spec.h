@@ -1,5 +1,6 @@
-// The parsed, validated job file as plain structs. The defaults written here are the one place
-// defaults live; docs/job-format.md documents each key (unit, default, range).
+// The parsed, validated job file as plain structs. The defaults written here (and, for the
+// material, in sim/material.h and sim/thermal_params.h) are the one place defaults live;
+// docs/job-format.md documents each key (unit, default, range).
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/elastic_model.h"
+#include "sim/material.h"
+#include "sim/thermal_params.h"
 #include "util/error.h"
 #include "util/vec.h"
 
@@ -25,41 +27,14 @@ struct SimulationSpec {
   double contact_friction = 0.5;    // Coulomb coefficient between different objects, >= 0
 };
 
-// [object.material.plasticity] (sim/plasticity.h): present = plastic.
-struct PlasticitySpec {
-  double yield = 0.01;  // |dev eps_e|_F above which the material flows, >= 0
-  double creep = 20.0;  // 1/s, > 0
-  double max = 0.5;     // bound on |eps_p|_F, > 0
-  double flow = 0.0;    // plastic strain growth that rebases the body, [0, max); 0 = never
-};
-
-struct MaterialSpec {
-  ElasticModel model = ElasticModel::StVK;  // "stvk" | "neo_hookean"
-  double density = 1000.0;                  // kg/m^3, > 0
-  double young = 1.0e7;                     // Pa, > 0
-  double poisson = 0.3;                     // [0, 0.5)
-  double volume_stiffness = 0.0;            // Pa (k_v), >= 0; 0 = off
-  double damping = 0.02;                    // s, strain-rate damping, >= 0
-  double hourglass = 0.0;                   // >= 0; 0 = off
-
-  // Absent = elastic.
-  std::optional<PlasticitySpec> plasticity;
+// [object.material]: the numeric material is the simulator's own struct (sim/material.h, where
+// its defaults are written), so the parser fills what the simulator reads; the heat and melting
+// tables (sim/thermal_params.h) go to the body alongside it.
+struct MaterialSpec : MaterialParams {
   // [object.material.heat]: present = the object has a temperature (the job then has heat).
-  struct Heat {
-    double conductivity = 0.25;   // W/(m K), >= 0
-    double heat_capacity = 2500;  // J/(kg K), > 0
-    double temperature = 293.15;  // K, initial, > 0
-  };
-  std::optional<Heat> heat;
+  std::optional<ThermalParams> heat;
   // [object.material.melting]: present = the object melts across [start, end] (implies heat).
-  struct Melting {
-    double start = 323.15;          // K, > 0
-    double end = 333.15;            // K, > start
-    double liquid_stiffness = 0.0;  // fraction of young left in the liquid, [0, 1]
-    double viscosity = 10.0;        // Pa s, liquid, >= 0
-    double bulk_modulus = 0.0;      // Pa, liquid, >= 0; 0 = the solid's lambda + 2 mu / 3
-  };
-  std::optional<Melting> melting;
+  std::optional<MeltingParams> melting;
 };
 
 enum class ShapeKind { Box, Sphere, Cylinder, Torus, Capsule, Mesh };

@@ -82,7 +82,7 @@ FrameBuilder::FrameBuilder(const Simulator& sim, const Surfels& surfels,
   if (sim.reference_update()) {
     bool any = false;
     for (const BodySetup& b : setup.bodies) {
-      const bool flows = b.material.plasticity.enabled() && b.material.plasticity.flow > 0;
+      const bool flows = b.material.plasticity && b.material.plasticity->flow > 0;
       fit_bodies_.push_back(flows && !b.melting);
       any |= fit_bodies_.back() != 0;
     }

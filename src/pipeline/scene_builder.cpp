@@ -129,21 +129,6 @@ std::uint64_t object_seed(std::uint64_t job_seed, std::size_t index, std::uint64
   return x * 0x94D049BB133111EBull;
 }
 
-MaterialParams material(const MaterialSpec& m) {
-  MaterialParams p;
-  p.model = m.model;
-  p.density = m.density;
-  p.young = m.young;
-  p.poisson = m.poisson;
-  p.volume_stiffness = m.volume_stiffness;
-  p.damping = m.damping;
-  p.hourglass = m.hourglass;
-  if (m.plasticity)
-    p.plasticity = {m.plasticity->yield, m.plasticity->creep, m.plasticity->max,
-                    m.plasticity->flow};
-  return p;
-}
-
 Collider collider(const ColliderSpec& c) {
   Collider out;
   out.shape = c.type == ColliderKind::Plane ? Collider::Shape::Plane
@@ -198,16 +183,10 @@ void add_object(const JobSpec& job, std::size_t index, const Solid* solid, Scene
 
   BodySetup body;
   body.name = o.name;
-  body.material = material(o.material);
+  body.material = o.material;  // the spec's numeric part is the simulator's MaterialParams
+  body.thermal = o.material.heat;
+  body.melting = o.material.melting;
   body.neighbors = o.neighbors;
-  if (o.material.heat) {
-    const MaterialSpec::Heat& h = *o.material.heat;
-    body.thermal = ThermalParams{h.conductivity, h.heat_capacity, h.temperature};
-  }
-  if (o.material.melting) {
-    const MaterialSpec::Melting& g = *o.material.melting;
-    body.melting = MeltingParams{g.start, g.end, g.liquid_stiffness, g.viscosity, g.bulk_modulus};
-  }
   body.solid_volume = solid->volume();
   const VolumeSamples sampled = [&] {
     try {

@@ -199,8 +199,8 @@ inline double stiffness_scale(const Phyxels& p, std::size_t i) {
 }  // namespace
 
 InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
-                               std::vector<MaterialParams> materials)
-    : nb_(nb), materials_(std::move(materials)) {
+                               const MaterialTable& materials)
+    : nb_(nb), materials_(materials) {
   for (const MaterialParams& m : materials_) {
     has_volume_ |= m.volume_stiffness > 0;
     has_hourglass_ |= m.hourglass > 0;

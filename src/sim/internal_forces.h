@@ -29,7 +29,9 @@ struct EnergyParts {
 
 class InternalForces {
  public:
-  InternalForces(const Phyxels& p, const Neighborhoods& nb, std::vector<MaterialParams> materials);
+  // `materials` is viewed, not copied (sim/material.h): it must outlive this stage.
+  InternalForces(const Phyxels& p, const Neighborhoods& nb, const MaterialTable& materials);
+  InternalForces(const Phyxels&, const Neighborhoods&, MaterialTable&&) = delete;
 
   // Overwrites `force` with the internal elastic forces for the current positions.
   void compute(const Phyxels& p, std::span<Vec3> force);
@@ -82,7 +84,7 @@ class InternalForces {
               const std::vector<Mat3>& hourglass_f) const;
 
   const Neighborhoods& nb_;
-  std::vector<MaterialParams> materials_;
+  const MaterialTable& materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
   std::vector<Mat3> f_;     // F_i of the last compute()
   std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/elastic_model.h"
 #include "sim/kernel.h"
+#include "sim/material.h"
 
 namespace pba {
 
@@ -16,32 +16,6 @@ using Mat3 = Eigen::Matrix3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Mat36 = Eigen::Matrix<double, 3, 6>;
-
-// Strain-state plasticity of one material (src/sim/plasticity.h). creep = 0 or max = 0: elastic.
-struct PlasticityParams {
-  double yield = 0;  // |dev eps_e|_F above which the material flows
-  double creep = 0;  // 1/s, rate at which the excess over yield turns plastic
-  double max = 0;    // bound on |eps_p|_F
-  double flow = 0;   // |eps_p|_F that triggers a reference update of the body; 0 = never
-  bool enabled() const { return creep > 0 && max > 0; }
-};
-
-// Per-object material in simulator units (Lamé parameters precomputed).
-struct MaterialParams {
-  ElasticModel model = ElasticModel::StVK;
-  double density = 1000.0;        // kg/m^3
-  double young = 1.0e7;           // Pa
-  double poisson = 0.3;           // -
-  double volume_stiffness = 0.0;  // Pa, k_v of the volume-conservation term
-  double damping = 0.0;           // s, Kelvin-Voigt retardation time (strain-rate damping)
-  double hourglass = 0.0;         // -, zero-energy-mode control strength (times E)
-  PlasticityParams plasticity;
-
-  double lambda() const { return young * poisson / ((1 + poisson) * (1 - 2 * poisson)); }
-  double mu() const { return young / (2 * (1 + poisson)); }
-  // Dilatational wave speed sqrt((lambda + 2 mu + k_v) / rho): what limits the explicit step.
-  double wave_speed() const;
-};
 
 // Rest-state neighbourhoods in compressed rows: neighbours of i are index[offset[i] ..
 // offset[i+1]). The MLS vectors are not stored per edge (they would be most of the memory and

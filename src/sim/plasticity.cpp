@@ -6,17 +6,16 @@
 
 namespace pba {
 
-Plasticity::Plasticity(Phyxels& p, const std::vector<MaterialParams>& materials) {
+Plasticity::Plasticity(Phyxels& p, const MaterialTable& materials) {
   const std::size_t n = p.size();
   limits_.yield.resize(n);
   limits_.creep.resize(n);
   limits_.max.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const PlasticityParams& m = materials[p.body[i]].plasticity;
-    const bool on = m.enabled();
-    limits_.yield[i] = m.yield;
-    limits_.creep[i] = on ? m.creep : 0.0;
-    limits_.max[i] = on ? m.max : 0.0;
+    const std::optional<PlasticityParams>& m = materials[p.body[i]].plasticity;
+    limits_.yield[i] = m ? m->yield : 0.0;
+    limits_.creep[i] = m ? m->creep : 0.0;
+    limits_.max[i] = m ? m->max : 0.0;
   }
   if (p.plastic_strain.size() != n) p.plastic_strain.assign(n, Mat3::Zero());
   solid_yield_ = limits_.yield;

@@ -31,7 +31,7 @@ class Plasticity {
   };
 
   // `materials` is indexed by Phyxels::body. Allocates p.plastic_strain (zeros).
-  Plasticity(Phyxels& p, const std::vector<MaterialParams>& materials);
+  Plasticity(Phyxels& p, const MaterialTable& materials);
 
   // Advances eps_p over dt for the deformation gradients `f` (the F_i of the last force
   // evaluation). Pinned phyxels do not flow. `baseline` (empty = zero) is eps_p right after the

@@ -8,7 +8,7 @@
 
 namespace pba {
 
-ReferenceUpdate::ReferenceUpdate(const Phyxels& p, const std::vector<MaterialParams>& materials,
+ReferenceUpdate::ReferenceUpdate(const Phyxels& p, const MaterialTable& materials,
                                  const std::vector<std::size_t>& body_begin,
                                  std::vector<std::uint8_t> melts)
     : materials_(materials),
@@ -20,8 +20,8 @@ ReferenceUpdate::ReferenceUpdate(const Phyxels& p, const std::vector<MaterialPar
       last_rebase_(body_begin.size() - 1, -INFINITY) {}
 
 double ReferenceUpdate::min_interval(std::size_t body) const {
-  const PlasticityParams& m = materials_[body].plasticity;
-  return m.creep > 0 ? 1.0 / m.creep : melts(body) ? kMeltInterval : 0.0;
+  const std::optional<PlasticityParams>& m = materials_[body].plasticity;
+  return m ? 1.0 / m->creep : melts(body) ? kMeltInterval : 0.0;
 }
 
 std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p, const std::vector<Mat3>& f,
@@ -32,7 +32,8 @@ std::vector<std::uint8_t> ReferenceUpdate::due(const Phyxels& p, const std::vect
   bool any = false;
   std::vector<std::uint8_t> hits(body_begin_.size() - 1, 0);
   for (std::size_t b = 0; b < hits.size(); ++b) {
-    const double flow = plastic ? materials_[b].plasticity.flow : 0.0;
+    const std::optional<PlasticityParams>& m = materials_[b].plasticity;
+    const double flow = plastic && m ? m->flow : 0.0;
     const bool melting = liquid && melts(b);
     if (flow <= 0 && !melting) continue;
     if (time < last_rebase_[b] + min_interval(b)) continue;

@@ -47,8 +47,11 @@ class ReferenceUpdate {
  public:
   // `melts` has one flag per body (empty = none): such a body is also rebased while its melted
   // phyxels flow, so that a liquid that cools solidifies in the shape it flowed into.
-  ReferenceUpdate(const Phyxels& p, const std::vector<MaterialParams>& materials,
+  // `materials` is viewed, not copied (sim/material.h): it must outlive this stage.
+  ReferenceUpdate(const Phyxels& p, const MaterialTable& materials,
                   const std::vector<std::size_t>& body_begin, std::vector<std::uint8_t> melts = {});
+  ReferenceUpdate(const Phyxels&, MaterialTable&&, const std::vector<std::size_t>&,
+                  std::vector<std::uint8_t> = {}) = delete;
 
   // Melting trigger: a phyxel's elastic strain times its liquid fraction beyond kMeltFlow;
   // bodies without creep are rebased at most every kMeltInterval.
@@ -91,7 +94,7 @@ class ReferenceUpdate {
   }
 
  private:
-  std::vector<MaterialParams> materials_;
+  const MaterialTable& materials_;
   std::vector<std::size_t> body_begin_;
   std::vector<std::uint8_t> melts_;
   std::vector<Vec3> origin_;

@@ -1,5 +1,6 @@
 #include "sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -11,98 +12,25 @@
 namespace pba {
 
 namespace {
+
 using Index = std::ptrdiff_t;
 using Clock = std::chrono::steady_clock;
-}  // namespace
 
-double MaterialParams::wave_speed() const {
-  return std::sqrt((lambda() + 2 * mu() + volume_stiffness) / density);
+MaterialTable material_table(const SimulationSetup& setup) {
+  MaterialTable t;
+  for (const BodySetup& b : setup.bodies) t.push_back(b.material);
+  return t;
 }
 
-Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
-  std::vector<int> body_k;
-  std::vector<MaterialParams> materials;
-  body_begin_.push_back(0);
-  for (std::size_t b = 0; b < setup_.bodies.size(); ++b) {
-    const BodySetup& body = setup_.bodies[b];
-    const std::size_t n = body.rest.size();
-    if (n == 0) throw InputError("object '" + body.name + "' has no phyxels");
-    // Each phyxel stands for its part of the solid (the scene builder's cells), or without
-    // volumes for an equal share: masses sum to density * solid volume.
-    if (!body.volume.empty() && body.volume.size() != n)
-      throw InputError("object '" + body.name + "': " + std::to_string(body.volume.size()) +
-                       " phyxel volumes for " + std::to_string(n) + " phyxels");
-    for (double v : body.volume)
-      if (!(v > 0) || !std::isfinite(v))
-        throw InputError("object '" + body.name + "': phyxel volumes must be positive");
-    const double share = body.solid_volume / static_cast<double>(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const double vol = body.volume.empty() ? share : body.volume[k];
-      p_.rest.push_back(body.rest[k]);
-      p_.position.push_back(body.rest[k]);
-      p_.velocity.push_back(body.velocity.empty() ? Vec3::Zero() : body.velocity[k]);
-      p_.mass.push_back(body.material.density * vol);
-      p_.volume.push_back(vol);
-      p_.body.push_back(static_cast<std::uint16_t>(b));
-      const bool pin = !body.pinned.empty() && body.pinned[k];
-      p_.pinned.push_back(pin);
-    }
-    if (!body.ghosts.empty()) {  // clamp ghosts, as global indices
-      const ClampGhosts& c = body.ghosts;
-      const std::uint32_t first = static_cast<std::uint32_t>(p_.rest.size() - n);
-      const bool sizes = c.offset.size() == c.ghost.size() + 1 && c.offset.front() == 0 &&
-                         c.offset.back() == c.source.size() && c.weight.size() == c.source.size();
-      bool valid = sizes;
-      for (std::size_t k = 0; valid && k < c.ghost.size(); ++k)
-        valid = c.ghost[k] < n && !body.pinned.empty() && body.pinned[c.ghost[k]];
-      for (std::size_t e = 0; valid && e < c.source.size(); ++e)
-        valid = c.source[e] < n && !body.pinned[c.source[e]];
-      if (!valid)
-        throw InputError("object '" + body.name +
-                         "': clamp ghosts must be pinned phyxels interpolating free ones");
-      ClampGhosts& g = p_.ghosts;
-      for (std::size_t k = 0; k < c.ghost.size(); ++k) {
-        g.ghost.push_back(first + c.ghost[k]);
-        for (std::uint32_t e = c.offset[k]; e < c.offset[k + 1]; ++e)
-          g.source.push_back(first + c.source[e]), g.weight.push_back(c.weight[e]);
-        g.offset.push_back(static_cast<std::uint32_t>(g.source.size()));
-      }
-    }
-    body_begin_.push_back(p_.rest.size());
-    body_k.push_back(body.neighbors);
-    materials.push_back(body.material);
-  }
-  p_.force.assign(p_.size(), Vec3::Zero());
-  rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k, setup_.rest);
-  forces_ = std::make_unique<InternalForces>(p_, nb_, materials);
-  if (forces_->has_damping()) damping_.emplace(p_);
-  std::vector<std::uint8_t> self_contact;
-  bool plastic = false, flow = false;
-  for (const MaterialParams& m : materials) {
-    plastic |= m.plasticity.enabled();
-    flow |= m.plasticity.enabled() && m.plasticity.flow > 0;
-    self_contact.push_back(m.plasticity.enabled());
-  }
-  if (plastic) plasticity_.emplace(p_, materials);
-  // Melting bodies are rebased as their liquid flows (sim/reference_update.h).
-  bool melting = false;
-  for (const BodySetup& b : setup_.bodies) melting |= b.melting.has_value();
-  if (flow || melting) reference_.emplace(p_, materials, body_begin_, melting_bodies());
-  if (setup_.bodies.size() > 1 || plastic)
-    contact_.emplace(p_, nb_, setup_.contact_friction,
-                     plastic ? std::move(self_contact) : std::vector<std::uint8_t>{});
-  contact_radius_.resize(p_.size());
-  for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
-  materials_ = std::move(materials);
-  body_k_ = std::move(body_k);
-  bool thermal = false;
-  for (const BodySetup& b : setup_.bodies) thermal |= b.thermal.has_value();
-  if (thermal) {
-    sph_.emplace(p_);
-    heat_.emplace(p_, nb_, setup_, contact_radius_);
-    if (heat_->melts()) fluid_.emplace(p_, *sph_, setup_);
-  }
+}  // namespace
 
+Simulator::Simulator(SimulationSetup setup)
+    : setup_(std::move(setup)), materials_(material_table(setup_)) {
+  body_begin_.push_back(0);
+  for (std::size_t b = 0; b < setup_.bodies.size(); ++b) add_body(b);
+  p_.force.assign(p_.size(), Vec3::Zero());
+  rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k_, setup_.rest);
+  build_stages();
   dt_cfl_ = wave_time_step();
   if (!std::isfinite(dt_cfl_) || dt_cfl_ <= 0)
     throw InputError("cannot choose a time step: phyxels have no neighbours");
@@ -110,6 +38,90 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   dt_wave_ = dt_cfl_;
   update_time_step(40);
   for (const std::string& s : stage_names()) stage_seconds_[s] = 0.0;
+}
+
+// The phyxels of body b, appended to p_ (the phyxels' global index order is body order).
+void Simulator::add_body(std::size_t b) {
+  const BodySetup& body = setup_.bodies[b];
+  const std::size_t n = body.rest.size();
+  if (n == 0) throw InputError("object '" + body.name + "' has no phyxels");
+  // Each phyxel stands for its part of the solid (the scene builder's cells), or without
+  // volumes for an equal share: masses sum to density * solid volume.
+  if (!body.volume.empty() && body.volume.size() != n)
+    throw InputError("object '" + body.name + "': " + std::to_string(body.volume.size()) +
+                     " phyxel volumes for " + std::to_string(n) + " phyxels");
+  for (double v : body.volume)
+    if (!(v > 0) || !std::isfinite(v))
+      throw InputError("object '" + body.name + "': phyxel volumes must be positive");
+  const double share = body.solid_volume / static_cast<double>(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double vol = body.volume.empty() ? share : body.volume[k];
+    p_.rest.push_back(body.rest[k]);
+    p_.position.push_back(body.rest[k]);
+    p_.velocity.push_back(body.velocity.empty() ? Vec3::Zero() : body.velocity[k]);
+    p_.mass.push_back(materials_[b].density * vol);
+    p_.volume.push_back(vol);
+    p_.body.push_back(static_cast<std::uint16_t>(b));
+    const bool pin = !body.pinned.empty() && body.pinned[k];
+    p_.pinned.push_back(pin);
+  }
+  if (!body.ghosts.empty()) add_ghosts(body, static_cast<std::uint32_t>(p_.rest.size() - n));
+  body_begin_.push_back(p_.rest.size());
+  body_k_.push_back(body.neighbors);
+}
+
+// The body's clamp ghosts (body-local indices), checked and appended as global indices.
+void Simulator::add_ghosts(const BodySetup& body, std::uint32_t first) {
+  const ClampGhosts& c = body.ghosts;
+  const std::size_t n = body.rest.size();
+  const bool sizes = c.offset.size() == c.ghost.size() + 1 && c.offset.front() == 0 &&
+                     c.offset.back() == c.source.size() && c.weight.size() == c.source.size();
+  bool valid = sizes;
+  for (std::size_t k = 0; valid && k < c.ghost.size(); ++k)
+    valid = c.ghost[k] < n && !body.pinned.empty() && body.pinned[c.ghost[k]];
+  for (std::size_t e = 0; valid && e < c.source.size(); ++e)
+    valid = c.source[e] < n && !body.pinned[c.source[e]];
+  if (!valid)
+    throw InputError("object '" + body.name +
+                     "': clamp ghosts must be pinned phyxels interpolating free ones");
+  ClampGhosts& g = p_.ghosts;
+  for (std::size_t k = 0; k < c.ghost.size(); ++k) {
+    g.ghost.push_back(first + c.ghost[k]);
+    for (std::uint32_t e = c.offset[k]; e < c.offset[k + 1]; ++e)
+      g.source.push_back(first + c.source[e]), g.weight.push_back(c.weight[e]);
+    g.offset.push_back(static_cast<std::uint32_t>(g.source.size()));
+  }
+}
+
+// The stages the bodies ask for (docs/design.md, The stages), then their order in a substep.
+void Simulator::build_stages() {
+  forces_ = std::make_unique<InternalForces>(p_, nb_, materials_);
+  if (forces_->has_damping()) damping_.emplace(p_);
+  std::vector<std::uint8_t> self_contact;
+  bool plastic = false, flow = false;
+  for (const MaterialParams& m : materials_) {
+    plastic |= m.plasticity.has_value();
+    flow |= m.plasticity && m.plasticity->flow > 0;
+    self_contact.push_back(m.plasticity.has_value());
+  }
+  if (plastic) plasticity_.emplace(p_, materials_);
+  // Melting bodies are rebased as their liquid flows (sim/reference_update.h).
+  bool melting = false;
+  for (const BodySetup& b : setup_.bodies) melting |= b.melting.has_value();
+  if (flow || melting) reference_.emplace(p_, materials_, body_begin_, melting_bodies());
+  if (setup_.bodies.size() > 1 || plastic)
+    contact_.emplace(p_, nb_, setup_.contact_friction,
+                     plastic ? std::move(self_contact) : std::vector<std::uint8_t>{});
+  contact_radius_.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
+  bool thermal = false;
+  for (const BodySetup& b : setup_.bodies) thermal |= b.thermal.has_value();
+  if (thermal) {
+    sph_.emplace(p_);
+    heat_.emplace(p_, nb_, setup_, contact_radius_);
+    if (heat_->melts()) fluid_.emplace(p_, *sph_, setup_);
+  }
+  order_stages();
 }
 
 // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.
@@ -122,18 +134,72 @@ double Simulator::wave_time_step() const {
   return dt;
 }
 
+// The one list of what a substep does, in order; the time-step measure runs per frame
+// (advance_to) and is listed first. A name may appear twice: its times add up.
 std::vector<std::string> Simulator::stage_names() const {
-  std::vector<std::string> s = {"elastic", "time_step"};
-  if (plasticity_) s.push_back("plasticity");
-  if (sph_) s.push_back("sph_neighbors");
-  if (heat_) s.push_back("heat");
-  if (fluid_) s.push_back("fluid");
-  if (contact_) s.push_back("contact");
-  if (damping_) s.push_back("damping");
-  if (!setup_.colliders.empty()) s.push_back("colliders");
-  s.push_back("integrate");
-  if (reference_) s.push_back("reference_update");
+  std::vector<std::string> s = {"time_step"};
+  for (const Stage& st : stages_)
+    if (std::find(s.begin(), s.end(), st.name) == s.end()) s.push_back(st.name);
   return s;
+}
+
+// Without damping the velocity and position updates are one loop, and without colliders the
+// watchdog's scan is part of it: fewer parallel regions (and barriers) per substep.
+void Simulator::order_stages() {
+  stages_.clear();
+  const auto add = [&](const char* name, std::function<void(double)> run) {
+    stages_.push_back({name, std::move(run)});
+  };
+  const bool colliders = !setup_.colliders.empty();
+  if (sph_) add("sph_neighbors", [this](double) { sph_->update(p_); });
+  if (heat_) add("heat", [this](double dt) { heat_->step(p_, *sph_, dt); });
+  if (plasticity_ && heat_ && heat_->melts())
+    add("plasticity", [this](double) { plasticity_->follow_melting(p_); });
+  add("elastic", [this](double) { forces_->compute(p_, p_.force); });
+  if (fluid_) add("fluid", [this](double) { fluid_->add_forces(p_, *sph_, p_.force); });
+  if (plasticity_)
+    add("plasticity", [this](double dt) {
+      static const std::vector<Mat3> none;
+      plasticity_->update(p_, forces_->last_gradients(), dt,
+                          reference_ ? reference_->baseline() : none);
+    });
+  if (contact_) add("contact", [this](double dt) { contact_->add_forces(p_, dt, p_.force); });
+  if (damping_) {
+    add("integrate", [this](double dt) { kick(dt); });
+    // The colliders' velocity response first, held by the solve (sim/colliders.h).
+    if (colliders)
+      add("colliders", [this](double dt) {
+        contact_normal_.resize(p_.size());
+        constrain_contact_velocities(setup_.colliders, contact_radius_, p_.pinned, p_.position, dt,
+                                     p_.velocity, contact_normal_);
+      });
+    add("damping", [this](double dt) {
+      damping_iterations_ +=
+          damping_->apply(*forces_, p_, dt, p_.velocity, contact_normal_).iterations;
+    });
+  }
+  add("integrate", [this](double dt) { drift(dt); });
+  if (colliders)
+    add("colliders", [this](double) {
+      resolve_collisions(setup_.colliders, contact_radius_, p_.pinned, p_.position, p_.velocity);
+    });
+  add("watchdog", [this](double) {
+    if (setup_.colliders.empty())
+      report_non_finite(first_bad_);
+    else
+      check_finite();
+  });
+  if (reference_)
+    add("reference_update", [this](double) {
+      const std::vector<std::uint8_t> due = reference_->due(p_, forces_->last_gradients(), time_);
+      if (!due.empty()) rebase_bodies(due);
+    });
+}
+
+void Simulator::add_reference_update() {
+  if (reference_) return;
+  reference_.emplace(p_, materials_, body_begin_, melting_bodies());
+  order_stages();
 }
 
 std::vector<std::uint8_t> Simulator::melting_bodies() const {
@@ -143,7 +209,7 @@ std::vector<std::uint8_t> Simulator::melting_bodies() const {
 }
 
 void Simulator::rebase_bodies(const std::vector<std::uint8_t>& bodies) {
-  if (!reference_) reference_.emplace(p_, materials_, body_begin_, melting_bodies());
+  add_reference_update();
   const std::vector<Mat3> f = forces_->deformation_gradients(p_);
   const std::size_t first_record = reference_->records().size();
   const std::vector<double> volume = p_.volume;
@@ -230,76 +296,43 @@ void Simulator::advance_to(double t) {
   time_ = t;  // no drift from summing steps
 }
 
-// Without damping the velocity and position updates are one loop, and without colliders the
-// watchdog's scan is part of it: fewer parallel regions (and barriers) per substep.
 void Simulator::step(double dt) {
+  for (const Stage& s : stages_) timed(s.name, [&] { s.run(dt); });
+}
+
+// The velocity update of the damped step (the damping solve then corrects it).
+void Simulator::kick(double dt) {
   const Index n = static_cast<Index>(p_.size());
   const Vec3 g = setup_.gravity;
-  const bool fused_check = setup_.colliders.empty();
-  Index first_bad = n;
-  if (sph_) timed("sph_neighbors", [&] { sph_->update(p_); });
-  if (heat_) timed("heat", [&] { heat_->step(p_, *sph_, dt); });
-  if (plasticity_ && heat_ && heat_->melts())
-    timed("plasticity", [&] { plasticity_->follow_melting(p_); });
-  timed("elastic", [&] { forces_->compute(p_, p_.force); });
-  if (fluid_) timed("fluid", [&] { fluid_->add_forces(p_, *sph_, p_.force); });
-  if (plasticity_)
-    timed("plasticity", [&] {
-      static const std::vector<Mat3> none;
-      plasticity_->update(p_, forces_->last_gradients(), dt,
-                          reference_ ? reference_->baseline() : none);
-    });
-  if (contact_) timed("contact", [&] { contact_->add_forces(p_, dt, p_.force); });
-  if (damping_) {
-    timed("integrate", [&] {
 #pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) {
-        if (p_.pinned[i]) continue;
-        p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
-      }
-    });
-    // The colliders' velocity response first, held by the solve (sim/colliders.h).
-    if (!setup_.colliders.empty())
-      timed("colliders", [&] {
-        contact_normal_.resize(p_.size());
-        constrain_contact_velocities(setup_.colliders, contact_radius_, p_.pinned, p_.position, dt,
-                                     p_.velocity, contact_normal_);
-      });
-    timed("damping", [&] {
-      damping_iterations_ +=
-          damping_->apply(*forces_, p_, dt, p_.velocity, contact_normal_).iterations;
-    });
+  for (Index i = 0; i < n; ++i) {
+    if (p_.pinned[i]) continue;
+    p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
   }
-  timed("integrate", [&] {
-    const bool kick = !damping_;  // the velocity update is still to do
+}
+
+// The position update (with the velocity update when there is no damping stage); the state is
+// then at time_ + dt. Without colliders the watchdog's finite scan is fused into it.
+void Simulator::drift(double dt) {
+  const Index n = static_cast<Index>(p_.size());
+  const Vec3 g = setup_.gravity;
+  const bool kick = !damping_, fused_check = setup_.colliders.empty();
+  Index first_bad = n;
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
-    for (Index i = 0; i < n; ++i) {
-      if (p_.pinned[i]) {
-        p_.velocity[i].setZero();
-        p_.position[i] = p_.rest[i];
-        continue;
-      }
-      if (kick) p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
-      p_.position[i] += dt * p_.velocity[i];
-      if (fused_check && !(p_.position[i].allFinite() && p_.velocity[i].allFinite()))
-        first_bad = std::min(first_bad, i);
+  for (Index i = 0; i < n; ++i) {
+    if (p_.pinned[i]) {
+      p_.velocity[i].setZero();
+      p_.position[i] = p_.rest[i];
+      continue;
     }
-  });
-  if (!setup_.colliders.empty())
-    timed("colliders", [&] {
-      resolve_collisions(setup_.colliders, contact_radius_, p_.pinned, p_.position, p_.velocity);
-    });
+    if (kick) p_.velocity[i] += dt * (p_.force[i] / p_.mass[i] + g);
+    p_.position[i] += dt * p_.velocity[i];
+    if (fused_check && !(p_.position[i].allFinite() && p_.velocity[i].allFinite()))
+      first_bad = std::min(first_bad, i);
+  }
+  first_bad_ = first_bad;
   time_ += dt;
   ++substeps_;
-  if (fused_check)
-    report_non_finite(first_bad);
-  else
-    check_finite();
-  if (reference_)
-    timed("reference_update", [&] {
-      const std::vector<std::uint8_t> due = reference_->due(p_, forces_->last_gradients(), time_);
-      if (!due.empty()) rebase_bodies(due);
-    });
 }
 
 // Watchdog, per substep: a NaN or inf stops the run naming the phyxel and the quantity.

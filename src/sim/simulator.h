@@ -31,6 +31,9 @@ struct EnergyReport {
 class Simulator {
  public:
   explicit Simulator(SimulationSetup setup);
+  // The stages hold references into the simulator (phyxels, material table, stage list).
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
 
   // Advances to simulated time t in equal substeps no larger than time_step().
   void advance_to(double t);
@@ -89,8 +92,7 @@ class Simulator {
     bool has_reference = reference_.has_value();  // the only stage a run may add
     a(has_reference);
     if constexpr (A::reading)
-      if (has_reference && !reference_)
-        reference_.emplace(p_, materials_, body_begin_, melting_bodies());
+      if (has_reference) add_reference_update();
     a(p_, nb_, contact_radius_, contact_normal_, rebased_, rebase_energy_, time_, dt_, dt_cfl_,
       omega_max_, dt_wave_, power_direction_, substeps_, damping_iterations_);
     const auto stage = [&](auto& s) {
@@ -101,6 +103,18 @@ class Simulator {
   }
 
  private:
+  // One entry of a substep: its name (the key of stage_seconds) and what it does.
+  struct Stage {
+    const char* name;
+    std::function<void(double dt)> run;
+  };
+  void add_body(std::size_t b);
+  void add_ghosts(const BodySetup& body, std::uint32_t first);
+  void build_stages();
+  void order_stages();          // fills stages_ from the stages that exist
+  void add_reference_update();  // the one stage a run may add (a rebase, a checkpoint)
+  void kick(double dt);
+  void drift(double dt);
   void check_finite() const;
   void report_non_finite(std::ptrdiff_t first_bad) const;  // throws unless first_bad == size
   void update_time_step(int power_iterations);
@@ -110,6 +124,7 @@ class Simulator {
   void timed(const char* stage, F&& f);
 
   SimulationSetup setup_;
+  const MaterialTable materials_;  // one per body, from setup_: what every stage reads
   Phyxels p_;
   Neighborhoods nb_;
   std::vector<std::size_t> body_begin_;
@@ -124,7 +139,6 @@ class Simulator {
   std::vector<Vec3> contact_normal_;    // colliders touched in this substep (damping solve)
 
   // Plasticity and flow: constructed only with a plastic body / a flow threshold (or a rebase).
-  std::vector<MaterialParams> materials_;
   std::vector<int> body_k_;
   std::optional<Plasticity> plasticity_;
   std::optional<ReferenceUpdate> reference_;
@@ -135,6 +149,8 @@ class Simulator {
   double omega_max_ = 0, dt_wave_ = 0;
   std::vector<Vec3> power_direction_;  // warm start of the stiffness power iteration
   std::size_t substeps_ = 0, damping_iterations_ = 0;
+  std::vector<Stage> stages_;     // a substep, in order (order_stages)
+  std::ptrdiff_t first_bad_ = 0;  // first non-finite phyxel of the last drift (size = none)
   std::function<void()> abort_check_;
   std::map<std::string, double> stage_seconds_;
 };

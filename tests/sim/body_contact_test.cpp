@@ -70,6 +70,7 @@ Tweezers tweezers(bool plastic) {
   Tweezers t;
   BodySetup& b = t.body;
   b.name = "tweezers";
+  b.material.damping = 0;  // undamped unless the test sets damping
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 7; ++j)
       for (int k = 0; k < 3; ++k) {

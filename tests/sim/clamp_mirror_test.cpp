@@ -69,7 +69,8 @@ TEST_P(ClampMirrorSampling, AffineFieldVanishingOnThePlaneIsExact) {
     Phyxels& p = sim.mutable_phyxels();
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!p.pinned[i]) p.position[i] = p.rest[i] + p.rest[i].x() * g;
-    InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+    const MaterialTable table{sim.setup().bodies[0].material};
+    InternalForces forces(p, sim.neighborhoods(), table);
     const std::vector<Mat3> f = forces.deformation_gradients(p);
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!p.pinned[i])
@@ -99,7 +100,8 @@ TEST_P(ClampMirrorForces, ForcesAreMinusEnergyGradient) {
           p.rest[i] +
           Vec3(0.1 * p.rest[i].x() * p.rest[i].y(), -0.2 * p.rest[i].x() * p.rest[i].x(), 0) +
           Vec3(noise(rng), noise(rng), noise(rng));
-  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  const MaterialTable table{sim.setup().bodies[0].material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
   for (std::size_t i = 0; i < p.size(); ++i) {

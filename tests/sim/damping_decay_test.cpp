@@ -42,7 +42,8 @@ Decay squashed_cube(double tolerance, bool warm_start, bool extrapolate = true,
     p.position[i] = centre + Vec3(1.1 * x.x(), 1.1 * x.y(), 0.8 * x.z());
     p.velocity[i].setZero();
   }
-  InternalForces forces(p, sim.neighborhoods(), {material});
+  const MaterialTable table{material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   ImplicitDamping damping(p, tolerance, max_iterations, warm_start, extrapolate);
   const double dt = sim.time_step();
   const int per_sample = static_cast<int>(std::ceil(0.01 / dt));

@@ -49,7 +49,8 @@ DampedRun vibrate(double tolerance, bool warm_start, double hourglass = 0.1) {
   const MaterialParams material = b.material;
   Simulator sim(test::single_body(b));  // rest state and step only; it is not stepped
   Phyxels& p = sim.mutable_phyxels();
-  InternalForces forces(p, sim.neighborhoods(), {material});
+  const MaterialTable table{material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   ImplicitDamping damping(p, tolerance, 1000, warm_start);
   const double dt = sim.time_step();
   run.momentum0 = momentum(p);

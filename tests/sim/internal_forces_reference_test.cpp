@@ -136,7 +136,8 @@ TEST_P(ForcePassesMatchReference, ElasticAndViscous) {
     p.velocity[i] = Vec3(noise(rng), noise(rng), noise(rng)) * 10.0;
   }
   const MaterialParams& m = sim.setup().bodies[0].material;
-  InternalForces forces(p, sim.neighborhoods(), {m});
+  const MaterialTable table{m};
+  InternalForces forces(p, sim.neighborhoods(), table);
   std::vector<Vec3> f(p.size()), fv(p.size());
   forces.compute(p, f);
   const std::vector<Vec3> ref = reference_forces(p, sim.neighborhoods(), m, p.position, false, {});

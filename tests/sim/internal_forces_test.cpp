@@ -92,7 +92,8 @@ TEST_P(RigidMotion, HasNoStrainAndNoForce) {
   const Mat3 r = Eigen::AngleAxisd(1.1, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
   deform(sim.mutable_phyxels(), [&](const Vec3& x) { return Vec3(r * x + Vec3(3, -1, 2)); });
   Phyxels& p = sim.mutable_phyxels();
-  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  const MaterialTable table{sim.setup().bodies[0].material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
   double fmax = 0;
@@ -127,7 +128,8 @@ TEST_P(ForceEnergyConsistency, ForcesAreMinusEnergyGradient) {
     return Vec3(r * Vec3(x.x() * 1.3, x.y() * 0.8 + 0.3 * x.x() * x.x(), x.z()) +
                 Vec3(noise(rng), noise(rng), noise(rng)));
   });
-  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  const MaterialTable table{sim.setup().bodies[0].material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
   const double worst =
@@ -149,7 +151,8 @@ TEST(InternalForces, ConserveLinearAndAngularMomentum) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> noise(0, 0.03);
   deform(p, [&](const Vec3& x) { return Vec3(x + Vec3(noise(rng), noise(rng), noise(rng))); });
-  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  const MaterialTable table{sim.setup().bodies[0].material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
   Vec3 sum = Vec3::Zero(), torque = Vec3::Zero();

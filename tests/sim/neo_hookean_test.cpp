@@ -21,7 +21,8 @@ BodySetup box(ElasticModel model) {
 
 std::vector<Vec3> forces_of(Simulator& sim) {
   Phyxels& p = sim.mutable_phyxels();
-  InternalForces forces(p, sim.neighborhoods(), {sim.setup().bodies[0].material});
+  const MaterialTable table{sim.setup().bodies[0].material};
+  InternalForces forces(p, sim.neighborhoods(), table);
   std::vector<Vec3> f(p.size());
   forces.compute(p, f);
   return f;

@@ -153,7 +153,7 @@ TEST(Plasticity, StagesExistOnlyWhenNeeded) {
   EXPECT_TRUE(plastic.count("contact"));            // self-contact
   EXPECT_FALSE(plastic.count("reference_update"));  // no flow threshold
   BodySetup flowing = stretched_bar(0, true);
-  flowing.material.plasticity.flow = 0.1;
+  flowing.material.plasticity->flow = 0.1;
   EXPECT_TRUE(names(test::single_body(flowing)).count("reference_update"));
 }
 

@@ -21,6 +21,7 @@ inline BodySetup clamped_beam(int free_layers, int clamp_layers, int n_h, double
                               double y0 = 0) {
   BodySetup b;
   b.name = "beam";
+  b.material.damping = 0;  // undamped unless the caller sets damping
   const int nx = free_layers + clamp_layers;
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < n_h; ++j)

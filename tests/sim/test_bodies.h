@@ -33,6 +33,7 @@ inline BodySetup lattice_box(int nx, int ny, int nz, double a, double jitter, un
   b.material.density = 1000;
   b.material.young = 1e5;
   b.material.poisson = 0.3;
+  b.material.damping = 0;  // undamped unless the test sets damping
   return b;
 }
 
