@@ -13,8 +13,10 @@ namespace pba {
 int run_stress(const StressOptions& opt) {
   std::vector<StressResult> results;
   const auto with_model = [&](StressCase c) {
-    if (opt.model)
-      for (BodySetup& b : c.setup.bodies) b.material.model = *opt.model;
+    for (BodySetup& b : c.setup.bodies) {
+      if (opt.model) b.material.model = *opt.model;
+      if (opt.damping) b.material.damping = *opt.damping;
+    }
     return c;
   };
   for (const StressCase& case_as_built : stress_cases(opt.quick)) {

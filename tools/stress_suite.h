@@ -16,6 +16,7 @@ struct StressOptions {
   std::string name;        // only cases whose name contains this (and no step searches)
   bool quiet = false;
   std::optional<ElasticModel> model;  // every body's material model; empty = each case's own
+  std::optional<double> damping;      // s, every body's damping; empty = each case's own
 };
 
 // Returns the number of exploded cases.
