@@ -28,7 +28,7 @@ struct MaterialParams {
   double young = 1.0e7;                        // Pa, > 0
   double poisson = 0.3;                        // [0, 0.5)
   double volume_stiffness = 0.0;               // Pa, k_v of the volume term, >= 0; 0 = off
-  double damping = 0.02;                       // s, Kelvin-Voigt retardation time, >= 0; 0 = off
+  double damping = 0.003;                      // s, Kelvin-Voigt retardation time, >= 0; 0 = off
   double hourglass = 0.0;                      // zero-energy-mode control (times E), >= 0; 0 = off
   std::optional<PlasticityParams> plasticity;  // absent = elastic
 

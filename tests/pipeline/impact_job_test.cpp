@@ -65,7 +65,8 @@ TEST(ImpactJob, DefaultMaterialRotatedCylinderGainsNoEnergy) {
 TEST(ImpactJob, SoftBallRecoversItsHeightAfterImpact) {
   const std::string job =
       drop_job("shape = \"sphere\"\nsize = [0.05]\nphyxel_spacing = 0.0125", 0.1, 0.01, 0.4,
-               "[object.material]\nyoung = 1.0e5\nvolume_stiffness = 1.0e4\n");
+               "[object.material]\nyoung = 1.0e5\nvolume_stiffness = 1.0e4\n"
+               "damping = 0.02\n");  // at rest by 0.6 s: what the test measures is the height
   Simulator sim(build_scene(parse_job(job, "drop.toml"), false).sim);
   const double free_height = vertical_extent(sim.phyxels()).height();
   sim.advance_to(0.6);
