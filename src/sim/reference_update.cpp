@@ -76,83 +76,95 @@ void ReferenceUpdate::rebase(Phyxels& p, Neighborhoods& nb, const std::vector<st
   if (baseline_.empty()) baseline_.assign(p.size(), Mat3::Zero());
   if (p.rest_jacobian.empty()) p.rest_jacobian.assign(p.size(), 1.0);
   const std::size_t first_record = records_.size();
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (!bodies[b]) continue;
-    const MaterialParams& m = materials_[b];
-    const std::ptrdiff_t first = body_begin_[b], last = body_begin_[b + 1];
-    double elastic_before = 0, carried_max = 0, det_min = INFINITY, det_max = -INFINITY;
-    std::size_t bounded = 0;
-    std::vector<double> energy_before(last - first), energy_after(last - first);
-#pragma omp parallel for schedule(static) reduction(max : elastic_before, carried_max, det_max) \
-    reduction(min : det_min) reduction(+ : bounded)
-    for (std::ptrdiff_t i = first; i < last; ++i) {
-      const Mat3& fi = f[i];
-      const double det = fi.determinant();
-      const Mat3 elastic = green_strain(fi) - p.plastic_strain[i];
-      elastic_before = std::max(elastic_before, elastic.norm());
-      // The stress-free shape C_free = I + 2 eps_p (old frame) seen from the current one:
-      // F^-T C_free F^-1 (for eps_p = 0 this is the Euler-Almansi strain, with F's rotation),
-      // i.e. the elastic strain pushed forward, -F^-T eps_e F^-1.
-      Mat3 carried = -elastic;
-      double volume = p.volume[i];
-      // A liquid keeps no shape: its current state becomes stress-free in proportion to its
-      // liquid fraction (strain and volume memory). A phyxel that has begun to melt keeps its
-      // volume m / rho: det F of a flowing liquid is noise, and summed over the ~100 rebases of
-      // a melt it grew the volumes by 5 %.
-      const double solid = p.liquid_fraction.empty() ? 1.0 : 1.0 - p.liquid_fraction[i];
-      if (det > 1e-6) {
-        const Mat3 inv = fi.inverse();
-        carried = -(inv.transpose() * elastic * inv);
-        const double jr = p.rest_jacobian[i] * det;  // the volume term remembers compression
-        if (solid == 1.0) {
-          volume *= det;
-          p.rest_jacobian[i] = jr;
-        } else {
-          p.rest_jacobian[i] = std::pow(jr, solid);
-        }
-      }
-      if (solid != 1.0) carried *= solid;
-      // The push-forward is exact for the body's relaxed shape, but in compression, and where F
-      // is noisy and near singular, it amplifies the strain (by F^-1 twice): the elastic energy
-      // would grow through the rebase and the next rebase would amplify it again. Bound it by
-      // the energy before, v_new psi(eps_p') <= v psi(eps_e).
-      const double before = p.volume[i] * stvk_density(elastic, m);
-      const double after = volume * stvk_density(carried, m);
-      if (after > before) {
-        carried *= after > 0 ? std::sqrt(before / after) : 0.0;
-        ++bounded;
-      }
-      energy_before[i - first] = before;
-      energy_after[i - first] = volume * stvk_density(carried, m);
-      p.volume[i] = volume;
-      p.plastic_strain[i] = carried;
-      baseline_[i] = carried;
-      // The surfels' gradient: melted phyxels carry them by displacement alone (as the frame
-      // builder does with F), so G follows the solid part of F only.
-      origin_gradient_[i] =
-          (solid == 1.0 ? fi : Mat3(solid * fi + (1 - solid) * Mat3::Identity())) *
-          origin_gradient_[i];
-      p.rest[i] = p.position[i];
-      carried_max = std::max(carried_max, carried.norm());
-      det_min = std::min(det_min, det), det_max = std::max(det_max, det);
-    }
-    RebaseRecord r;
-    r.time = time;
-    r.body = b;
-    r.elastic_before = elastic_before;
-    r.carried = carried_max;
-    r.bounded = bounded;
-    r.energy_before = deterministic_sum<double>(energy_before.size(),
-                                                [&](std::size_t k) { return energy_before[k]; });
-    r.energy_after = deterministic_sum<double>(energy_after.size(),
-                                               [&](std::size_t k) { return energy_after[k]; });
-    r.det_min = det_min, r.det_max = det_max;
-    records_.push_back(r);
-    last_rebase_[b] = time;
-    ++rebases_;
-    rebuilt_ += last - first;
-  }
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    if (bodies[b]) rebase_body(p, b, f, time);
   const RestStateReport report = rebuild_rest_state(p, nb, body_begin_, body_k, s, bodies);
+  measure_rebuilt(p, nb, first_record, report);
+}
+
+// Body b's phyxels: the elastic strain carried into the new frame (bounded in energy), the
+// volume and J_r, the surfels' gradient, and the current positions as the rest state; then
+// its record.
+void ReferenceUpdate::rebase_body(Phyxels& p, std::size_t b, const std::vector<Mat3>& f,
+                                  double time) {
+  const MaterialParams& m = materials_[b];
+  const std::ptrdiff_t first = body_begin_[b], last = body_begin_[b + 1];
+  double elastic_before = 0, carried_max = 0, det_min = INFINITY, det_max = -INFINITY;
+  std::size_t bounded = 0;
+  std::vector<double> energy_before(last - first), energy_after(last - first);
+#pragma omp parallel for schedule(static) reduction(max : elastic_before, carried_max, det_max) \
+  reduction(min : det_min) reduction(+ : bounded)
+  for (std::ptrdiff_t i = first; i < last; ++i) {
+    const Mat3& fi = f[i];
+    const double det = fi.determinant();
+    const Mat3 elastic = green_strain(fi) - p.plastic_strain[i];
+    elastic_before = std::max(elastic_before, elastic.norm());
+    // The stress-free shape C_free = I + 2 eps_p (old frame) seen from the current one:
+    // F^-T C_free F^-1 (for eps_p = 0 this is the Euler-Almansi strain, with F's rotation),
+    // i.e. the elastic strain pushed forward, -F^-T eps_e F^-1.
+    Mat3 carried = -elastic;
+    double volume = p.volume[i];
+    // A liquid keeps no shape: its current state becomes stress-free in proportion to its
+    // liquid fraction (strain and volume memory). A phyxel that has begun to melt keeps its
+    // volume m / rho: det F of a flowing liquid is noise, and summed over the ~100 rebases of
+    // a melt it grew the volumes by 5 %.
+    const double solid = p.liquid_fraction.empty() ? 1.0 : 1.0 - p.liquid_fraction[i];
+    if (det > 1e-6) {
+      const Mat3 inv = fi.inverse();
+      carried = -(inv.transpose() * elastic * inv);
+      const double jr = p.rest_jacobian[i] * det;  // the volume term remembers compression
+      if (solid == 1.0) {
+        volume *= det;
+        p.rest_jacobian[i] = jr;
+      } else {
+        p.rest_jacobian[i] = std::pow(jr, solid);
+      }
+    }
+    if (solid != 1.0) carried *= solid;
+    // The push-forward is exact for the body's relaxed shape, but in compression, and where F
+    // is noisy and near singular, it amplifies the strain (by F^-1 twice): the elastic energy
+    // would grow through the rebase and the next rebase would amplify it again. Bound it by
+    // the energy before, v_new psi(eps_p') <= v psi(eps_e).
+    const double before = p.volume[i] * stvk_density(elastic, m);
+    const double after = volume * stvk_density(carried, m);
+    if (after > before) {
+      carried *= after > 0 ? std::sqrt(before / after) : 0.0;
+      ++bounded;
+    }
+    energy_before[i - first] = before;
+    energy_after[i - first] = volume * stvk_density(carried, m);
+    p.volume[i] = volume;
+    p.plastic_strain[i] = carried;
+    baseline_[i] = carried;
+    // The surfels' gradient: melted phyxels carry them by displacement alone (as the frame
+    // builder does with F), so G follows the solid part of F only.
+    origin_gradient_[i] = (solid == 1.0 ? fi : Mat3(solid * fi + (1 - solid) * Mat3::Identity())) *
+                          origin_gradient_[i];
+    p.rest[i] = p.position[i];
+    carried_max = std::max(carried_max, carried.norm());
+    det_min = std::min(det_min, det), det_max = std::max(det_max, det);
+  }
+  RebaseRecord r;
+  r.time = time;
+  r.body = b;
+  r.elastic_before = elastic_before;
+  r.carried = carried_max;
+  r.bounded = bounded;
+  r.energy_before = deterministic_sum<double>(energy_before.size(),
+                                              [&](std::size_t k) { return energy_before[k]; });
+  r.energy_after = deterministic_sum<double>(energy_after.size(),
+                                             [&](std::size_t k) { return energy_after[k]; });
+  r.det_min = det_min, r.det_max = det_max;
+  records_.push_back(r);
+  last_rebase_[b] = time;
+  ++rebases_;
+  rebuilt_ += last - first;
+}
+
+// The rest state's side of the records from `first_record` on: supports, neighbour counts,
+// nearest rest distance and the volume change since the start.
+void ReferenceUpdate::measure_rebuilt(const Phyxels& p, const Neighborhoods& nb,
+                                      std::size_t first_record, const RestStateReport& report) {
   for (std::size_t k = first_record; k < records_.size(); ++k) {
     RebaseRecord& r = records_[k];
     const std::size_t first = body_begin_[r.body], last = body_begin_[r.body + 1];

@@ -94,6 +94,10 @@ class ReferenceUpdate {
   }
 
  private:
+  void rebase_body(Phyxels& p, std::size_t b, const std::vector<Mat3>& f, double time);
+  void measure_rebuilt(const Phyxels& p, const Neighborhoods& nb, std::size_t first_record,
+                       const RestStateReport& report);
+
   const MaterialTable& materials_;
   std::vector<std::size_t> body_begin_;
   std::vector<std::uint8_t> melts_;
