@@ -66,7 +66,7 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
 
 }  // namespace
 
-struct SplatRenderer::Gl {
+struct SplatRendererGl {
   GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, mesh = 0;
   // Shading variants (shading_regions.h): full, without shadow-map reads, ground only (0 if
   // no ground), background only.
@@ -88,9 +88,12 @@ struct SplatRenderer::Gl {
   SplatSelection selected;  // scratch: the splats one view draws, as points and as quads
 };
 
-SplatRenderer::SplatRenderer(const RenderSettings& settings)
-    : settings_(settings), context_(make_osmesa_context()), gl_(std::make_unique<Gl>()) {
-  const RenderSettings& s = settings_;
+namespace {
+
+using Gl = SplatRendererGl;
+
+// InputError for settings the renderer cannot draw; returns the supersampling scale.
+int check_settings(const RenderSettings& s) {
   const int scale = supersample_scale(s.samples);
   if (scale == 0)
     throw InputError("render samples must be 1, 4 or 16, got " + std::to_string(s.samples));
@@ -105,15 +108,15 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   if (static_cast<int>(s.lights.size()) > kMaxLights)
     throw InputError("at most " + std::to_string(kMaxLights) + " lights, got " +
                      std::to_string(s.lights.size()));
-  if (settings_.lights.empty()) settings_.lights.push_back(DirectionalLight{});
-  for (const auto& l : settings_.lights)
+  for (const auto& l : s.lights)
     if (!(glm::length(l.direction) > 0)) throw InputError("light direction must not be zero");
   if (!(glm::length(s.ground_normal) > 0)) throw InputError("ground normal must not be zero");
+  return scale;
+}
 
-  Gl& g = *gl_;
-  g.scale = scale;
-  g.width = s.width * scale;
-  g.height = s.height * scale;
+// The splat passes (as quads and as points), the sphere and mesh programs and the shading
+// variants; `s` has at least one light.
+void make_programs(Gl& g, const RenderSettings& s) {
   const std::string& dir = s.shader_dir;
   auto splat_program = [&](const char* vertex, const char* fragment, const char* defines) {
     return gl::make_program(dir, {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}},
@@ -131,10 +134,10 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
       dir, {{GL_VERTEX_SHADER, "mesh.vert.glsl"}, {GL_FRAGMENT_SHADER, "mesh.frag.glsl"}});
   auto shade_program = [&](bool shadows, bool splats, bool background_only) {
     const std::string defines =
-        "#define PBA_LIGHT_COUNT " + std::to_string(settings_.lights.size()) +
-        "\n#define PBA_SHADOWS " + (shadows ? "1" : "0") + "\n#define PBA_GROUND " +
-        (s.ground ? "1" : "0") + "\n#define PBA_SPLATS " + (splats ? "1" : "0") +
-        "\n#define PBA_BACKGROUND_ONLY " + (background_only ? "1" : "0") + "\n";
+        "#define PBA_LIGHT_COUNT " + std::to_string(s.lights.size()) + "\n#define PBA_SHADOWS " +
+        (shadows ? "1" : "0") + "\n#define PBA_GROUND " + (s.ground ? "1" : "0") +
+        "\n#define PBA_SPLATS " + (splats ? "1" : "0") + "\n#define PBA_BACKGROUND_ONLY " +
+        (background_only ? "1" : "0") + "\n";
     return gl::make_program(
         dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
         defines);
@@ -143,10 +146,12 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   g.shade_lit = s.shadows ? shade_program(false, true, false) : g.shade;
   if (s.ground) g.shade_ground = shade_program(false, false, false);
   g.shade_background = shade_program(false, false, true);
+}
 
-  // No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
-  // (Instanced draws cost ~0.5 µs per instance in llvmpipe's draw module, which loops over
-  // instances; one indexed draw of 2 triangles per splat does not.)
+// No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
+// (Instanced draws cost ~0.5 µs per instance in llvmpipe's draw module, which loops over
+// instances; one indexed draw of 2 triangles per splat does not.)
+void make_buffers(Gl& g) {
   glGenBuffers(4, g.splat_vbo.data());
   glGenBuffers(3, g.sphere_vbo.data());
   glGenBuffers(3, g.mesh_vbo.data());
@@ -158,8 +163,10 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   glGenVertexArrays(1, &g.shade_vao);
   glBindVertexArray(0);
   gl::check("vertex arrays");
+}
 
-  // Pass 1–2 targets: two RGBA32F MRTs and a float depth texture.
+// The accumulation targets (two RGBA32F MRTs and a float depth) and the sRGB output.
+void make_targets(Gl& g) {
   g.color_sum = gl::make_texture(GL_RGBA32F, g.width, g.height);
   g.normal_sum = gl::make_texture(GL_RGBA32F, g.width, g.height);
   g.depth = gl::make_texture(GL_DEPTH_COMPONENT32F, g.width, g.height);
@@ -172,16 +179,16 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   glDrawBuffers(2, buffers);
   gl::check_framebuffer("accumulation");
 
-  // Pass 3 target: the shaded sRGB image.
   g.output = gl::make_texture(GL_RGBA8, g.width, g.height);
   glGenFramebuffers(1, &g.output_fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.output, 0);
   gl::check_framebuffer("output");
+}
 
-  // Shadow map: depth compare with linear filtering gives 2×2 PCF per tap; lit outside.
-  const int shadow_size = s.shadows ? s.shadow_map_size : 1;
-  g.shadow_map = gl::make_texture(GL_DEPTH_COMPONENT32F, shadow_size, shadow_size);
+// Shadow map: depth compare with linear filtering gives 2×2 PCF per tap; lit outside.
+void make_shadow_map(Gl& g, int size) {
+  g.shadow_map = gl::make_texture(GL_DEPTH_COMPONENT32F, size, size);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
@@ -197,8 +204,9 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   glReadBuffer(GL_NONE);
   gl::check_framebuffer("shadow");
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
 
-  // Constant uniforms.
+void set_constant_uniforms(const Gl& g, const RenderSettings& s) {
   for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute})
     set(p, "u_prefilter_px", kPrefilterPx);
   glEnable(GL_PROGRAM_POINT_SIZE);
@@ -215,6 +223,24 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
     set(p, "u_background", s.background);
     set(p, "u_ground_color", s.ground_color);
   }
+}
+
+}  // namespace
+
+SplatRenderer::SplatRenderer(const RenderSettings& settings)
+    : settings_(settings), context_(make_osmesa_context()), gl_(std::make_unique<Gl>()) {
+  const int scale = check_settings(settings_);
+  if (settings_.lights.empty()) settings_.lights.push_back(DirectionalLight{});
+  const RenderSettings& s = settings_;
+  Gl& g = *gl_;
+  g.scale = scale;
+  g.width = s.width * scale;
+  g.height = s.height * scale;
+  make_programs(g, s);
+  make_buffers(g);
+  make_targets(g);
+  make_shadow_map(g, s.shadows ? s.shadow_map_size : 1);
+  set_constant_uniforms(g, s);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   g.pixels.resize(static_cast<size_t>(g.width) * g.height * 4);
   gl::check("SplatRenderer setup");
@@ -284,9 +310,7 @@ void set_view(GLuint program, const View& v) {
   set_planes(program, frustum_planes(v.proj));
 }
 
-}  // namespace
-
-Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
+void check_frame(const SplatFrame& frame, const Camera& camera) {
   const size_t n = frame.centers.size();
   PBA_CHECK_EQ(frame.axis_u.size(), n);
   PBA_CHECK_EQ(frame.axis_v.size(), n);
@@ -301,131 +325,119 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   PBA_CHECK_EQ(frame.triangle_colors.size(), n_mesh_vertices);
   if (!(glm::length(camera.target - camera.position) > 0))
     throw InputError("camera position and target coincide");
+}
 
-  context_->make_current();
-  Gl& g = *gl_;
-  const RenderSettings& s = settings_;
-  times_ = PassTimes{};
-  const auto frame_start = Clock::now();
-  auto t = frame_start;
-  // Per-pass times need a glFinish after each pass, which stops llvmpipe from binning one
-  // pass while its threads still rasterize the previous one; so only when asked for.
-  auto end_pass = [&](double& slot) {
-    if (!s.time_passes) return;
-    glFinish();
-    slot = ms_since(t);
-  };
-
-  // Uploads the splats of `frame` facing view `v` into storage buffers 0–3 (and their clip
-  // lines into 10), the points first, then the quads; returns both counts.
-  const bool clipped = !frame.clips.empty();
-  struct Counts {
-    size_t points = 0, quads = 0;
-  };
-  auto upload_front_facing = [&](const View& v, const glm::vec3& eye_or_direction) {
-    SplatSelection& sel = g.selected;
-    if (v.ortho)
-      select_front_facing_orthographic(frame, eye_or_direction, v, kPrefilterPx, sel);
-    else
-      select_front_facing_perspective(frame, eye_or_direction, v, kPrefilterPx, sel);
-    upload(g.splat_vbo[0], 0, sel.points.centers, sel.quads.centers);
-    upload(g.splat_vbo[1], 1, sel.points.axis_u, sel.quads.axis_u);
-    upload(g.splat_vbo[2], 2, sel.points.axis_v, sel.quads.axis_v);
-    upload(g.splat_vbo[3], 3, sel.points.colors, sel.quads.colors);
-    upload(g.clip_vbo, 10, sel.points.clips, sel.quads.clips);  // empty: 16 bytes
-    return Counts{sel.points.size(), sel.quads.size()};
-  };
+// Uploads the spheres and triangles of `frame` (storage buffers 4–9) and grows the quad index
+// buffer to the frame's splats and spheres.
+void upload_shapes(Gl& g, const SplatFrame& frame) {
   upload(g.sphere_vbo[0], 4, frame.sphere_centers);
   upload(g.sphere_vbo[1], 5, frame.sphere_radii);
   upload(g.sphere_vbo[2], 6, frame.sphere_colors);
   upload(g.mesh_vbo[0], 7, frame.triangle_vertices);
   upload(g.mesh_vbo[1], 8, frame.triangle_normals);
   upload(g.mesh_vbo[2], 9, frame.triangle_colors);
-  const size_t quads = std::max(n, n_spheres);
-  if (quads > g.quad_capacity) {
-    // Quad q is the strip corners 4q..4q+3 as two triangles, same winding as a strip.
-    g.quad_capacity = std::max(quads, 2 * g.quad_capacity);
-    std::vector<GLuint> indices(6 * g.quad_capacity);
-    for (size_t q = 0; q < g.quad_capacity; ++q) {
-      const auto b = static_cast<GLuint>(4 * q);
-      const GLuint quad[6] = {b, b + 1, b + 2, b + 2, b + 1, b + 3};
-      std::copy_n(quad, 6, &indices[6 * q]);
-    }
+  const size_t quads = std::max(frame.centers.size(), frame.sphere_centers.size());
+  if (quads <= g.quad_capacity) return;
+  // Quad q is the strip corners 4q..4q+3 as two triangles, same winding as a strip.
+  g.quad_capacity = std::max(quads, 2 * g.quad_capacity);
+  std::vector<GLuint> indices(6 * g.quad_capacity);
+  for (size_t q = 0; q < g.quad_capacity; ++q) {
+    const auto b = static_cast<GLuint>(4 * q);
+    const GLuint quad[6] = {b, b + 1, b + 2, b + 2, b + 1, b + 3};
+    std::copy_n(quad, 6, &indices[6 * q]);
+  }
+  glBindVertexArray(g.splat_vao);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * 4), indices.data(),
+               GL_STATIC_DRAW);
+}
+
+// The splats one view draws: the first `points` as points, the next `quads` as quads.
+struct Counts {
+  size_t points = 0, quads = 0;
+};
+
+// Uploads the splats of `frame` facing view `v` into storage buffers 0–3 (and their clip
+// lines into 10), the points first, then the quads.
+Counts upload_front_facing(Gl& g, const SplatFrame& frame, const View& v,
+                           const glm::vec3& eye_or_direction) {
+  SplatSelection& sel = g.selected;
+  if (v.ortho)
+    select_front_facing_orthographic(frame, eye_or_direction, v, kPrefilterPx, sel);
+  else
+    select_front_facing_perspective(frame, eye_or_direction, v, kPrefilterPx, sel);
+  upload(g.splat_vbo[0], 0, sel.points.centers, sel.quads.centers);
+  upload(g.splat_vbo[1], 1, sel.points.axis_u, sel.quads.axis_u);
+  upload(g.splat_vbo[2], 2, sel.points.axis_v, sel.quads.axis_v);
+  upload(g.splat_vbo[3], 3, sel.points.colors, sel.quads.colors);
+  upload(g.clip_vbo, 10, sel.points.clips, sel.quads.clips);  // empty: 16 bytes
+  return Counts{sel.points.size(), sel.quads.size()};
+}
+
+// Draws the uploaded splats, then the frame's spheres and triangles, in one pass. Points
+// first (vertex i = splat i), then the quads (vertices 4i..4i+3 of splat i, after the
+// points: the base vertex skips them).
+void draw_splats(const Gl& g, const SplatFrame& frame, GLuint point_program, GLuint quad_program,
+                 const View& v, Counts count, float depth_offset) {
+  for (GLuint program : {point_program, quad_program}) {
+    set_view(program, v);
+    set(program, "u_depth_offset", depth_offset);
+    set(program, "u_clipped", !frame.clips.empty());
+  }
+  glBindVertexArray(g.splat_vao);
+  if (count.points > 0) {
+    glUseProgram(point_program);
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count.points));
+  }
+  if (count.quads > 0) {
+    glUseProgram(quad_program);
+    glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(6 * count.quads), GL_UNSIGNED_INT,
+                             nullptr, static_cast<GLint>(4 * count.points));
+  }
+  const size_t n_spheres = frame.sphere_centers.size();
+  if (n_spheres > 0) {
+    set_view(g.sphere, v);
+    glUseProgram(g.sphere);
     glBindVertexArray(g.splat_vao);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * 4),
-                 indices.data(), GL_STATIC_DRAW);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_spheres), GL_UNSIGNED_INT, nullptr);
   }
-
-  const Bounds bounds = frame_bounds(frame);
-  const View cam = camera_view(camera, bounds, g.width, g.height);
-  const glm::mat3 to_eye(cam.view);
-  end_pass(times_.upload);
-
-  // Points first (vertex i = splat i), then the quads (vertices 4i..4i+3 of splat i, after
-  // the points: the base vertex skips them).
-  auto draw_splats = [&](GLuint point_program, GLuint quad_program, const View& v, Counts count,
-                         float depth_offset) {
-    for (GLuint program : {point_program, quad_program}) {
-      set_view(program, v);
-      set(program, "u_depth_offset", depth_offset);
-      set(program, "u_clipped", clipped);
-    }
-    glBindVertexArray(g.splat_vao);
-    if (count.points > 0) {
-      glUseProgram(point_program);
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count.points));
-    }
-    if (count.quads > 0) {
-      glUseProgram(quad_program);
-      glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(6 * count.quads), GL_UNSIGNED_INT,
-                               nullptr, static_cast<GLint>(4 * count.points));
-    }
-    if (n_spheres > 0) {
-      set_view(g.sphere, v);
-      glUseProgram(g.sphere);
-      glBindVertexArray(g.splat_vao);
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(6 * n_spheres), GL_UNSIGNED_INT, nullptr);
-    }
-    if (n_mesh_vertices > 0) {
-      set(g.mesh, "u_view", v.view);
-      set(g.mesh, "u_proj", v.proj);
-      glUseProgram(g.mesh);
-      glBindVertexArray(g.shade_vao);  // no index buffer: vertex k is soup vertex k
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(n_mesh_vertices));
-    }
-  };
-
-  // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, no ε.
-  // Splats facing away from the light are culled (half the work): on closed surfaces the
-  // lit side casts the same shadow. An empty frame leaves the map cleared: no shadows.
-  if (s.shadows) {
-    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
-    glDepthMask(GL_TRUE);
-    glClear(GL_DEPTH_BUFFER_BIT);
+  const size_t n_mesh_vertices = frame.triangle_vertices.size();
+  if (n_mesh_vertices > 0) {
+    set(g.mesh, "u_view", v.view);
+    set(g.mesh, "u_proj", v.proj);
+    glUseProgram(g.mesh);
+    glBindVertexArray(g.shade_vao);  // no index buffer: vertex k is soup vertex k
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(n_mesh_vertices));
   }
-  ShadowFootprint footprint;
-  if (s.shadows && !bounds.empty) {
-    const View light = light_view(s.lights[0].direction, bounds, s.shadow_map_size);
-    const float r = bounds.radius;
-    glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glDisable(GL_BLEND);
-    const Counts lit = upload_front_facing(light, s.lights[0].direction);
-    draw_splats(g.point_visibility, g.splat_visibility, light, lit, kShadowDepthOffset);
+}
 
-    const glm::mat4 to_texture =
-        glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
-    const float texel_world = 2 * r / static_cast<float>(s.shadow_map_size);
-    set(g.shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
-    set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
-    set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
-    footprint = {true, light, 1.5f * texel_world, texel_world};
-    set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
-    end_pass(times_.shadow);
-  }
+// Shadow map: depth of all splats and spheres seen from lights[0], orthographic, pushed back
+// by kShadowDepthOffset. Splats facing away from the light are culled (half the work): on
+// closed surfaces the lit side casts the same shadow. Sets the full shading variant's shadow
+// uniforms for camera view `cam` and returns the map's footprint.
+ShadowFootprint shadow_pass(Gl& g, const SplatFrame& frame, const RenderSettings& s,
+                            const Bounds& bounds, const View& cam) {
+  const View light = light_view(s.lights[0].direction, bounds, s.shadow_map_size);
+  const float r = bounds.radius;
+  glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  const Counts lit = upload_front_facing(g, frame, light, s.lights[0].direction);
+  draw_splats(g, frame, g.point_visibility, g.splat_visibility, light, lit, kShadowDepthOffset);
 
-  // Pass 1: visibility.
+  const glm::mat4 to_texture =
+      glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
+  const float texel_world = 2 * r / static_cast<float>(s.shadow_map_size);
+  set(g.shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
+  set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
+  set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
+  set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
+  return {true, light, 1.5f * texel_world, texel_world};
+}
+
+// Pass 1: visibility, the depth of the splats pushed back by ε. Clears the accumulation
+// targets first; returns what it drew, for pass 2.
+Counts visibility_pass(Gl& g, const SplatFrame& frame, const View& cam, const glm::vec3& eye) {
   glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
   glViewport(0, 0, g.width, g.height);
   const float zero[4] = {0, 0, 0, 0};
@@ -438,35 +450,41 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  const Counts visible = upload_front_facing(cam, camera.position);
-  draw_splats(g.point_visibility, g.splat_visibility, cam, visible, kDepthOffset);
-  end_pass(times_.visibility);
+  const Counts visible = upload_front_facing(g, frame, cam, eye);
+  draw_splats(g, frame, g.point_visibility, g.splat_visibility, cam, visible, kDepthOffset);
+  return visible;
+}
 
-  // Pass 2: attributes, blended within ε of the front surface.
+// Pass 2: attributes, blended within ε of the front surface.
+void attribute_pass(const Gl& g, const SplatFrame& frame, const View& cam, Counts visible) {
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthMask(GL_FALSE);
   glDepthFunc(GL_LEQUAL);
   glEnable(GL_BLEND);
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
-  draw_splats(g.point_attribute, g.splat_attribute, cam, visible, 0.0f);
-  end_pass(times_.attribute);
+  draw_splats(g, frame, g.point_attribute, g.splat_attribute, cam, visible, 0.0f);
+}
 
-  // Pass 3: normalization and deferred shading.
-  glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
-  glDisable(GL_BLEND);
-  glDisable(GL_DEPTH_TEST);
+// The ground plane of `s` as a disc under the frame's bounds (disabled without ground).
+GroundDisc ground_disc(const RenderSettings& s, const Bounds& bounds) {
   GroundDisc ground;
-  if (s.ground) {
-    ground.enabled = true;
-    ground.normal = glm::normalize(s.ground_normal);
-    ground.point = s.ground_point;
-    ground.center = bounds.empty
-                        ? s.ground_point
-                        : bounds.center - ground.normal * glm::dot(bounds.center - s.ground_point,
-                                                                   ground.normal);
-    ground.radius = kGroundRadiusScale * (bounds.empty ? 1.0f : bounds.radius);
-  }
+  if (!s.ground) return ground;
+  ground.enabled = true;
+  ground.normal = glm::normalize(s.ground_normal);
+  ground.point = s.ground_point;
+  ground.center =
+      bounds.empty
+          ? s.ground_point
+          : bounds.center - ground.normal * glm::dot(bounds.center - s.ground_point, ground.normal);
+  ground.radius = kGroundRadiusScale * (bounds.empty ? 1.0f : bounds.radius);
+  return ground;
+}
+
+// The shading variants' per-frame uniforms: lights and ground in the eye space of `cam`.
+void set_shading_uniforms(const Gl& g, const RenderSettings& s, const View& cam,
+                          const GroundDisc& ground) {
+  const glm::mat3 to_eye(cam.view);
   std::vector<glm::vec3> light_to(s.lights.size()), radiance(s.lights.size());
   for (size_t i = 0; i < s.lights.size(); ++i) {
     light_to[i] = glm::normalize(to_eye * -s.lights[i].direction);
@@ -485,6 +503,17 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
       set(p, "u_ground_radius", ground.radius);
     }
   }
+}
+
+// Pass 3: normalization and deferred shading into the output target, each region of the
+// screen with the cheapest shading variant that gives the same pixels there.
+void shade_pass(const Gl& g, const RenderSettings& s, const View& cam, const Bounds& bounds,
+                const ShadowFootprint& footprint) {
+  glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  const GroundDisc ground = ground_disc(s, bounds);
+  set_shading_uniforms(g, s, cam, ground);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, g.color_sum);
   glActiveTexture(GL_TEXTURE1);
@@ -507,6 +536,47 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     }
   }
   glDisable(GL_SCISSOR_TEST);
+}
+
+}  // namespace
+
+Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
+  check_frame(frame, camera);
+  context_->make_current();
+  Gl& g = *gl_;
+  const RenderSettings& s = settings_;
+  times_ = PassTimes{};
+  const auto frame_start = Clock::now();
+  auto t = frame_start;
+  // Per-pass times need a glFinish after each pass, which stops llvmpipe from binning one
+  // pass while its threads still rasterize the previous one; so only when asked for.
+  auto end_pass = [&](double& slot) {
+    if (!s.time_passes) return;
+    glFinish();
+    slot = ms_since(t);
+  };
+
+  upload_shapes(g, frame);
+  const Bounds bounds = frame_bounds(frame);
+  const View cam = camera_view(camera, bounds, g.width, g.height);
+  end_pass(times_.upload);
+
+  // An empty frame leaves the shadow map cleared: no shadows.
+  if (s.shadows) {
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+    glDepthMask(GL_TRUE);
+    glClear(GL_DEPTH_BUFFER_BIT);
+  }
+  ShadowFootprint footprint;
+  if (s.shadows && !bounds.empty) {
+    footprint = shadow_pass(g, frame, s, bounds, cam);
+    end_pass(times_.shadow);
+  }
+  const Counts visible = visibility_pass(g, frame, cam, camera.position);
+  end_pass(times_.visibility);
+  attribute_pass(g, frame, cam, visible);
+  end_pass(times_.attribute);
+  shade_pass(g, s, cam, bounds, footprint);
   end_pass(times_.shade);
 
   // Read back; GL rows run bottom-up, Image rows top-down.

@@ -26,6 +26,8 @@ struct PassTimes {
   double total = 0;
 };
 
+struct SplatRendererGl;  // GL object names (splat_renderer.cpp); keeps GL headers out of here
+
 class SplatRenderer {
  public:
   // Creates its own GL context and FBOs; only the creating thread may use the renderer.
@@ -43,10 +45,9 @@ class SplatRenderer {
   const PassTimes& last_pass_ms() const { return times_; }
 
  private:
-  struct Gl;  // GL object names; keeps GL headers out of this one
   RenderSettings settings_;
   std::unique_ptr<GlContext> context_;  // declared first: destroyed last
-  std::unique_ptr<Gl> gl_;
+  std::unique_ptr<SplatRendererGl> gl_;
   PassTimes times_;
 };
 
