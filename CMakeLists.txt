@@ -27,6 +27,7 @@ find_package(Freetype REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf cairo-svg)
 
 add_library(pba_flags INTERFACE)
 target_compile_options(pba_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
@@ -66,7 +67,7 @@ pba_module(video DEPS pba_util PNG::PNG PkgConfig::FFMPEG)
 pba_module(sim DEPS pba_util Eigen3::Eigen OpenMP::OpenMP_CXX)
 pba_module(surface DEPS pba_sim)
 pba_module(pipeline DEPS pba_job pba_geometry pba_sim pba_surface pba_render pba_video
-           Threads::Threads Freetype::Freetype)
+           Threads::Threads Freetype::Freetype PkgConfig::CAIRO)
 
 # Test and tool code kept out of the product libraries: the stress suite's cases and report,
 # the fault-injection hook. The `pba` driver links it for `pba stress` and the test hook.

@@ -247,19 +247,20 @@ void define_cli(CLI::App& app, Command& c) {
                   "Channel difference that counts a pixel as differing");
   cmp->add_option("--max-fraction", c.max_fraction, "Largest allowed fraction of differing pixels");
 
-  auto* fig = c.fig =
-      app.add_subcommand("figure", "Render a filmstrip of chosen times for print (PNG)");
+  auto* fig = c.fig = app.add_subcommand(
+      "figure", "Render a filmstrip of chosen times for print (PNG, SVG or PDF)");
   add_job_options(fig, c.jo, "OpenMP threads for the simulator (0 = all cores)");
   fig->add_option("--at", c.fig_at, "Simulated times in s, e.g. 0,1.0,2.0");
   fig->add_option("--frames", c.fig_frames,
                   "Frames instead: a list of N, A:B, A: or :B, e.g. 0,30,60");
-  fig->add_option("-o,--output", c.fopt.output, "PNG file")->required();
+  fig->add_option("-o,--output", c.fopt.output, "Output file: .png, .svg or .pdf")->required();
   fig->add_option("--width", c.fopt.panel_width, "Width of each panel in px (keeps the aspect)");
   fig->add_option("--scale", c.fopt.scale, "Panel size relative to the job's width x height");
   fig->add_option("--background", c.fig_background, "job, white or transparent");
   fig->add_option("--gap", c.fopt.gap, "px between panels (default 2% of the panel width)");
   fig->add_option("--dpi", c.fopt.dpi,
-                  "Print resolution written into the PNG; captions are then 9 pt at it");
+                  "Print resolution written into the PNG (SVG, PDF: px * 72/dpi pt); captions are "
+                  "then 9 pt at it");
   fig->add_flag("!--no-labels", c.fopt.labels, "No 't = ... s' caption under the panels");
   fig->add_option("--from-cache", c.fopt.from_cache,
                   "Panels from the cache in DIR (no simulation)");

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "pipeline/caption_font.h"
+#include "pipeline/figure_vector.h"
 #include "pipeline/frame_builder.h"
 #include "pipeline/progress.h"
 #include "pipeline/scene_builder.h"
@@ -174,29 +175,94 @@ Image alpha_from_white_black(const Image& w, const Image& b) {
   return out;
 }
 
-Image render_figure(const JobSpec& job, const FigureOptions& o) {
-  const std::vector<double> times = figure_times(job, o);
-  const FigureLayout l = figure_layout(job, o);
+namespace {
 
-  // From a cache: only the view is built (no sampling, no simulation).
-  std::optional<CacheReader> cache;
-  if (!o.from_cache.empty()) cache.emplace(o.from_cache, job);
-  const auto cached_frame = [&](double t) {
-    const double k = std::round(t * job.render.fps);
-    if (std::abs(t * job.render.fps - k) > 1e-6)
+// Where the panels' splat frames come from: a simulation cache (only the view is built: no
+// sampling, no simulation) or a simulation that follows exactly the frame sequence of
+// `pba render` (same substeps), so a panel at a frame time is that frame; a time between
+// frames is one extra advance_to. Times must come in ascending order.
+class PanelSource {
+ public:
+  PanelSource(const JobSpec& job, const FigureOptions& o, const std::vector<double>& times)
+      : job_(job) {
+    if (!o.from_cache.empty()) cache_.emplace(o.from_cache, job);
+    for (double t : times)  // every panel's frame before anything is rendered
+      if (cache_) cache_->verify(cached_frame(t));
+    if (cache_) {
+      set_render_view(job, cache_->ground_y(), scene_.render, scene_.camera);
+      return;
+    }
+    scene_ = build_scene(job);
+    sim_.emplace(scene_.sim);
+    builder_.emplace(*sim_, scene_.surfels, scene_.static_surfels, job.render, object_colors(job),
+                     scene_.multi_surface);
+    watchdog_.emplace(*sim_);
+    // The multi surface carries state from frame to frame: build every frame, as render does.
+    every_frame_ = std::find(scene_.multi_surface.begin(), scene_.multi_surface.end(), 1) !=
+                   scene_.multi_surface.end();
+  }
+
+  const Scene& scene() const { return scene_; }
+
+  SplatFrame splats_at(double t) {
+    if (cache_) return cache_->read(cached_frame(t)).splats;
+    const double fps = job_.render.fps;
+    const int whole = static_cast<int>(std::floor(t * fps + 1e-9));
+    for (; frame_ <= whole; ++frame_) {
+      if (int sig = interrupt_signal()) throw Interrupted(sig);
+      const double tf = static_cast<double>(frame_) / fps;
+      if (tf < sim_->time()) continue;  // an earlier panel went past this frame time already
+      sim_->advance_to(tf);
+      const std::vector<Mat3> gradients = sim_->deformation_gradients();
+      watchdog_->check(*sim_, frame_, gradients);
+      if (every_frame_ && sim_->time() < t) builder_->build(*sim_, gradients);
+    }
+    sim_->advance_to(t);
+    return builder_->build(*sim_, sim_->deformation_gradients());
+  }
+
+ private:
+  // A cache holds frame times only.
+  int cached_frame(double t) const {
+    const double k = std::round(t * job_.render.fps);
+    if (std::abs(t * job_.render.fps - k) > 1e-6)
       throw InputError("--at " + format_time(t) +
                        ": not a frame time, and --from-cache holds frames only (use --frames, "
                        "or times on the 1/fps grid)");
     return static_cast<int>(k);
-  };
-  for (double t : times)  // every panel's frame before anything is rendered
-    if (cache) cache->verify(cached_frame(t));
-  Scene scene;
-  if (cache)
-    set_render_view(job, cache->ground_y(), scene.render, scene.camera);
-  else
-    scene = build_scene(job);
-  RenderSettings rs = scene.render;
+  }
+
+  const JobSpec& job_;
+  Scene scene_;
+  std::optional<CacheReader> cache_;
+  std::optional<Simulator> sim_;
+  std::optional<FrameBuilder> builder_;
+  std::optional<Watchdog> watchdog_;
+  bool every_frame_ = false;
+  int frame_ = 0;
+};
+
+// The paper (background colour, or clear) and the caption ink that shows on it.
+void set_paper_and_ink(const glm::vec3& background, bool transparent, FigureSheet& sheet) {
+  sheet.paper = {0, 0, 0, 0};
+  if (!transparent)
+    sheet.paper = {to_byte(linear_to_srgb(background.r)), to_byte(linear_to_srgb(background.g)),
+                   to_byte(linear_to_srgb(background.b)), 255};
+  const bool dark =
+      !transparent && 0.2126 * background.r + 0.7152 * background.g + 0.0722 * background.b < 0.2;
+  std::fill_n(sheet.ink.rgba, 3, dark ? 255 : 0);
+}
+
+}  // namespace
+
+FigureSheet render_figure_sheet(const JobSpec& job, const FigureOptions& o) {
+  const std::vector<double> times = figure_times(job, o);
+  FigureSheet sheet;
+  sheet.layout = figure_layout(job, o);
+  const FigureLayout& l = sheet.layout;
+  PanelSource source(job, o, times);
+
+  RenderSettings rs = source.scene().render;
   rs.width = l.panel_width;
   rs.height = l.panel_height;
   const bool transparent = o.background == FigureBackground::Transparent;
@@ -209,85 +275,73 @@ Image render_figure(const JobSpec& job, const FigureOptions& o) {
     black.background = glm::vec3(0);
     over_black = std::make_unique<SplatRenderer>(black);
   }
-
-  // Canvas: background colour (or clear), panels on top, captions below.
   const int n = static_cast<int>(times.size());
-  Image canvas(n * l.panel_width + (n - 1) * l.gap, l.panel_height + l.caption_height);
-  std::array<std::uint8_t, 4> paper = {0, 0, 0, 0};
-  if (!transparent)
-    paper = {to_byte(linear_to_srgb(rs.background.r)), to_byte(linear_to_srgb(rs.background.g)),
-             to_byte(linear_to_srgb(rs.background.b)), 255};
-  for (std::size_t p = 0; p < canvas.rgba.size(); p += 4)
-    std::copy(paper.begin(), paper.end(), &canvas.rgba[p]);
-  TextStyle ink = caption_style(l.panel_height, o.dpi);
-  const bool dark =
-      !transparent &&
-      0.2126 * rs.background.r + 0.7152 * rs.background.g + 0.0722 * rs.background.b < 0.2;
-  std::fill_n(ink.rgba, 3, dark ? 255 : 0);
+  sheet.width = n * l.panel_width + (n - 1) * l.gap;
+  sheet.height = l.panel_height + l.caption_height;
+  sheet.ink = caption_style(l.panel_height, o.dpi);
+  set_paper_and_ink(rs.background, transparent, sheet);
 
-  // The simulation follows exactly the frame sequence of `pba render` (same substeps), so a
-  // panel at a frame time is that frame; a time between frames is one extra advance_to.
-  // (Nothing is simulated from a cache: it holds frame times only.)
-  std::optional<Simulator> sim;
-  std::optional<FrameBuilder> builder;
-  std::optional<Watchdog> watchdog;
-  if (!cache) {
-    sim.emplace(scene.sim);
-    builder.emplace(*sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                    scene.multi_surface);
-    watchdog.emplace(*sim);
-  }
-  // The multi surface carries state from frame to frame: build every frame, as render does.
-  const bool every_frame = std::find(scene.multi_surface.begin(), scene.multi_surface.end(), 1) !=
-                           scene.multi_surface.end();
+  const Camera& camera = source.scene().camera;
   Progress progress("figure", n, !o.quiet);
   const int decimals = label_decimals(times);
-  int frame = 0;
-  const auto splats_at = [&](double t) {
-    if (cache) return cache->read(cached_frame(t)).splats;
-    const int whole = static_cast<int>(std::floor(t * job.render.fps + 1e-9));
-    for (; frame <= whole; ++frame) {
-      if (int sig = interrupt_signal()) throw Interrupted(sig);
-      const double tf = static_cast<double>(frame) / job.render.fps;
-      if (tf < sim->time()) continue;  // an earlier panel went past this frame time already
-      sim->advance_to(tf);
-      const std::vector<Mat3> gradients = sim->deformation_gradients();
-      watchdog->check(*sim, frame, gradients);
-      if (every_frame && sim->time() < t) builder->build(*sim, gradients);
-    }
-    sim->advance_to(t);
-    return builder->build(*sim, sim->deformation_gradients());
-  };
   for (int k = 0; k < n; ++k) {
     const double t = times[k];
-    const SplatFrame splats = splats_at(t);
-    const Image panel = transparent
-                            ? alpha_from_white_black(renderer.render(splats, scene.camera),
-                                                     over_black->render(splats, scene.camera))
-                            : renderer.render(splats, scene.camera);
-    blit(panel, canvas, l.panel_x(k), 0);
+    const SplatFrame splats = source.splats_at(t);
+    sheet.panels.push_back(transparent ? alpha_from_white_black(renderer.render(splats, camera),
+                                                                over_black->render(splats, camera))
+                                       : renderer.render(splats, camera));
     if (o.labels) {
       char text[32];
       std::snprintf(text, sizeof text, "t = %.*f s", decimals, t);
-      const int x = l.panel_x(k) + (l.panel_width - text_width(text, ink)) / 2;
-      draw_text(canvas, x, l.panel_height + ink.pixel_size / 4, text, ink);
+      sheet.captions.push_back(text);
     }
     progress.update(k + 1, t);
   }
   progress.finish();
+  return sheet;
+}
+
+Image compose_figure(const FigureSheet& sheet) {
+  const FigureLayout& l = sheet.layout;
+  Image canvas(sheet.width, sheet.height);
+  for (std::size_t p = 0; p < canvas.rgba.size(); p += 4)
+    std::copy(sheet.paper.begin(), sheet.paper.end(), &canvas.rgba[p]);
+  for (std::size_t k = 0; k < sheet.panels.size(); ++k) {
+    const int x0 = l.panel_x(static_cast<int>(k));
+    blit(sheet.panels[k], canvas, x0, 0);
+    if (k >= sheet.captions.size()) continue;
+    const std::string& text = sheet.captions[k];
+    const int x = x0 + (l.panel_width - text_width(text, sheet.ink)) / 2;
+    draw_text(canvas, x, l.panel_height + sheet.ink.pixel_size / 4, text, sheet.ink);
+  }
   return canvas;
+}
+
+Image render_figure(const JobSpec& job, const FigureOptions& o) {
+  return compose_figure(render_figure_sheet(job, o));
+}
+
+FigureFormat figure_format(const std::string& output) {
+  std::string extension = std::filesystem::path(output).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".png") return FigureFormat::Png;
+  if (extension == ".svg") return FigureFormat::Svg;
+  if (extension == ".pdf") return FigureFormat::Pdf;
+  throw InputError("figure: -o " + output +
+                   ": pba writes figures as PNG, SVG or PDF only (.png, .svg, .pdf)");
 }
 
 void write_figure(const JobSpec& job, const FigureOptions& o) {
   if (o.output.empty()) throw InputError("figure: no output file: pass -o FILE.png");
-  std::string extension = std::filesystem::path(o.output).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".png")
-    throw InputError("figure: -o " + o.output + ": pba writes figures as PNG only (.png)");
+  const FigureFormat format = figure_format(o.output);
   check_output_directory(o.output);
   if (o.dpi < 0 || o.dpi > 10000)
     throw InputError("--dpi: expected 1..10000, got " + std::to_string(o.dpi));
-  write_png(o.output, render_figure(job, o), o.dpi);
+  const FigureSheet sheet = render_figure_sheet(job, o);
+  if (format == FigureFormat::Png)
+    write_png(o.output, compose_figure(sheet), o.dpi);
+  else
+    write_vector_figure(o.output, format == FigureFormat::Svg, sheet, o.dpi);
 }
 
 }  // namespace pba

@@ -136,12 +136,12 @@ TEST(Figure, TransparentBackgroundIsClearWhereNoObjectIs) {
   EXPECT_EQ(fig.pixel(fig.width - 1, fig.height - 1)[3], 0);
 }
 
-TEST(Figure, OnlyPngOutputIsWritten) {
+TEST(Figure, OnlyPngSvgAndPdfOutputIsWritten) {
   FigureOptions fo;
   fo.frames = {0};
   fo.quiet = true;
   TempDir tmp;
-  for (const char* name : {"x.jpg", "x.svg", "x", "x.png.tmp"}) {
+  for (const char* name : {"x.jpg", "x.eps", "x", "x.png.tmp"}) {
     fo.output = tmp.file(name);
     EXPECT_THROW(write_figure(sphere_drop(), fo), InputError) << name;
     EXPECT_FALSE(std::filesystem::exists(fo.output)) << name;
@@ -149,6 +149,48 @@ TEST(Figure, OnlyPngOutputIsWritten) {
   fo.output = tmp.file("x.PNG");
   write_figure(sphere_drop(), fo);
   EXPECT_TRUE(std::filesystem::exists(fo.output));
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// SVG and PDF pages: the size is px · 72/dpi pt, the panels are embedded images and the
+// captions glyph outlines (vector).
+TEST(Figure, VectorFiguresHaveThePrintSizeImagesAndVectorCaptions) {
+  const JobSpec job = sphere_drop();
+  FigureOptions fo;
+  fo.frames = {0, 2};
+  fo.quiet = true;
+  fo.dpi = 144;  // half a point per pixel
+  const FigureLayout l = figure_layout(job, fo);
+  const int width = 2 * l.panel_width + l.gap, height = l.panel_height + l.caption_height;
+  TempDir tmp;
+  fo.output = tmp.file("f.svg");
+  write_figure(job, fo);
+  const std::string svg = file_text(fo.output);
+  char size[96];
+  std::snprintf(size, sizeof size, "width=\"%gpt\" height=\"%gpt\"", width / 2.0, height / 2.0);
+  EXPECT_NE(svg.find(size), std::string::npos) << size;
+  std::size_t images = 0;
+  for (std::size_t p = svg.find("<image"); p != std::string::npos; p = svg.find("<image", p + 1))
+    ++images;
+  EXPECT_EQ(images, 2u);                              // one per panel
+  EXPECT_NE(svg.find("<symbol"), std::string::npos);  // the caption glyphs, as outlines
+  EXPECT_EQ(svg.find("<text"), std::string::npos);
+
+  fo.output = tmp.file("f.pdf");
+  fo.labels = false;
+  write_figure(job, fo);
+  const std::string pdf = file_text(fo.output);
+  EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  const FigureLayout unlabelled = figure_layout(job, fo);
+  std::snprintf(size, sizeof size, "/MediaBox [ 0 0 %g %g ]", width / 2.0,
+                unlabelled.panel_height / 2.0);
+  EXPECT_NE(pdf.find(size), std::string::npos) << size;
+  EXPECT_NE(pdf.find("/Subtype /Image"), std::string::npos);
+  EXPECT_EQ(pdf.find("/Font"), std::string::npos);  // no labels: no caption font
 }
 
 TEST(Figure, UnCompositingRecoversAlphaAndColour) {
