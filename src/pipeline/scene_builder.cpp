@@ -161,17 +161,21 @@ Collider collider(const ColliderSpec& c) {
 }
 
 // Surfels from surface samples of `solid` placed by rotation r and translation t; splat radii
-// for hole-free coverage; the sample's own colour where the mesh has one, else `color`; clip
-// lines where a splat reaches over one of the solid's sharp edges.
+// for hole-free coverage, shortened along directions of high convex curvature; the sample's own
+// colour where the mesh has one, else `color`; clip lines where a splat reaches over one of the
+// solid's sharp edges.
 void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples, const Mat3& r,
                     const Vec3& t, const Color& color, std::size_t body, Surfels& out) {
   std::vector<Vec3> centers;
   for (const SurfacePoint& s : samples) centers.push_back(r * s.position + t);
   const std::vector<double> radii = coverage_radii(centers);
+  std::vector<Vec3> normals;
+  for (const SurfacePoint& s : samples) normals.push_back(r * s.normal);
+  std::vector<Vec3> axis_u, axis_v;
+  curvature_limited_axes(centers, normals, radii, CurvatureLimit{}, axis_u, axis_v);
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const SurfacePoint& p = samples[k];
-    Vec3 u, v;
-    tangent_axes(r * p.normal, radii[k], &u, &v);
+    const Vec3 &u = axis_u[k], &v = axis_v[k];
     ClipLines clip{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
     // The splat's quad reaches past its disc by the prefilter's stretch: two radii.
     const std::vector<ClipPlane> planes = solid.sharp_edges(p.position, p.normal, 2 * radii[k]);

@@ -1,5 +1,7 @@
 #include "surface/surfels.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "sim/point_index.h"
@@ -29,6 +31,70 @@ std::vector<double> coverage_radii(const std::vector<Vec3>& centers, int rank, d
     r[s] = factor * d.back();
   }
   return r;
+}
+
+namespace {
+
+// Least-squares shape operator S (2×2 symmetric, tangent frame t1, t2 of n) with
+// P(n_j − n) ≈ S · P(x_j − x) over the neighbours.
+Eigen::Matrix2d shape_operator(const Vec3& x, const Vec3& n, const Vec3& t1, const Vec3& t2,
+                               const std::vector<Vec3>& centers, const std::vector<Vec3>& normals,
+                               const std::vector<std::uint32_t>& neighbours) {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  int used = 0;
+  for (std::uint32_t j : neighbours) {
+    if (normals[j].dot(n) < 0.5) continue;  // across a crease: not this smooth surface
+    const Vec3 dx = centers[j] - x, dn = normals[j] - n;
+    const double a1 = dx.dot(t1), a2 = dx.dot(t2);
+    // Unknowns (S11, S12, S22): dn·t1 = S11 a1 + S12 a2, dn·t2 = S12 a1 + S22 a2.
+    const Eigen::Vector3d r1(a1, a2, 0), r2(0, a1, a2);
+    ata += r1 * r1.transpose() + r2 * r2.transpose();
+    atb += r1 * dn.dot(t1) + r2 * dn.dot(t2);
+    ++used;
+  }
+  if (used < 3 || std::abs(ata.determinant()) < 1e-30) return Eigen::Matrix2d::Zero();
+  const Eigen::Vector3d k = ata.ldlt().solve(atb);
+  Eigen::Matrix2d shape;
+  shape << k(0), k(1), k(1), k(2);
+  return shape;
+}
+
+}  // namespace
+
+void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<Vec3>& normals,
+                            const std::vector<double>& radii, const CurvatureLimit& limit,
+                            std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v) {
+  const std::size_t n = centers.size();
+  axis_u.assign(n, Vec3::Zero());
+  axis_v.assign(n, Vec3::Zero());
+  const PointIndex index(centers);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> neighbours;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ps = 0; ps < static_cast<std::ptrdiff_t>(n); ++ps) {
+      const auto s = static_cast<std::size_t>(ps);
+      const double r = radii[s];
+      Vec3 t1, t2;
+      tangent_axes(normals[s], 1.0, &t1, &t2);
+      index.within(centers[s], r, s, neighbours);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(
+          shape_operator(centers[s], normals[s], t1, t2, centers, normals, neighbours));
+      // Principal directions e0, e1 (orthonormal, ascending curvature) in 3D; cross(e0, e1) = ±n.
+      const Eigen::Matrix2d e = eig.eigenvectors();
+      Vec3 d0 = e(0, 0) * t1 + e(1, 0) * t2, d1 = e(0, 1) * t1 + e(1, 1) * t2;
+      if (d0.cross(d1).dot(normals[s]) < 0) d1 = -d1;
+      double axis[2];
+      for (int k = 0; k < 2; ++k) {
+        const double kappa = eig.eigenvalues()(k);
+        const double limited = kappa > 0 ? std::sqrt(2 * limit.tolerance * r / kappa) : r;
+        axis[k] = std::clamp(limited, limit.min_fraction * r, r);
+      }
+      axis_u[s] = axis[0] * d0;
+      axis_v[s] = axis[1] * d1;
+    }
+  }
 }
 
 }  // namespace pba

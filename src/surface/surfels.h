@@ -59,4 +59,20 @@ Eigen::Vector3f clip_line(const Vec3& c, const Vec3& u, const Vec3& v, const Vec
 std::vector<double> coverage_radii(const std::vector<Vec3>& centers, int rank = 4,
                                    double factor = 1.15);
 
+// Elliptical splat axes limited by the surface's curvature. A disc of radius r tangent to a
+// surface that curves away with normal curvature κ stands out of it by r²κ/2 at its rim, and
+// at the silhouette that rim shows past the outline. Per surfel, the shape operator is fitted
+// to its neighbours' normals (those within its radius whose normals differ by less than 60°,
+// so not across a crease), and each principal axis gets the radius
+// clamp(√(2·tolerance·r/κ), min_fraction·r, r): the short axis lies along the direction of
+// highest convex curvature. Flat and concave directions keep r. Writes the scaled axes, with
+// cross(u, v) along the normal.
+struct CurvatureLimit {
+  double tolerance = 0.03;    // largest rim height, as a fraction of the radius
+  double min_fraction = 0.6;  // no axis shorter than this times the radius (coverage)
+};
+void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<Vec3>& normals,
+                            const std::vector<double>& radii, const CurvatureLimit& limit,
+                            std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v);
+
 }  // namespace pba

@@ -22,10 +22,10 @@ TEST(RenderQuality, SphereAtRestMatchesTheAnalyticSphere) {
   const QualityReport q = measure_quality(load_job(quality_job("sphere_rest")), 0);
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);  // the sphere fills a good part of the 480×360 frame
-  EXPECT_GE(q.inside_psnr_db, 35.0);  // 49.8 dB measured
-  EXPECT_GE(q.psnr_db, 34.0);         // 35.3
-  EXPECT_GE(q.ssim, 0.97);            // 0.9825
-  EXPECT_LT(q.silhouette_px, 1.0);    // 0.59
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 49.9 dB measured
+  EXPECT_GE(q.psnr_db, 36.0);         // 37.1 (35.3 with round splats)
+  EXPECT_GE(q.ssim, 0.97);            // 0.9871
+  EXPECT_LT(q.silhouette_px, 0.5);    // 0.41 (0.59 with round splats)
   EXPECT_EQ(q.speckles, 0);
 }
 
@@ -33,9 +33,10 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   const QualityReport q = measure_quality(load_job(quality_job("bunny_closeup")), 0);
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);
-  EXPECT_GE(q.inside_psnr_db, 35.0);  // 40.9 dB measured
-  EXPECT_GE(q.psnr_db, 26.0);         // 27.0
-  EXPECT_GE(q.ssim, 0.93);            // 0.946
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 40.2 dB measured
+  EXPECT_GE(q.psnr_db, 29.5);         // 30.4 (27.0 with round splats)
+  EXPECT_GE(q.ssim, 0.95);            // 0.9684
+  EXPECT_LT(q.silhouette_px, 0.9);    // 0.64 (1.40 with round splats)
   EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
 }
 
