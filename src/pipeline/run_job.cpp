@@ -1,26 +1,22 @@
 #include "pipeline/run_job.h"
 
-#include <omp.h>
-
 #include <chrono>
 #include <filesystem>
-#include <mutex>
-#include <thread>
+#include <initializer_list>
+#include <memory>
 
-#include "pipeline/bounded_queue.h"
 #include "pipeline/frame_builder.h"
+#include "pipeline/live_sim.h"
 #include "pipeline/phyxel_export.h"
 #include "pipeline/progress.h"
+#include "pipeline/render_pipeline.h"
 #include "pipeline/scene_builder.h"
 #include "pipeline/sim_cache.h"
 #include "pipeline/surfel_export.h"
-#include "render/splat_renderer.h"
-#include "sim/watchdog.h"
 #include "util/error.h"
 #include "util/interrupt.h"
 #include "util/output_paths.h"
 #include "video/atomic_file.h"
-#include "video/png_io.h"
 #include "video/video_encoder.h"
 
 namespace pba {
@@ -50,59 +46,6 @@ void make_dir(const std::string& dir) {
     throw InputError(dir + ": cannot create output directory");
 }
 
-void fill_sim_stats(const Simulator& sim, const Scene& scene, RunStats& s) {
-  s.phyxels = sim.phyxels().size();
-  s.surfels = scene.surfels.size();
-  s.neighbors_mean = sim.rest_report().neighbors_mean;
-  s.substeps = sim.substeps();
-  s.time_step = sim.time_step();
-  for (const auto& [k, v] : sim.stage_seconds()) s.stages[k] = v;
-  if (const ReferenceUpdate* ref = sim.reference_update())
-    s.rebases = static_cast<long>(ref->rebases());
-}
-
-// The first error of any stage, kept with the stage's name; the others stop.
-class FirstError {
- public:
-  void set(const char* stage, std::exception_ptr e) {
-    std::lock_guard lock(mutex_);
-    if (!error_) error_ = e, stage_ = stage;
-  }
-  // Rethrows the error with the stage named, keeping its category (exit code).
-  void rethrow() const {
-    if (!error_) return;
-    try {
-      std::rethrow_exception(error_);
-    } catch (const Interrupted&) {
-      throw;
-    } catch (const std::bad_alloc&) {
-      throw;  // main reports it with the memory estimate
-    } catch (const InputError& e) {
-      throw InputError(stage_ + " stage: " + e.what());
-    } catch (const SimulationError& e) {
-      throw SimulationError(stage_ + " stage: " + e.what());
-    } catch (const std::exception& e) {
-      throw InternalError(stage_ + " stage: " + e.what());
-    }
-  }
-
- private:
-  std::mutex mutex_;
-  std::exception_ptr error_;
-  std::string stage_;
-};
-
-// Simulates up to frame k. The simulator names the substep, time, phyxel and quantity of a
-// numerical fault; the frame is the pipeline's, so it is added here.
-void advance_to_frame(Simulator& sim, int k, int fps, const FrameHook& before_frame) {
-  if (before_frame) before_frame(k, sim);
-  try {
-    sim.advance_to(static_cast<double>(k) / fps);
-  } catch (const SimulationError& e) {
-    throw SimulationError("frame " + std::to_string(k) + ": " + e.what());
-  }
-}
-
 // --resume needs the cache to resume and no output it cannot resume (`other`, the option
 // `other_option`): checked before the scene is built.
 void check_resume(bool resume, const std::string& cache_dir, const std::string& other,
@@ -112,39 +55,139 @@ void check_resume(bool resume, const std::string& cache_dir, const std::string& 
   if (resume && !other.empty()) throw InputError(std::string("--resume: not with ") + other_option);
 }
 
-// Checkpoints of a run with a cache (pipeline/checkpoint.h).
-std::optional<Checkpointer> make_checkpointer(const JobSpec& job, const std::string& cache_dir,
-                                              int every, bool resume) {
-  if (cache_dir.empty()) return std::nullopt;
-  if (!resume) remove_quietly(checkpoint_path(cache_dir));  // an older run's: this one starts over
-  // A signal lets the frame under way finish, so that it can be checkpointed.
-  defer_interrupts(
-      "pba: interrupted; finishing the frame to save a checkpoint (interrupt again to stop at "
-      "once)\n");
-  return std::optional<Checkpointer>(std::in_place, cache_dir, job, every);
+// Refuses outputs that cannot be written (path, problem), before the scene is built.
+void refuse_unwritable(std::initializer_list<std::pair<std::string, std::string>> outputs) {
+  for (const auto& [path, problem] : outputs)
+    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
 }
 
-std::string resume_note(const std::optional<Checkpointer>& c, const std::string& dir) {
-  if (!c || c->saved() < 0) return "";
-  return "frames up to " + std::to_string(c->saved()) + " and a checkpoint stay in '" + dir +
-         "': run again with --resume (and the same --cache) to continue";
+// The --stats file's directory, made and checked with the other outputs.
+void make_stats_dir(const std::string& path) {
+  if (!path.empty()) make_parent_dirs(path), check_output_directory(path);
 }
 
-struct FramePacket {
-  int frame = 0;
-  double time = 0;
+void finish_stats(RunStats& s, Clock::time_point t0, const std::string& path) {
+  s.wall_seconds = since(t0);
+  if (!path.empty()) write_stats(path, s);
+}
+
+// simulate --export: a phyxel PLY (with --surfels also a surfel PLY) per frame, then the series
+// files (ParaView opens each as a time series) and, last, the manifest that marks it complete.
+class PlyExport {
+ public:
+  PlyExport(std::string dir, bool surfels) : dir_(std::move(dir)), surfels_(surfels) {
+    make_dir(dir_);
+    begin_phyxel_export(dir_);
+  }
+
+  void write(int k, const Simulator& sim, const std::vector<Mat3>& f, const SplatFrame& splats,
+             const std::optional<FrameBuilder>& builder) {
+    const auto te = Clock::now();
+    const std::string path = phyxel_frame_path(dir_, k);
+    write_phyxel_ply(path, sim.phyxels(), f);
+    phyxel_files_.push_back(std::filesystem::path(path).filename().string());
+    if (surfels_) {
+      const std::string sp = surfel_frame_path(dir_, k);
+      write_surfel_ply(sp, splats, builder->splat_bodies());
+      surfel_files_.push_back(std::filesystem::path(sp).filename().string());
+    }
+    times_.push_back(sim.time());
+    seconds_ += since(te);
+  }
+
+  void finish(const JobSpec& job, int frames, std::size_t phyxels) const {
+    const std::filesystem::path dir(dir_);
+    write_series_file((dir / "phyxels.ply.series").string(), phyxel_files_, times_);
+    if (surfels_) write_series_file((dir / "surfels.ply.series").string(), surfel_files_, times_);
+    finish_phyxel_export(dir_, frames, job.render.fps, phyxels, job.path);
+  }
+
+  // What an interrupted export leaves; empty if nothing was written.
+  std::string left(int frames) const {
+    if (times_.empty()) return "";
+    return std::to_string(times_.size()) + " of " + std::to_string(frames) + " frames stay in '" +
+           dir_ + "' without " + phyxel_manifest_path(dir_) + ", which marks a complete export";
+  }
+  double seconds() const { return seconds_; }
+
+ private:
+  std::string dir_;
+  bool surfels_;
+  std::vector<std::string> phyxel_files_, surfel_files_;
+  std::vector<double> times_;
+  double seconds_ = 0;
+};
+
+// simulate: frame k, exported and cached; the seconds spent caching it.
+double simulate_frame(LiveSim& live, int k, int fps, const FrameHook& before_frame,
+                      std::optional<PlyExport>& ply) {
+  const std::vector<Mat3> f = live.advance(k, fps, before_frame);
   SplatFrame splats;
-};
-struct ImagePacket {
-  int frame = 0;
-  double time = 0;
-  Image image;
-};
+  if (live.builder) splats = live.builder->build(live.sim, f);
+  if (ply) ply->write(k, live.sim, f, splats, live.builder);
+  if (!live.cache) return 0;
+  const auto tc = Clock::now();
+  live.cache->write({k, live.sim.time(), std::move(splats)});
+  live.checkpoint(k);
+  return since(tc);
+}
 
 RunEstimate estimate_for(const JobSpec& job, const Simulator& sim, int threads) {
   const long substeps = static_cast<long>(std::ceil(1.0 / job.render.fps / sim.time_step() - 1e-9));
   return estimate_run(sim.phyxels().size(), substeps * (job.frame_count() - 1), threads,
                       sim.state_bytes());
+}
+
+VideoSettings video_settings(const JobSpec& job, const std::string& video) {
+  VideoSettings vs;
+  vs.path = video;
+  vs.width = job.render.width;
+  vs.height = job.render.height;
+  vs.fps = job.render.fps;
+  vs.codec = job.output.codec;
+  vs.crf = job.output.crf;
+  vs.preset = job.output.preset;
+  return vs;
+}
+
+RenderPlan plan_render(const JobSpec& job, const RenderOptions& opt) {
+  RenderPlan p;
+  p.video = !opt.video.empty() ? opt.video : job.output.video;
+  p.png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
+  if (p.video.empty() && p.png_dir.empty())
+    throw InputError(job.path +
+                     ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
+  const int total = job.frame_count();
+  p.first = std::clamp(opt.first_frame, 0, total);
+  p.last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
+  if (p.first >= p.last)
+    throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
+  check_resume(opt.resume, opt.cache_dir, opt.from_cache, "--from-cache (nothing is simulated)");
+  p.vs = video_settings(job, p.video);
+  // Everything that can be rejected (settings, meshes, memory) is checked before any
+  // directory is made.
+  if (!p.video.empty()) validate_video_settings(p.vs);
+  // Impossible outputs (-o, --png-dir and --stats too) are refused before the scene is built.
+  refuse_unwritable({{p.video, output_file_problem(p.video)},
+                     {p.png_dir, output_dir_problem(p.png_dir)},
+                     {opt.stats_path, output_file_problem(opt.stats_path)}});
+  return p;
+}
+
+// render --from-cache: the cache, with the selected frames verified before anything is written.
+std::optional<CacheReader> open_from_cache(const JobSpec& job, const std::string& dir,
+                                           const RenderPlan& plan) {
+  if (dir.empty()) return std::nullopt;
+  std::optional<CacheReader> cache(std::in_place, dir, job);
+  for (int k = plan.first; k < plan.last; ++k) cache->verify(k);
+  return cache;
+}
+
+// From a cache only the view is built (no sampling, no simulator).
+Scene view_scene(const JobSpec& job, const CacheReader& cache) {
+  Scene scene;
+  set_render_view(job, cache.ground_y(), scene.render, scene.camera);
+  return scene;
 }
 
 }  // namespace
@@ -156,299 +199,81 @@ RunEstimate estimate_job(const JobSpec& job, int threads) {
 
 RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   const auto t0 = Clock::now();
-  for (const auto& [path, problem] :
-       {std::pair{opt.export_dir, output_dir_problem(opt.export_dir)},
-        std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
-    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  const bool exporting = !opt.export_dir.empty();
+  refuse_unwritable({{opt.export_dir, output_dir_problem(opt.export_dir)},
+                     {opt.stats_path, output_file_problem(opt.stats_path)}});
   check_resume(opt.resume, opt.cache_dir, opt.export_dir, "--export (export in another run)");
   const Scene scene = build_scene(job, /*render=*/false);
-  Simulator sim(scene.sim);
-  sim.set_abort_check(throw_if_interrupted);
+  LiveSim live(scene);
   defer_interrupts();  // outputs from here on: stop between frames and say what stays
-  if (exporting) make_dir(opt.export_dir), begin_phyxel_export(opt.export_dir);
-  if (!opt.stats_path.empty())
-    make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
-  Watchdog watchdog(sim);
-  std::optional<CacheWriter> cache;
-  std::optional<FrameBuilder> builder;
-  std::optional<Checkpointer> checkpoints =
-      make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
-  if (checkpoints) sim.set_abort_check(nullptr);  // a frame is finished, then checkpointed
-  if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
   const bool surfels = opt.export_surfels && !opt.export_dir.empty();
-  if (cache || surfels)  // built from the first frame's state, also when resuming
-    builder.emplace(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                    scene.multi_surface);
-  const int start =
-      opt.resume ? checkpoints->resume(sim, watchdog, *builder, *cache, opt.quiet) : 0;
-  std::vector<std::string> phyxel_files, surfel_files;
-  std::vector<double> times;
+  std::optional<PlyExport> ply;
+  if (!opt.export_dir.empty()) ply.emplace(opt.export_dir, surfels);
+  make_stats_dir(opt.stats_path);
+  live.start_checkpoints(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
+  std::optional<CacheWriter> cache;
+  if (!opt.cache_dir.empty())
+    cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim)), live.cache = &*cache;
+  if (cache || surfels) live.build_surfels(scene, job);
+  const int start = opt.resume ? live.resume(opt.quiet) : 0;
+
   const int frames = job.frame_count();
   Progress progress("simulate", frames, !opt.quiet);
-  double export_seconds = 0, cache_seconds = 0;
-  int exported = 0;
+  double cache_seconds = 0;
   try {
     for (int k = start; k < frames; ++k) {
-      if (checkpoints && k > start && interrupt_signal())  // the last frame, if not yet saved
-        checkpoints->frame_done(k - 1, sim, watchdog, *builder, *cache);
+      live.checkpoint_if_interrupted(k, start);
       throw_if_interrupted();
-      advance_to_frame(sim, k, job.render.fps, opt.before_frame);
-      const std::vector<Mat3> f = sim.deformation_gradients();
-      watchdog.check(sim, k, f);
-      SplatFrame splats;
-      if (builder) splats = builder->build(sim, f);
-      if (exporting) {
-        const auto te = Clock::now();
-        const std::string path = phyxel_frame_path(opt.export_dir, k);
-        write_phyxel_ply(path, sim.phyxels(), f);
-        phyxel_files.push_back(std::filesystem::path(path).filename().string());
-        if (surfels) {
-          const std::string sp = surfel_frame_path(opt.export_dir, k);
-          write_surfel_ply(sp, splats, builder->splat_bodies());
-          surfel_files.push_back(std::filesystem::path(sp).filename().string());
-        }
-        times.push_back(sim.time());
-        export_seconds += since(te);
-        ++exported;
-      }
-      if (cache) {
-        const auto tc = Clock::now();
-        cache->write({k, sim.time(), std::move(splats)});
-        if (checkpoints) checkpoints->frame_done(k, sim, watchdog, *builder, *cache);
-        cache_seconds += since(tc);
-      }
-      progress.update(k + 1, sim.time());
+      cache_seconds += simulate_frame(live, k, job.render.fps, opt.before_frame, ply);
+      progress.update(k + 1, live.sim.time());
     }
   } catch (const Interrupted& e) {
-    std::string left = resume_note(checkpoints, opt.cache_dir);
-    if (exporting && exported > 0)
-      left = std::to_string(exported) + " of " + std::to_string(frames) + " frames stay in '" +
-             opt.export_dir + "' without " + phyxel_manifest_path(opt.export_dir) +
-             ", which marks a complete export" + (left.empty() ? "" : "; " + left);
+    std::string left = resume_note(&live, opt.cache_dir);
+    if (ply && !ply->left(frames).empty())
+      left = ply->left(frames) + (left.empty() ? "" : "; " + left);
     if (left.empty()) throw;
     throw Interrupted(e.signal, left);
   }
-  if (cache) cache->finish();
-  if (checkpoints) checkpoints->finish();
-  if (exporting) {  // the series files (ParaView opens each as a time series), the manifest last
-    const std::filesystem::path dir(opt.export_dir);
-    write_series_file((dir / "phyxels.ply.series").string(), phyxel_files, times);
-    if (surfels) write_series_file((dir / "surfels.ply.series").string(), surfel_files, times);
-    finish_phyxel_export(opt.export_dir, frames, job.render.fps, sim.phyxels().size(), job.path);
-  }
+  live.finish();
+  if (ply) ply->finish(job, frames, live.sim.phyxels().size());
   progress.finish();
+
   RunStats s;
-  fill_sim_stats(sim, scene, s);
+  live.fill_stats(scene, s);
   s.frames = frames;
-  if (!opt.export_dir.empty()) s.stages["export"] = export_seconds;
+  if (ply) s.stages["export"] = ply->seconds();
   if (cache) s.stages["cache"] = cache_seconds, s.cache_bytes = cache->bytes();
-  s.wall_seconds = since(t0);
-  if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
+  finish_stats(s, t0, opt.stats_path);
   return s;
 }
 
 RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const auto t0 = Clock::now();
-  const std::string video = !opt.video.empty() ? opt.video : job.output.video;
-  const std::string png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
-  if (video.empty() && png_dir.empty())
-    throw InputError(job.path +
-                     ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
-  const int total = job.frame_count();
-  const int first = std::clamp(opt.first_frame, 0, total);
-  const int last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
-  if (first >= last)
-    throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
-  check_resume(opt.resume, opt.cache_dir, opt.from_cache, "--from-cache (nothing is simulated)");
-  VideoSettings vs;
-  vs.path = video;
-  vs.width = job.render.width;
-  vs.height = job.render.height;
-  vs.fps = job.render.fps;
-  vs.codec = job.output.codec;
-  vs.crf = job.output.crf;
-  vs.preset = job.output.preset;
-  // Everything that can be rejected (settings, meshes, memory) is checked before any
-  // directory is made.
-  if (!video.empty()) validate_video_settings(vs);
-  // Impossible outputs (-o, --png-dir and --stats too) are refused before the scene is built.
-  for (const auto& [path, problem] :
-       {std::pair{video, output_file_problem(video)},
-        std::pair{png_dir, output_dir_problem(png_dir)},
-        std::pair{opt.stats_path, output_file_problem(opt.stats_path)}})
-    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-  // From a cache: only the view is built (no sampling, no simulator).
-  std::optional<CacheReader> from_cache;
-  if (!opt.from_cache.empty()) {
-    from_cache.emplace(opt.from_cache, job);
-    for (int k = first; k < last; ++k) from_cache->verify(k);  // before anything is written
-  }
-  Scene scene;
-  if (from_cache)
-    set_render_view(job, from_cache->ground_y(), scene.render, scene.camera);
-  else
-    scene = build_scene(job);
+  const RenderPlan plan = plan_render(job, opt);
+  const std::optional<CacheReader> from_cache = open_from_cache(job, opt.from_cache, plan);
+  const Scene scene = from_cache ? view_scene(job, *from_cache) : build_scene(job);
   std::optional<CacheWriter> to_cache;
   if (!opt.cache_dir.empty() && !from_cache)
     to_cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
-  if (!video.empty()) make_parent_dirs(video);
-  if (!png_dir.empty()) make_dir(png_dir);
-  if (!opt.stats_path.empty())
-    make_parent_dirs(opt.stats_path), check_output_directory(opt.stats_path);
+  if (!plan.video.empty()) make_parent_dirs(plan.video);
+  if (!plan.png_dir.empty()) make_dir(plan.png_dir);
+  make_stats_dir(opt.stats_path);
 
-  struct Live {  // what a direct render simulates with
-    Simulator sim;
-    FrameBuilder builder;
-    Watchdog watchdog;
-    Live(const Scene& scene, const JobSpec& job)
-        : sim(scene.sim),
-          builder(sim, scene.surfels, scene.static_surfels, job.render, object_colors(job),
-                  scene.multi_surface),
-          watchdog(sim) {
-      sim.set_abort_check(throw_if_interrupted);
-    }
-  };
-  std::unique_ptr<Live> live = from_cache ? nullptr : std::make_unique<Live>(scene, job);
+  std::unique_ptr<LiveSim> live;  // what a direct render simulates with
+  if (!from_cache) {
+    live = std::make_unique<LiveSim>(scene);
+    live->build_surfels(scene, job);
+    if (to_cache) live->cache = &*to_cache;
+  }
   defer_interrupts();  // outputs from here on: every stage stops cleanly on a signal
-  std::optional<Checkpointer> checkpoints;
-  int start = 0;  // frames before it are in the cache (--resume)
+  int start = 0;       // frames before it are in the cache (--resume)
   if (live) {
-    checkpoints = make_checkpointer(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
-    if (checkpoints) live->sim.set_abort_check(nullptr);  // a frame is finished, checkpointed
-    if (opt.resume)
-      start = checkpoints->resume(live->sim, live->watchdog, live->builder, *to_cache, opt.quiet);
+    live->start_checkpoints(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
+    if (opt.resume) start = live->resume(opt.quiet);
   }
 
-  BoundedQueue<FramePacket> frames(opt.queue_capacity);
-  BoundedQueue<ImagePacket> images(opt.queue_capacity);
-  FirstError error;
-  auto fail = [&](const char* stage) {
-    error.set(stage, std::current_exception());
-    frames.abort();
-    images.abort();
-  };
-  double sim_busy = 0, surfel_busy = 0, render_busy = 0, encode_busy = 0;
-  int done = 0;  // frames encoded and written
-
-  // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
-  // with the default team (all cores, spinning against llvmpipe) whatever the plan says.
-  const int sim_team = opt.sim_threads > 0 ? opt.sim_threads : omp_get_max_threads();
-  std::thread simulate([&] {
-    omp_set_num_threads(sim_team);
-    try {
-      for (int k = from_cache ? first : 0; k < last; ++k) {
-        if (checkpoints && k > start && interrupt_signal())  // the last frame, if not yet saved
-          checkpoints->frame_done(k - 1, live->sim, live->watchdog, live->builder, *to_cache);
-        throw_if_interrupted();
-        const auto ts = Clock::now();
-        if (from_cache) {
-          CachedFrame c = from_cache->read(k);
-          sim_busy += since(ts);
-          if (!frames.push({k, c.time, std::move(c.splats)})) return;
-          continue;
-        }
-        if (k < start) {  // resumed: simulated before, the frame is in the cache
-          if (k < first) continue;
-          CachedFrame c = to_cache->reread(k);
-          sim_busy += since(ts);
-          if (!frames.push({k, c.time, std::move(c.splats)})) return;
-          continue;
-        }
-        Simulator& sim = live->sim;
-        advance_to_frame(sim, k, job.render.fps, opt.before_frame);
-        const std::vector<Mat3> f = sim.deformation_gradients();
-        live->watchdog.check(sim, k, f);
-        sim_busy += since(ts);
-        if (k < first) continue;
-        const auto tf = Clock::now();
-        FramePacket packet{k, sim.time(), live->builder.build(sim, f)};
-        if (to_cache) to_cache->write({k, packet.time, packet.splats});
-        if (checkpoints) checkpoints->frame_done(k, sim, live->watchdog, live->builder, *to_cache);
-        surfel_busy += since(tf);
-        if (!frames.push(std::move(packet))) {
-          // Stopped while waiting to hand the frame on (a signal stopped the other stages):
-          // the frame is cached, so it is checkpointed now.
-          if (checkpoints)
-            checkpoints->frame_done(k, sim, live->watchdog, live->builder, *to_cache);
-          return;
-        }
-      }
-      if (to_cache) to_cache->finish();
-      if (checkpoints) checkpoints->finish();
-      frames.close();
-    } catch (...) {
-      fail("simulation");
-    }
-  });
-
-  std::thread render([&] {
-    try {
-      SplatRenderer renderer(scene.render);
-      while (std::optional<FramePacket> f = frames.pop()) {
-        throw_if_interrupted();
-        const auto tr = Clock::now();
-        ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene.camera)};
-        render_busy += since(tr);
-        if (!images.push(std::move(packet))) return;
-      }
-      images.close();
-    } catch (...) {
-      fail("render");
-    }
-  });
-
-  std::thread encode([&] {
-    try {
-      std::optional<VideoEncoder> encoder;
-      if (!video.empty()) encoder.emplace(vs);
-      Progress progress("render", last - first, !opt.quiet);
-      while (std::optional<ImagePacket> img = images.pop()) {
-        throw_if_interrupted();
-        const auto te = Clock::now();
-        if (encoder) encoder->write(img->image);
-        if (!png_dir.empty()) {
-          char name[32];
-          std::snprintf(name, sizeof name, "frame_%05d.png", img->frame);
-          write_png((std::filesystem::path(png_dir) / name).string(), img->image);
-        }
-        encode_busy += since(te);
-        progress.update(++done, img->time);
-      }
-      progress.finish();
-      // Only a complete run renames the video into place; otherwise ~VideoEncoder deletes it.
-      if (done == last - first && encoder) encoder->finish();
-    } catch (...) {
-      fail("encode");
-    }
-  });
-
-  simulate.join();
-  render.join();
-  encode.join();
-  try {
-    error.rethrow();
-  } catch (const Interrupted& e) {
-    const std::string note = resume_note(checkpoints, opt.cache_dir);
-    if (png_dir.empty() || done == 0) {
-      if (note.empty()) throw;
-      throw Interrupted(e.signal, note + (video.empty() ? "" : "; no video was left"));
-    }
-    throw Interrupted(e.signal, std::to_string(done) + " completed PNG frames stay in '" + png_dir +
-                                    "'" + (video.empty() ? "" : "; no video was left") +
-                                    (note.empty() ? "" : "; " + note));
-  }
-
-  RunStats s;
-  if (live) fill_sim_stats(live->sim, scene, s);
-  if (to_cache) s.cache_bytes = to_cache->bytes();
-  s.frames = last - first;
-  if (live) s.stages["surfels"] = surfel_busy;
-  s.pipeline["simulate"] = sim_busy + surfel_busy;
-  s.pipeline["render"] = render_busy;
-  s.pipeline["encode"] = encode_busy;
-  s.wall_seconds = since(t0);
-  if (!opt.stats_path.empty()) write_stats(opt.stats_path, s);
+  RunStats s = run_render_pipeline(job, opt, plan, scene, from_cache ? &*from_cache : nullptr,
+                                   live.get(), start);
+  finish_stats(s, t0, opt.stats_path);
   return s;
 }
 
