@@ -7,7 +7,10 @@
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
+#include <cstdlib>
+#include <ctime>
 #include <memory>
+#include <string>
 
 #include "util/error.h"
 #include "video/atomic_file.h"
@@ -103,6 +106,25 @@ void draw_sheet(cairo_t* cr, const FigureSheet& sheet) {
   }
 }
 
+// Cairo stamps a PDF with the time it was written; with SOURCE_DATE_EPOCH set (the
+// reproducible-builds convention) that time is the given one, so a regenerated figure keeps its
+// bytes.
+void set_pdf_metadata(cairo_surface_t* surface) {
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "pba figure");
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (epoch == nullptr || *epoch == '\0') return;
+  char* end = nullptr;
+  const std::time_t t = static_cast<std::time_t>(std::strtoll(epoch, &end, 10));
+  std::tm utc{};
+  if (*end != '\0' || gmtime_r(&t, &utc) == nullptr)
+    throw InputError("SOURCE_DATE_EPOCH: expected seconds since 1970, got '" + std::string(epoch) +
+                     "'");
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date);
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date);
+}
+
 }  // namespace
 
 void write_vector_figure(const std::string& path, bool svg, const FigureSheet& sheet, int dpi) {
@@ -116,7 +138,7 @@ void write_vector_figure(const std::string& path, bool svg, const FigureSheet& s
     if (svg)
       cairo_svg_surface_set_document_unit(surface.get(), CAIRO_SVG_UNIT_PT);
     else
-      cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATOR, "pba figure");
+      set_pdf_metadata(surface.get());
     const Context cr(cairo_create(surface.get()));
     cairo_scale(cr.get(), pt, pt);
     draw_sheet(cr.get(), sheet);

@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "e2e_util.h"
 #include "job/job_parser.h"
@@ -191,6 +193,29 @@ TEST(Figure, VectorFiguresHaveThePrintSizeImagesAndVectorCaptions) {
   EXPECT_NE(pdf.find(size), std::string::npos) << size;
   EXPECT_NE(pdf.find("/Subtype /Image"), std::string::npos);
   EXPECT_EQ(pdf.find("/Font"), std::string::npos);  // no labels: no caption font
+}
+
+// With SOURCE_DATE_EPOCH the PDF carries that date, so the same figure is the same bytes; without
+// it cairo stamps the time of writing and two runs a second apart differ.
+TEST(Figure, PdfWithSourceDateEpochIsReproducible) {
+  const JobSpec job = sphere_drop();
+  FigureOptions fo;
+  fo.frames = {0};
+  fo.quiet = true;
+  TempDir tmp;
+  ::setenv("SOURCE_DATE_EPOCH", "1766016000", 1);  // 2025-12-18 00:00:00 UTC
+  std::vector<std::string> pdfs;
+  for (const char* name : {"a.pdf", "b.pdf"}) {
+    fo.output = tmp.file(name);
+    write_figure(job, fo);
+    pdfs.push_back(file_text(fo.output));
+  }
+  ::setenv("SOURCE_DATE_EPOCH", "yesterday", 1);
+  fo.output = tmp.file("c.pdf");
+  EXPECT_THROW(write_figure(job, fo), InputError);
+  ::unsetenv("SOURCE_DATE_EPOCH");
+  EXPECT_EQ(pdfs[0], pdfs[1]);
+  EXPECT_NE(pdfs[0].find("/CreationDate (20251218000000"), std::string::npos);
 }
 
 TEST(Figure, UnCompositingRecoversAlphaAndColour) {
