@@ -12,6 +12,7 @@
 #include "sim/material.h"
 #include "sim/thermal_params.h"
 #include "util/error.h"
+#include "util/render_limits.h"
 #include "util/vec.h"
 
 namespace pba {
@@ -101,22 +102,28 @@ struct CameraSpec {
 };
 
 struct LightSpec {
-  Vec3d direction = {-0.4, -1.0, -0.6};  // direction the light travels (normalised by parser)
-  Vec3d color = {1.0, 1.0, 1.0};
-  double intensity = 1.0;  // >= 0
+  // Direction the light travels (normalised by the parser).
+  Vec3d direction = {render_default::light_direction[0], render_default::light_direction[1],
+                     render_default::light_direction[2]};
+  Vec3d color = {render_default::light_color[0], render_default::light_color[1],
+                 render_default::light_color[2]};
+  double intensity = render_default::light_intensity;  // >= 0
 };
 
 enum class RenderView { Surfels, Phyxels };
 
 struct RenderSpec {
-  int width = 1280;                    // px, [kMinImageSize, kMaxImageSize] (util/render_limits.h)
-  int height = 720;                    // px, likewise
-  int fps = 30;                        // [1, 240]
-  Vec3d background = {1.0, 1.0, 1.0};  // linear RGB
-  bool ground = true;     // draw the first upward plane collider (or y = 0) as a ground
-  bool shadows = true;    // shadow map from the first light
-  int samples = 1;        // supersampling: 1, 4 or 16 samples per pixel
-  double exposure = 1.0;  // scales the shaded radiance before the filmic tone curve, > 0
+  int width = render_default::width;    // px, [kMinImageSize, kMaxImageSize] (util/render_limits.h)
+  int height = render_default::height;  // px, likewise
+  int fps = 30;                         // [1, 240]
+  Vec3d background = {render_default::background[0], render_default::background[1],
+                      render_default::background[2]};  // linear RGB
+  // Draw the first upward plane collider (or y = 0) as a ground.
+  bool ground = render_default::ground;
+  bool shadows = render_default::shadows;  // shadow map from the first light
+  int samples = render_default::samples;   // supersampling: 1, 4 or 16 samples per pixel
+  // Scales the shaded radiance before the filmic tone curve, > 0.
+  double exposure = render_default::exposure;
   RenderView view = RenderView::Surfels;
   std::string phyxel_color =
       "object";  // phyxel view: object | strain | detJ | speed | plastic | temperature
