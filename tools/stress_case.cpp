@@ -6,6 +6,7 @@
 
 #include "sim/simulator.h"
 #include "sim/watchdog.h"
+#include "tools/explosion_check.h"
 #include "tools/stress_cases.h"
 #include "util/error.h"
 
@@ -14,48 +15,6 @@ namespace pba {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Independent of the watchdog: finite state, energy not above its start by half the scale,
-// every phyxel within reach of where it could have got to.
-struct ExplosionCheck {
-  double e0 = 0, scale = 0, reach = 0, vmax = 0;
-  Vec3 c0;
-  explicit ExplosionCheck(const Simulator& sim) {
-    const Phyxels& p = sim.phyxels();
-    const EnergyReport e = sim.energy();
-    e0 = e.total();
-    double mass = 0, extent = 0, lowest = INFINITY;
-    c0 = stress::centroid(p.position);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      mass += p.mass[i];
-      extent = std::max(extent, (p.position[i] - c0).norm());
-      lowest = std::min(lowest, p.position[i].y());
-      vmax = std::max(vmax, p.velocity[i].norm());
-    }
-    scale = e.kinetic + e.internal.total() +
-            mass * sim.setup().gravity.norm() * (2 * extent + std::abs(lowest)) + 1e-9;
-    reach = 3 * extent + 1.0;
-  }
-  // Empty when the state is sane, else what is wrong.
-  std::string check(const Simulator& sim) const {
-    const Phyxels& p = sim.phyxels();
-    const double t = sim.time(), g = sim.setup().gravity.norm();
-    const double limit = reach + vmax * t + 0.5 * g * t * t;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!p.position[i].allFinite() || !p.velocity[i].allFinite())
-        return "phyxel " + std::to_string(i) + " non-finite";
-      if ((p.position[i] - c0).norm() > limit)
-        return "phyxel " + std::to_string(i) + " " +
-               format_number("%.3g", (p.position[i] - c0).norm()) +
-               " m from the start, beyond any reachable " + format_number("%.3g", limit) + " m";
-    }
-    const double e = sim.energy().total();
-    if (!std::isfinite(e)) return "energy non-finite";
-    if ((e - e0) / scale > 0.5)
-      return "energy grew by " + format_number("%.3g", (e - e0) / scale) + " x scale";
-    return "";
-  }
-};
 
 double cfl_formula_step(const Simulator& sim) {
   const Phyxels& p = sim.phyxels();
@@ -125,7 +84,7 @@ StressResult run_stress_case(const StressCase& c) {
     r.substeps = sim.substeps();
     r.sim_time = sim.time();
     const double e = sim.energy().total();
-    r.energy_change = std::isfinite(e) ? (e - check.e0) / check.scale : NAN;
+    r.energy_change = std::isfinite(e) ? (e - check.start_energy()) / check.energy_scale() : NAN;
   } catch (const SimulationError& e) {
     r.outcome = StressOutcome::Stopped;
     r.message = e.what();
