@@ -456,12 +456,12 @@ int main(int argc, char** argv) {
     return run(c);
   } catch (const pba::Interrupted& e) {
     const std::vector<std::string> left = pba::files_left(c.kept_dirs, started);
-    if (!e.left.empty()) std::cerr << "pba: interrupted; " << e.left << "\n";
+    const std::string said = "pba: interrupted" + (e.at.empty() ? "" : " " + e.at) + "; ";
+    if (!e.left.empty()) std::cerr << said << e.left << "\n";
     if (left.empty()) {
-      if (e.left.empty())
-        std::cerr << "pba: interrupted; no output was left under the requested names\n";
+      if (e.left.empty()) std::cerr << said << "no output was left under the requested names\n";
     } else {
-      std::cerr << (e.left.empty() ? "pba: interrupted; " : "pba: ")
+      std::cerr << (e.left.empty() ? said : "pba: ")
                 << "unfinished outputs were removed; finished files remain in\n";
       for (const std::string& l : left) std::cerr << "  " << l << "\n";
     }

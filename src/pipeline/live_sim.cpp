@@ -1,5 +1,7 @@
 #include "pipeline/live_sim.h"
 
+#include <cstdio>
+
 #include "util/error.h"
 #include "util/interrupt.h"
 #include "video/atomic_file.h"
@@ -88,6 +90,12 @@ std::string resume_note(const LiveSim* live, const std::string& dir) {
   return "frames up to " + std::to_string(live->checkpoints->saved()) +
          " and a checkpoint stay in '" + dir +
          "': run again with --resume (and the same --cache) to continue";
+}
+
+std::string stopped_at(const Simulator& sim) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.4g", sim.time());
+  return std::string("at t = ") + t + " s of the simulation";
 }
 
 }  // namespace pba

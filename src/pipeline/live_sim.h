@@ -44,5 +44,7 @@ struct LiveSim {
 
 // What an interrupted run leaves for --resume; "" without a checkpoint (or without `live`).
 std::string resume_note(const LiveSim* live, const std::string& cache_dir);
+// Where an interrupted simulation stopped: "at t = 0.431 s of the simulation".
+std::string stopped_at(const Simulator& sim);
 
 }  // namespace pba

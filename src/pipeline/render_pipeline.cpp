@@ -93,9 +93,7 @@ class RenderPipeline {
     try {
       error_.rethrow();
     } catch (const Interrupted& e) {
-      const std::string note = interrupted_note();
-      if (note.empty()) throw;
-      throw Interrupted(e.signal, note);
+      throw Interrupted(e.signal, interrupted_note(), live_ ? stopped_at(live_->sim) : "");
     }
   }
 
@@ -208,8 +206,10 @@ class RenderPipeline {
     const std::string note = resume_note(live_, opt_.cache_dir);
     const std::string no_video = plan_.video.empty() ? "" : "; no video was left";
     if (plan_.png_dir.empty() || done_ == 0) return note.empty() ? "" : note + no_video;
-    return std::to_string(done_) + " completed PNG frames stay in '" + plan_.png_dir + "'" +
-           no_video + (note.empty() ? "" : "; " + note);
+    const std::string frames =
+        done_ == 1 ? " completed PNG frame stays" : " completed PNG frames stay";
+    return std::to_string(done_) + frames + " in '" + plan_.png_dir + "'" + no_video +
+           (note.empty() ? "" : "; " + note);
   }
 
   const JobSpec& job_;

@@ -231,8 +231,7 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
     std::string left = resume_note(&live, opt.cache_dir);
     if (ply && !ply->left(frames).empty())
       left = ply->left(frames) + (left.empty() ? "" : "; " + left);
-    if (left.empty()) throw;
-    throw Interrupted(e.signal, left);
+    throw Interrupted(e.signal, left, stopped_at(live.sim));
   }
   live.finish();
   if (ply) ply->finish(job, frames, live.sim.phyxels().size());

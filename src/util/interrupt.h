@@ -30,13 +30,17 @@ void reset_interrupt();
 int track_temporary(const std::string& path);
 void untrack_temporary(int slot);
 
-// Thrown by a stage that noticed SIGINT/SIGTERM; `left` says what output remains, if any.
+// Thrown by a stage that noticed SIGINT/SIGTERM; `left` says what output remains, if any, and
+// `at` where the run stopped ("at t = 0.43 s of the simulation"), if known.
 class Interrupted : public std::runtime_error {
  public:
-  explicit Interrupted(int sig, std::string what_is_left = "")
-      : std::runtime_error("interrupted by signal"), signal(sig), left(std::move(what_is_left)) {}
+  explicit Interrupted(int sig, std::string what_is_left = "", std::string where = "")
+      : std::runtime_error("interrupted by signal"),
+        signal(sig),
+        left(std::move(what_is_left)),
+        at(std::move(where)) {}
   int signal;
-  std::string left;
+  std::string left, at;
 };
 
 // Throws Interrupted if a signal arrived.

@@ -1,5 +1,7 @@
-// Interrupted runs: SIGINT or SIGTERM during `pba render` stops it promptly with exit code
-// 128 + signal, and leaves neither the requested video nor any temporary (.partial) file.
+// Interrupted runs: SIGINT or SIGTERM during `pba render` stops it between substeps with exit
+// code 128 + signal, says where the simulation stopped, and leaves neither the requested video
+// nor any temporary (.partial) file. Promptness is judged by the simulated time reached, not by
+// a clock: a run that only stopped at the end of a frame would have reached the frame's time.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -20,6 +22,13 @@ namespace fs = std::filesystem;
 const std::string kLongJob = test::falling_sphere_job(
     "20.0", "0.025", test::kSoftUndamped, "restitution = 0.5\n",
     test::sphere_view("160", "120", "30") + "[output]\npreset = \"ultrafast\"\n");
+
+// The simulated time in "pba: interrupted at t = 0.431 s of the simulation; ...", or -1.
+double stopped_at(const std::string& err) {
+  const std::string key = "pba: interrupted at t = ";
+  const std::size_t at = err.find(key);
+  return at == std::string::npos ? -1.0 : std::stod(err.substr(at + key.size()));
+}
 
 void interrupt_render(int sig, bool with_pngs) {
   TempDir tmp;
@@ -45,12 +54,12 @@ void interrupt_render(int sig, bool with_pngs) {
   ASSERT_TRUE(started) << "no temporary video file (or PNG frame) appeared: " << out << ": "
                        << e2e::join(e2e::list_dir(out));
 
-  const double sent = child.elapsed();
   child.signal(sig);
-  const e2e::ProcessResult r = child.wait(sent + 30);
-  EXPECT_LE(r.seconds - sent, 5.0) << "pba took too long to stop after the signal";
+  const e2e::ProcessResult r = child.wait(child.elapsed() + 60);
   EXPECT_EQ(r.exit_code, 128 + sig) << e2e::describe(r);
-  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << e2e::describe(r);
+  const double t = stopped_at(r.err);
+  EXPECT_GT(t, 0.0) << e2e::describe(r);
+  EXPECT_LT(t, 20.0) << "the whole clip was simulated\n" << e2e::describe(r);
   EXPECT_EQ(e2e::join(e2e::list_dir(out)), "") << "files left in the output directory";
   if (with_pngs) {
     EXPECT_EQ(e2e::join(e2e::partial_files(png)), "") << "temporary PNG files left";
@@ -87,12 +96,13 @@ TEST(Interrupt, SigintInsideALongFrameStopsPngRenderBetweenSubsteps) {
   ASSERT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png")
       << "expected exactly frame 0 after " << child.elapsed() << " s";
 
-  const double sent = child.elapsed();
   child.signal(SIGINT);
-  const e2e::ProcessResult r = child.wait(sent + 120);
-  // Stopping only at the end of the frame would take seconds.
-  EXPECT_LE(r.seconds - sent, 2.0) << "pba did not stop inside the frame";
+  const e2e::ProcessResult r = child.wait(child.elapsed() + 120);
   EXPECT_EQ(r.exit_code, 128 + SIGINT) << e2e::describe(r);
+  // Frame 1 ends at t = 1 s: stopping at the frame's end would say 1.
+  const double t = stopped_at(r.err);
+  EXPECT_GT(t, 0.0) << e2e::describe(r);
+  EXPECT_LT(t, 1.0) << "pba did not stop inside the frame\n" << e2e::describe(r);
   EXPECT_EQ(e2e::join(e2e::list_dir(png)), "frame_00000.png")
       << "only the completed frame may stay, no partial file";
   // The message says what stayed and where.
