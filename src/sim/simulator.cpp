@@ -112,8 +112,7 @@ void Simulator::build_stages() {
   if (setup_.bodies.size() > 1 || plastic)
     contact_.emplace(p_, nb_, setup_.contact_friction,
                      plastic ? std::move(self_contact) : std::vector<std::uint8_t>{});
-  contact_radius_.resize(p_.size());
-  for (std::size_t i = 0; i < p_.size(); ++i) contact_radius_[i] = contact_radius(p_, i);
+  set_contact_radii();
   bool thermal = false;
   for (const BodySetup& b : setup_.bodies) thermal |= b.thermal.has_value();
   if (thermal) {
@@ -122,6 +121,24 @@ void Simulator::build_stages() {
     if (heat_->melts()) fluid_.emplace(p_, *sph_, setup_);
   }
   order_stages();
+}
+
+// Each phyxel's radius against the colliders: contact_radius() (0.4 r_bar, about 0.7 of the
+// spacing), or, for a phyxel that starts closer to a collider than that but no closer than half
+// of it, the clearance it starts with. A body placed on the ground as a job writes it (position
+// = half its height) has its outer layer half a spacing from the ground: projecting that layer
+// out at the first substep would compress it by a third of the spacing at once, which gave an
+// undamped 8 cm box of the default material 100 times the scene's energy. So the body rests where
+// it was placed. A phyxel deeper inside is pushed out as before (the watchdog sees the energy).
+void Simulator::set_contact_radii() {
+  contact_radius_.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    double r = contact_radius(p_, i);
+    Vec3 normal;
+    for (const Collider& c : setup_.colliders)
+      if (const double d = c.distance(p_.position[i], &normal); d < r && d >= 0.5 * r) r = d;
+    contact_radius_[i] = r;
+  }
 }
 
 // CFL: dt <= C * r_bar / c with the dilatational wave speed of each phyxel's material.

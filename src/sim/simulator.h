@@ -111,6 +111,7 @@ class Simulator {
   void add_body(std::size_t b);
   void add_ghosts(const BodySetup& body, std::uint32_t first);
   void build_stages();
+  void set_contact_radii();
   void order_stages();          // fills stages_ from the stages that exist
   void add_reference_update();  // the one stage a run may add (a rebase, a checkpoint)
   void kick(double dt);
