@@ -1,7 +1,8 @@
-// Throughput of Simulator::step in phyxel-steps per second on jittered-lattice boxes of ~1k,
-// ~10k and ~100k phyxels (16-neighbour r_bar, elastic + volume term, no colliders), with 1 and 2
-// OpenMP threads; plus damping on (implicit CG, mean iterations per step), hourglass on, and
-// both (what every job in render_jobs/ uses: damping 0.0005-0.004 s, hourglass 0.1).
+// Throughput of Simulator::step in phyxel-steps per second on the boxes of bench/jobs/box_1k,
+// box_10k and box_100k.toml (1 cm lattices, 16-neighbour r_bar, elastic + volume term, no
+// colliders), with 1 and 2 OpenMP threads; plus damping on (implicit CG, mean iterations per
+// step), hourglass on, and both (box_10k_damped.toml, what every job in render_jobs/ uses:
+// damping 0.0005-0.004 s, hourglass 0.1).
 // Besides Google Benchmark's output it prints a plain table and writes it as CSV, with the
 // simulator's state bytes per phyxel and the mean neighbour count, to `-o FILE` (default
 // bench_sim.csv in the build's bench/ folder).
@@ -21,11 +22,12 @@
 #include <ctime>
 #include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "job/job_parser.h"
+#include "pipeline/scene_builder.h"
 #include "sim/simulator.h"
 
 namespace {
@@ -43,51 +45,49 @@ bool damped(Variant v) {
   return v == Variant::Damping || v == Variant::DampingHourglass;
 }
 
-// A jittered cubic lattice (spacing 1 cm) with a smooth initial velocity field, so the body
-// deforms and the damping solve has work to do.
-pba::SimulationSetup box_setup(int nx, int ny, int nz, Variant v) {
-  const double a = 0.01;
-  pba::BodySetup b;
-  b.name = "box";
-  b.material.damping = 0;  // undamped unless the variant sets damping
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> jitter(-0.2 * a, 0.2 * a);
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k) {
-        const Vec3 x((i + 0.5) * a + jitter(rng), (j + 0.5) * a + jitter(rng),
-                     (k + 0.5) * a + jitter(rng));
-        b.rest.push_back(x);
-        b.velocity.emplace_back(0.0, 0.2 * std::sin(x.x() / (nx * a) * 3.14159), -0.1 * x.y());
-      }
-  b.solid_volume = nx * ny * nz * a * a * a;
-  b.material.density = 1000;
-  b.material.young = 1e5;
-  b.material.poisson = 0.3;
-  b.material.volume_stiffness = 1e5;
-  if (v == Variant::Damping) b.material.damping = 0.01;
-  if (v == Variant::Hourglass) b.material.hourglass = 0.1;
-  if (v == Variant::DampingHourglass) b.material.damping = 0.002, b.material.hourglass = 0.1;
-  b.neighbors = 16;
-  pba::SimulationSetup s;
-  s.bodies.push_back(std::move(b));
-  s.gravity = Vec3::Zero();
+// The scene of bench/jobs/box_SIZE.toml (box_10k_damped.toml for the render jobs'
+// configuration at 10k), parsed and sampled by the same code as a user's job
+// (load_job -> build_scene), the variant's material keys set like --set; then a smooth initial
+// velocity field, so the body deforms and the damping solve has work to do.
+pba::SimulationSetup box_setup(const char* size, Variant v) {
+  const std::string jobs = std::string(PBA_SOURCE_DIR) + "/bench/jobs/";
+  std::string file = jobs + "box_" + size + ".toml";
+  std::vector<pba::Override> set;
+  const auto key = [&](const std::string& k) { set.push_back(pba::parse_set_option(k)); };
+  if (v == Variant::Damping) key("object[0].material.damping=0.01");
+  if (v == Variant::Hourglass) key("object[0].material.hourglass=0.1");
+  if (v == Variant::DampingHourglass) {
+    if (std::string(size) == "10k") {
+      file = jobs + "box_10k_damped.toml";
+    } else {
+      key("object[0].material.damping=0.002");
+      key("object[0].material.hourglass=0.1");
+    }
+  }
+  pba::SimulationSetup s = pba::build_scene(pba::load_job(file, set), false, false).sim;
+  pba::BodySetup& b = s.bodies.at(0);
+  Vec3 low = b.rest.at(0), high = low;
+  for (const Vec3& x : b.rest) low = low.cwiseMin(x), high = high.cwiseMax(x);
+  const double length = high.x() - low.x() + 0.01;  // the box's edge: one spacing past the centres
+  b.velocity.clear();
+  for (const Vec3& r : b.rest) {
+    const Vec3 x = r - low + Vec3::Constant(0.005);  // from the box's corner
+    b.velocity.emplace_back(0.0, 0.2 * std::sin(x.x() / length * 3.14159), -0.1 * x.y());
+  }
   return s;
 }
 
 struct Size {
-  const char* label;
-  int nx, ny, nz;
+  const char* label;  // bench/jobs/box_LABEL.toml
 };
-constexpr Size kSizes[] = {{"1k", 10, 10, 10}, {"10k", 22, 22, 21}, {"100k", 46, 47, 46}};
+constexpr Size kSizes[] = {{"1k"}, {"10k"}, {"100k"}};
 
 // Simulators are built once per (size, variant) and reused by every run of that case.
 pba::Simulator& simulator(int size, Variant v) {
   static std::map<std::pair<int, Variant>, std::unique_ptr<pba::Simulator>> cache;
   auto& sim = cache[{size, v}];
   if (!sim) {
-    const Size& s = kSizes[size];
-    sim = std::make_unique<pba::Simulator>(box_setup(s.nx, s.ny, s.nz, v));
+    sim = std::make_unique<pba::Simulator>(box_setup(kSizes[size].label, v));
   }
   return *sim;
 }
