@@ -75,11 +75,43 @@ void ReferenceUpdate::rebase(Phyxels& p, Neighborhoods& nb, const std::vector<st
   if (p.plastic_strain.empty()) p.plastic_strain.assign(p.size(), Mat3::Zero());
   if (baseline_.empty()) baseline_.assign(p.size(), Mat3::Zero());
   if (p.rest_jacobian.empty()) p.rest_jacobian.assign(p.size(), 1.0);
+  if (drift_.empty()) drift_.assign(p.size(), 0.0);
   const std::size_t first_record = records_.size();
+  const std::vector<std::uint8_t> rows = rows_to_rebuild(p, nb, bodies, s.rebase_keep);
   for (std::size_t b = 0; b < bodies.size(); ++b)
     if (bodies[b]) rebase_body(p, b, f, time);
-  const RestStateReport report = rebuild_rest_state(p, nb, body_begin_, body_k, s, bodies);
-  measure_rebuilt(p, nb, first_record, report);
+  rebuild_rest_state(p, nb, body_begin_, body_k, s, rows);
+  measure_rebuilt(p, nb, first_record, rows);
+}
+
+// The rows of the flagged bodies whose neighbours may have moved relative to them by more than
+// keep * h_i since the row was built; called before the rebase, while rest and position still
+// differ. Bounded by the sum over rebases of max_j |u_j - u_i| (a rigid rotation counts as
+// motion: a kept A_i^-1 would not turn with it). A kept row's d_ij are those of its exact
+// rebuild with its neighbours' rest positions off by at most that, and its own support.
+std::vector<std::uint8_t> ReferenceUpdate::rows_to_rebuild(const Phyxels& p,
+                                                           const Neighborhoods& nb,
+                                                           const std::vector<std::uint8_t>& bodies,
+                                                           double keep) {
+  std::vector<std::uint8_t> rows(p.size(), 0);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (!bodies[b]) continue;
+    const std::ptrdiff_t first = body_begin_[b], last = body_begin_[b + 1];
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = first; i < last; ++i) {
+      const Vec3 ui = p.position[i] - p.rest[i];
+      double moved = 0;
+      for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+        const std::uint32_t j = nb.index[e];
+        moved = std::max(moved, (p.position[j] - p.rest[j] - ui).squaredNorm());
+      }
+      drift_[i] += std::sqrt(moved);
+      if (keep > 0 && drift_[i] <= keep * p.support[i]) continue;
+      rows[i] = 1;
+      drift_[i] = 0;
+    }
+  }
+  return rows;
 }
 
 // Body b's phyxels: the elastic strain carried into the new frame (bounded in energy), the
@@ -158,27 +190,32 @@ void ReferenceUpdate::rebase_body(Phyxels& p, std::size_t b, const std::vector<M
   records_.push_back(r);
   last_rebase_[b] = time;
   ++rebases_;
-  rebuilt_ += last - first;
 }
 
-// The rest state's side of the records from `first_record` on: supports, neighbour counts,
-// nearest rest distance and the volume change since the start.
+// The rest state's side of the records from `first_record` on: rows rebuilt, supports,
+// neighbour counts, nearest rest distance and the volume change since the start.
 void ReferenceUpdate::measure_rebuilt(const Phyxels& p, const Neighborhoods& nb,
-                                      std::size_t first_record, const RestStateReport& report) {
+                                      std::size_t first_record,
+                                      const std::vector<std::uint8_t>& rows) {
   for (std::size_t k = first_record; k < records_.size(); ++k) {
     RebaseRecord& r = records_[k];
     const std::size_t first = body_begin_[r.body], last = body_begin_[r.body + 1];
     r.support_min = *std::min_element(p.support.begin() + first, p.support.begin() + last);
     r.support_max = *std::max_element(p.support.begin() + first, p.support.begin() + last);
-    r.neighbors_min = report.neighbors_min, r.neighbors_max = report.neighbors_max;
+    r.neighbors_min = SIZE_MAX;
     double nearest = INFINITY, vmin = INFINITY, vmax = 0;
     for (std::size_t i = first; i < last; ++i) {
+      r.rows_rebuilt += rows[i];
+      const std::size_t count = nb.offset[i + 1] - nb.offset[i];
+      r.neighbors_min = std::min(r.neighbors_min, count);
+      r.neighbors_max = std::max(r.neighbors_max, count);
       for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e)
         nearest = std::min(nearest, (p.rest[nb.index[e]] - p.rest[i]).norm());
       vmin = std::min(vmin, p.volume[i] / volume0_[i]),
       vmax = std::max(vmax, p.volume[i] / volume0_[i]);
     }
     r.nearest_min = nearest, r.volume_min = vmin, r.volume_max = vmax;
+    rebuilt_ += r.rows_rebuilt;
   }
 }
 

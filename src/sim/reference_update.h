@@ -6,7 +6,10 @@
 // Whole bodies are rebased, never single phyxels: a phyxel whose rest state moved while its
 // neighbours' did not sees u_j - u_i jump by the old displacement, a spurious strain as large as
 // the flow itself (docs/physics.md "Reference update"). A request for some phyxels (melting)
-// rebases the bodies that hold them.
+// rebases the bodies that hold them. What a rebase searches anew is only the rows of the
+// neighbourhoods that moved: a row whose neighbours stayed, relative to it, within
+// RestStateSettings::rebase_keep of its support since it was built keeps its neighbours, h and
+// A^-1, so the cost of a rebase follows the part of the body that flowed (or turned).
 //
 // The elastic state survives the rebase: the material's stress-free shape, C_free = I + 2 eps_p
 // in the old frame, is pulled into the new one as eps_p' = 1/2 (F^-T C_free F^-1 - I) (for
@@ -38,6 +41,7 @@ struct RebaseRecord {
   double det_min = 0, det_max = 0;             // of F_i at the rebase
   double support_min = 0, support_max = 0;     // h_i after
   std::size_t neighbors_min = 0, neighbors_max = 0;
+  std::size_t rows_rebuilt = 0;           // rows searched anew (the others kept, rest_state.h)
   double nearest_min = 0;                 // shortest rest-state edge |x_j - x_i| after
   double volume_min = 0, volume_max = 0;  // v_i after, relative to v_i at the start
   double omega_max = 0;                   // measured after the rebase (set by the simulator), rad/s
@@ -80,7 +84,7 @@ class ReferenceUpdate {
   const std::vector<Mat3>& baseline() const { return baseline_; }
   // F relative to the original rest state, F_i G_i, for each phyxel.
   std::vector<Mat3> origin_gradients(const std::vector<Mat3>& f) const;
-  // Rebases so far, summed over bodies, and phyxels rebuilt.
+  // Rebases so far, summed over bodies, and rest-state rows rebuilt (searched anew).
   std::size_t rebases() const { return rebases_; }
   std::size_t phyxels_rebuilt() const { return rebuilt_; }
   // One record per rebased body, in order.
@@ -90,13 +94,16 @@ class ReferenceUpdate {
   // Its evolving state (sim/state_archive.h).
   template <class A>
   void state(A& a) {
-    a(origin_, origin_gradient_, baseline_, volume0_, last_rebase_, rebases_, rebuilt_, records_);
+    a(origin_, origin_gradient_, baseline_, volume0_, last_rebase_, rebases_, rebuilt_, records_,
+      drift_);
   }
 
  private:
   void rebase_body(Phyxels& p, std::size_t b, const std::vector<Mat3>& f, double time);
+  std::vector<std::uint8_t> rows_to_rebuild(const Phyxels& p, const Neighborhoods& nb,
+                                            const std::vector<std::uint8_t>& bodies, double keep);
   void measure_rebuilt(const Phyxels& p, const Neighborhoods& nb, std::size_t first_record,
-                       const RestStateReport& report);
+                       const std::vector<std::uint8_t>& rows);
 
   const MaterialTable& materials_;
   std::vector<std::size_t> body_begin_;
@@ -106,6 +113,9 @@ class ReferenceUpdate {
   std::vector<Mat3> baseline_;         // eps_p right after the last rebase (empty = zero)
   std::vector<double> volume0_;        // v_i at the start (diagnostics)
   std::vector<double> last_rebase_;    // time of each body's last rebase
+  // Per row, a bound on how far its neighbours moved relative to it since it was built
+  // (rows_to_rebuild; empty until the first rebase).
+  std::vector<double> drift_;
   std::size_t rebases_ = 0, rebuilt_ = 0;
   std::vector<RebaseRecord> records_;
 };

@@ -24,55 +24,65 @@ struct Row {
   bool kept = false;  // copied from the previous rest state (rebuild_rest_state)
 };
 
-// A body the reference update leaves alone keeps its rows as they are in `nb`.
-void keep_rows(const Neighborhoods& nb, std::size_t first, std::size_t last,
-               std::vector<Row>& rows) {
-  for (std::size_t i = first; i < last; ++i) {
-    Row& row = rows[i];
-    row.kept = true;
-    row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
-    row.moment_inverse = nb.moment_inverse[i];
-    row.kept_weight_scale = nb.weight_scale[i];
-    if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
-      row.quadratic = std::make_unique<Mat36>(nb.quadratic[quad]);
-  }
+// A row the reference update leaves alone keeps its neighbours, M_i, N_i and weight scale as
+// they are in `nb` (its r_bar and h stay in p).
+void keep_row(const Neighborhoods& nb, std::size_t i, Row& row) {
+  row.kept = true;
+  row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
+  row.moment_inverse = nb.moment_inverse[i];
+  row.kept_weight_scale = nb.weight_scale[i];
+  if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+    row.quadratic = std::make_unique<Mat36>(nb.quadratic[quad]);
 }
 
-// The neighbour search of one body [first, last): r_bar over its k nearest, then the support
-// grown until A is well-posed (or max_growth), A^-1 and, where the first-order fit is biased,
-// the second-order stencil. Rows are independent: in parallel, each writes its own.
-void find_rows(Phyxels& p, std::size_t first, std::size_t last, int k, const RestStateSettings& s,
-               std::vector<Row>& rows) {
-  std::span<const Vec3> pts(p.rest.data() + first, last - first);
-  PointIndex index(pts);
-#pragma omp parallel for schedule(dynamic, 64)
-  for (std::ptrdiff_t li = 0; li < static_cast<std::ptrdiff_t>(pts.size()); ++li) {
-    const std::size_t i = first + li;
-    const std::vector<double> dist = index.nearest_distances(pts[li], k, li);
-    const double rbar =
-        dist.empty() ? 0.0 : std::accumulate(dist.begin(), dist.end(), 0.0) / dist.size();
-    double h = s.support_factor * rbar;
-    Row& row = rows[i];
-    MomentInverse inv;
-    for (int attempt = 0;; ++attempt) {
-      index.within(pts[li], h, li, row.j);
-      for (auto& j : row.j) j += first;
-      inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
-      if (!inv.regularized || attempt == s.max_growth || h <= 0) break;
-      h *= s.growth;
-      row.grown = true;
-    }
-    SecondOrderStencil second;
-    if (s.second_order && !inv.regularized)
-      second = second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
-                                    s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
-    // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
-    row.moment_inverse = second.used ? second.linear : poly6_constant(h) * inv.a_inv;
-    if (second.used) row.quadratic = std::make_unique<Mat36>(second.quadratic);
-    row.regularized = inv.regularized;
-    p.mean_spacing[i] = rbar;
-    p.support[i] = h;
+// The neighbour search of row i of a body whose rest positions are `pts` (body-local index li):
+// r_bar over its k nearest, then the support grown until A is well-posed (or max_growth), A^-1
+// and, where the first-order fit is biased, the second-order stencil.
+void find_row(Phyxels& p, const PointIndex& index, std::span<const Vec3> pts, std::size_t first,
+              std::size_t li, int k, const RestStateSettings& s, Row& row) {
+  const std::size_t i = first + li;
+  const std::vector<double> dist = index.nearest_distances(pts[li], k, li);
+  const double rbar =
+      dist.empty() ? 0.0 : std::accumulate(dist.begin(), dist.end(), 0.0) / dist.size();
+  double h = s.support_factor * rbar;
+  MomentInverse inv;
+  for (int attempt = 0;; ++attempt) {
+    index.within(pts[li], h, li, row.j);
+    for (auto& j : row.j) j += first;
+    inv = invert_moment_matrix(p.rest[i], row.j, p.rest, h, s.min_eigen_ratio);
+    if (!inv.regularized || attempt == s.max_growth || h <= 0) break;
+    h *= s.growth;
+    row.grown = true;
   }
+  SecondOrderStencil second;
+  if (s.second_order && !inv.regularized)
+    second = second_order_stencil(p.rest[i], row.j, p.rest, h, s.second_order_min_bias,
+                                  s.second_order_min_eigen_ratio, s.second_order_max_stiffness);
+  // d_ij = A^-1 x w = (c A^-1) x w~ with w = c w~: fold the kernel constant into M_i.
+  row.moment_inverse = second.used ? second.linear : poly6_constant(h) * inv.a_inv;
+  if (second.used) row.quadratic = std::make_unique<Mat36>(second.quadratic);
+  row.regularized = inv.regularized;
+  p.mean_spacing[i] = rbar;
+  p.support[i] = h;
+}
+
+// The rows of one body [first, last): searched anew where `rebuild` is null or flags them, kept
+// from `nb` otherwise. Rows are independent: in parallel, each writes its own.
+void body_rows(Phyxels& p, const Neighborhoods& nb, std::size_t first, std::size_t last, int k,
+               const RestStateSettings& s, const std::vector<std::uint8_t>* rebuild,
+               std::vector<Row>& rows) {
+  std::vector<std::uint32_t> search;  // body-local rows to search
+  for (std::size_t i = first; i < last; ++i)
+    if (!rebuild || (*rebuild)[i])
+      search.push_back(static_cast<std::uint32_t>(i - first));
+    else
+      keep_row(nb, i, rows[i]);
+  if (search.empty()) return;
+  std::span<const Vec3> pts(p.rest.data() + first, last - first);
+  const PointIndex index(pts);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t r = 0; r < static_cast<std::ptrdiff_t>(search.size()); ++r)
+    find_row(p, index, pts, first, search[r], k, s, rows[first + search[r]]);
 }
 
 // The forward arrays: offsets, neighbours, w~_ij, M_i and 1 / sum_j w~_ij, then the
@@ -190,12 +200,8 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
     p.mean_spacing.assign(n, 0.0);
   }
   std::vector<Row> rows(n);
-  for (std::size_t b = 0; b + 1 < body_begin.size(); ++b) {
-    if (rebuild && !(*rebuild)[b])
-      keep_rows(nb, body_begin[b], body_begin[b + 1], rows);
-    else
-      find_rows(p, body_begin[b], body_begin[b + 1], body_k[b], s, rows);
-  }
+  for (std::size_t b = 0; b + 1 < body_begin.size(); ++b)
+    body_rows(p, nb, body_begin[b], body_begin[b + 1], body_k[b], s, rebuild, rows);
   RestStateReport report;
   assemble_rows(p, rows, nb, report);
   count_rows(rows, report);

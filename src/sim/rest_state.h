@@ -23,6 +23,10 @@ struct RestStateSettings {
   double second_order_min_bias = 0.3;
   double second_order_min_eigen_ratio = 0.03;
   double second_order_max_stiffness = 2.0;  // sum_j |d_ij|^2 over the linear row's, at most
+  // A rebase rebuilds a row only where its neighbours may have moved, relative to it, by more
+  // than rebase_keep * h_i since the row was built (sim/reference_update.h); 0 rebuilds every
+  // row of a rebased body, as a full build would.
+  double rebase_keep = 1e-3;
 };
 
 struct RestStateReport {
@@ -41,9 +45,10 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
                                  const std::vector<std::size_t>& body_begin,
                                  const std::vector<int>& body_k, const RestStateSettings& s);
 
-// The same for the bodies with rebuild[b] != 0 only (reference update, sim/reference_update.h):
-// the other bodies keep their rows, r_bar, h and A^-1 as they are in `nb`; the arrays and the
-// reverse adjacency are reassembled for all. The report covers the rebuilt bodies.
+// The same for the rows with rebuild[i] != 0 only (one flag per phyxel; reference update,
+// sim/reference_update.h): the other rows keep their neighbours, r_bar, h, A^-1 and weight scale
+// as they are in `nb` and p, and only their w~_ij follow the new rest positions; the arrays, the
+// MLS sums and the reverse adjacency are reassembled for all. The report covers the rebuilt rows.
 RestStateReport rebuild_rest_state(Phyxels& p, Neighborhoods& nb,
                                    const std::vector<std::size_t>& body_begin,
                                    const std::vector<int>& body_k, const RestStateSettings& s,
