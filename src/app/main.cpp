@@ -3,6 +3,8 @@
 // interrupted.
 #include <omp.h>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -423,6 +425,10 @@ int run(Command& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Arrays over 1 MiB get their own mapping, given back when freed: glibc's default threshold
+  // grows with the arrays freed, and the set-up's freed search rows then stay resident under
+  // the simulator's arrays (1M phyxels: 32 MB of the peak, docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   pba::install_interrupt_handlers();  // before anything slow: loading a job can take a while
   CLI::App app{"pba: point-based animation of elastic, plastic and melting objects"};
   Command c;

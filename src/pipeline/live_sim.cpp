@@ -33,7 +33,7 @@ std::optional<Checkpointer> make_checkpointer(const JobSpec& job, const std::str
 
 }  // namespace
 
-LiveSim::LiveSim(const Scene& scene) : sim(scene.sim), watchdog(sim) {
+LiveSim::LiveSim(SimulationSetup setup) : sim(std::move(setup)), watchdog(sim) {
   sim.set_abort_check(throw_if_interrupted);
 }
 

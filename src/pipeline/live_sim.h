@@ -26,7 +26,8 @@ struct LiveSim {
   CacheWriter* cache = nullptr;  // the caller's; null without --cache
   std::optional<Checkpointer> checkpoints;
 
-  explicit LiveSim(const Scene& scene);
+  // The scene's simulation setup moves in (its bodies' arrays end in the phyxels).
+  explicit LiveSim(SimulationSetup setup);
   // Built from the first frame's state, also when resuming.
   void build_surfels(const Scene& scene, const JobSpec& job);
   // Checkpoints of a run with a cache (none without `cache_dir`).

@@ -204,16 +204,16 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   check_resume(opt.resume, opt.cache_dir, opt.export_dir, "--export (export in another run)");
   const bool surfels = opt.export_surfels && !opt.export_dir.empty();
   // The cache and the surfel export need the surfels; else sampling them is wasted set-up.
-  const Scene scene = build_scene(job, /*render=*/false, !opt.cache_dir.empty() || surfels);
-  LiveSim live(scene);
+  Scene scene = build_scene(job, /*render=*/false, !opt.cache_dir.empty() || surfels);
+  const double ground = lowest_rest_y(scene.sim);
+  LiveSim live(std::move(scene.sim));  // not held twice (a 1M-phyxel job peaks in the set-up)
   defer_interrupts();  // outputs from here on: stop between frames and say what stays
   std::optional<PlyExport> ply;
   if (!opt.export_dir.empty()) ply.emplace(opt.export_dir, surfels);
   make_stats_dir(opt.stats_path);
   live.start_checkpoints(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
   std::optional<CacheWriter> cache;
-  if (!opt.cache_dir.empty())
-    cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim)), live.cache = &*cache;
+  if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir, job, ground), live.cache = &*cache;
   if (cache || surfels) live.build_surfels(scene, job);
   const int start = opt.resume ? live.resume(opt.quiet) : 0;
 
@@ -251,7 +251,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
   const auto t0 = Clock::now();
   const RenderPlan plan = plan_render(job, opt);
   const std::optional<CacheReader> from_cache = open_from_cache(job, opt.from_cache, plan);
-  const Scene scene = from_cache ? view_scene(job, *from_cache) : build_scene(job);
+  Scene scene = from_cache ? view_scene(job, *from_cache) : build_scene(job);
   std::optional<CacheWriter> to_cache;
   if (!opt.cache_dir.empty() && !from_cache)
     to_cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
@@ -261,7 +261,7 @@ RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
 
   std::unique_ptr<LiveSim> live;  // what a direct render simulates with
   if (!from_cache) {
-    live = std::make_unique<LiveSim>(scene);
+    live = std::make_unique<LiveSim>(std::move(scene.sim));
     live->build_surfels(scene, job);
     if (to_cache) live->cache = &*to_cache;
   }

@@ -27,6 +27,7 @@ MaterialTable material_table(const SimulationSetup& setup) {
 Simulator::Simulator(SimulationSetup setup)
     : setup_(std::move(setup)), materials_(material_table(setup_)) {
   body_begin_.push_back(0);
+  reserve_phyxels();
   for (std::size_t b = 0; b < setup_.bodies.size(); ++b) add_body(b);
   p_.force.assign(p_.size(), Vec3::Zero());
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k_, setup_.rest);
@@ -68,6 +69,22 @@ void Simulator::add_body(std::size_t b) {
   if (!body.ghosts.empty()) add_ghosts(body, static_cast<std::uint32_t>(p_.rest.size() - n));
   body_begin_.push_back(p_.rest.size());
   body_k_.push_back(body.neighbors);
+  // The phyxels hold them now: setup() keeps the body's parameters, not a second copy of its
+  // per-phyxel arrays (57 B per phyxel at the set-up's peak).
+  BodySetup& done = setup_.bodies[b];
+  std::vector<Vec3>().swap(done.rest);
+  std::vector<Vec3>().swap(done.velocity);
+  std::vector<double>().swap(done.volume);
+  std::vector<std::uint8_t>().swap(done.pinned);
+  done.ghosts = ClampGhosts();
+}
+
+// Exact capacities: no slack, and no copy of a half-grown array at the set-up's peak.
+void Simulator::reserve_phyxels() {
+  std::size_t n = 0;
+  for (const BodySetup& b : setup_.bodies) n += b.rest.size();
+  p_.rest.reserve(n), p_.position.reserve(n), p_.velocity.reserve(n), p_.mass.reserve(n);
+  p_.volume.reserve(n), p_.body.reserve(n), p_.pinned.reserve(n);
 }
 
 // The body's clamp ghosts (body-local indices), checked and appended as global indices.

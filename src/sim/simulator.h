@@ -52,6 +52,8 @@ class Simulator {
   const Neighborhoods& neighborhoods() const { return nb_; }
   const RestStateReport& rest_report() const { return rest_report_; }
   const std::vector<std::size_t>& body_begin() const { return body_begin_; }
+  // The setup, less the bodies' per-phyxel arrays (rest, velocity, volume, pinned, ghosts),
+  // which are in phyxels().
   const SimulationSetup& setup() const { return setup_; }
   // Heat and liquid stages: null unless the job has them.
   const Heat* heat() const { return heat_ ? &*heat_ : nullptr; }
@@ -108,6 +110,7 @@ class Simulator {
     const char* name;
     std::function<void(double dt)> run;
   };
+  void reserve_phyxels();
   void add_body(std::size_t b);
   void add_ghosts(const BodySetup& body, std::uint32_t first);
   void build_stages();

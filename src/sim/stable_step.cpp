@@ -34,7 +34,12 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
   const std::vector<Vec3> saved = p.position;
   double spacing = 0;
   for (double r : p.mean_spacing) spacing = std::max(spacing, r);
-  std::vector<Vec3> kx(n), f0(n), f_plus(n);
+  // Two work vectors, not four: the forces at the current positions go into p.force (which
+  // the next substep's elastic stage overwrites before anything reads it), and K x into the
+  // perturbed forces (a 1M-phyxel set-up peaks here).
+  std::vector<Vec3>& f0 = p.force;
+  f0.resize(n);
+  std::vector<Vec3> kx(n);
   if (x.size() != n) {
     x.resize(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -62,9 +67,9 @@ double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<
     for (std::size_t i = 0; i < n; ++i) x[i] /= norm, xmax = std::max(xmax, x[i].norm());
     const double eps = 1e-7 * spacing / xmax;
     for (std::size_t i = 0; i < n; ++i) p.position[i] = saved[i] + eps * x[i];
-    forces.compute(p, f_plus);
+    forces.compute(p, kx);
     for (std::size_t i = 0; i < n; ++i)
-      kx[i] = p.pinned[i] ? Vec3::Zero() : Vec3(-(f_plus[i] - f0[i]) / eps);
+      kx[i] = p.pinned[i] ? Vec3::Zero() : Vec3(-(kx[i] - f0[i]) / eps);
     lambda = deterministic_sum<double>(n, [&](std::size_t i) { return x[i].dot(kx[i]); });
     const double c = shifted ? kShift * lambda : 0.0;
     for (std::size_t i = 0; i < n; ++i) x[i] = kx[i] / p.mass[i] - c * x[i];

@@ -12,6 +12,7 @@ namespace pba {
 // quotient (converges from below; one force evaluation per iteration and one more). `direction`
 // carries the iterate between calls (warm start): empty on the first call. At an unstressed
 // rest state (the set-up) the iteration is shifted and needs about half the iterations.
+// p.force is used as a work vector (left with the forces at the current positions).
 double max_stiffness_eigenvalue(InternalForces& forces, Phyxels& p, std::vector<Vec3>& direction,
                                 int iterations);
 

@@ -27,6 +27,22 @@ TEST(Simulator, MassEqualsDensityTimesVolume) {
   EXPECT_NEAR(m, 1000 * 0.5 * 0.4 * 0.3, 1e-9);
 }
 
+// The bodies' per-phyxel arrays live once, in the phyxels (a 1M-phyxel set-up held them twice),
+// with no slack in their capacity; the setup keeps the rest (names, materials).
+TEST(Simulator, BodyArraysAreHeldOnceWithoutSlack) {
+  BodySetup b = test::lattice_box(5, 4, 3, 0.01, 0.1);
+  b.velocity.assign(b.rest.size(), Vec3(0.1, 0, 0));
+  const std::vector<Vec3> rest = b.rest;
+  const Simulator sim(test::single_body(b));
+  const BodySetup& kept = sim.setup().bodies.at(0);
+  EXPECT_EQ(kept.name, b.name);
+  EXPECT_EQ(kept.material.young, b.material.young);
+  EXPECT_EQ(kept.rest.capacity() + kept.velocity.capacity() + kept.volume.capacity(), 0u);
+  EXPECT_EQ(sim.phyxels().rest, rest);
+  EXPECT_EQ(sim.phyxels().rest.capacity(), rest.size());
+  EXPECT_EQ(sim.phyxels().velocity.capacity(), rest.size());
+}
+
 TEST(Simulator, FreeFallAcceleratesAtGravity) {
   BodySetup b = test::lattice_box(4, 4, 4, 0.1, 0.2);
   b.material.damping = 0.01;  // damping must not slow rigid motion
