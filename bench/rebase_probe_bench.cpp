@@ -33,17 +33,19 @@ int main(int argc, char** argv) {
               sim.phyxels().size());
   std::printf("# %8s %4s %9s %9s %7s %7s %9s %9s %4s %4s %9s\n", "t", "body", "elastic", "carried",
               "detmin", "detmax", "hmin", "hmax", "nmin", "nmax", "omega");
-  std::printf("#   (then: nearest rest edge, volume min, max relative to the start)\n");
+  std::printf(
+      "#   (then: nearest rest edge, volume min, max relative to the start, rows rebuilt)\n");
   for (int frame = 1; frame / fps <= end + 1e-9; ++frame) {
     sim.advance_to(frame / fps);
     if (const pba::ReferenceUpdate* ref = sim.reference_update()) {
       for (; shown < ref->records().size(); ++shown) {
         const pba::RebaseRecord& r = ref->records()[shown];
         std::printf(
-            "  %8.5f %4zu %9.3g %9.3g %7.3f %7.3f %9.3g %9.3g %4zu %4zu %9.3g %9.3g %7.3f %7.3f\n",
+            "  %8.5f %4zu %9.3g %9.3g %7.3f %7.3f %9.3g %9.3g %4zu %4zu %9.3g %9.3g %7.3f %7.3f"
+            " %6zu\n",
             r.time, r.body, r.elastic_before, r.carried, r.det_min, r.det_max, r.support_min,
             r.support_max, r.neighbors_min, r.neighbors_max, r.omega_max, r.nearest_min,
-            r.volume_min, r.volume_max);
+            r.volume_min, r.volume_max, r.rows_rebuilt);
       }
     }
     const pba::EnergyReport e = sim.energy();
