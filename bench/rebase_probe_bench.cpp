@@ -1,8 +1,9 @@
 // Reference updates of a job, one line per rebase: time, body, largest elastic strain before,
 // largest carried strain after, det F range, support range, neighbour range, omega_max, and
 // per output frame the stable step and the energy. For finding why a job's rebases misbehave.
-//   build/bench/rebase_probe_bench JOB [end_s] [flow_override] [threads]
+//   build/bench/rebase_probe_bench JOB [end_s] [flow_override] [threads] [rebase_keep]
 // flow_override < 0 (default) keeps the job's flow; otherwise sets every plastic object's flow.
+// rebase_keep overrides RestStateSettings::rebase_keep (the rows a rebase may keep).
 #include <omp.h>
 
 #include <chrono>
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   pba::Scene scene = pba::build_scene(job, false);
   for (pba::BodySetup& b : scene.sim.bodies)
     if (flow >= 0 && b.material.plasticity) b.material.plasticity->flow = flow;
+  if (argc > 5) scene.sim.rest.rebase_keep = std::atof(argv[5]);
   pba::Simulator sim(scene.sim);
   const double fps = job.render.fps;
   std::size_t shown = 0;
