@@ -6,6 +6,7 @@
 // |F_incremental - F_full| <= 3 rebase_keep |G| for an affine field u = G x (A_i = sum w x x^T
 // changes by about twice the strain that a kept row missed).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "sim/simulator.h"
 #include "test_bodies.h"
@@ -104,6 +105,34 @@ TEST(IncrementalRebase, MotionsUnderTheThresholdAddUp) {
   EXPECT_GT(rebuilt, 2 * n);
   EXPECT_LT(rebuilt, 6 * n);
   EXPECT_LT(worst, 3 * keep);
+}
+
+// Which rows are kept, and what they hold, does not depend on the thread count.
+TEST(IncrementalRebase, SameRowsForAnyThreadCount) {
+  const auto move = [](const Vec3& x) {
+    Vec3 u = 1e-4 * x;
+    if (x.x() < 0.04) u.z() += 0.05 * (0.04 - x.x());
+    return u;
+  };
+  Neighborhoods nb[2];
+  std::size_t rebuilt[2];
+  const int threads = omp_get_max_threads();
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k == 0 ? 1 : 2);
+    Simulator sim(box(1e-3));
+    rebase(sim, move);
+    rebase(sim, move);
+    nb[k] = sim.neighborhoods();
+    rebuilt[k] = rows_rebuilt(sim);
+  }
+  omp_set_num_threads(threads);
+  EXPECT_LT(rebuilt[0], nb[0].offset.size() - 1);  // some rows were kept
+  EXPECT_EQ(rebuilt[0], rebuilt[1]);
+  EXPECT_EQ(nb[0].index, nb[1].index);
+  EXPECT_EQ(nb[0].weight, nb[1].weight);
+  EXPECT_EQ(nb[0].mls_sum, nb[1].mls_sum);
+  for (std::size_t i = 0; i < nb[0].moment_inverse.size(); ++i)
+    ASSERT_EQ(nb[0].moment_inverse[i], nb[1].moment_inverse[i]) << "row " << i;
 }
 
 }  // namespace
