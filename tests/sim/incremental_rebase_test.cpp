@@ -4,7 +4,8 @@
 // a test field differs by no more than a small multiple of rebase_keep, also after repeated
 // rebases whose motions each stay under the threshold but add up over it. The stated tolerance:
 // |F_incremental - F_full| <= 3 rebase_keep |G| for an affine field u = G x (A_i = sum w x x^T
-// changes by about twice the strain that a kept row missed).
+// changes by about twice the strain that a kept row missed). The rows kept do not depend on the
+// thread count.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -88,7 +89,7 @@ TEST(IncrementalRebase, RebuildsTheFlowedPartAndAgreesWithAFullRebuild) {
 // the threshold behind (measured: at most 2.0 rebase_keep). Compared with the threshold alone,
 // each motion would keep every row for ever, and the difference would grow by about 0.6
 // rebase_keep per rebase (as in the first two here, which keep every row), past the tolerance
-// by the fifth.
+// by the sixth.
 TEST(IncrementalRebase, MotionsUnderTheThresholdAddUp) {
   const double keep = 1e-3;
   Simulator part(box(keep)), full(box(0.0));
