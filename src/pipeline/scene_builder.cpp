@@ -157,7 +157,11 @@ void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples
   std::vector<Vec3> normals;
   for (const SurfacePoint& s : samples) normals.push_back(r * s.normal);
   std::vector<Vec3> axis_u, axis_v;
-  curvature_limited_axes(centers, normals, radii, CurvatureLimit{}, axis_u, axis_v);
+  std::vector<double> inset;
+  curvature_limited_axes(centers, normals, radii, CurvatureLimit{}, axis_u, axis_v, &inset);
+  // Secant splats: each centre sunk by (most of) its rim height, so the rim meets the surface
+  // instead of standing out of it past the outline.
+  for (std::size_t k = 0; k < centers.size(); ++k) centers[k] -= inset[k] * normals[k];
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const SurfacePoint& p = samples[k];
     const Vec3 &u = axis_u[k], &v = axis_v[k];
@@ -165,8 +169,8 @@ void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples
     // The splat's quad reaches past its disc by the prefilter's stretch: two radii.
     const std::vector<ClipPlane> planes = solid.sharp_edges(p.position, p.normal, 2 * radii[k]);
     for (std::size_t j = 0; j < std::min<std::size_t>(planes.size(), 2); ++j)
-      clip[j] =
-          clip_line(p.position, r.transpose() * u, r.transpose() * v, planes[j].m, planes[j].h);
+      clip[j] = clip_line(p.position - inset[k] * p.normal, r.transpose() * u, r.transpose() * v,
+                          planes[j].m, planes[j].h);
     out.center.push_back(centers[k]);
     out.axis_u.push_back(u);
     out.axis_v.push_back(v);

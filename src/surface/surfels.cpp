@@ -64,8 +64,10 @@ Eigen::Matrix2d shape_operator(const Vec3& x, const Vec3& n, const Vec3& t1, con
 
 void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<Vec3>& normals,
                             const std::vector<double>& radii, const CurvatureLimit& limit,
-                            std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v) {
+                            std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v,
+                            std::vector<double>* inset) {
   const std::size_t n = centers.size();
+  if (inset) inset->assign(n, 0.0);
   axis_u.assign(n, Vec3::Zero());
   axis_v.assign(n, Vec3::Zero());
   const PointIndex index(centers);
@@ -85,12 +87,14 @@ void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<
       const Eigen::Matrix2d e = eig.eigenvectors();
       Vec3 d0 = e(0, 0) * t1 + e(1, 0) * t2, d1 = e(0, 1) * t1 + e(1, 1) * t2;
       if (d0.cross(d1).dot(normals[s]) < 0) d1 = -d1;
-      double axis[2];
+      double axis[2], rim = 0.0;
       for (int k = 0; k < 2; ++k) {
         const double kappa = eig.eigenvalues()(k);
         const double limited = kappa > 0 ? std::sqrt(2 * limit.tolerance * r / kappa) : r;
         axis[k] = std::clamp(limited, limit.min_fraction * r, r);
+        if (kappa > 0) rim = std::max(rim, axis[k] * axis[k] * kappa / 2);
       }
+      if (inset) (*inset)[s] = limit.inset * rim;
       axis_u[s] = axis[0] * d0;
       axis_v[s] = axis[1] * d1;
     }

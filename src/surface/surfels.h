@@ -66,13 +66,19 @@ std::vector<double> coverage_radii(const std::vector<Vec3>& centers, int rank = 
 // so not across a crease), and each principal axis gets the radius
 // clamp(√(2·tolerance·r/κ), min_fraction·r, r): the short axis lies along the direction of
 // highest convex curvature. Flat and concave directions keep r. Writes the scaled axes, with
-// cross(u, v) along the normal.
+// cross(u, v) along the normal, and where `inset` is given the depth per surfel to sink its
+// centre by (CurvatureLimit::inset).
 struct CurvatureLimit {
   double tolerance = 0.03;    // largest rim height, as a fraction of the radius
   double min_fraction = 0.6;  // no axis shorter than this times the radius (coverage)
+  // Depth to sink the centre along −n, as a fraction of the splat's highest rim height
+  // (a_k²κ_k/2 over the convex axes): a secant disc whose rim meets the surface stands out
+  // of it nowhere (measured: 0.9 keeps the bunny free of speckles, 1.0 does not).
+  double inset = 0.9;
 };
 void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<Vec3>& normals,
                             const std::vector<double>& radii, const CurvatureLimit& limit,
-                            std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v);
+                            std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v,
+                            std::vector<double>* inset = nullptr);
 
 }  // namespace pba

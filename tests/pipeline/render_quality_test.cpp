@@ -1,8 +1,8 @@
 // Picture quality against the exact reference (docs/render-quality.md): the sphere and the
 // close-up bunny at rest and a box (tests/quality/*.toml) within 35 dB of their reference inside
-// the object and free of speckles. Over the whole box the outline dominates the error (the splats'
-// one-pixel prefilter widens it by about a pixel): those bounds only guard the measured
-// values against getting worse.
+// the object and free of speckles. Over the whole box the outline dominates the error (the
+// bunny's: its outline against the mesh's facets): those bounds only guard the measured values
+// against getting worse.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -22,10 +22,10 @@ TEST(RenderQuality, SphereAtRestMatchesTheAnalyticSphere) {
   const QualityReport q = measure_quality(load_job(quality_job("sphere_rest")), 0);
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);  // the sphere fills a good part of the 480×360 frame
-  EXPECT_GE(q.inside_psnr_db, 35.0);  // 49.9 dB measured
-  EXPECT_GE(q.psnr_db, 36.0);         // 37.1 (35.3 with round splats)
-  EXPECT_GE(q.ssim, 0.97);            // 0.9871
-  EXPECT_LT(q.silhouette_px, 0.5);    // 0.41 (0.59 with round splats)
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 50.9 dB measured
+  EXPECT_GE(q.psnr_db, 40.5);         // 41.8 (37.1 tangent ellipses, 35.3 round splats)
+  EXPECT_GE(q.ssim, 0.99);            // 0.9937
+  EXPECT_LT(q.silhouette_px, 0.2);    // 0.04 (0.41 tangent ellipses, 0.59 round splats)
   EXPECT_EQ(q.speckles, 0);
 }
 
@@ -33,10 +33,10 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   const QualityReport q = measure_quality(load_job(quality_job("bunny_closeup")), 0);
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);
-  EXPECT_GE(q.inside_psnr_db, 35.0);  // 40.2 dB measured
-  EXPECT_GE(q.psnr_db, 29.5);         // 30.4 (27.0 with round splats)
-  EXPECT_GE(q.ssim, 0.95);            // 0.9684
-  EXPECT_LT(q.silhouette_px, 0.9);    // 0.64 (1.40 with round splats)
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 39.8 dB measured
+  EXPECT_GE(q.psnr_db, 32.0);         // 32.6 (30.4 tangent ellipses, 27.0 round splats)
+  EXPECT_GE(q.ssim, 0.97);            // 0.9766
+  EXPECT_LT(q.silhouette_px, 0.5);    // 0.42 (0.64 tangent ellipses, 1.40 round splats)
   EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
 }
 
@@ -64,8 +64,8 @@ TEST(RenderQuality, CoarseSplatsFallBelowTheTarget) {
   job.objects[0].surfel_spacing = 0.03;
   const QualityReport q = measure_quality(job, 0);
   EXPECT_LT(q.inside_psnr_db, 35.0);
-  EXPECT_LT(q.psnr_db, 30.0);
-  EXPECT_GT(q.silhouette_px, 1.0);
+  EXPECT_LT(q.psnr_db, 34.0);       // 32.4 measured, against 40.5 above
+  EXPECT_GT(q.silhouette_px, 0.4);  // 0.63, against 0.2 above
 }
 
 }  // namespace
