@@ -2,10 +2,11 @@
 // (winding_number.h), answered in O(1) away from the surface by a cell grid (inside_grid.h)
 // and exactly near it; volume = signed volume, surface samples by area-weighted candidates and
 // Poisson-disk elimination with smooth (vertex-interpolated) normals and interpolated vertex
-// colours.
+// colours; its convex creases clip the splats near them (sharp_edges).
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "geometry/inside_grid.h"
@@ -43,6 +44,7 @@ class MeshSolid final : public Solid {
       for (int k = 0; k < 3; ++k) vertex_normals_[t[k]] += n;
     }
     for (Eigen::Vector3d& vn : vertex_normals_) vn.normalize();
+    find_creases();
   }
 
   // Smooth shading normal: vertex normals interpolated across the face, except across sharp
@@ -53,6 +55,33 @@ class MeshSolid final : public Solid {
         (w0 * vertex_normals_[t[0]] + w1 * vertex_normals_[t[1]] + w2 * vertex_normals_[t[2]])
             .normalized();
     return n.allFinite() && n.dot(normals_[f]) > 0.5 ? n : normals_[f];
+  }
+
+  // The plane of the face across each convex crease within `reach` of p, nearest first; the
+  // sample lies on the side whose face normal is closer to n.
+  std::vector<ClipPlane> sharp_edges(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                                     double reach) const override {
+    std::vector<std::pair<double, ClipPlane>> near;
+    for (const Crease& c : creases_) {
+      const Eigen::Vector3d ab = c.b - c.a;
+      const double s = std::clamp((p - c.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const double d = (c.a + s * ab - p).norm();
+      if (d >= reach) continue;
+      // Only a sample shaded flat (its face's own normal, as the sampler gives it at a crease)
+      // is a plane that ends at the edge; a smooth one rounds it.
+      const bool first = n.dot(c.n[0]) >= n.dot(c.n[1]);
+      if (n.dot(c.n[first ? 0 : 1]) < 1.0 - 1e-9) continue;
+      const Eigen::Vector3d& m = c.n[first ? 1 : 0];
+      const bool seen = std::any_of(near.begin(), near.end(), [&](const auto& q) {
+        return q.second.m.dot(m) > 1.0 - 1e-9 && std::abs(q.second.h - m.dot(c.a)) < 1e-9;
+      });
+      if (!seen) near.push_back({d, {m, m.dot(c.a)}});
+    }
+    std::sort(near.begin(), near.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<ClipPlane> planes;
+    for (const auto& q : near) planes.push_back(q.second);
+    return planes;
   }
 
   bool contains(const Eigen::Vector3d& p) const override {
@@ -93,6 +122,31 @@ class MeshSolid final : public Solid {
   }
 
  private:
+  // An edge whose two faces' normals differ by more than 60° (the sampler's crease, where the
+  // shading normal is the face's own) and that is convex: each face's splats end at the other
+  // face's plane (clip lines, as a box's edges).
+  struct Crease {
+    Eigen::Vector3d a, b;
+    Eigen::Vector3d n[2];
+  };
+  void find_creases() {
+    std::map<std::pair<int, int>, std::size_t> first_face;  // edge -> the face seen first
+    for (std::size_t f = 0; f < mesh_.triangles.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int i = mesh_.triangles[f][k], j = mesh_.triangles[f][(k + 1) % 3];
+        const auto [it, fresh] = first_face.try_emplace({std::min(i, j), std::max(i, j)}, f);
+        if (fresh) continue;
+        const std::size_t g = it->second;
+        const Eigen::Vector3d &a = mesh_.vertices[i], &b = mesh_.vertices[j];
+        if (normals_[f].dot(normals_[g]) >= 0.5) continue;
+        // Convex: the far vertex of face f lies below face g's plane.
+        const Eigen::Vector3i& t = mesh_.triangles[f];
+        const int far = t[0] != i && t[0] != j ? t[0] : t[1] != i && t[1] != j ? t[1] : t[2];
+        if (normals_[g].dot(mesh_.vertices[far] - a) >= 0) continue;
+        creases_.push_back({a, b, {normals_[f], normals_[g]}});
+      }
+  }
+
   TriangleMesh mesh_;
   WindingNumber winding_;
   InsideGrid grid_;
@@ -100,6 +154,7 @@ class MeshSolid final : public Solid {
   Aabb bounds_;
   std::vector<double> cumulative_area_;
   std::vector<Eigen::Vector3d> normals_, vertex_normals_;
+  std::vector<Crease> creases_;
 };
 
 }  // namespace

@@ -34,6 +34,25 @@ TEST(GeomMeshSolid, RejectsOpenMeshAndBadScale) {
       {"cube.obj", "scale"});
 }
 
+// A mesh's convex creases clip like a box's edges: a flat-shaded sample near one gets the
+// other face's plane; the face diagonals (coplanar triangles) and smooth samples get none.
+TEST(GeomMeshSolid, ConvexCreasesAreSharpEdges) {
+  const auto cube = make_mesh_solid(load_mesh(test::geometry_data("cube.obj")), 2.0, "cube.obj");
+  const Eigen::Vector3d up(0, 1, 0);
+  EXPECT_TRUE(cube->sharp_edges({0.0, 1.0, 0.0}, up, 0.1).empty());  // mid-face, on a diagonal
+  const auto edge = cube->sharp_edges({0.95, 1.0, 0.3}, up, 0.1);    // near the x = 1 face
+  ASSERT_EQ(edge.size(), 1u);
+  EXPECT_TRUE(edge[0].m.isApprox(Eigen::Vector3d(1, 0, 0)));
+  EXPECT_NEAR(edge[0].h, 1.0, 1e-12);
+  const auto corner = cube->sharp_edges({-0.97, 1.0, -0.9}, up, 0.2);  // x = -1 nearest, z = -1
+  ASSERT_EQ(corner.size(), 2u);
+  EXPECT_TRUE(corner[0].m.isApprox(Eigen::Vector3d(-1, 0, 0)));
+  EXPECT_TRUE(corner[1].m.isApprox(Eigen::Vector3d(0, 0, -1)));
+  EXPECT_TRUE(cube->sharp_edges({0.85, 1.0, 0.0}, up, 0.1).empty());  // beyond reach
+  const Eigen::Vector3d smooth = Eigen::Vector3d(1, 1, 0).normalized();
+  EXPECT_TRUE(cube->sharp_edges({0.95, 1.0, 0.0}, smooth, 0.1).empty());
+}
+
 TEST(GeomMeshSolid, BunnyVolumeAndBounds) {
   const auto bunny = make_mesh_solid(load_mesh(test::bunny_path()), 1.0, "bunny.obj");
   const Eigen::Vector3d extent = bunny->bounds().max - bunny->bounds().min;

@@ -34,9 +34,9 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);
   EXPECT_GE(q.inside_psnr_db, 35.0);  // 39.8 dB measured
-  EXPECT_GE(q.psnr_db, 32.0);         // 32.6 (30.4 tangent ellipses, 27.0 round splats)
+  EXPECT_GE(q.psnr_db, 32.3);         // 32.8 (30.4 tangent ellipses, 27.0 round splats)
   EXPECT_GE(q.ssim, 0.97);            // 0.9766
-  EXPECT_LT(q.silhouette_px, 0.5);    // 0.42 (0.64 tangent ellipses, 1.40 round splats)
+  EXPECT_LT(q.silhouette_px, 0.45);   // 0.38 (0.64 tangent ellipses, 1.40 round splats)
   EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
 }
 
