@@ -1,12 +1,14 @@
 // Picture quality of job frames (docs/render-quality.md, pipeline/render_quality.h): prints a
 // Markdown table with, per case, PSNR and SSIM of the splats against the reference, the
 // silhouette error and the speckle count. Usage:
-//   render_quality_bench [--samples N] [--no-clip] [--out DIR] JOB[@FRAME]...
+//   render_quality_bench [--samples N] [--no-clip] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
 // FRAME (default 0) is the output frame the job is simulated to. --samples overrides the
 // jobs' [render] samples. --no-clip draws the splats without their clip lines (sharp edges).
 // --out writes, per case, crops of the objects' box:
 // DIR/<job>_<frame>_{splats,reference,speckles,diff}.png (speckles in red; diff: the
-// reference dimmed, pixels more than 8/255 off in red).
+// reference dimmed, pixels more than 8/255 off in red). --zoom adds DIR/<job>_<frame>_zoom.png:
+// the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times (nearest pixel), splats, reference
+// (where there is one) and speckles side by side.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -29,10 +31,26 @@ pba::Image crop(const pba::Image& image, const pba::PixelBox& b) {
   return out;
 }
 
+// Crops of `images` at `b`, each pixel a K×K block, side by side with a 2 px white gap.
+pba::Image zoom(const std::vector<const pba::Image*>& images, const pba::PixelBox& b, int k) {
+  const int w = (b.x1 - b.x0) * k, h = (b.y1 - b.y0) * k, gap = 2;
+  const int n = static_cast<int>(images.size());
+  pba::Image out(n * w + (n - 1) * gap, h);
+  std::fill(out.rgba.begin(), out.rgba.end(), 255);
+  for (int i = 0; i < n; ++i)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        std::copy_n(images[i]->pixel(b.x0 + x / k, b.y0 + y / k), 4,
+                    out.pixel(i * (w + gap) + x, y));
+  return out;
+}
+
 int run(int argc, char** argv) {
   int samples = 0;
   bool clip = true;
   std::string out;
+  pba::PixelBox zoom_box;
+  int zoom_k = 0;
   std::vector<std::string> cases;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -42,6 +60,16 @@ int run(int argc, char** argv) {
       clip = false;
     } else if (a == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (a == "--zoom" && i + 1 < argc) {
+      int w = 0, h = 0;
+      if (std::sscanf(argv[++i], "%d,%d,%d,%d,%d", &zoom_box.x0, &zoom_box.y0, &w, &h, &zoom_k) !=
+              5 ||
+          w <= 0 || h <= 0 || zoom_k <= 0) {
+        std::fprintf(stderr, "render_quality_bench: --zoom X,Y,W,H,K (W, H, K > 0)\n");
+        return 2;
+      }
+      zoom_box.x1 = zoom_box.x0 + w;
+      zoom_box.y1 = zoom_box.y0 + h;
     } else {
       cases.push_back(a);
     }
@@ -49,7 +77,8 @@ int run(int argc, char** argv) {
   if (cases.empty()) {
     std::fprintf(
         stderr,
-        "usage: render_quality_bench [--samples N] [--no-clip] [--out DIR] JOB[@FRAME]...\n");
+        "usage: render_quality_bench [--samples N] [--no-clip] [--out DIR [--zoom X,Y,W,H,K]] "
+        "JOB[@FRAME]...\n");
     return 2;
   }
   if (!out.empty()) std::filesystem::create_directories(out);
@@ -81,6 +110,19 @@ int run(int argc, char** argv) {
         out + "/" + name + "_" + std::to_string(frame) + "_" + (clip ? "" : "noclip_");
     pba::write_png(stem + "splats.png", crop(q.splats, q.box));
     pba::write_png(stem + "speckles.png", crop(q.speckle_map, q.box));
+    if (zoom_k > 0) {
+      const pba::PixelBox z{q.box.x0 + zoom_box.x0, q.box.y0 + zoom_box.y0, q.box.x0 + zoom_box.x1,
+                            q.box.y0 + zoom_box.y1};
+      if (zoom_box.x0 < 0 || zoom_box.y0 < 0 || z.x1 > q.box.x1 || z.y1 > q.box.y1) {
+        std::fprintf(stderr, "render_quality_bench: --zoom box outside the %dx%d crop\n",
+                     q.box.x1 - q.box.x0, q.box.y1 - q.box.y0);
+        return 2;
+      }
+      std::vector<const pba::Image*> panels{&q.splats};
+      if (q.has_reference) panels.push_back(&q.reference);
+      panels.push_back(&q.speckle_map);
+      pba::write_png(stem + "zoom.png", zoom(panels, z, zoom_k));
+    }
     if (!q.has_reference) continue;
     pba::write_png(stem + "reference.png", crop(q.reference, q.box));
     pba::write_png(stem + "diff.png",

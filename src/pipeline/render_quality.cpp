@@ -10,6 +10,7 @@
 #include "pipeline/scene_builder.h"
 #include "render/splat_renderer.h"
 #include "sim/simulator.h"
+#include "surface/surfel_deformer.h"
 #include "util/error.h"
 
 namespace pba {
@@ -50,17 +51,31 @@ void add_triangle(SplatFrame& f, const Placement& at, const Vec3 (&p)[3], const 
   }
 }
 
-// The mesh as the mesh solid samples it: outward, bounding-box centre at the origin, scaled;
-// smooth normals except across creases (> 60° from the face normal: the face normal).
-void add_mesh(const ObjectSpec& o, const Placement& at, const glm::vec3& color, SplatFrame& f) {
-  TriangleMesh mesh = load_mesh(o.mesh);
-  orient_outward(mesh);
+// The mesh as the mesh solid samples it, placed: outward, bounding-box centre at the origin,
+// scaled, rotated and moved to the object's position (world vertices).
+struct PlacedMesh {
+  TriangleMesh mesh;  // vertices in world space
+  bool colored = false;
+};
+
+PlacedMesh placed_mesh(const ObjectSpec& o, const Placement& at) {
+  PlacedMesh m{load_mesh(o.mesh)};
+  orient_outward(m.mesh);
   Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-  for (const Vec3& v : mesh.vertices) {
+  for (const Vec3& v : m.mesh.vertices) {
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
   const Vec3 centre = 0.5 * (lo + hi);
+  for (Vec3& v : m.mesh.vertices) v = at.r * ((v - centre) * o.scale) + at.t;
+  m.colored = m.mesh.colors.size() == m.mesh.vertices.size();
+  return m;
+}
+
+// Its triangles with the sampler's normals: smooth, except across creases (> 60° from the face
+// normal: the face normal).
+void add_mesh(const PlacedMesh& m, const glm::vec3& color, SplatFrame& f) {
+  const TriangleMesh& mesh = m.mesh;
   std::vector<Vec3> face(mesh.triangles.size()), vertex(mesh.vertices.size(), Vec3::Zero());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Eigen::Vector3i& tri = mesh.triangles[t];
@@ -69,21 +84,38 @@ void add_mesh(const ObjectSpec& o, const Placement& at, const glm::vec3& color, 
     face[t] = n.normalized();
     for (int k = 0; k < 3; ++k) vertex[tri[k]] += n;
   }
-  const bool colored = mesh.colors.size() == mesh.vertices.size();
+  const Placement world{Eigen::Matrix3d::Identity(), Vec3::Zero()};
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Eigen::Vector3i& tri = mesh.triangles[t];
     Vec3 p[3], n[3];
     glm::vec3 c[3];
     for (int k = 0; k < 3; ++k) {
-      p[k] = (mesh.vertices[tri[k]] - centre) * o.scale;
+      p[k] = mesh.vertices[tri[k]];
       const Vec3 vn = vertex[tri[k]].normalized();
       n[k] = vn.dot(face[t]) > 0.5 ? vn : face[t];
-      c[k] = colored
+      c[k] = m.colored
                  ? glm::vec3(mesh.colors[tri[k]][0], mesh.colors[tri[k]][1], mesh.colors[tri[k]][2])
                  : color;
     }
-    add_triangle(f, at, p, n, c);
+    add_triangle(f, world, p, n, c);
   }
+}
+
+// The mesh's vertices moved by the displacement field the surfels of body `body` follow, so
+// that a deformed frame has a fair reference: the same field, drawn exactly.
+void displace(const Simulator& sim, std::size_t body, TriangleMesh& mesh) {
+  Surfels vertices;
+  for (const Vec3& v : mesh.vertices) {
+    vertices.center.push_back(v);
+    vertices.axis_u.push_back(Vec3::UnitX());
+    vertices.axis_v.push_back(Vec3::UnitY());
+    vertices.color.push_back(Color::Zero());
+    vertices.body.push_back(static_cast<std::uint16_t>(body));
+  }
+  const SurfelDeformer deformer(sim.phyxels(), sim.body_begin(), vertices);
+  DeformedSurfels moved;
+  deformer.deform(sim.phyxels(), sim.deformation_gradients(), vertices, moved);
+  mesh.vertices = moved.center;
 }
 
 // Twelve flat triangles.
@@ -157,11 +189,25 @@ std::vector<std::uint8_t> edge_band(const Image& reference,
   return band;
 }
 
+// At rest: every object a sphere, box or mesh. Deformed: every object an elastic mesh whose
+// surfels follow the displacement field alone (no reference update, no multi surface).
+bool has_reference(const JobSpec& job, int frame) {
+  for (const ObjectSpec& o : job.objects) {
+    const bool exact =
+        o.shape == ShapeKind::Sphere || o.shape == ShapeKind::Box || o.shape == ShapeKind::Mesh;
+    const bool displaced = o.shape == ShapeKind::Mesh && !o.material.plasticity &&
+                           !o.material.melting && o.surface == SurfaceKind::Displacement;
+    if (!(frame == 0 ? exact : displaced)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-SplatFrame reference_frame(const JobSpec& job) {
+SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed) {
   SplatFrame f;
-  for (const ObjectSpec& o : job.objects) {
+  for (std::size_t index = 0; index < job.objects.size(); ++index) {
+    const ObjectSpec& o = job.objects[index];
     const Placement at = placement(o);
     const glm::vec3 color(o.color[0], o.color[1], o.color[2]);
     switch (o.shape) {
@@ -173,9 +219,12 @@ SplatFrame reference_frame(const JobSpec& job) {
       case ShapeKind::Box:
         add_box(o, at, color, f);
         break;
-      case ShapeKind::Mesh:
-        add_mesh(o, at, color, f);
+      case ShapeKind::Mesh: {
+        PlacedMesh m = placed_mesh(o, at);
+        if (deformed) displace(*deformed, index, m.mesh);
+        add_mesh(m, color, f);
         break;
+      }
       default:
         throw InputError(
             o.loc, "object '" + o.name + "': no reference for this shape (sphere, box, mesh only)");
@@ -201,13 +250,8 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool c
   const std::vector<std::uint8_t> splat_mask =
       foreground_mask(render(splats, scene, 1, true), kMaskBackground);
   std::vector<std::uint8_t> object = splat_mask;
-  bool all_have_reference = frame == 0;
-  for (const ObjectSpec& o : job.objects)
-    all_have_reference =
-        all_have_reference &&
-        (o.shape == ShapeKind::Sphere || o.shape == ShapeKind::Box || o.shape == ShapeKind::Mesh);
-  if (all_have_reference) {
-    const SplatFrame exact = reference_frame(job);
+  if (has_reference(job, frame)) {
+    const SplatFrame exact = reference_frame(job, frame > 0 ? &sim : nullptr);
     q.has_reference = true;
     q.reference = render(exact, scene, 16, false);
     object = foreground_mask(render(exact, scene, 1, true), kMaskBackground);

@@ -14,11 +14,15 @@
 
 namespace pba {
 
+class Simulator;
+
 // Speckle: more than this many luma levels (of 255) darker than the 5×5 median.
 constexpr float kSpeckleThreshold = 40.0f;
 
 struct QualityReport {
-  bool has_reference = false;    // frame 0 of a job whose objects all have one (sphere, box, mesh)
+  // Frame 0 of a job whose objects all have one (sphere, box, mesh), or a later frame of a job
+  // of elastic meshes (the mesh moved by the surfels' displacement field).
+  bool has_reference = false;
   double psnr_db = 0, ssim = 0;  // splats against the reference, over `box`
   double inside_psnr_db = 0;     // the same over the inside pixels only (no outline)
   // Silhouette error: pixels where exactly one of the two images shows an object, per pixel of
@@ -37,13 +41,16 @@ struct QualityReport {
 };
 
 // The exact scene of the job's objects at rest; InputError for a shape without one (cylinder,
-// torus, capsule).
-SplatFrame reference_frame(const JobSpec& job);
+// torus, capsule). With `deformed`, the simulation of the job at a later frame: each mesh's
+// vertices moved by the displacement field its surfels follow (a fair reference for a
+// deformed frame of elastic meshes).
+SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed = nullptr);
 
-// Simulates the job to output frame `frame` (0 = the rest state) and measures its splat image;
-// against the reference at frame 0 when there is one, else only the speckles (the mask from
-// the splats). `samples` overrides the job's [render] samples when > 0. `clip` = false draws
-// the splats without their clip lines (the sharp edges' before, docs/render-quality.md).
+// Simulates the job to output frame `frame` (0 = the rest state) and measures its splat image
+// against the reference when there is one (QualityReport::has_reference), else only the
+// speckles (the mask from the splats). `samples` overrides the job's [render] samples when > 0.
+// `clip` = false draws the splats without their clip lines (the sharp edges' before,
+// docs/render-quality.md).
 QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true);
 
 }  // namespace pba

@@ -40,6 +40,21 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
 }
 
+// A deformed frame's reference is the mesh moved by the surfels' displacement field: the
+// close-up bunny, falling for one frame (about 5 mm, 4 px), still matches it, and the mesh at
+// rest does not.
+TEST(RenderQuality, DeformedFrameMatchesTheDisplacedMesh) {
+  const JobSpec job = load_job(quality_job("bunny_closeup"));
+  const QualityReport q = measure_quality(job, 1);
+  ASSERT_TRUE(q.has_reference);
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 39.7 dB measured (32.8 over the box)
+  EXPECT_LT(q.silhouette_px, 0.45);   // 0.41
+  EXPECT_EQ(q.speckles, 0);
+  const QualityReport rest = measure_quality(job, 0);
+  ASSERT_GT(psnr_db(q.splats, rest.reference, q.box), 0.0);
+  EXPECT_LT(psnr_db(q.splats, rest.reference, q.box), q.psnr_db - 5.0);
+}
+
 // A box's edges: the splats near an edge carry the other face's plane as a clip line and end
 // there; without the lines their discs stand out past the edge in round bumps.
 TEST(RenderQuality, BoxAtRestKeepsItsEdgesSharp) {
