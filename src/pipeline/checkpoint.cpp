@@ -20,7 +20,10 @@ static_assert(std::endian::native == std::endian::little, "checkpoints are littl
 
 namespace {
 
-constexpr const char* kHead = "pba-checkpoint 1";
+// The number counts the layouts of the state that follows: 2 since the reference update keeps
+// each row's drift (an incremental rebase).
+constexpr const char* kFormat = "pba-checkpoint ";
+constexpr const char* kHead = "pba-checkpoint 2";
 
 }  // namespace
 
@@ -72,6 +75,9 @@ int Checkpointer::resume(Simulator& sim, Watchdog& watchdog, FrameBuilder& build
   }
   const std::string again = "; start again without --resume (or with another --cache)";
   const std::size_t end = file.find("\nend\n");
+  if (file.rfind(kFormat, 0) == 0 && file.rfind(std::string(kHead) + "\n", 0) != 0)
+    throw InputError(path + ": a checkpoint in another format (" + file.substr(0, file.find('\n')) +
+                     ", this pba reads " + kHead + ")" + again);
   if (file.rfind(std::string(kHead) + "\n", 0) != 0 || end == std::string::npos)
     throw InputError(path + ": not a pba checkpoint" + again);
   HeaderLines h(file.substr(0, end));
