@@ -15,9 +15,13 @@ namespace pba {
 
 namespace {
 
-// Simulator state: 833 B measured (bench/sim_bench, 24 neighbours); plus the scene's setup
-// copy (rest, velocity, pin flag) and the sampler's output, alive while the simulator is built.
-constexpr double kBytesPerPhyxel = 833 + 2 * 24 + 1 + 24;
+// Simulator state: 985 B measured at about 25 neighbours (`pba validate` of
+// bench/jobs/box_10k.toml, 10164 phyxels), plus the first step estimate's two work vectors,
+// alive at the set-up's peak; a damped object adds the damping solve's five vectors (98 B
+// measured with box_10k_damped.toml). tests/pipeline/resource_estimate_test.cpp checks both
+// against the simulator's own count.
+constexpr double kBytesPerPhyxel = 985 + 2 * 24;
+constexpr double kBytesPerDampedPhyxel = 5 * 24;
 // Rest surfels (3 Vec3 + colour + body), deformer weights (16 x (4 + 8)), the deformed copy
 // (3 Vec3) and up to 5 splat frames in flight (4 x glm::vec3 each: two queues of 3, minus
 // what is waiting), plus the sampling's temporaries (SurfacePoint, centres, radii).
@@ -107,11 +111,12 @@ ResourceEstimate estimate_resources(const std::vector<ObjectExtent>& objects, in
                                     bool render) {
   ResourceEstimate e;
   for (const ObjectExtent& o : objects) {
-    e.phyxels += o.volume / (o.phyxel_spacing * o.phyxel_spacing * o.phyxel_spacing);
+    const double phyxels = o.volume / (o.phyxel_spacing * o.phyxel_spacing * o.phyxel_spacing);
+    e.phyxels += phyxels;
+    e.phyxel_bytes += phyxels * (kBytesPerPhyxel + (o.damped ? kBytesPerDampedPhyxel : 0.0));
     e.surfels += kSurfelDensity * o.area / (o.surfel_spacing * o.surfel_spacing);
   }
   if (render) e.pixels = static_cast<double>(width) * height;
-  e.phyxel_bytes = e.phyxels * kBytesPerPhyxel;
   e.surfel_bytes = e.surfels * kBytesPerSurfel;
   e.frame_bytes = e.pixels * kBytesPerPixel;
   return e;

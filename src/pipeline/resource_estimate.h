@@ -20,6 +20,7 @@ struct ObjectExtent {
   double area = 0;            // m^2
   double phyxel_spacing = 0;  // m
   double surfel_spacing = 0;  // m (already resolved: never 0)
+  bool damped = false;        // material damping > 0: the damping solve's vectors
 };
 
 struct ResourceEstimate {

@@ -9,6 +9,8 @@
 
 #include "job/job_parser.h"
 #include "pipeline/scene_builder.h"
+#include "sim/simulator.h"
+#include "tests/test_paths.h"
 #include "util/error.h"
 
 namespace pba {
@@ -20,7 +22,7 @@ TEST(ResourceEstimate, CountsFollowVolumeAndAreaOverSpacing) {
   EXPECT_NEAR(e.phyxels, 1000, 1e-9);
   EXPECT_NEAR(e.surfels, 0.7 * 6.0 / 0.0025, 1e-9);
   EXPECT_EQ(e.pixels, 1280.0 * 720.0);
-  EXPECT_GT(e.phyxel_bytes, 833 * 1000.0);  // at least the simulator's measured state
+  EXPECT_GT(e.phyxel_bytes, 985 * 1000.0);  // at least the simulator's measured state
   EXPECT_EQ(estimate_resources({{"cube", 1.0, 6.0, 0.1, 0.05}}, 1280, 720, false).frame_bytes, 0);
 }
 
@@ -47,6 +49,20 @@ TEST(ResourceEstimate, MatchesTheSampledScene) {
   }
 }
 
+// Per phyxel, the estimate is at least the state the simulator then holds, damped or not (the
+// benchmark jobs: a 10k box, and the same in the render jobs' damping and hourglass).
+TEST(ResourceEstimate, CoversTheSimulatorsState) {
+  for (const char* name : {"box_10k.toml", "box_10k_damped.toml"}) {
+    SCOPED_TRACE(name);
+    const JobSpec job = load_job(test_paths::source_dir() + std::string("/bench/jobs/") + name);
+    const Simulator sim(build_scene(job, false, false).sim);
+    const double n = static_cast<double>(sim.phyxels().size());
+    const ResourceEstimate e = estimate_resources(object_extents(job), 16, 16, false);
+    EXPECT_GE(e.phyxel_bytes / e.phyxels, static_cast<double>(sim.state_bytes()) / n);
+    EXPECT_LE(e.phyxel_bytes / e.phyxels, 1.2 * static_cast<double>(sim.state_bytes()) / n);
+  }
+}
+
 TEST(ResourceEstimate, OverTheLimitIsAnInputErrorWithTheEstimate) {
   const ResourceEstimate e = estimate_resources({{"cube", 1.0, 6.0, 0.001, 0.01}}, 64, 64, true);
   try {
@@ -54,7 +70,7 @@ TEST(ResourceEstimate, OverTheLimitIsAnInputErrorWithTheEstimate) {
     FAIL() << "no error";
   } catch (const InputError& error) {
     const std::string m = error.what();
-    EXPECT_NE(m.find("job.toml: the job needs an estimated 844 GiB of memory (about 1e+09 phyxels"),
+    EXPECT_NE(m.find("job.toml: the job needs an estimated 962 GiB of memory (about 1e+09 phyxels"),
               std::string::npos)
         << m;
     EXPECT_NE(m.find("more than the 954 MiB available (MemAvailable)"), std::string::npos) << m;
