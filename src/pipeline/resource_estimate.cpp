@@ -18,10 +18,12 @@ namespace {
 // Simulator state: 985 B measured at about 25 neighbours (`pba validate` of
 // bench/jobs/box_10k.toml, 10164 phyxels), plus the first step estimate's two work vectors,
 // alive at the set-up's peak; a damped object adds the damping solve's five vectors (98 B
-// measured with box_10k_damped.toml). tests/pipeline/resource_estimate_test.cpp checks both
-// against the simulator's own count.
+// measured with box_10k_damped.toml); hourglass control adds its rest sums and beta_i
+// (Neighborhoods::rest_sum, rest_moment, 9 doubles, and one).
+// tests/pipeline/resource_estimate_test.cpp checks both against the simulator's own count.
 constexpr double kBytesPerPhyxel = 985 + 2 * 24;
 constexpr double kBytesPerDampedPhyxel = 5 * 24;
+constexpr double kBytesPerHourglassPhyxel = 10 * 8;
 // Rest surfels (3 Vec3 + colour + body), deformer weights (16 x (4 + 8)), the deformed copy
 // (3 Vec3) and up to 5 splat frames in flight (4 x glm::vec3 each: two queues of 3, minus
 // what is waiting), plus the sampling's temporaries (SurfacePoint, centres, radii).
@@ -113,7 +115,8 @@ ResourceEstimate estimate_resources(const std::vector<ObjectExtent>& objects, in
   for (const ObjectExtent& o : objects) {
     const double phyxels = o.volume / (o.phyxel_spacing * o.phyxel_spacing * o.phyxel_spacing);
     e.phyxels += phyxels;
-    e.phyxel_bytes += phyxels * (kBytesPerPhyxel + (o.damped ? kBytesPerDampedPhyxel : 0.0));
+    e.phyxel_bytes += phyxels * (kBytesPerPhyxel + (o.damped ? kBytesPerDampedPhyxel : 0.0) +
+                                 (o.hourglass ? kBytesPerHourglassPhyxel : 0.0));
     e.surfels += kSurfelDensity * o.area / (o.surfel_spacing * o.surfel_spacing);
   }
   if (render) e.pixels = static_cast<double>(width) * height;

@@ -21,6 +21,7 @@ struct ObjectExtent {
   double phyxel_spacing = 0;  // m
   double surfel_spacing = 0;  // m (already resolved: never 0)
   bool damped = false;        // material damping > 0: the damping solve's vectors
+  bool hourglass = false;     // material hourglass > 0: the rest sums of its term
 };
 
 struct ResourceEstimate {

@@ -10,36 +10,6 @@ namespace pba {
 namespace {
 using Index = std::ptrdiff_t;
 
-// Hourglass (zero-energy mode) penalty on the bond i -> j: the bond's deviation from the
-// affine prediction, e_ij = x_ij - F_i X_ij, weighted by w_ij / sum_j w_ij / |X_ij|^2. Returns
-// the direct gradient coefficient c = k v_i w_hat / |X|^2 (so dU/dx_j = c e_ij) and e_ij.
-struct HourglassEdge {
-  Vec3 error;
-  double coeff;
-};
-constexpr double kMinHourglassBond = 0.3;
-// Bonds shorter than kMinHourglassBond r_bar weigh as if that long: after reference updates
-// two phyxels can come to rest almost on top of each other, and 1 / |X|^2 made that bond
-// stiffer without bound (omega_max 45x in plastic_bar). Never binds on the initial lattices
-// (jitter <= 0.3 keeps every pair >= 0.4 spacings = 0.32 r_bar apart).
-inline double hourglass_floor(const Phyxels& p, std::size_t i) {
-  return kMinHourglassBond * kMinHourglassBond * p.mean_spacing[i] * p.mean_spacing[i];
-}
-// `field` is the positions (elastic term) or the velocities with f = dF/dt (its viscous
-// counterpart: the error is linear in the displacements, so its rate has the same form).
-// `shape` is w~_ij when the caller has it, else negative. (The energy; the force passes use
-// hourglass_pair, the same terms two bonds at a time.)
-inline HourglassEdge hourglass_edge(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
-                                    double k, std::size_t i, std::size_t j,
-                                    std::span<const Vec3> field, double shape = -1) {
-  const Vec3 rest = p.rest[j] - p.rest[i];
-  const Vec3 cur = field[j] - field[i];
-  const double r2 = rest.squaredNorm();
-  if (shape < 0) shape = Neighborhoods::kernel_shape(r2, p.support[i] * p.support[i]);
-  const double w = shape * nb.weight_scale[i];
-  return {cur - f * rest, k * p.volume[i] * w / std::max(r2, hourglass_floor(p, i))};
-}
-
 // The edge loops work on two edges per instruction: lane k of a Pair holds edge k, k + 2, ...
 // of a row (or reverse entry k, k + 2, ... of a target), an odd last edge is paired with a
 // zero-weight copy of itself, and the two lanes are added once at the end. So the summation order
@@ -79,18 +49,19 @@ inline void monomials(const Pair x[3], Pair q[6]) {
 }
 
 // The sums over row i's edges that its gradient needs: g = sum_j w~_ij (a_j - a_i) x_ij^T and,
-// on second-order rows, g2 = sum_j w~_ij (a_j - a_i) q(x_ij)^T. kDisplacement: `a` holds
-// positions and the difference is that of the displacements, (a_j - a_i) - x_ij (which does not
-// cancel against the rest positions when a body has moved far from them); else `a` is a
-// velocity field.
+// on second-order rows, g2 = sum_j w~_ij (a_j - a_i) q(x_ij)^T; kHourglass adds
+// d = sum_j w~_ij (a_j - a_i) for the hourglass term. kDisplacement: `a` holds positions and the
+// difference is that of the displacements, (a_j - a_i) - x_ij (which does not cancel against
+// the rest positions when a body has moved far from them); else `a` is a velocity field.
 struct RowSums {
   Mat3 g;
   Mat36 g2;
+  Vec3 d = Vec3::Zero();
 };
-template <bool kSecondOrder, bool kDisplacement>
+template <bool kSecondOrder, bool kDisplacement, bool kHourglass>
 RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<const Vec3> a,
                  std::size_t i) {
-  Pair g[3][3] = {}, g2[3][6] = {};
+  Pair g[3][3] = {}, g2[3][6] = {}, dsum[3] = {};
   const auto edge_pair = [&](std::size_t j0, std::size_t j1, Pair w) {
     Pair x[3], d[3];
     for (int c = 0; c < 3; ++c) {
@@ -98,6 +69,7 @@ RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<
       d[c] = lanes(a, j0, j1, c) - a[i][c];
       if constexpr (kDisplacement) d[c] -= x[c];
       d[c] *= w;
+      if constexpr (kHourglass) dsum[c] += d[c];
     }
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) g[r][c] += d[r] * x[c];
@@ -115,52 +87,66 @@ RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<
   if constexpr (kSecondOrder)
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 6; ++k) out.g2(r, k) = lane_sum(g2[r][k]);
+  if constexpr (kHourglass)
+    for (int c = 0; c < 3; ++c) out.d[c] = lane_sum(dsum[c]);
   return out;
 }
 
-// The hourglass terms c e_ij of two bonds i -> j (lanes; see hourglass_edge): x = X_ij,
-// d = field_j - field_i, f = F_i (or dF_i/dt), kv = k_i v_i, scale = weight_scale_i.
-inline void hourglass_pair(const Pair x[3], const Pair d[3], const Pair f[3][3], Pair w, Pair kv,
-                           Pair scale, Pair floor, Pair ce[3]) {
-  const Pair r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
-  const Pair c = kv * (w * scale) / (r2 < floor ? floor : r2);
-  for (int a = 0; a < 3; ++a)
-    ce[a] = c * (d[a] - (f[a][0] * x[0] + f[a][1] * x[1] + f[a][2] * x[2]));
+// The MLS gradient H = sum_j (a_j - a_i) d_ij^T = g M_i (+ g2 N_i^T on second-order rows: one
+// 3x3 product per phyxel instead of one per edge) of `field` at row i, and with kHourglass the
+// sums g and d it was made of. F_i = I + H in the displacement form (it stays I in directions a
+// regularised A^-1 cannot resolve); dF_i/dt = H of the velocities.
+struct RowGradient {
+  Mat3 h, g;
+  Vec3 d;
+};
+template <bool kSecondOrder, bool kDisplacement, bool kHourglass>
+RowGradient row_gradient(const Phyxels& p, const Neighborhoods& nb, std::size_t i,
+                         std::span<const Vec3> field) {
+  const RowSums s = row_sums<kSecondOrder, kDisplacement, kHourglass>(nb, p.rest, field, i);
+  RowGradient out;
+  if constexpr (kSecondOrder)
+    out.h = s.g * nb.moment_inverse[i] + s.g2 * nb.quadratic[nb.quadratic_row[i]].transpose();
+  else
+    out.h = s.g * nb.moment_inverse[i];
+  if constexpr (kHourglass) out.g = s.g, out.d = s.d;
+  return out;
+}
+template <bool kHourglass>
+RowGradient row_gradient(const Phyxels& p, const Neighborhoods& nb, std::size_t i,
+                         std::span<const Vec3> field, bool displacement) {
+  if (nb.quadratic_row[i] == Neighborhoods::kNoQuadratic)
+    return displacement ? row_gradient<false, true, kHourglass>(p, nb, i, field)
+                        : row_gradient<false, false, kHourglass>(p, nb, i, field);
+  return displacement ? row_gradient<true, true, kHourglass>(p, nb, i, field)
+                      : row_gradient<true, false, kHourglass>(p, nb, i, field);
+}
+inline Mat3 mls_gradient(const Phyxels& p, const Neighborhoods& nb, std::size_t i,
+                         std::span<const Vec3> field, bool displacement) {
+  return row_gradient<false>(p, nb, i, field, displacement).h;
 }
 
-// The hourglass terms of row i: the direct forces sum_j c e_ij on i and their moment
-// M = -sum_j c e_ij X_ij^T, through which the penalty depends on F_i (and so on the d_ij).
-// kv = k v_i.
+// Hourglass (zero-energy mode) control of row i (docs/physics.md): U_i = 1/2 sum_j c_ij |e_ij|^2
+// with e_ij = (a_j - a_i) - F_i x_ij the bond's deviation from the affine prediction and one
+// weight per row, c_ij = beta_i w~_ij (beta_i = k v_i hourglass_scale_i, independent of the
+// positions). So the row's terms are sums the gradient pass makes anyway: the direct forces
+// sum_j c_ij e_ij = beta_i (d - H S_i) on i and their moment -sum_j c_ij e_ij x_ij^T =
+// -beta_i (g - H A_i), through which U_i depends on F_i (and so on the d_ij), with
+// S_i = sum_j w~_ij x_ij and A_i = sum_j w~_ij x_ij x_ij^T (Neighborhoods::rest_sum,
+// rest_moment). In the displacement form e_ij = (u_j - u_i) - H x_ij, as in the sums; the
+// viscous counterpart takes the velocities and H = dF/dt. (On a linear row with an
+// unregularised A_i the moment is 0 up to round-off: F_i is then the w~-weighted least-squares
+// fit that minimises U_i.)
 struct HourglassRow {
   Vec3 sum;
   Mat3 moment;
 };
-inline HourglassRow hourglass_row(const Phyxels& p, const Neighborhoods& nb, const Mat3& f,
-                                  double kv, std::size_t i, std::span<const Vec3> field) {
-  Pair fb[3][3], sum[3] = {}, moment[3][3] = {};
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) fb[a][b] = Pair{f(a, b), f(a, b)};
-  const Pair kvb = {kv, kv}, scale = {nb.weight_scale[i], nb.weight_scale[i]};
-  const Pair floor = {hourglass_floor(p, i), hourglass_floor(p, i)};
-  const auto edge_pair = [&](std::size_t j0, std::size_t j1, Pair w) {
-    Pair x[3], d[3], ce[3];
-    for (int c = 0; c < 3; ++c) {
-      x[c] = lanes(p.rest, j0, j1, c) - p.rest[i][c];
-      d[c] = lanes(field, j0, j1, c) - field[i][c];
-    }
-    hourglass_pair(x, d, fb, w, kvb, scale, floor, ce);
-    for (int a = 0; a < 3; ++a) {
-      sum[a] += ce[a];
-      for (int b = 0; b < 3; ++b) moment[a][b] -= ce[a] * x[b];
-    }
-  };
-  for_each_edge_pair(nb, i, edge_pair);
-  HourglassRow row;
-  for (int a = 0; a < 3; ++a) {
-    row.sum[a] = lane_sum(sum[a]);
-    for (int b = 0; b < 3; ++b) row.moment(a, b) = lane_sum(moment[a][b]);
-  }
-  return row;
+inline HourglassRow hourglass_row(const Neighborhoods& nb, std::size_t i, const RowGradient& r,
+                                  double beta) {
+  const Vec6& q = nb.rest_moment[i];  // (xx, yy, zz, xy, xz, yz)
+  Mat3 a;
+  a << q[0], q[3], q[4], q[3], q[1], q[5], q[4], q[5], q[2];
+  return {beta * (r.d - r.h * nb.rest_sum[i]), -beta * (r.g - r.h * a)};
 }
 
 // J_r of the volume term after reference updates (Phyxels::rest_jacobian); 1 before any.
@@ -209,7 +195,7 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
   f_.assign(p.size(), Mat3::Identity());
   q_.assign(p.size(), Mat3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
-  if (has_hourglass_) hourglass_kv_.assign(p.size(), 0.0);
+  if (has_hourglass_) hourglass_beta_.assign(p.size(), 0.0);
   if (!p.ghosts.empty()) {
     is_ghost_.assign(p.size(), 0);
     for (std::uint32_t g : p.ghosts.ghost) is_ghost_[g] = 1;
@@ -243,26 +229,9 @@ void InternalForces::fold_ghost_forces(const Phyxels& p, std::span<Vec3> force) 
   }
 }
 
-// sum_j (a_j - a_i) d_ij^T = [sum_j w~_ij (a_j - a_i) x_ij^T] M_i: one 3x3 product per phyxel
-// instead of one per edge; second-order rows add [sum_j w~_ij (a_j - a_i) q_ij^T] N_i^T.
-Mat3 InternalForces::mls_gradient(const Phyxels& p, std::size_t i, std::span<const Vec3> field,
-                                  bool displacement) const {
-  const std::uint32_t quad = nb_.quadratic_row[i];
-  if (quad == Neighborhoods::kNoQuadratic) {
-    const RowSums s = displacement ? row_sums<false, true>(nb_, p.rest, field, i)
-                                   : row_sums<false, false>(nb_, p.rest, field, i);
-    return s.g * nb_.moment_inverse[i];
-  }
-  const RowSums s = displacement ? row_sums<true, true>(nb_, p.rest, field, i)
-                                 : row_sums<true, false>(nb_, p.rest, field, i);
-  return s.g * nb_.moment_inverse[i] + s.g2 * nb_.quadratic[quad].transpose();
-}
-
-// F_i = I + sum_j (u_j - u_i) d_ij^T (displacement form: stays I in directions a regularised
-// A^-1 cannot resolve).
 Mat3 InternalForces::gradient(const Phyxels& p, std::span<const Vec3> position,
                               std::size_t i) const {
-  return Mat3::Identity() + mls_gradient(p, i, position, true);
+  return Mat3::Identity() + mls_gradient(p, nb_, i, position, true);
 }
 
 void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
@@ -277,35 +246,42 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
       skip_row(i, force);
       continue;
     }
-    const Mat3 f = Mat3::Identity() + mls_gradient(p, i, position, true);
+    const RowGradient fit = m.hourglass > 0 ? row_gradient<true>(p, nb_, i, position, true)
+                                            : row_gradient<false>(p, nb_, i, position, true);
+    const Mat3 f = Mat3::Identity() + fit.h;
     Mat3 piola = elastic_piola(p, m, i, f);
     if (m.volume_stiffness > 0)
       piola += m.volume_stiffness * (f.determinant() * rest_jacobian(p, i) - 1.0) * cofactor(f);
     if (!p.stiffness_scale.empty()) piola *= p.stiffness_scale[i];  // melting (sim/heat.h)
     Mat3 dudf = p.volume[i] * piola;                                // all of dU_i/dF_i
     Vec3 self = Vec3::Zero();
+    Mat3 bond_q = Mat3::Zero();
     if (m.hourglass > 0) {
-      const double kv = m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i];
-      hourglass_kv_[i] = kv;
-      const HourglassRow row = hourglass_row(p, nb_, f, kv, i, position);
+      const double beta =
+          m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] * nb_.hourglass_scale[i];
+      hourglass_beta_[i] = beta;
+      const HourglassRow row = hourglass_row(nb_, i, fit, beta);
       self = row.sum;
       dudf += row.moment;  // the hourglass term depends on F too, through the d_ij
+      bond_q = -beta * f;
     } else if (has_hourglass_) {
-      hourglass_kv_[i] = 0;
+      hourglass_beta_[i] = 0;
     }
     f_[i] = f;
-    set_row(i, dudf, self, force);
+    set_row(i, dudf, self, bond_q, force);
   }
-  gather(p, force, has_hourglass_ ? position : std::span<const Vec3>(), f_);
+  gather(p, force, has_hourglass_ ? position : std::span<const Vec3>());
   fold_ghost_forces(p, force);
 }
 
 // Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)) with Q_i = dU_i/dF_i M_i and, on second-order rows,
 // R_i = dU_i/dF_i N_i; the own force is Pv_i d_ii = -dU_i/dF_i sum_j d_ij (plus `direct`, the
-// hourglass terms that do not go through F).
+// hourglass terms that do not go through F). `bond_q` = -beta_i F_i (dF_i/dt in the viscous
+// pass) is added to Q_i: the part -c_ij F_i x_ij of each hourglass bond's direct term c_ij e_ij
+// on j has the form of Q_i x_ij w~_ij, so the gather gets it for free.
 void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct,
-                             std::span<Vec3> force) {
-  q_[i] = dudf * nb_.moment_inverse[i];
+                             const Mat3& bond_q, std::span<Vec3> force) {
+  q_[i] = dudf * nb_.moment_inverse[i] + bond_q;
   if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
     r_[quad] = dudf * nb_.quadratic[quad];
   force[i] = dudf * nb_.mls_sum[i] + direct;  // the gather adds the neighbours' terms
@@ -318,7 +294,6 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
                              std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
   if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
-  if (has_hourglass_) fdot_.resize(p.size());
   const std::span<const Vec3> v = with_ghosts(p, velocity, false, mirrored_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
@@ -328,24 +303,28 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
       continue;
     }
     const Mat3& f = f_[i];
-    const Mat3 fdot = mls_gradient(p, i, v, false);
+    const RowGradient fit = m.hourglass > 0 ? row_gradient<true>(p, nb_, i, v, false)
+                                            : row_gradient<false>(p, nb_, i, v, false);
+    const Mat3& fdot = fit.h;
     const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
     Mat3 dudf = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
     if (!p.stiffness_scale.empty()) dudf *= p.stiffness_scale[i];
     Vec3 self = Vec3::Zero();
+    Mat3 bond_q = Mat3::Zero();
     if (m.hourglass > 0) {
-      const double kv = m.damping * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i];
-      hourglass_kv_[i] = kv;
-      const HourglassRow row = hourglass_row(p, nb_, fdot, kv, i, v);
+      const double beta = m.damping * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
+                          nb_.hourglass_scale[i];
+      hourglass_beta_[i] = beta;
+      const HourglassRow row = hourglass_row(nb_, i, fit, beta);
       self = row.sum;
       dudf += row.moment;
+      bond_q = -beta * fdot;
     } else if (has_hourglass_) {
-      hourglass_kv_[i] = 0;
+      hourglass_beta_[i] = 0;
     }
-    if (has_hourglass_) fdot_[i] = fdot;
-    set_row(i, dudf, self, force);
+    set_row(i, dudf, self, bond_q, force);
   }
-  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>(), fdot_);
+  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>());
   fold_ghost_forces(p, force);
 }
 
@@ -354,8 +333,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 // force_j (no separate array: 24 B per phyxel less), so sum_j force_j = 0 up to
 // round-off. Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)), two reverse entries per instruction.
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
-                            std::span<const Vec3> hourglass_field,
-                            const std::vector<Mat3>& hourglass_f) const {
+                            std::span<const Vec3> hourglass_field) const {
   const Index n = static_cast<Index>(p.size());
   static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
   const auto r_of = [&](std::size_t i) -> const Mat36& {
@@ -388,18 +366,11 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
           }
         }
         if constexpr (kHourglass) {
-          // The direct term on j of bond i -> j, in the sign of Pv_i d_ij (kv_i = 0: no term).
-          Pair d[3], hf[3][3], ce[3];
+          // The rest of bond i -> j's direct term on j, beta_i w~_ij (a_j - a_i), in the sign of
+          // Pv_i d_ij (its -beta_i w~_ij F_i x_ij is in Q_i; beta_i = 0: no term).
+          const Pair bw = w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
           for (int c = 0; c < 3; ++c)
-            d[c] = hourglass_field[j][c] - lanes(hourglass_field, i0, i1, c);
-          const Mat3 &f0 = hourglass_f[i0], &f1 = hourglass_f[i1];
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) hf[a][b] = Pair{f0(a, b), f1(a, b)};
-          const Pair kv = {hourglass_kv_[i0], hourglass_kv_[i1]};
-          const Pair scale = {nb_.weight_scale[i0], nb_.weight_scale[i1]};
-          const Pair floor = {hourglass_floor(p, i0), hourglass_floor(p, i1)};
-          hourglass_pair(x, d, hf, w, kv, scale, floor, ce);
-          for (int a = 0; a < 3; ++a) f[a] += ce[a];
+            f[c] += bw * (hourglass_field[j][c] - lanes(hourglass_field, i0, i1, c));
         }
       };
       for_each_pair(
@@ -437,13 +408,15 @@ EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> wei
       u.elastic *= p.stiffness_scale[i];
       u.volume *= p.stiffness_scale[i];
     }
-    if (m.hourglass > 0) {
-      const double k = m.hourglass * m.young * stiffness_scale(p, i);
+    if (m.hourglass > 0) {  // 1/2 beta_i sum_j w~_ij |e_ij|^2 (hourglass_row)
+      double sum = 0;
       for (std::uint32_t e = nb_.offset[i]; e < nb_.offset[i + 1]; ++e) {
-        const HourglassEdge h =
-            hourglass_edge(p, nb_, f, k, i, nb_.index[e], position, nb_.weight[e]);
-        u.hourglass += 0.5 * h.coeff * h.error.squaredNorm();
+        const std::size_t j = nb_.index[e];
+        const Vec3 error = (position[j] - position[i]) - f * (p.rest[j] - p.rest[i]);
+        sum += nb_.weight[e] * error.squaredNorm();
       }
+      u.hourglass = 0.5 * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
+                    nb_.hourglass_scale[i] * sum;
     }
     if (!weight.empty()) u.elastic *= weight[i], u.volume *= weight[i], u.hourglass *= weight[i];
     return u;
@@ -460,7 +433,7 @@ std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const 
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, fdot_, q_, r_) + capacity_bytes(hourglass_kv_, is_ghost_, mirrored_);
+  return capacity_bytes(f_, q_, r_) + capacity_bytes(hourglass_beta_, is_ghost_, mirrored_);
 }
 
 }  // namespace pba

@@ -7,8 +7,10 @@
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
 // d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods), so pass 1
 // keeps Q_i = Pv_i M_i (and R_i = Pv_i N_i on second-order rows) and pass 2 only needs x_ij,
-// w~_ij and Q_i: no per-edge floating-point arrays besides w~. Both passes work on two edges
-// per SSE2 instruction in a fixed order (internal_forces.cpp).
+// w~_ij and Q_i: no per-edge floating-point arrays besides w~. Hourglass control weighs every
+// bond of row i by one row scalar beta_i times w~_ij, so its row terms are sums pass 1 makes
+// anyway, and pass 2 adds beta_i and the field at i to what it reads. Both passes work on two
+// edges per SSE2 instruction in a fixed order (internal_forces.cpp).
 #pragma once
 
 #include <span>
@@ -52,13 +54,10 @@ class InternalForces {
   std::size_t state_bytes() const;  // capacity of the per-phyxel work arrays
 
  private:
-  // sum_j w~_ij (a_j - a_i) x_ij^T M_i (+ the second-order part) for a field a: the
-  // displacements of the positions `field` (F - I) or the velocities `field` (dF/dt).
-  Mat3 mls_gradient(const Phyxels& p, std::size_t i, std::span<const Vec3> field,
-                    bool displacement) const;
   // Q_i, R_i and (into force[i], for the gather to complete) the own force of row i from all of
   // dU_i/dF_i (see set_row in the .cpp).
-  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct, std::span<Vec3> force);
+  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct, const Mat3& bond_q,
+               std::span<Vec3> force);
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
   // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
   // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
@@ -75,22 +74,19 @@ class InternalForces {
     force[i].setZero();
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
       r_[quad].setZero();
-    if (!hourglass_kv_.empty()) hourglass_kv_[i] = 0;
-    if (!fdot_.empty()) fdot_[i].setZero();
+    if (!hourglass_beta_.empty()) hourglass_beta_[i] = 0;
   }
-  // `hourglass_field` empty = no hourglass term; else positions (with F) or velocities (with
-  // dF/dt).
-  void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field,
-              const std::vector<Mat3>& hourglass_f) const;
+  // `hourglass_field` empty = no hourglass term; else the positions (elastic pass) or the
+  // velocities (viscous pass) of the last row pass.
+  void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field) const;
 
   const Neighborhoods& nb_;
   const MaterialTable& materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
-  std::vector<Mat3> f_;     // F_i of the last compute()
-  std::vector<Mat3> fdot_;  // dF/dt of the last viscous() (hourglass damping only)
-  // k_i v_i of the hourglass term in the last pass (elastic or viscous; 0 = none), for the
-  // gather. Empty without hourglass control.
-  std::vector<double> hourglass_kv_;
+  std::vector<Mat3> f_;  // F_i of the last compute()
+  // beta_i = k_i v_i hourglass_scale_i of the hourglass term in the last pass (elastic or
+  // viscous; 0 = none), for the gather. Empty without hourglass control.
+  std::vector<double> hourglass_beta_;
   std::vector<Mat3> q_;   // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Mat36> r_;  // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).

@@ -27,7 +27,15 @@ struct Neighborhoods {
   std::vector<std::uint32_t> index;   // neighbour j of each edge
   std::vector<double> weight;         // w~_ij of each edge (constant between reference updates)
   std::vector<Mat3> moment_inverse;   // M_i = (sum_j x_ij x_ij^T w~_ij)^-1 (regularised)
-  std::vector<double> weight_scale;   // 1 / sum_j w~_ij: w~_ij times this is the hourglass weight
+  // Hourglass control (docs/physics.md): s_i, so that bond i -> j weighs w~_ij s_i. s_i = W_i^2
+  // sum_j w~_ij / max(|x_ij|^2, floor_i), W_i = 1 / sum_j w~_ij: every bond of a row weighs as the
+  // row's w~-weighted mean of the old per-bond 1 / |x_ij|^2, so the row's total is unchanged.
+  std::vector<double> hourglass_scale;
+  // With RestStateSettings::hourglass_sums only (else empty): sum_j w~_ij x_ij and
+  // sum_j w~_ij q(x_ij) (the unregularised A_i, q = quadratic monomials), which turn the
+  // hourglass sums of a row into the MLS sums the force pass makes anyway.
+  std::vector<Vec3> rest_sum;
+  std::vector<Vec6> rest_moment;
   // Second-order rows (one-sided neighbourhoods, docs/physics.md): d_ij gains N_i q(x_ij) w~_ij,
   // q the quadratic monomials. quadratic_row[i] indexes `quadratic`, or kNoQuadratic.
   static constexpr std::uint32_t kNoQuadratic = UINT32_MAX;
@@ -43,8 +51,8 @@ struct Neighborhoods {
   std::size_t edge_count() const { return index.size(); }
   template <class A>
   void state(A& a) {  // sim/state_archive.h: a reference update rewrites all of it
-    a(offset, index, weight, moment_inverse, weight_scale, quadratic_row, quadratic, mls_sum,
-      reverse_offset, reverse_source, reverse_edge);
+    a(offset, index, weight, moment_inverse, hourglass_scale, rest_sum, rest_moment, quadratic_row,
+      quadratic, mls_sum, reverse_offset, reverse_source, reverse_edge);
   }
   // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).
   static double kernel_shape(double r2, double h2) { return poly6_falloff(h2 - r2); }

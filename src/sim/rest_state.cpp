@@ -18,19 +18,19 @@ struct Row {
   std::vector<std::uint32_t> j;      // global indices
   Mat3 moment_inverse;               // M_i
   std::unique_ptr<Mat36> quadratic;  // N_i of a second-order row; null for a linear one
-  double kept_weight_scale = 0;
+  double kept_hourglass_scale = 0;
   std::uint32_t count = 0;  // neighbours (j.size() before j is freed)
   bool grown = false, regularized = false;
   bool kept = false;  // copied from the previous rest state (rebuild_rest_state)
 };
 
-// A row the reference update leaves alone keeps its neighbours, M_i, N_i and weight scale as
+// A row the reference update leaves alone keeps its neighbours, M_i, N_i and hourglass scale as
 // they are in `nb` (its r_bar and h stay in p).
 void keep_row(const Neighborhoods& nb, std::size_t i, Row& row) {
   row.kept = true;
   row.j.assign(nb.index.begin() + nb.offset[i], nb.index.begin() + nb.offset[i + 1]);
   row.moment_inverse = nb.moment_inverse[i];
-  row.kept_weight_scale = nb.weight_scale[i];
+  row.kept_hourglass_scale = nb.hourglass_scale[i];
   if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
     row.quadratic = std::make_unique<Mat36>(nb.quadratic[quad]);
 }
@@ -85,9 +85,15 @@ void body_rows(Phyxels& p, const Neighborhoods& nb, std::size_t first, std::size
     find_row(p, index, pts, first, search[r], k, s, rows[first + search[r]]);
 }
 
-// The forward arrays: offsets, neighbours, w~_ij, M_i and 1 / sum_j w~_ij, then the
-// second-order rows' N_i.
-void assemble_rows(const Phyxels& p, std::vector<Row>& rows, Neighborhoods& nb,
+// Bonds shorter than kMinHourglassBond r_bar weigh in the hourglass scale as if that long: after
+// reference updates two phyxels can come to rest almost on top of each other, and 1 / |x|^2 made
+// the row stiffer without bound (omega_max 45x in plastic_bar). Never binds on the initial
+// lattices (jitter <= 0.3 keeps every pair >= 0.4 spacings = 0.32 r_bar apart).
+constexpr double kMinHourglassBond = 0.3;
+
+// The forward arrays: offsets, neighbours, w~_ij, M_i and the hourglass scale (and sums), then
+// the second-order rows' N_i.
+void assemble_rows(const Phyxels& p, std::vector<Row>& rows, Neighborhoods& nb, bool sums,
                    RestStateReport& report) {
   const std::size_t n = rows.size();
   nb.offset.assign(n + 1, 0);
@@ -96,25 +102,35 @@ void assemble_rows(const Phyxels& p, std::vector<Row>& rows, Neighborhoods& nb,
   nb.index.resize(edges);
   nb.weight.resize(edges);
   nb.moment_inverse.resize(n);
-  nb.weight_scale.resize(n);
+  nb.hourglass_scale.resize(n);
+  nb.rest_sum.resize(sums ? n : 0);
+  nb.rest_moment.resize(sums ? n : 0);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
     Row& row = rows[i];
     // The force pass reads w~_ij instead of re-deriving it every step (kept rows too: their
     // edges move in the arrays).
     const double h2 = p.support[i] * p.support[i];
-    double wsum = 0;
+    const double floor =
+        kMinHourglassBond * kMinHourglassBond * p.mean_spacing[i] * p.mean_spacing[i];
+    double wsum = 0, wbond = 0;  // sum_j w~_ij and sum_j w~_ij / max(|x_ij|^2, floor)
+    Vec3 xsum = Vec3::Zero();
+    Vec6 qsum = Vec6::Zero();
     for (std::size_t k = 0; k < row.j.size(); ++k) {
-      const double w =
-          Neighborhoods::kernel_shape((p.rest[row.j[k]] - p.rest[i]).squaredNorm(), h2);
+      const Vec3 x = p.rest[row.j[k]] - p.rest[i];
+      const double r2 = x.squaredNorm(), w = Neighborhoods::kernel_shape(r2, h2);
       nb.index[nb.offset[i] + k] = row.j[k];
       nb.weight[nb.offset[i] + k] = w;
       wsum += w;
+      wbond += w / std::max(r2, floor);
+      if (sums) xsum += w * x, qsum += w * quadratic_monomials(x);
     }
+    if (sums) nb.rest_sum[i] = xsum, nb.rest_moment[i] = qsum;
     row.count = static_cast<std::uint32_t>(row.j.size());
     std::vector<std::uint32_t>().swap(row.j);
     nb.moment_inverse[i] = row.moment_inverse;
-    nb.weight_scale[i] = row.kept ? row.kept_weight_scale : wsum > 0 ? 1.0 / wsum : 0.0;
+    const double scale = wsum > 0 ? 1.0 / wsum : 0.0;
+    nb.hourglass_scale[i] = row.kept ? row.kept_hourglass_scale : scale * scale * wbond;
   }
 
   nb.quadratic_row.assign(n, Neighborhoods::kNoQuadratic);
@@ -203,7 +219,7 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   for (std::size_t b = 0; b + 1 < body_begin.size(); ++b)
     body_rows(p, nb, body_begin[b], body_begin[b + 1], body_k[b], s, rebuild, rows);
   RestStateReport report;
-  assemble_rows(p, rows, nb, report);
+  assemble_rows(p, rows, nb, s.hourglass_sums, report);
   count_rows(rows, report);
   std::vector<Row>().swap(rows);  // before the reverse arrays: a lower peak of memory
   set_mls_sums(p, nb);

@@ -27,6 +27,9 @@ struct RestStateSettings {
   // than rebase_keep * h_i since the row was built (sim/reference_update.h); 0 rebuilds every
   // row of a rebased body, as a full build would.
   double rebase_keep = 1e-3;
+  // Neighborhoods::rest_sum and rest_moment, which the hourglass term needs (set by the
+  // simulator when a material has hourglass control; 72 B per phyxel).
+  bool hourglass_sums = false;
 };
 
 struct RestStateReport {
@@ -46,7 +49,7 @@ RestStateReport build_rest_state(Phyxels& p, Neighborhoods& nb,
                                  const std::vector<int>& body_k, const RestStateSettings& s);
 
 // The same for the rows with rebuild[i] != 0 only (one flag per phyxel; reference update,
-// sim/reference_update.h): the other rows keep their neighbours, r_bar, h, A^-1 and weight scale
+// sim/reference_update.h): the other rows keep their neighbours, r_bar, h, A^-1 and hourglass scale
 // as they are in `nb` and p, and only their w~_ij follow the new rest positions; the arrays, the
 // MLS sums and the reverse adjacency are reassembled for all. The report covers the rebuilt rows.
 RestStateReport rebuild_rest_state(Phyxels& p, Neighborhoods& nb,

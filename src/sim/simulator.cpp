@@ -30,6 +30,7 @@ Simulator::Simulator(SimulationSetup setup)
   reserve_phyxels();
   for (std::size_t b = 0; b < setup_.bodies.size(); ++b) add_body(b);
   p_.force.assign(p_.size(), Vec3::Zero());
+  for (const MaterialParams& m : materials_) setup_.rest.hourglass_sums |= m.hourglass > 0;
   rest_report_ = build_rest_state(p_, nb_, body_begin_, body_k_, setup_.rest);
   build_stages();
   dt_cfl_ = wave_time_step();
@@ -416,9 +417,9 @@ double Simulator::stiffening_energy(const std::vector<double>& before) const {
 std::size_t Simulator::state_bytes() const {
   std::size_t b = capacity_bytes(p_.rest, p_.mass, p_.volume, p_.support, p_.mean_spacing, p_.body,
                                  p_.pinned, p_.position, p_.velocity, p_.force);
-  b += capacity_bytes(nb_.offset, nb_.index, nb_.weight, nb_.moment_inverse, nb_.weight_scale,
+  b += capacity_bytes(nb_.offset, nb_.index, nb_.weight, nb_.moment_inverse, nb_.hourglass_scale,
                       nb_.reverse_offset, nb_.reverse_source, nb_.reverse_edge, nb_.mls_sum,
-                      nb_.quadratic_row, nb_.quadratic);
+                      nb_.quadratic_row, nb_.quadratic, nb_.rest_sum, nb_.rest_moment);
   b += forces_->state_bytes();
   b += capacity_bytes(p_.plastic_strain, p_.rest_jacobian);
   if (damping_) b += damping_->state_bytes();

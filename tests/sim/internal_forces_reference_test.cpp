@@ -67,13 +67,11 @@ std::vector<Vec3> reference_forces(const Phyxels& p, const Neighborhoods& nb,
       k *= m.damping;
     }
     if (m.hourglass > 0) {
-      const double floor = 0.09 * p.mean_spacing[i] * p.mean_spacing[i];
       for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
         const std::size_t j = nb.index[e];
         const Vec3 x = p.rest[j] - p.rest[i];
         const Vec3 error = (field[j] - field[i]) - hf * x;
-        const double coeff =
-            k * p.volume[i] * nb.weight[e] * nb.weight_scale[i] / std::max(x.squaredNorm(), floor);
+        const double coeff = k * p.volume[i] * nb.weight[e] * nb.hourglass_scale[i];
         force[j] -= coeff * error;
         force[i] += coeff * error;
         dudf -= coeff * error * x.transpose();

@@ -145,6 +145,96 @@ INSTANTIATE_TEST_SUITE_P(
                       ForceTerms{0.0, 0.0, kStVK, true}, ForceTerms{0.0, 0.0, kNeo, false},
                       ForceTerms{2e5, 0.3, kNeo, false}, ForceTerms{0.0, 0.0, kNeo, true}));
 
+// The hourglass term alone (forces with it minus forces without, energy().hourglass) on a
+// jittered lattice with second-order surface rows, where its moment through F_i does not vanish:
+// forces are minus its energy's gradient, and one weight per row keeps the row's total stiffness
+// sum_j c_ij of the per-bond form w~_ij / sum_j w~_ij / max(|x_ij|^2, (0.3 r_bar_i)^2).
+TEST(HourglassControl, ForcesAreMinusItsEnergyGradientAndRowTotalsAreKept) {
+  Simulator sim = make_sim(0, 0.3, 0.2);
+  ASSERT_GT(sim.rest_report().second_order, 0u);
+  const Neighborhoods& nb = sim.neighborhoods();
+  Phyxels& p = sim.mutable_phyxels();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double wsum = 0, per_bond = 0;
+    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+      const double r2 = (p.rest[nb.index[e]] - p.rest[i]).squaredNorm();
+      wsum += nb.weight[e];
+      per_bond += nb.weight[e] / std::max(r2, 0.09 * p.mean_spacing[i] * p.mean_spacing[i]);
+    }
+    EXPECT_NEAR(nb.hourglass_scale[i] * wsum, per_bond / wsum, 1e-12 * per_bond / wsum) << i;
+  }
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> noise(0, 0.02);
+  const Mat3 r = Eigen::AngleAxisd(0.5, Vec3(1, 0, 1).normalized()).toRotationMatrix();
+  deform(p, [&](const Vec3& x) {
+    return Vec3(r * Vec3(x.x() * 1.2, x.y() + 0.4 * x.x() * x.z(), x.z() * 0.9) +
+                Vec3(noise(rng), noise(rng), noise(rng)));
+  });
+  MaterialParams without = sim.setup().bodies[0].material;
+  without.hourglass = 0;
+  const MaterialTable with_table{sim.setup().bodies[0].material}, without_table{without};
+  InternalForces with(p, nb, with_table), plain(p, nb, without_table);
+  std::vector<Vec3> f(p.size()), f0(p.size());
+  with.compute(p, f);
+  plain.compute(p, f0);
+  double fscale = 0, worst = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) fscale = std::max(fscale, (f[i] - f0[i]).norm());
+  ASSERT_GT(fscale, 0);
+  const double eps = 1e-6;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double x0 = p.position[i][c];
+      p.position[i][c] = x0 + eps;
+      const double up = with.energy(p).hourglass;
+      p.position[i][c] = x0 - eps;
+      const double down = with.energy(p).hourglass;
+      p.position[i][c] = x0;
+      const double hourglass_force = f[i][c] - f0[i][c];
+      worst = std::max(worst, std::abs(hourglass_force + (up - down) / (2 * eps)) / fscale);
+    }
+  EXPECT_LE(worst, 1e-6);
+}
+
+// A checkerboard displacement u_i = a (-1)^(i+j+k) e_z of a regular lattice is a zero-energy mode
+// of the MLS elasticity (each symmetric neighbourhood sees F = I): deep inside, the elastic
+// forces vanish, and only hourglass control pushes each phyxel back.
+TEST(HourglassControl, ResistsTheZigZagMode) {
+  constexpr int kN = 10;
+  BodySetup b = test::lattice_box(kN, kN, kN, 0.1, 0.0);
+  b.material.hourglass = 0.1;
+  Simulator sim(test::single_body(b));
+  Phyxels& p = sim.mutable_phyxels();
+  const double a = 1e-3;
+  std::vector<int> sign(p.size());
+  std::vector<std::uint8_t> deep(p.size());
+  for (std::size_t n = 0; n < p.size(); ++n) {
+    const int i = static_cast<int>(n) / (kN * kN), j = static_cast<int>(n) / kN % kN,
+              k = static_cast<int>(n) % kN;
+    sign[n] = (i + j + k) % 2 ? -1 : 1;
+    deep[n] = std::min({i, j, k, kN - 1 - i, kN - 1 - j, kN - 1 - k}) >= 4;
+    p.position[n] = p.rest[n] + Vec3(0, 0, a * sign[n]);
+  }
+  MaterialParams without = sim.setup().bodies[0].material;
+  without.hourglass = 0;
+  const MaterialTable with_table{sim.setup().bodies[0].material}, without_table{without};
+  InternalForces with(p, sim.neighborhoods(), with_table),
+      plain(p, sim.neighborhoods(), without_table);
+  std::vector<Vec3> f(p.size()), f0(p.size());
+  with.compute(p, f);
+  plain.compute(p, f0);
+  int checked = 0;
+  for (std::size_t n = 0; n < p.size(); ++n) {
+    if (!deep[n]) continue;
+    ++checked;
+    // Hourglass restoring force on the order of k v a / spacing^2 (k = 0.1 E).
+    const double scale = 0.1 * b.material.young * 1e-3 * a / 1e-2;
+    EXPECT_LT(f0[n].norm(), 1e-9 * scale) << n;
+    EXPECT_LT(f[n].z() * sign[n], -0.1 * scale) << n;
+    EXPECT_LT(std::hypot(f[n].x(), f[n].y()), 1e-9 * scale) << n;
+  }
+  EXPECT_EQ(checked, 8);
+}
+
 TEST(InternalForces, ConserveLinearAndAngularMomentum) {
   Simulator sim = make_sim(2e5, 0.3);
   Phyxels& p = sim.mutable_phyxels();
