@@ -255,20 +255,19 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     if (!p.stiffness_scale.empty()) piola *= p.stiffness_scale[i];  // melting (sim/heat.h)
     Mat3 dudf = p.volume[i] * piola;                                // all of dU_i/dF_i
     Vec3 self = Vec3::Zero();
-    Mat3 bond_q = Mat3::Zero();
+    double beta = 0;
     if (m.hourglass > 0) {
-      const double beta =
-          m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] * nb_.hourglass_scale[i];
+      beta = m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] * nb_.hourglass_scale[i];
       hourglass_beta_[i] = beta;
       const HourglassRow row = hourglass_row(nb_, i, fit, beta);
       self = row.sum;
       dudf += row.moment;  // the hourglass term depends on F too, through the d_ij
-      bond_q = -beta * f;
     } else if (has_hourglass_) {
       hourglass_beta_[i] = 0;
     }
     f_[i] = f;
-    set_row(i, dudf, self, bond_q, force);
+    set_row(i, dudf, self, force);
+    if (beta != 0) q_[i] -= beta * f;  // see set_row
   }
   gather(p, force, has_hourglass_ ? position : std::span<const Vec3>());
   fold_ghost_forces(p, force);
@@ -276,12 +275,12 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
 
 // Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)) with Q_i = dU_i/dF_i M_i and, on second-order rows,
 // R_i = dU_i/dF_i N_i; the own force is Pv_i d_ii = -dU_i/dF_i sum_j d_ij (plus `direct`, the
-// hourglass terms that do not go through F). `bond_q` = -beta_i F_i (dF_i/dt in the viscous
-// pass) is added to Q_i: the part -c_ij F_i x_ij of each hourglass bond's direct term c_ij e_ij
-// on j has the form of Q_i x_ij w~_ij, so the gather gets it for free.
+// hourglass terms that do not go through F). With hourglass control the caller then subtracts
+// beta_i F_i (dF_i/dt in the viscous pass) from Q_i: the part -c_ij F_i x_ij of each bond's
+// direct term c_ij e_ij on j has the form of Q_i x_ij w~_ij, so the gather gets it for free.
 void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct,
-                             const Mat3& bond_q, std::span<Vec3> force) {
-  q_[i] = dudf * nb_.moment_inverse[i] + bond_q;
+                             std::span<Vec3> force) {
+  q_[i] = dudf * nb_.moment_inverse[i];
   if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
     r_[quad] = dudf * nb_.quadratic[quad];
   force[i] = dudf * nb_.mls_sum[i] + direct;  // the gather adds the neighbours' terms
@@ -310,19 +309,19 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     Mat3 dudf = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
     if (!p.stiffness_scale.empty()) dudf *= p.stiffness_scale[i];
     Vec3 self = Vec3::Zero();
-    Mat3 bond_q = Mat3::Zero();
+    double beta = 0;
     if (m.hourglass > 0) {
-      const double beta = m.damping * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
-                          nb_.hourglass_scale[i];
+      beta = m.damping * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
+             nb_.hourglass_scale[i];
       hourglass_beta_[i] = beta;
       const HourglassRow row = hourglass_row(nb_, i, fit, beta);
       self = row.sum;
       dudf += row.moment;
-      bond_q = -beta * fdot;
     } else if (has_hourglass_) {
       hourglass_beta_[i] = 0;
     }
-    set_row(i, dudf, self, bond_q, force);
+    set_row(i, dudf, self, force);
+    if (beta != 0) q_[i] -= beta * fdot;
   }
   gather(p, force, has_hourglass_ ? v : std::span<const Vec3>());
   fold_ghost_forces(p, force);

@@ -56,8 +56,7 @@ class InternalForces {
  private:
   // Q_i, R_i and (into force[i], for the gather to complete) the own force of row i from all of
   // dU_i/dF_i (see set_row in the .cpp).
-  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct, const Mat3& bond_q,
-               std::span<Vec3> force);
+  void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct, std::span<Vec3> force);
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
   // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
   // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
