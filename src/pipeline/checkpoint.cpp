@@ -21,9 +21,10 @@ static_assert(std::endian::native == std::endian::little, "checkpoints are littl
 namespace {
 
 // The number counts the layouts of the state that follows: 2 since the reference update keeps
-// each row's drift (an incremental rebase).
+// each row's drift (an incremental rebase), 3 since the neighbourhoods hold the hourglass
+// term's row weight and rest sums.
 constexpr const char* kFormat = "pba-checkpoint ";
-constexpr const char* kHead = "pba-checkpoint 2";
+constexpr const char* kHead = "pba-checkpoint 3";
 
 }  // namespace
 
