@@ -16,7 +16,8 @@
 // process CPU per frame and, from one more pass of N frames with glFinish after each pass,
 // the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants),
 // PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size. PBA_SAMPLES=1|4|16 sets the
-// supersampling and PBA_SHADER_DIR the shaders of either form (docs/render-quality.md).
+// supersampling and PBA_SHADER_DIR the shaders of either form (docs/render-quality.md);
+// PBA_EDGE_AA (set) turns on the shading pass's edge anti-aliasing.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -75,6 +76,7 @@ int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   settings.shadows = shadows;
   if (const char* samples = std::getenv("PBA_SAMPLES")) settings.samples = std::atoi(samples);
   if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
+  settings.edge_antialiasing = std::getenv("PBA_EDGE_AA") != nullptr;
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(splats);
   const pba::Camera camera = bench_camera();

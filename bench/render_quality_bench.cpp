@@ -1,15 +1,20 @@
 // Picture quality of job frames (docs/render-quality.md, pipeline/render_quality.h): prints a
 // Markdown table with, per case, PSNR and SSIM of the splats against the reference, the
 // silhouette error and the speckle count. Usage:
-//   render_quality_bench [--samples N] [--no-clip] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
+//   render_quality_bench [--samples N] [--no-clip] [--edge-aa] [--breakdown]
+//                        [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
 // FRAME (default 0) is the output frame the job is simulated to. --samples overrides the
 // jobs' [render] samples. --no-clip draws the splats without their clip lines (sharp edges).
+// --edge-aa draws them with the shading pass's edge anti-aliasing (off by default).
+// --breakdown adds, per case, the share of the squared error inside and in the edge band, and
+// the outline pixels on the splats only and on the reference only.
 // --out writes, per case, crops of the objects' box:
 // DIR/<job>_<frame>_{splats,reference,speckles,diff}.png (speckles in red; diff: the
 // reference dimmed, pixels more than 8/255 off in red). --zoom adds DIR/<job>_<frame>_zoom.png:
 // the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times (nearest pixel), splats, reference
 // (where there is one) and speckles side by side.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -47,7 +52,7 @@ pba::Image zoom(const std::vector<const pba::Image*>& images, const pba::PixelBo
 
 int run(int argc, char** argv) {
   int samples = 0;
-  bool clip = true;
+  bool clip = true, breakdown = false, edge_aa = false;
   std::string out;
   pba::PixelBox zoom_box;
   int zoom_k = 0;
@@ -56,6 +61,10 @@ int run(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--samples" && i + 1 < argc) {
       samples = std::atoi(argv[++i]);
+    } else if (a == "--edge-aa") {
+      edge_aa = true;
+    } else if (a == "--breakdown") {
+      breakdown = true;
     } else if (a == "--no-clip") {
       clip = false;
     } else if (a == "--out" && i + 1 < argc) {
@@ -75,10 +84,9 @@ int run(int argc, char** argv) {
     }
   }
   if (cases.empty()) {
-    std::fprintf(
-        stderr,
-        "usage: render_quality_bench [--samples N] [--no-clip] [--out DIR [--zoom X,Y,W,H,K]] "
-        "JOB[@FRAME]...\n");
+    std::fprintf(stderr,
+                 "usage: render_quality_bench [--samples N] [--no-clip] [--edge-aa] [--breakdown] "
+                 "[--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...\n");
     return 2;
   }
   if (!out.empty()) std::filesystem::create_directories(out);
@@ -91,7 +99,7 @@ int run(int argc, char** argv) {
     const std::string path = c.substr(0, at);
     const int frame = at == std::string::npos ? 0 : std::atoi(c.substr(at + 1).c_str());
     const pba::JobSpec job = pba::load_job(path);
-    const pba::QualityReport q = pba::measure_quality(job, frame, samples, clip);
+    const pba::QualityReport q = pba::measure_quality(job, frame, samples, clip, edge_aa);
     const std::string name = std::filesystem::path(path).stem().string();
     const int n = samples > 0 ? samples : job.render.samples;
     if (q.has_reference)
@@ -104,6 +112,17 @@ int run(int argc, char** argv) {
       std::printf("| %s | %d | %dx%d | %d | %s | – | – | – | – | – | %d / %d |\n", name.c_str(),
                   frame, q.splats.width, q.splats.height, n, clip ? "yes" : "no", q.speckles,
                   q.inside_pixels);
+    if (breakdown && q.has_reference) {
+      // Squared error per region, from each region's PSNR and pixel count.
+      const auto sse = [](double db, double pixels) { return pixels * std::pow(10.0, -db / 10); };
+      const double box = sse(q.psnr_db, q.box.area());
+      std::printf(
+          "  box %d px; inside %d px %.0f %% of the squared error; edge band %d px %.0f %%\n",
+          q.box.area(), q.inside_pixels, 100 * sse(q.inside_psnr_db, q.inside_pixels) / box,
+          q.edge_pixels, 100 * sse(q.edge_psnr_db, q.edge_pixels) / box);
+      std::printf("  outline: %d pixels on the splats only, %d on the reference only\n",
+                  q.splat_only_pixels, q.reference_only_pixels);
+    }
     std::fflush(stdout);
     if (out.empty()) continue;
     const std::string stem =

@@ -21,6 +21,9 @@
 #ifndef PBA_SPLATS
 #define PBA_SPLATS 1
 #endif
+#ifndef PBA_EDGE_AA
+#define PBA_EDGE_AA 0
+#endif
 
 uniform sampler2D u_color_sum;   // (Σ w·rgb, Σ w)
 uniform sampler2D u_normal_sum;  // (Σ w·n, Σ w·z_eye)
@@ -50,6 +53,8 @@ uniform float u_shadow_bias;          // shadow-depth units
 layout(location = 0) out vec4 o_rgba;
 
 const float kMinWeight = 1e-4;
+// A neighbour's surface lies in front of this pixel's when nearer by this fraction of its depth.
+const float kSeparation = 0.02;
 
 // 1 = lit, 0 = in shadow. Four taps of hardware 2×2 PCF one texel apart: a smooth 4×4
 // texel footprint (each tap costs a lot on llvmpipe).
@@ -99,14 +104,21 @@ vec3 linear_to_srgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
 
-void main() {
-#if PBA_BACKGROUND_ONLY
-  o_rgba = vec4(linear_to_srgb(u_background), 1.0);
-  return;
-#endif
+// 0.5 + the distance in pixels from the pixel centre in to the outline of the splat surface it
+// shows, from 0.5 (on the outline) to 1.5 (a pixel or more inside), so that coverage of this
+// pixel is min(·, 1) and that of the pixel beyond an outline 1 px away is · − 1. The normals'
+// length carries the blended splats' estimate of it (splat_attribute.frag.glsl); a triangle or
+// sphere fragment covers its pixel (1), with nothing beyond.
+float edge_coverage(vec4 color_sum, vec4 normal_sum) {
+  return length(normal_sum.xyz) / color_sum.a;
+}
 
-  // Eye-space ray through this pixel centre (the eye is at the origin).
-  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+// What pixel `pixel` shows (a splat surface, the ground, the background), shaded. With
+// `splats` false the splats are left out (what lies behind them). `coverage`: how much of the
+// pixel the splat surface covers, 1 where the pixel shows no splat; `z`: its eye depth.
+vec3 pixel_color(ivec2 pixel, bool splats, out float coverage, out float z) {
+  // Eye-space ray through the pixel centre (the eye is at the origin).
+  vec2 ndc = (vec2(pixel) + 0.5) / u_viewport * 2.0 - 1.0;
   vec4 near_point = u_inv_proj * vec4(ndc, -1.0, 1.0);
   vec3 ray = near_point.xyz / near_point.w;
 
@@ -114,17 +126,20 @@ void main() {
   bool hit = false;
   vec3 p = vec3(0.0), n = vec3(0.0, 0.0, 1.0), albedo = vec3(0.0);
   float specular = u_specular, fade = 1.0;
+  coverage = 1.0;
+  z = -1e30;
 #if !PBA_SPLATS
   specular = 0.0;  // only the ground can show, which has none: the compiler drops the pow
 #endif
 #if PBA_SPLATS
-  ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 color_sum = texelFetch(u_color_sum, pixel, 0);
   vec4 normal_sum = texelFetch(u_normal_sum, pixel, 0);
-  if (color_sum.a > kMinWeight) {
-    float z = normal_sum.w / color_sum.a;
+  if (splats && color_sum.a > kMinWeight) {
+    z = normal_sum.w / color_sum.a;
     p = ray * (z / ray.z);
-    n = dot(normal_sum.xyz, normal_sum.xyz) > 0.0 ? normalize(normal_sum.xyz) : normalize(-p);
+    float len = length(normal_sum.xyz);
+    n = len > 0.0 ? normal_sum.xyz / len : normalize(-p);
+    coverage = min(edge_coverage(color_sum, normal_sum), 1.0);
     albedo = color_sum.rgb / color_sum.a;
     hit = true;
   }
@@ -141,9 +156,58 @@ void main() {
       n = u_ground_normal;
       albedo = u_ground_color;
       specular = 0.0;
+      coverage = 1.0;
+      z = g.z;
     }
   }
 #endif
-  vec3 rgb = hit ? mix(u_background, filmic(shade(p, n, albedo, specular)), fade) : u_background;
+  return hit ? mix(u_background, filmic(shade(p, n, albedo, specular)), fade) : u_background;
+}
+
+void main() {
+#if PBA_BACKGROUND_ONLY
+  o_rgba = vec4(linear_to_srgb(u_background), 1.0);
+  return;
+#endif
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  float coverage, z;
+  vec3 rgb = pixel_color(pixel, true, coverage, z);
+#if PBA_SPLATS && PBA_EDGE_AA
+  // Edge anti-aliasing from the four neighbours. At an outline the splat surface covers only
+  // part of the pixel: blend it with what lies behind, the farthest neighbour (another
+  // surface, or none: the ground or background behind this pixel). Just outside an outline, a
+  // nearer neighbour's surface may still cover part of this pixel: blend it in.
+  ivec2 farthest = pixel, nearer = pixel;
+  float far_z = z, overlap = 0.0;
+  const ivec2 step[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+  for (int k = 0; k < 4; ++k) {
+    ivec2 q = clamp(pixel + step[k], ivec2(0), ivec2(u_viewport) - 1);
+    vec4 color_sum = texelFetch(u_color_sum, q, 0);
+    if (color_sum.a <= kMinWeight) {
+      far_z = -1e30;
+      farthest = q;
+      continue;
+    }
+    vec4 normal_sum = texelFetch(u_normal_sum, q, 0);
+    float qz = normal_sum.w / color_sum.a;
+    if (qz < far_z) {
+      far_z = qz;
+      farthest = q;
+    }
+    float reach = edge_coverage(color_sum, normal_sum) - 1.0;
+    if (qz > z - kSeparation * qz && reach > overlap) {
+      overlap = reach;
+      nearer = q;
+    }
+  }
+  float unused_coverage, unused_z;
+  if (coverage < 1.0) {
+    vec3 back = far_z < -1e29 ? pixel_color(pixel, false, unused_coverage, unused_z)
+                              : pixel_color(farthest, true, unused_coverage, unused_z);
+    rgb = mix(back, rgb, coverage);
+  }
+  if (overlap > 0.0)
+    rgb = mix(rgb, pixel_color(nearer, true, unused_coverage, unused_z), min(overlap, 0.5));
+#endif
   o_rgba = vec4(linear_to_srgb(rgb), 1.0);
 }

@@ -17,17 +17,22 @@ flat in vec3 v_clip0, v_clip1;
 
 uniform float u_prefilter_px;
 
-// False outside the splat's footprint (or beyond one of its clip lines); else r2 = min(r_3d², r_2d²) (BHZK05's approximation
-// of the EWA screen-space prefilter) and the fragment's eye depth.
-bool in_footprint(out float r2, out float z_eye) {
-  vec2 d = gl_FragCoord.xy - v_center_px;
+// The fragment's splat parameters (s, t) and eye depth.
+vec2 footprint_st(out float z_eye) {
 #if PBA_POINTS
-  vec2 st = mat2(v_inv_jacobian.xy, v_inv_jacobian.zw) * d;
+  vec2 st = mat2(v_inv_jacobian.xy, v_inv_jacobian.zw) * (gl_FragCoord.xy - v_center_px);
   z_eye = v_depth.x + dot(clamp(st, -16.0, 16.0), v_depth.yz);  // edge-on: st is huge
 #else
   vec2 st = v_st;
   z_eye = v_z_eye;
 #endif
+  return st;
+}
+
+// False outside the splat's footprint (or beyond one of its clip lines); else r2 = min(r_3d², r_2d²) (BHZK05's approximation
+// of the EWA screen-space prefilter).
+bool in_footprint(vec2 st, out float r2) {
+  vec2 d = gl_FragCoord.xy - v_center_px;
   r2 = min(dot(st, st), dot(d, d) / (u_prefilter_px * u_prefilter_px));
   // Clipped splats (a sharp edge: the other face's plane) end at their clip lines.
   bool outside = r2 > 1.0 || dot(v_clip0.xy, st) > v_clip0.z || dot(v_clip1.xy, st) > v_clip1.z;
@@ -35,6 +40,26 @@ bool in_footprint(out float r2, out float z_eye) {
   outside = outside || any(greaterThan(abs(st), v_quad));  // cut to the quad's footprint
 #endif
   return !outside;
+}
+
+// Distance in pixels from the fragment's centre to the clip line (a, b, c) (0, 0, 0: none),
+// positive inside; j holds d(s, t)/dx and d(s, t)/dy.
+float clip_distance_px(vec3 line, vec2 st, mat2 j) {
+  float slope = length(vec2(dot(line.xy, j[0]), dot(line.xy, j[1])));
+  return slope > 0.0 ? (line.z - dot(line.xy, st)) / slope : 1e9;
+}
+
+// 0.5 + the distance in pixels from the pixel centre to the nearest point of the footprint's
+// boundary (the ellipse, the prefilter disc where that reaches farther, the clip lines), up to
+// 1.5: how much of this pixel (min(·, 1)) and of the next one out (· − 1) the splat would cover
+// if its boundary were a straight edge there. j holds d(s, t)/dx and d(s, t)/dy.
+float pixel_coverage(vec2 st, mat2 j) {
+  float r = length(st);
+  float slope = length(vec2(dot(st, j[0]), dot(st, j[1]))) / max(r, 1e-6);
+  float inside_px = max((1.0 - r) / max(slope, 1e-6),
+                        u_prefilter_px - length(gl_FragCoord.xy - v_center_px));
+  inside_px = min(inside_px, min(clip_distance_px(v_clip0, st, j), clip_distance_px(v_clip1, st, j)));
+  return clamp(0.5 + inside_px, 0.0, 1.5);
 }
 
 #if PBA_POINTS

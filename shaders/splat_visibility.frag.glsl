@@ -5,7 +5,8 @@
 
 void main() {
   float r2, z_eye;
-  if (!in_footprint(r2, z_eye)) discard;
+  vec2 st = footprint_st(z_eye);
+  if (!in_footprint(st, r2)) discard;
 #if PBA_POINTS
   write_point_depth(z_eye);
 #endif

@@ -142,9 +142,11 @@ void add_box(const ObjectSpec& o, const Placement& at, const glm::vec3& color, S
 // Background of the mask renders: a colour no shaded object shows.
 constexpr std::uint8_t kMaskBackground[3] = {255, 0, 255};
 
-Image render(const SplatFrame& frame, const Scene& scene, int samples, bool mask) {
+Image render(const SplatFrame& frame, const Scene& scene, int samples, bool mask,
+             bool edge_aa = false) {
   RenderSettings s = scene.render;
   s.samples = samples;
+  s.edge_antialiasing = edge_aa;
   if (mask) {
     s.ground = false;
     s.background = glm::vec3(1, 0, 1);
@@ -233,7 +235,7 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed) {
   return f;
 }
 
-QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip) {
+QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip, bool edge_aa) {
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   const Surfels no_colliders;
@@ -245,7 +247,7 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool c
   const int n = samples > 0 ? samples : scene.render.samples;
 
   QualityReport q;
-  q.splats = render(splats, scene, n, false);
+  q.splats = render(splats, scene, n, false, edge_aa);
   const int w = q.splats.width, h = q.splats.height;
   const std::vector<std::uint8_t> splat_mask =
       foreground_mask(render(splats, scene, 1, true), kMaskBackground);
@@ -256,6 +258,10 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool c
     q.reference = render(exact, scene, 16, false);
     object = foreground_mask(render(exact, scene, 1, true), kMaskBackground);
     q.silhouette_px = silhouette_error(splat_mask, object, w, h);
+    for (size_t i = 0; i < object.size(); ++i) {
+      q.splat_only_pixels += splat_mask[i] && !object[i];
+      q.reference_only_pixels += !splat_mask[i] && object[i];
+    }
   }
   q.box = mask_bounds(object, w, h, 8);
   if (q.has_reference) {

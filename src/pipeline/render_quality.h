@@ -28,6 +28,7 @@ struct QualityReport {
   // Silhouette error: pixels where exactly one of the two images shows an object, per pixel of
   // the reference's outline (about the mean distance between the outlines, in pixels).
   double silhouette_px = 0;
+  int splat_only_pixels = 0, reference_only_pixels = 0;  // the two kinds of those pixels
   // PSNR over the pixels within 2 px of an edge of the reference (its outline and the steps in
   // shading between a box's faces), and how many they are.
   double edge_psnr_db = 0;
@@ -50,7 +51,9 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed = nullp
 // against the reference when there is one (QualityReport::has_reference), else only the
 // speckles (the mask from the splats). `samples` overrides the job's [render] samples when > 0.
 // `clip` = false draws the splats without their clip lines (the sharp edges' before,
-// docs/render-quality.md).
-QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true);
+// docs/render-quality.md). `edge_aa` draws the splats with edge anti-aliasing
+// (RenderSettings::edge_antialiasing; the reference and the masks never use it).
+QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true,
+                              bool edge_aa = false);
 
 }  // namespace pba

@@ -122,8 +122,12 @@ void make_programs(Gl& g, const RenderSettings& s) {
     return gl::make_program(dir, {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}},
                             defines);
   };
-  const char* quads = "#define PBA_POINTS 0\n";
-  const char* points = "#define PBA_POINTS 1\n";
+  const std::string edge_aa =
+      std::string("#define PBA_EDGE_AA ") + (s.edge_antialiasing ? "1" : "0") + "\n";
+  const std::string quads_defines = "#define PBA_POINTS 0\n" + edge_aa;
+  const std::string points_defines = "#define PBA_POINTS 1\n" + edge_aa;
+  const char* quads = quads_defines.c_str();
+  const char* points = points_defines.c_str();
   g.splat_visibility = splat_program("splat.vert.glsl", "splat_visibility.frag.glsl", quads);
   g.splat_attribute = splat_program("splat.vert.glsl", "splat_attribute.frag.glsl", quads);
   g.point_visibility = splat_program("splat_point.vert.glsl", "splat_visibility.frag.glsl", points);
@@ -133,11 +137,12 @@ void make_programs(Gl& g, const RenderSettings& s) {
   g.mesh = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "mesh.vert.glsl"}, {GL_FRAGMENT_SHADER, "mesh.frag.glsl"}});
   auto shade_program = [&](bool shadows, bool splats, bool background_only) {
-    const std::string defines =
-        "#define PBA_LIGHT_COUNT " + std::to_string(s.lights.size()) + "\n#define PBA_SHADOWS " +
-        (shadows ? "1" : "0") + "\n#define PBA_GROUND " + (s.ground ? "1" : "0") +
-        "\n#define PBA_SPLATS " + (splats ? "1" : "0") + "\n#define PBA_BACKGROUND_ONLY " +
-        (background_only ? "1" : "0") + "\n";
+    const std::string defines = "#define PBA_LIGHT_COUNT " + std::to_string(s.lights.size()) +
+                                "\n#define PBA_SHADOWS " + (shadows ? "1" : "0") +
+                                "\n#define PBA_GROUND " + (s.ground ? "1" : "0") +
+                                "\n#define PBA_SPLATS " + (splats ? "1" : "0") +
+                                "\n#define PBA_BACKGROUND_ONLY " + (background_only ? "1" : "0") +
+                                "\n#define PBA_EDGE_AA " + (s.edge_antialiasing ? "1" : "0") + "\n";
     return gl::make_program(
         dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
         defines);

@@ -72,6 +72,20 @@ TEST(RenderQuality, BoxAtRestKeepsItsEdgesSharp) {
   EXPECT_GT(unclipped.silhouette_px, 2.0);  // 3.80
 }
 
+// Edge anti-aliasing in the shading pass (off by default) blends the outline pixels by the
+// splats' coverage: the sphere's outline comes close to the 16-sample reference's, the inside
+// and the outline's position (the masks are drawn without it) stay as they are.
+TEST(RenderQuality, EdgeAntialiasingSmoothsTheOutline) {
+  const JobSpec job = load_job(quality_job("sphere_rest"));
+  const QualityReport hard = measure_quality(job, 0);
+  const QualityReport smooth = measure_quality(job, 0, 0, true, true);
+  EXPECT_GT(smooth.edge_psnr_db, hard.edge_psnr_db + 4.0);  // 38.0 against 32.6 dB measured
+  EXPECT_GT(smooth.psnr_db, hard.psnr_db + 3.0);            // 46.1 against 41.8
+  EXPECT_NEAR(smooth.inside_psnr_db, hard.inside_psnr_db, 0.5);
+  EXPECT_EQ(smooth.silhouette_px, hard.silhouette_px);
+  EXPECT_EQ(smooth.speckles, 0);
+}
+
 // The reference is not the splat image again: with a coarse surfel spacing (big splats, a
 // blotchy surface) the PSNR falls well below the target, so the test above can fail.
 TEST(RenderQuality, CoarseSplatsFallBelowTheTarget) {

@@ -16,7 +16,8 @@ struct Case {
   const char* name;
   bool shadows, ground;
   glm::vec3 eye, light;
-  bool patch = false;  // a flat square facing the eye: its box bounds its image tightly
+  bool patch = false;    // a flat square facing the eye: its box bounds its image tightly
+  bool edge_aa = false;  // with edge anti-aliasing (its blends reach one pixel past outlines)
 };
 
 // A square of splats in the plane z = 0, facing +z, its lower edge above the ground.
@@ -39,6 +40,7 @@ TEST_P(ShadingRegionsBytes, SameBytesAsTheFullShaderOnEveryPixel) {
   settings.shadows = c.shadows;
   settings.ground = c.ground;
   settings.shadow_map_size = 256;
+  settings.edge_antialiasing = c.edge_aa;
   settings.lights = {DirectionalLight{c.light, glm::vec3(1), 1.2f},
                      DirectionalLight{{0.7f, -0.3f, -0.5f}, {0.75f, 0.82f, 1.0f}, 0.4f}};
   SplatFrame frame = c.patch
@@ -64,13 +66,16 @@ TEST_P(ShadingRegionsBytes, SameBytesAsTheFullShaderOnEveryPixel) {
 
 INSTANTIATE_TEST_SUITE_P(
     Views, ShadingRegionsBytes,
-    ::testing::Values(Case{"far_shadows", true, true, {0, 1.2f, 3.5f}, {-0.5f, -1, -0.45f}},
-                      Case{"far_no_shadows", false, true, {0, 1.2f, 3.5f}, {-0.5f, -1, -0.45f}},
-                      Case{"no_ground", true, false, {0.5f, 0.9f, 2.5f}, {-0.5f, -1, -0.45f}},
-                      Case{"low_light", true, true, {-1, 0.6f, 2.5f}, {-1, -0.15f, 0.2f}},
-                      Case{"close_eye", true, true, {0.2f, 0.7f, 0.75f}, {-0.5f, -1, -0.45f}},
-                      Case{"from_below", true, true, {0, -0.6f, 2.0f}, {-0.5f, -1, -0.45f}},
-                      Case{"patch", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true}),
+    ::testing::Values(
+        Case{"far_shadows", true, true, {0, 1.2f, 3.5f}, {-0.5f, -1, -0.45f}},
+        Case{"far_no_shadows", false, true, {0, 1.2f, 3.5f}, {-0.5f, -1, -0.45f}},
+        Case{"no_ground", true, false, {0.5f, 0.9f, 2.5f}, {-0.5f, -1, -0.45f}},
+        Case{"low_light", true, true, {-1, 0.6f, 2.5f}, {-1, -0.15f, 0.2f}},
+        Case{"close_eye", true, true, {0.2f, 0.7f, 0.75f}, {-0.5f, -1, -0.45f}},
+        Case{"from_below", true, true, {0, -0.6f, 2.0f}, {-0.5f, -1, -0.45f}},
+        Case{"patch", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true},
+        Case{"edge_aa", true, true, {0.2f, 0.7f, 0.75f}, {-0.5f, -1, -0.45f}, false, true},
+        Case{"patch_edge_aa", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true, true}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // Every pixel of the screen is in exactly one rectangle.
