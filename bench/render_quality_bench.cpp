@@ -9,8 +9,8 @@
 // --breakdown adds, per case, the share of the squared error inside and in the edge band, and
 // the outline pixels on the splats only and on the reference only.
 // --out writes, per case, crops of the objects' box:
-// DIR/<job>_<frame>_{splats,reference,speckles,diff}.png (speckles in red; diff: the
-// reference dimmed, pixels more than 8/255 off in red). --zoom adds DIR/<job>_<frame>_zoom.png:
+// DIR/<job>_<frame>_[noclip_][edgeaa_]{splats,reference,speckles,diff}.png (speckles in red; diff:
+// the reference dimmed, pixels more than 8/255 off in red). --zoom adds DIR/<job>_<frame>_zoom.png:
 // the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times (nearest pixel), splats, reference
 // (where there is one) and speckles side by side.
 #include <algorithm>
@@ -125,8 +125,8 @@ int run(int argc, char** argv) {
     }
     std::fflush(stdout);
     if (out.empty()) continue;
-    const std::string stem =
-        out + "/" + name + "_" + std::to_string(frame) + "_" + (clip ? "" : "noclip_");
+    const std::string stem = out + "/" + name + "_" + std::to_string(frame) + "_" +
+                             (clip ? "" : "noclip_") + (edge_aa ? "edgeaa_" : "");
     pba::write_png(stem + "splats.png", crop(q.splats, q.box));
     pba::write_png(stem + "speckles.png", crop(q.speckle_map, q.box));
     if (zoom_k > 0) {
@@ -143,7 +143,7 @@ int run(int argc, char** argv) {
       pba::write_png(stem + "zoom.png", zoom(panels, z, zoom_k));
     }
     if (!q.has_reference) continue;
-    pba::write_png(stem + "reference.png", crop(q.reference, q.box));
+    if (!edge_aa) pba::write_png(stem + "reference.png", crop(q.reference, q.box));  // the same
     pba::write_png(stem + "diff.png",
                    crop(pba::compare_images(q.splats, q.reference, 8).diff, q.box));
   }
