@@ -29,8 +29,8 @@ vec2 footprint_st(out float z_eye) {
   return st;
 }
 
-// False outside the splat's footprint (or beyond one of its clip lines); else r2 = min(r_3d², r_2d²) (BHZK05's approximation
-// of the EWA screen-space prefilter).
+// False outside the splat's footprint (or beyond one of its clip lines); else
+// r2 = min(r_3d², r_2d²) (BHZK05's approximation of the EWA screen-space prefilter).
 bool in_footprint(vec2 st, out float r2) {
   vec2 d = gl_FragCoord.xy - v_center_px;
   r2 = min(dot(st, st), dot(d, d) / (u_prefilter_px * u_prefilter_px));
@@ -58,7 +58,8 @@ float pixel_coverage(vec2 st, mat2 j) {
   float slope = length(vec2(dot(st, j[0]), dot(st, j[1]))) / max(r, 1e-6);
   float inside_px = max((1.0 - r) / max(slope, 1e-6),
                         u_prefilter_px - length(gl_FragCoord.xy - v_center_px));
-  inside_px = min(inside_px, min(clip_distance_px(v_clip0, st, j), clip_distance_px(v_clip1, st, j)));
+  inside_px = min(inside_px,
+                  min(clip_distance_px(v_clip0, st, j), clip_distance_px(v_clip1, st, j)));
   return clamp(0.5 + inside_px, 0.0, 1.5);
 }
 
