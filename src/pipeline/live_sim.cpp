@@ -62,8 +62,12 @@ void LiveSim::checkpoint_if_interrupted(int k, int start) {
   if (checkpoints && k > start && interrupt_signal()) checkpoint(k - 1);
 }
 
-std::vector<Mat3> LiveSim::advance(int k, int fps, const FrameHook& before_frame) {
+std::vector<Mat3> LiveSim::advance(int k, int fps, const FrameHook& before_frame, bool gradients) {
   advance_to_frame(sim, k, fps, before_frame);
+  if (!gradients) {
+    watchdog.check(sim, k, sim.gradient_determinants());
+    return {};
+  }
   std::vector<Mat3> f = sim.deformation_gradients();
   watchdog.check(sim, k, f);
   return f;

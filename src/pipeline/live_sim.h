@@ -37,8 +37,9 @@ struct LiveSim {
   void checkpoint(int k);
   // A signal before frame k: the last frame, if not yet saved, is checkpointed.
   void checkpoint_if_interrupted(int k, int start);
-  // Simulates up to frame k and checks it; its deformation gradients.
-  std::vector<Mat3> advance(int k, int fps, const FrameHook& before_frame);
+  // Simulates up to frame k and checks it; its deformation gradients, if `gradients` (else
+  // none: the check needs only det F, and a large job's peak memory is at this point).
+  std::vector<Mat3> advance(int k, int fps, const FrameHook& before_frame, bool gradients = true);
   void finish();  // the cache's manifest; the checkpoint is no longer needed
   void fill_stats(const Scene& scene, RunStats& s) const;
 };

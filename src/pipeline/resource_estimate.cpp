@@ -15,13 +15,15 @@ namespace pba {
 
 namespace {
 
-// Simulator state: 985 B measured at about 25 neighbours (`pba validate` of
+// Simulator state: 913 B measured at about 25 neighbours (`pba validate` of
 // bench/jobs/box_10k.toml, 10164 phyxels), plus the first step estimate's two work vectors,
 // alive at the set-up's peak; a damped object adds the damping solve's five vectors (98 B
 // measured with box_10k_damped.toml); hourglass control adds its rest sums and beta_i
-// (Neighborhoods::rest_sum, rest_moment, 9 doubles, and one).
+// (Neighborhoods::rest_sum, rest_moment, 9 doubles, and one); damping, plasticity and melting
+// keep each force pass's F_i (InternalForces::keep_gradients).
 // tests/pipeline/resource_estimate_test.cpp checks both against the simulator's own count.
-constexpr double kBytesPerPhyxel = 985 + 2 * 24;
+constexpr double kBytesPerPhyxel = 913 + 2 * 24;
+constexpr double kBytesPerGradientPhyxel = 72;
 constexpr double kBytesPerDampedPhyxel = 5 * 24;
 constexpr double kBytesPerHourglassPhyxel = 10 * 8;
 // Rest surfels (3 Vec3 + colour + body), deformer weights (16 x (4 + 8)), the deformed copy
@@ -116,7 +118,8 @@ ResourceEstimate estimate_resources(const std::vector<ObjectExtent>& objects, in
     const double phyxels = o.volume / (o.phyxel_spacing * o.phyxel_spacing * o.phyxel_spacing);
     e.phyxels += phyxels;
     e.phyxel_bytes += phyxels * (kBytesPerPhyxel + (o.damped ? kBytesPerDampedPhyxel : 0.0) +
-                                 (o.hourglass ? kBytesPerHourglassPhyxel : 0.0));
+                                 (o.hourglass ? kBytesPerHourglassPhyxel : 0.0) +
+                                 (o.gradients ? kBytesPerGradientPhyxel : 0.0));
     e.surfels += kSurfelDensity * o.area / (o.surfel_spacing * o.surfel_spacing);
   }
   if (render) e.pixels = static_cast<double>(width) * height;

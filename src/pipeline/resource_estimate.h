@@ -22,6 +22,7 @@ struct ObjectExtent {
   double surfel_spacing = 0;  // m (already resolved: never 0)
   bool damped = false;        // material damping > 0: the damping solve's vectors
   bool hourglass = false;     // material hourglass > 0: the rest sums of its term
+  bool gradients = false;     // damped, plastic or melting: F_i kept from each force pass
 };
 
 struct ResourceEstimate {

@@ -121,7 +121,7 @@ class PlyExport {
 // simulate: frame k, exported and cached; the seconds spent caching it.
 double simulate_frame(LiveSim& live, int k, int fps, const FrameHook& before_frame,
                       std::optional<PlyExport>& ply) {
-  const std::vector<Mat3> f = live.advance(k, fps, before_frame);
+  const std::vector<Mat3> f = live.advance(k, fps, before_frame, live.builder || ply);
   SplatFrame splats;
   if (live.builder) splats = live.builder->build(live.sim, f);
   if (ply) ply->write(k, live.sim, f, splats, live.builder);

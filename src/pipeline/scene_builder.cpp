@@ -317,7 +317,8 @@ std::vector<ObjectExtent> extents_of(const JobSpec& job,
     double area = 0;
     solids.push_back(make_solid(o, "object[" + std::to_string(i) + "].mesh", &area));
     extents.push_back({o.name, solids.back()->volume(), area, o.phyxel_spacing, surfel_spacing(o),
-                       o.material.damping > 0, o.material.hourglass > 0});
+                       o.material.damping > 0, o.material.hourglass > 0,
+                       o.material.damping > 0 || o.material.plasticity || o.material.melting});
   }
   return extents;
 }

@@ -192,7 +192,7 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
     has_hourglass_ |= m.hourglass > 0;
     has_damping_ |= m.damping > 0;
   }
-  f_.assign(p.size(), Mat3::Identity());
+  if (has_damping_) f_.assign(p.size(), Mat3::Identity());
   q_.assign(p.size(), Mat3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
   if (has_hourglass_) hourglass_beta_.assign(p.size(), 0.0);
@@ -265,7 +265,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     } else if (has_hourglass_) {
       hourglass_beta_[i] = 0;
     }
-    f_[i] = f;
+    if (!f_.empty()) f_[i] = f;
     set_row(i, dudf, self, force);
     if (beta != 0) q_[i] -= beta * f;  // see set_row
   }
@@ -422,13 +422,26 @@ EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> wei
   });
 }
 
-std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const {
-  std::vector<Mat3> out(p.size());
+template <class T, class Of>
+std::vector<T> InternalForces::at_current_positions(const Phyxels& p, Of of) const {
+  std::vector<T> out(p.size());
   std::vector<Vec3> scratch;
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, scratch);
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i) out[i] = gradient(p, position, i);
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i) out[i] = of(gradient(p, position, i));
   return out;
+}
+
+std::vector<Mat3> InternalForces::deformation_gradients(const Phyxels& p) const {
+  return at_current_positions<Mat3>(p, [](const Mat3& f) { return f; });
+}
+
+std::vector<double> InternalForces::gradient_determinants(const Phyxels& p) const {
+  return at_current_positions<double>(p, [](const Mat3& f) { return f.determinant(); });
+}
+
+void InternalForces::keep_gradients() {
+  if (f_.empty()) f_.assign(q_.size(), Mat3::Identity());
 }
 
 std::size_t InternalForces::state_bytes() const {

@@ -45,8 +45,14 @@ class InternalForces {
   EnergyParts energy(const Phyxels& p, std::span<const double> weight = {}) const;
   // F_i for the current positions (computed on demand; frames and diagnostics).
   std::vector<Mat3> deformation_gradients(const Phyxels& p) const;
+  // det F_i for the current positions (the watchdog's inversion test without 72 B per phyxel).
+  std::vector<double> gradient_determinants(const Phyxels& p) const;
 
-  // F_i of the last compute() (the plasticity stage reads them after the force pass).
+  // Keep F_i of every compute() for last_gradients(). Damping keeps them anyway (the viscous
+  // pass reads them); an elastic job does not hold the 72 B per phyxel.
+  void keep_gradients();
+  // F_i of the last compute() (the plasticity stage reads them after the force pass); empty
+  // unless kept.
   const std::vector<Mat3>& last_gradients() const { return f_; }
   bool has_volume_term() const { return has_volume_; }
   bool has_hourglass() const { return has_hourglass_; }
@@ -58,6 +64,9 @@ class InternalForces {
   // dU_i/dF_i (see set_row in the .cpp).
   void set_row(std::size_t i, const Mat3& dudf, const Vec3& direct, std::span<Vec3> force);
   Mat3 gradient(const Phyxels& p, std::span<const Vec3> position, std::size_t i) const;
+  // out[i] = of(F_i) at the current positions.
+  template <class T, class Of>
+  std::vector<T> at_current_positions(const Phyxels& p, Of of) const;
   // Clamp ghosts (Phyxels::ghosts): `field` (positions, or velocities) with each ghost set to
   // minus the displacement (or velocity) at its mirror image, in `out`; `field` itself without
   // ghosts.
@@ -68,7 +77,7 @@ class InternalForces {
   void fold_ghost_forces(const Phyxels& p, std::span<Vec3> force) const;
   // A ghost's row: no stress, no own force (F = I for the plasticity stage).
   void skip_row(std::size_t i, std::span<Vec3> force) {
-    f_[i] = Mat3::Identity();
+    if (!f_.empty()) f_[i] = Mat3::Identity();
     q_[i].setZero();
     force[i].setZero();
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
@@ -82,7 +91,7 @@ class InternalForces {
   const Neighborhoods& nb_;
   const MaterialTable& materials_;
   bool has_volume_ = false, has_hourglass_ = false, has_damping_ = false;
-  std::vector<Mat3> f_;  // F_i of the last compute()
+  std::vector<Mat3> f_;  // F_i of the last compute(), if kept (keep_gradients)
   // beta_i = k_i v_i hourglass_scale_i of the hourglass term in the last pass (elastic or
   // viscous; 0 = none), for the gather. Empty without hourglass control.
   std::vector<double> hourglass_beta_;

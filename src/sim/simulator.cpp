@@ -182,6 +182,8 @@ std::vector<std::string> Simulator::stage_names() const {
 // watchdog's scan is part of it: fewer parallel regions (and barriers) per substep.
 void Simulator::order_stages() {
   stages_.clear();
+  // Plasticity and the reference update read the force pass's F_i; an elastic job keeps none.
+  if (plasticity_ || reference_) forces_->keep_gradients();
   const auto add = [&](const char* name, std::function<void(double)> run) {
     stages_.push_back({name, std::move(run)});
   };

@@ -63,6 +63,7 @@ class Simulator {
   const BodyContact* contact() const { return contact_ ? &*contact_ : nullptr; }
 
   std::vector<Mat3> deformation_gradients() const { return forces_->deformation_gradients(p_); }
+  std::vector<double> gradient_determinants() const { return forces_->gradient_determinants(p_); }
 
   // === Plasticity and flow (hooks for other stages, e.g. temperature)
   // The plasticity stage, null unless a body is plastic; its limits() are per phyxel.

@@ -38,6 +38,12 @@ std::size_t fastest_phyxel(const Phyxels& p) {
 }  // namespace
 
 void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& gradients) {
+  std::vector<double> det(gradients.size());
+  for (std::size_t i = 0; i < gradients.size(); ++i) det[i] = gradients[i].determinant();
+  check(sim, frame, det);
+}
+
+void Watchdog::check(const Simulator& sim, int frame, std::span<const double> determinants) {
   const double t = sim.time();
   const Phyxels& p = sim.phyxels();
   const EnergyReport e = sim.energy();
@@ -57,8 +63,8 @@ void Watchdog::check(const Simulator& sim, int frame, const std::vector<Mat3>& g
     throw SimulationError(m.str());
   }
   const std::vector<double>& stiffness = sim.phyxels().stiffness_scale;
-  for (std::size_t i = 0; i < gradients.size(); ++i) {
-    const double det = gradients[i].determinant();
+  for (std::size_t i = 0; i < determinants.size(); ++i) {
+    const double det = determinants[i];
     // A (mostly) melted phyxel has no elastic shape left: its F against the old rest state
     // means nothing.
     const bool liquid = !stiffness.empty() && stiffness[i] < 0.5;

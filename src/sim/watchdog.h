@@ -8,6 +8,7 @@
 // changes) and stiffness regained by cooling (Simulator::rebase_energy, stiffening_energy).
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "sim/simulator.h"
@@ -22,8 +23,10 @@ struct WatchdogSettings {
 class Watchdog {
  public:
   Watchdog(const Simulator& sim, WatchdogSettings s = {});
-  // Call after each output frame with the frame's deformation gradients.
+  // Call after each output frame with the frame's deformation gradients, or only their
+  // determinants (Simulator::gradient_determinants: 8 B per phyxel instead of 72).
   void check(const Simulator& sim, int frame, const std::vector<Mat3>& gradients);
+  void check(const Simulator& sim, int frame, std::span<const double> determinants);
 
   // Its evolving state (sim/state_archive.h).
   template <class A>

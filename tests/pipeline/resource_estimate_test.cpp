@@ -22,7 +22,7 @@ TEST(ResourceEstimate, CountsFollowVolumeAndAreaOverSpacing) {
   EXPECT_NEAR(e.phyxels, 1000, 1e-9);
   EXPECT_NEAR(e.surfels, 0.7 * 6.0 / 0.0025, 1e-9);
   EXPECT_EQ(e.pixels, 1280.0 * 720.0);
-  EXPECT_GT(e.phyxel_bytes, 985 * 1000.0);  // at least the simulator's measured state
+  EXPECT_GT(e.phyxel_bytes, 913 * 1000.0);  // at least the simulator's measured state
   EXPECT_EQ(estimate_resources({{"cube", 1.0, 6.0, 0.1, 0.05}}, 1280, 720, false).frame_bytes, 0);
 }
 
@@ -70,7 +70,7 @@ TEST(ResourceEstimate, OverTheLimitIsAnInputErrorWithTheEstimate) {
     FAIL() << "no error";
   } catch (const InputError& error) {
     const std::string m = error.what();
-    EXPECT_NE(m.find("job.toml: the job needs an estimated 962 GiB of memory (about 1e+09 phyxels"),
+    EXPECT_NE(m.find("job.toml: the job needs an estimated 895 GiB of memory (about 1e+09 phyxels"),
               std::string::npos)
         << m;
     EXPECT_NE(m.find("more than the 954 MiB available (MemAvailable)"), std::string::npos) << m;

@@ -256,5 +256,32 @@ TEST(InternalForces, ConserveLinearAndAngularMomentum) {
   EXPECT_LT(torque.norm(), 1e-11 * scale);
 }
 
+// F_i of the force pass is kept only for the stages that read it (damping, plasticity, flow:
+// keep_gradients), so an elastic job holds 72 B per phyxel less; kept, they are the gradients at
+// the positions of the last pass. det F for the watchdog comes without them.
+TEST(InternalForces, KeepsTheForcePassGradientsOnlyWhenAsked) {
+  Simulator sim = make_sim(2e5, 0.3);
+  Phyxels& p = sim.mutable_phyxels();
+  deform(p, [](const Vec3& x) { return Vec3(x + 0.05 * Vec3(x.y() * x.y(), -x.z(), x.x())); });
+  const MaterialTable table{sim.setup().bodies[0].material};
+  InternalForces forces(p, sim.neighborhoods(), table);
+  std::vector<Vec3> f(p.size());
+  forces.compute(p, f);
+  EXPECT_TRUE(forces.last_gradients().empty());
+  const std::vector<Mat3> expect = forces.deformation_gradients(p);
+  const std::vector<double> det = forces.gradient_determinants(p);
+  forces.keep_gradients();
+  forces.compute(p, f);
+  ASSERT_EQ(forces.last_gradients().size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(forces.last_gradients()[i], expect[i]) << i;
+    EXPECT_EQ(det[i], expect[i].determinant()) << i;
+  }
+  MaterialParams damped = table[0];
+  damped.damping = 0.01;
+  const MaterialTable damped_table{damped};
+  EXPECT_EQ(InternalForces(p, sim.neighborhoods(), damped_table).last_gradients().size(), p.size());
+}
+
 }  // namespace
 }  // namespace pba
