@@ -52,6 +52,8 @@ StressResult run_stress_case(const StressCase& c) {
   r.step_factor = c.step_factor;
   r.young = c.setup.bodies.at(0).material.young;
   r.poisson = c.setup.bodies[0].material.poisson;
+  r.damping = c.setup.bodies[0].material.damping;
+  r.hourglass = c.setup.bodies[0].material.hourglass;
   SimulationSetup s = c.setup;
   s.cfl = c.step_factor;
   try {

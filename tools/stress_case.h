@@ -30,6 +30,7 @@ struct StressResult {
   std::string message;  // the watchdog's message, or what the independent check found
   std::size_t phyxels = 0, substeps = 0;
   double young = 0, poisson = 0;
+  double damping = 0, hourglass = 0;  // the first body's material (s, times E)
   double step_factor = 0;
   double time_step = 0;      // s, the step the simulator chose at the start
   double cfl_formula = 0;    // s, min r_bar / c (CFL formula with C = 1)

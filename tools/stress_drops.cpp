@@ -44,11 +44,20 @@ StressCase drop_case(const DropSpec& d, const std::string& root) {
     if (d.shape == s.name) shape = &s;
   if (!shape) throw InternalError("drop_case: unknown shape " + d.shape);
   const double spacing = shape->smallest / d.across;
+  std::string material = "young = " + number(d.young) + "\n", suffix;
+  if (d.hourglass > 0) {
+    material += "hourglass = " + number(d.hourglass) + "\n";
+    suffix += ", hourglass " + number(d.hourglass);
+  }
+  if (d.damping) {
+    material += "damping = " + number(*d.damping) + "\n";
+    suffix += ", damping " + number(*d.damping) + " s";
+  }
   const std::string job = std::string("[simulation]\nduration = 1.0\n[[object]]\n") + shape->keys +
                           "\nphyxel_spacing = " + number(spacing) + "\nrotation = [" +
                           (d.rotated ? "35.0, 20.0, 50.0" : "0.0, 0.0, 0.0") +
-                          "]\n[object.material]\nyoung = " + number(d.young) +
-                          "\n[[collider]]\ntype = \"plane\"\npoint = [0.0, 0.0, 0.0]\n"
+                          "]\n[object.material]\n" + material +
+                          "[[collider]]\ntype = \"plane\"\npoint = [0.0, 0.0, 0.0]\n"
                           "normal = [0.0, 1.0, 0.0]\n";
   Scene scene = build_scene(parse_job(job, root + "/drop.toml"), false);
   // Lift the body so its lowest phyxel is one spacing above the ground, moving at the speed of
@@ -61,21 +70,25 @@ StressCase drop_case(const DropSpec& d, const std::string& root) {
   b.velocity.assign(b.rest.size(), Vec3(0, -speed, 0));
   const double cfl =
       scene.sim.cfl;  // read before the setup is moved (argument order is unspecified)
-  StressCase c =
-      stress::make_case("drop",
-                        std::string(shape->name) + " E=" + format_number("%.0e", d.young) +
-                            " from " + format_number("%.1f", d.height) + " m, " +
-                            std::to_string(d.across) + " across" + (d.rotated ? ", rotated" : ""),
-                        std::move(scene.sim), cfl);
+  StressCase c = stress::make_case(
+      "drop",
+      std::string(shape->name) + " E=" + format_number("%.0e", d.young) + " from " +
+          format_number("%.1f", d.height) + " m, " + std::to_string(d.across) + " across" +
+          (d.rotated ? ", rotated" : "") + suffix,
+      std::move(scene.sim), cfl);
   c.max_time = spacing / speed + 0.3;
   c.max_substeps = 1 << 30;  // every drop runs to its end
   return c;
 }
 
 std::vector<DropSpec> drop_grid(bool quick) {
-  if (quick)  // the default material, the three shapes that exploded most often, coarse
-    return {
-        {"box", 1e7, 0.3, 4, true}, {"sphere", 1e7, 0.3, 4, false}, {"torus", 1e7, 1.0, 4, true}};
+  if (quick)  // the default material, the three shapes that exploded most often, coarse; a box
+              // with the material every render job uses, straight and rotated
+    return {{"box", 1e7, 0.3, 4, true},
+            {"sphere", 1e7, 0.3, 4, false},
+            {"torus", 1e7, 1.0, 4, true},
+            {"box", 1e7, 0.3, 4, false, 0.1, 0.002},
+            {"box", 1e7, 0.3, 4, true, 0.1, 0.002}};
   // Every shape at every E; height, resolution and rotation cycle so that each shape meets each
   // height, each resolution and both starts.
   const double heights[] = {0.1, 0.5, 2.0};

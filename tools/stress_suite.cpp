@@ -16,6 +16,7 @@ int run_stress(const StressOptions& opt) {
     for (BodySetup& b : c.setup.bodies) {
       if (opt.model) b.material.model = *opt.model;
       if (opt.damping) b.material.damping = *opt.damping;
+      if (opt.hourglass) b.material.hourglass = *opt.hourglass;
     }
     return c;
   };

@@ -17,6 +17,7 @@ struct StressOptions {
   bool quiet = false;
   std::optional<ElasticModel> model;  // every body's material model; empty = each case's own
   std::optional<double> damping;      // s, every body's damping; empty = each case's own
+  std::optional<double> hourglass;    // every body's hourglass strength; empty = each case's own
 };
 
 // Returns the number of exploded cases.

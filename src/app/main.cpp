@@ -285,6 +285,10 @@ void define_cli(CLI::App& app, Command& c) {
          "--damping", [&c](double v) { c.sopt.damping = v; },
          "Every case with this material damping in s (default each case's own)")
       ->check(CLI::NonNegativeNumber);
+  str->add_option_function<double>(
+         "--hourglass", [&c](double v) { c.sopt.hourglass = v; },
+         "Every case with this material hourglass strength (default each case's own)")
+      ->check(CLI::NonNegativeNumber);
   str->add_option("--threads", c.jo.threads, "OpenMP threads (default 1: the bodies are small)");
   str->add_flag("--quiet", c.jo.quiet, "No progress output");
 
