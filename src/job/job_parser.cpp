@@ -332,6 +332,7 @@ void read_render(TableReader& r, RenderSpec& s) {
   if (s.samples > 1 && std::max(s.width, s.height) * (s.samples == 4 ? 2 : 4) > 16384)
     r.fail("samples", "expected width and height times " + std::string(s.samples == 4 ? "2" : "4") +
                           " to be at most 16384 pixels");
+  s.edge_antialiasing = r.boolean("edge_antialiasing", s.edge_antialiasing);
   s.exposure = r.number("exposure", s.exposure, open_interval(0, 64));
   s.view = r.choice("view", s.view,
                     {{"surfels", RenderView::Surfels}, {"phyxels", RenderView::Phyxels}});

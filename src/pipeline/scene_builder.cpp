@@ -284,6 +284,7 @@ void set_render_view(const JobSpec& job, double ground_y, RenderSettings& rs, Ca
   rs.background = gvec(job.render.background);
   rs.shadows = job.render.shadows;
   rs.samples = job.render.samples;
+  rs.edge_antialiasing = job.render.edge_antialiasing;
   rs.exposure = static_cast<float>(job.render.exposure);
   rs.ground = job.render.ground;
   // The ground is drawn at the first upward-facing plane collider, else under the lowest phyxel.

@@ -48,8 +48,9 @@ struct RenderSettings {
   // Shade in rectangles with cheaper shader variants where no splat, ground or shadow can show
   // (shading_regions.h); false draws the full variant on every pixel (tests compare the two).
   bool shading_regions = true;
-  // Coverage-based edge anti-aliasing in the shading pass (shaders/shade.frag.glsl). Off by
-  // default: measured, not adopted (docs/render-quality.md, "Edge anti-aliasing").
+  // Coverage-based edge anti-aliasing in the shading pass (shaders/shade.frag.glsl), the job's
+  // [render] edge_antialiasing. Off by default: measured, not adopted as the default
+  // (docs/render-quality.md, "Edge anti-aliasing").
   bool edge_antialiasing = false;
 
   // Measure each pass (SplatRenderer::last_pass_ms); costs some overlap between passes.

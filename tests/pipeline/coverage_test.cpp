@@ -4,6 +4,7 @@
 // and shrunk by 2 px; the background is a colour the lit sphere never takes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <sstream>
@@ -128,6 +129,47 @@ TEST_P(Coverage, NoBackgroundInsideSilhouette) {
                       << " (first:" << first_holes.str() << "); frame kept in " << tmp.path();
   // And the sphere is where the camera says: nothing drawn more than 6 px outside it.
   EXPECT_EQ(stray, 0) << "pixels drawn far outside the analytic silhouette";
+}
+
+// [render] edge_antialiasing reaches the frame and acts at the outline only: with it, many
+// pixels within a pixel of the analytic silhouette change, none deep inside the sphere (its
+// quality against the reference: RenderQuality.EdgeAntialiasingSmoothsTheOutline).
+TEST(EdgeAntialiasing, TheJobKeyChangesTheOutlineOnly) {
+  const CameraCase c{"front", {0.05f, 0.3f, 0.6f}, kCenter, {0, 1, 0}, 40};
+  const auto frame = [&](bool on) {
+    TempDir tmp;
+    const std::string path = tmp.file("sphere.toml");
+    e2e::write_text(path, sphere_job(c) + "edge_antialiasing = " + (on ? "true" : "false") + "\n");
+    RenderOptions opt;
+    opt.png_dir = tmp.file("png");
+    opt.first_frame = 0;
+    opt.last_frame = 1;
+    opt.quiet = true;
+    render_job(load_job(path), opt);
+    return read_png(tmp.file("png/frame_00000.png"));
+  };
+  const Image hard = frame(false), smooth = frame(true);
+  // Largest channel difference of a pixel between the two frames.
+  const auto difference = [&](int x, int y) {
+    int d = 0;
+    for (int k = 0; k < 3; ++k)
+      d = std::max(d, std::abs(hard.pixel(x, y)[k] - smooth.pixel(x, y)[k]));
+    return d;
+  };
+  int outline = 0, blended = 0, inside_worst = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const bool centre = hits_sphere(c, x + 0.5, y + 0.5);
+      bool edge = false;  // the silhouette passes within a pixel
+      for (int k = 0; k < 8 && !edge; ++k)
+        edge = hits_sphere(c, x + 0.5 + std::cos(k * M_PI / 4), y + 0.5 + std::sin(k * M_PI / 4)) !=
+               centre;
+      outline += edge;
+      blended += edge && difference(x, y) > 16;
+      if (inside_shrunk(c, x, y, 3.0)) inside_worst = std::max(inside_worst, difference(x, y));
+    }
+  EXPECT_GT(blended, outline / 4) << "of " << outline << " outline pixels";
+  EXPECT_LE(inside_worst, 4);  // inside, only the normals' weights move a little
 }
 
 INSTANTIATE_TEST_SUITE_P(
