@@ -1,7 +1,8 @@
 // What `pba validate` predicts for a run: simulation time from phyxel-steps and a calibrated
 // throughput, and the simulator's memory. The throughput constant is what the render jobs'
-// configuration (elastic, volume term, damping, hourglass; 10k phyxels) measured per thread on
-// the 2-core reference machine (docs/performance.md): about 0.45 M phyxel-steps/s per thread.
+// configuration (elastic, volume term, damping, hourglass) measured per thread on the 2-core
+// reference machine (docs/performance.md, the fourth round): 0.75 M phyxel-steps/s per thread for
+// the 10k box, 0.57-0.96 M for the render jobs to their end; 0.6 M, so most jobs finish sooner.
 // Heat, melting and contact make a step dearer, so the estimate is a lower bound for them.
 #pragma once
 
@@ -10,7 +11,7 @@
 
 namespace pba {
 
-constexpr double kPhyxelStepsPerSecondPerThread = 0.45e6;
+constexpr double kPhyxelStepsPerSecondPerThread = 0.6e6;
 
 struct RunEstimate {
   double phyxels = 0;

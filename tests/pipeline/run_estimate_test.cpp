@@ -14,7 +14,7 @@ TEST(RunEstimate, PhyxelStepsOverThroughput) {
   EXPECT_DOUBLE_EQ(e.phyxel_steps, 9e6);
   EXPECT_DOUBLE_EQ(e.seconds, 9e6 / (2 * kPhyxelStepsPerSecondPerThread));
   EXPECT_EQ(e.str(),
-            "9e+06 phyxel-steps, about 10 s of simulation on 2 threads, simulator "
+            "9e+06 phyxel-steps, about 8 s of simulation on 2 threads, simulator "
             "state 10 MiB");
   EXPECT_EQ(format_duration(95), "1 min 35 s");
   EXPECT_EQ(format_duration(3 * 3600), "3.0 hours");
