@@ -27,6 +27,19 @@ TEST(JobBeam, CantileverJobSettlesNearTimoshenko) {
       << "deflection " << r.simulated << " m, Timoshenko " << r.reference << " m";
 }
 
+// With the render jobs' hourglass control (0.1): a bending field is not affine, so the term
+// stiffens the beam a little (its bond errors grow with the curvature times |X|^2).
+TEST(JobBeam, CantileverWithHourglassControlStaysNearTimoshenko) {
+  JobSpec job = beam::with_thickness_phyxels(load_job(bench_job("cantilever")), 4);
+  job.objects[0].material.hourglass = 0.1;
+  const beam::BeamRun r = beam::static_tip(job);
+  ASSERT_TRUE(r.ok) << "did not settle";
+  // Measured: -3.22 % (without hourglass control -0.81 %; the per-bond weights 1/|X|^2 before
+  // the fourth round of issue 14 gave -2.72 %).
+  EXPECT_LT(std::abs(r.error()), 0.04)
+      << "deflection " << r.simulated << " m, Timoshenko " << r.reference << " m";
+}
+
 TEST(JobBeam, BenchJobsAreClampedBeams) {
   for (const char* name : {"cantilever", "cantilever_pinned", "cantilever_rotated", "plate"}) {
     const JobSpec job = load_job(bench_job(name));
