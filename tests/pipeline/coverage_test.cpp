@@ -88,20 +88,25 @@ bool is_background(const Image& im, int x, int y) {
   return p[0] <= 8 && p[1] >= 247 && p[2] <= 8;  // (0, 255, 0) up to rounding
 }
 
-class Coverage : public ::testing::TestWithParam<CameraCase> {};
-
-TEST_P(Coverage, NoBackgroundInsideSilhouette) {
-  const CameraCase& c = GetParam();
-  TempDir tmp;
+// Frame 0 of the job `text`, rendered through the whole pipeline into `tmp`.
+Image render_first_frame(const TempDir& tmp, const std::string& text) {
   const std::string path = tmp.file("sphere.toml");
-  e2e::write_text(path, sphere_job(c));
+  e2e::write_text(path, text);
   RenderOptions opt;
   opt.png_dir = tmp.file("png");
   opt.first_frame = 0;
   opt.last_frame = 1;
   opt.quiet = true;
   render_job(load_job(path), opt);
-  const Image im = read_png(tmp.file("png/frame_00000.png"));
+  return read_png(tmp.file("png/frame_00000.png"));
+}
+
+class Coverage : public ::testing::TestWithParam<CameraCase> {};
+
+TEST_P(Coverage, NoBackgroundInsideSilhouette) {
+  const CameraCase& c = GetParam();
+  TempDir tmp;
+  const Image im = render_first_frame(tmp, sphere_job(c));
   ASSERT_EQ(im.width, kWidth);
   ASSERT_EQ(im.height, kHeight);
 
@@ -138,15 +143,8 @@ TEST(EdgeAntialiasing, TheJobKeyChangesTheOutlineOnly) {
   const CameraCase c{"front", {0.05f, 0.3f, 0.6f}, kCenter, {0, 1, 0}, 40};
   const auto frame = [&](bool on) {
     TempDir tmp;
-    const std::string path = tmp.file("sphere.toml");
-    e2e::write_text(path, sphere_job(c) + "edge_antialiasing = " + (on ? "true" : "false") + "\n");
-    RenderOptions opt;
-    opt.png_dir = tmp.file("png");
-    opt.first_frame = 0;
-    opt.last_frame = 1;
-    opt.quiet = true;
-    render_job(load_job(path), opt);
-    return read_png(tmp.file("png/frame_00000.png"));
+    return render_first_frame(
+        tmp, sphere_job(c) + "edge_antialiasing = " + (on ? "true" : "false") + "\n");
   };
   const Image hard = frame(false), smooth = frame(true);
   // Largest channel difference of a pixel between the two frames.
