@@ -182,6 +182,15 @@ inline double elastic_energy_density(const Phyxels& p, const MaterialParams& m, 
 inline double stiffness_scale(const Phyxels& p, std::size_t i) {
   return p.stiffness_scale.empty() ? 1.0 : p.stiffness_scale[i];
 }
+
+// beta_i = k E v_i s_i of row i (hourglass_row), times `factor` (the damping time in the viscous
+// pass); the melting scale softens it like E.
+inline double hourglass_beta(const Phyxels& p, const Neighborhoods& nb, const MaterialParams& m,
+                             std::size_t i, double factor = 1) {
+  return factor * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
+         nb.hourglass_scale[i];
+}
+
 }  // namespace
 
 InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
@@ -257,7 +266,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     Vec3 self = Vec3::Zero();
     double beta = 0;
     if (m.hourglass > 0) {
-      beta = m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] * nb_.hourglass_scale[i];
+      beta = hourglass_beta(p, nb_, m, i);
       hourglass_beta_[i] = beta;
       const HourglassRow row = hourglass_row(nb_, i, fit, beta);
       self = row.sum;
@@ -311,8 +320,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     Vec3 self = Vec3::Zero();
     double beta = 0;
     if (m.hourglass > 0) {
-      beta = m.damping * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
-             nb_.hourglass_scale[i];
+      beta = hourglass_beta(p, nb_, m, i, m.damping);
       hourglass_beta_[i] = beta;
       const HourglassRow row = hourglass_row(nb_, i, fit, beta);
       self = row.sum;
@@ -414,8 +422,7 @@ EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> wei
         const Vec3 error = (position[j] - position[i]) - f * (p.rest[j] - p.rest[i]);
         sum += nb_.weight[e] * error.squaredNorm();
       }
-      u.hourglass = 0.5 * m.hourglass * m.young * stiffness_scale(p, i) * p.volume[i] *
-                    nb_.hourglass_scale[i] * sum;
+      u.hourglass = hourglass_beta(p, nb_, m, i, 0.5) * sum;
     }
     if (!weight.empty()) u.elastic *= weight[i], u.volume *= weight[i], u.hourglass *= weight[i];
     return u;

@@ -166,8 +166,10 @@ TEST(EdgeAntialiasing, TheJobKeyChangesTheOutlineOnly) {
       blended += edge && difference(x, y) > 16;
       if (inside_shrunk(c, x, y, 3.0)) inside_worst = std::max(inside_worst, difference(x, y));
     }
-  EXPECT_GT(blended, outline / 4) << "of " << outline << " outline pixels";
-  EXPECT_LE(inside_worst, 4);  // inside, only the normals' weights move a little
+  // Measured: 153 of 328 outline pixels blended; inside at most 4 levels (the normals' weights
+  // move a little where splats overlap).
+  EXPECT_GT(blended, 2 * outline / 5) << "of " << outline << " outline pixels";
+  EXPECT_LE(inside_worst, 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(
