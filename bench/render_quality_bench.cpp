@@ -2,17 +2,20 @@
 // Markdown table with, per case, PSNR and SSIM of the splats against the reference, the
 // silhouette error and the speckle count. Usage:
 //   render_quality_bench [--samples N] [--no-clip] [--edge-aa] [--breakdown]
-//                        [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
+//                        [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
 // FRAME (default 0) is the output frame the job is simulated to. --samples overrides the
 // jobs' [render] samples. --no-clip draws the splats without their clip lines (sharp edges).
 // --edge-aa draws them with the shading pass's edge anti-aliasing (off by default).
+// --state DIR keeps the simulator's state at each later frame in DIR/<job>_<frame>.state and
+// reads it on the next run instead of simulating (delete DIR when the simulator changes).
 // --breakdown adds, per case, the share of the squared error inside and in the edge band, and
 // the outline pixels on the splats only and on the reference only.
 // --out writes, per case, crops of the objects' box:
-// DIR/<job>_<frame>_[noclip_][edgeaa_]{splats,reference,speckles,diff}.png (speckles in red; diff:
-// the reference dimmed, pixels more than 8/255 off in red). --zoom adds DIR/<job>_<frame>_zoom.png:
-// the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times (nearest pixel), splats, reference
-// (where there is one) and speckles side by side.
+// DIR/<job>_<frame>_[noclip_][edgeaa_]{splats,reference,speckles,diff,outline}.png (speckles in
+// red; diff: the reference dimmed, pixels more than 8/255 off in red; outline: the reference, the
+// pixels only the splats cover in red, only the reference in blue). --zoom adds
+// DIR/<job>_<frame>_zoom.png: the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times (nearest
+// pixel), splats, reference (where there is one) and speckles side by side.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -53,7 +56,7 @@ pba::Image zoom(const std::vector<const pba::Image*>& images, const pba::PixelBo
 int run(int argc, char** argv) {
   int samples = 0;
   bool clip = true, breakdown = false, edge_aa = false;
-  std::string out;
+  std::string out, state_dir;
   pba::PixelBox zoom_box;
   int zoom_k = 0;
   std::vector<std::string> cases;
@@ -67,6 +70,8 @@ int run(int argc, char** argv) {
       breakdown = true;
     } else if (a == "--no-clip") {
       clip = false;
+    } else if (a == "--state" && i + 1 < argc) {
+      state_dir = argv[++i];
     } else if (a == "--out" && i + 1 < argc) {
       out = argv[++i];
     } else if (a == "--zoom" && i + 1 < argc) {
@@ -86,10 +91,11 @@ int run(int argc, char** argv) {
   if (cases.empty()) {
     std::fprintf(stderr,
                  "usage: render_quality_bench [--samples N] [--no-clip] [--edge-aa] [--breakdown] "
-                 "[--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...\n");
+                 "[--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...\n");
     return 2;
   }
   if (!out.empty()) std::filesystem::create_directories(out);
+  if (!state_dir.empty()) std::filesystem::create_directories(state_dir);
   std::printf(
       "| job | frame | size | samples | clip | PSNR (dB) | PSNR inside (dB) | PSNR at edges (dB) | "
       "SSIM | silhouette (px) | speckles (reference) / inside pixels |\n"
@@ -99,8 +105,11 @@ int run(int argc, char** argv) {
     const std::string path = c.substr(0, at);
     const int frame = at == std::string::npos ? 0 : std::atoi(c.substr(at + 1).c_str());
     const pba::JobSpec job = pba::load_job(path);
-    const pba::QualityReport q = pba::measure_quality(job, frame, samples, clip, edge_aa);
     const std::string name = std::filesystem::path(path).stem().string();
+    const std::string state = state_dir.empty() || frame == 0
+                                  ? ""
+                                  : state_dir + "/" + name + "_" + std::to_string(frame) + ".state";
+    const pba::QualityReport q = pba::measure_quality(job, frame, samples, clip, edge_aa, state);
     const int n = samples > 0 ? samples : job.render.samples;
     if (q.has_reference)
       std::printf(
@@ -144,6 +153,7 @@ int run(int argc, char** argv) {
     }
     if (!q.has_reference) continue;
     if (!edge_aa) pba::write_png(stem + "reference.png", crop(q.reference, q.box));  // the same
+    pba::write_png(stem + "outline.png", crop(q.outline_map, q.box));
     pba::write_png(stem + "diff.png",
                    crop(pba::compare_images(q.splats, q.reference, 8).diff, q.box));
   }

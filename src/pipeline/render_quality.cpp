@@ -2,14 +2,20 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_loader.h"
+#include "pipeline/atomic_write.h"
+#include "pipeline/file_bytes.h"
 #include "pipeline/frame_builder.h"
+#include "pipeline/header_lines.h"
 #include "pipeline/scene_builder.h"
+#include "pipeline/sim_cache.h"
 #include "render/splat_renderer.h"
 #include "sim/simulator.h"
+#include "sim/state_archive.h"
 #include "surface/surfel_deformer.h"
 #include "util/error.h"
 
@@ -204,6 +210,29 @@ bool has_reference(const JobSpec& job, int frame) {
   return true;
 }
 
+// Simulates to output frame `frame`, or reads the state `state_file` kept from such a run (its
+// header: the frame and the physics keys); writes it after simulating.
+void advance_or_read(Simulator& sim, FrameBuilder& builder, const JobSpec& job, int frame,
+                     const std::string& state_file) {
+  const std::string header = "pba-quality-state\nframe " + std::to_string(frame) + "\n" +
+                             key_lines(physics_keys(job)) + "end\n";
+  if (!state_file.empty() && std::filesystem::exists(state_file)) {
+    const std::string file = read_file_bytes(state_file);
+    if (file.compare(0, header.size(), header) == 0) {  // else another frame's or job's
+      const std::string bytes = file.substr(header.size());  // the reader keeps a reference
+      StateReader reader(bytes, state_file);
+      reader(sim, builder);
+      if (!reader.done()) throw InputError(state_file + ": damaged state (delete it)");
+      return;
+    }
+  }
+  sim.advance_to(static_cast<double>(frame) / job.render.fps);
+  if (state_file.empty()) return;
+  StateWriter state;
+  state(sim, builder);
+  write_file_atomically(state_file, header + state.bytes(), "the quality bench's state");
+}
+
 }  // namespace
 
 SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed) {
@@ -235,13 +264,14 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed) {
   return f;
 }
 
-QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip, bool edge_aa) {
+QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip, bool edge_aa,
+                              const std::string& state_file) {
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   const Surfels no_colliders;
   FrameBuilder builder(sim, scene.surfels, no_colliders, job.render, object_colors(job),
                        scene.multi_surface);
-  if (frame > 0) sim.advance_to(static_cast<double>(frame) / job.render.fps);
+  if (frame > 0) advance_or_read(sim, builder, job, frame, state_file);
   SplatFrame splats = builder.build(sim, sim.deformation_gradients());
   if (!clip) splats.clips.clear();
   const int n = samples > 0 ? samples : scene.render.samples;
@@ -258,9 +288,17 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool c
     q.reference = render(exact, scene, 16, false);
     object = foreground_mask(render(exact, scene, 1, true), kMaskBackground);
     q.silhouette_px = silhouette_error(splat_mask, object, w, h);
+    q.outline_map = q.reference;
     for (size_t i = 0; i < object.size(); ++i) {
-      q.splat_only_pixels += splat_mask[i] && !object[i];
-      q.reference_only_pixels += !splat_mask[i] && object[i];
+      const bool splat_only = splat_mask[i] && !object[i],
+                 reference_only = !splat_mask[i] && object[i];
+      q.splat_only_pixels += splat_only;
+      q.reference_only_pixels += reference_only;
+      if (!splat_only && !reference_only) continue;
+      std::uint8_t* p = &q.outline_map.rgba[4 * i];
+      p[0] = splat_only ? 255 : 0;
+      p[1] = 0;
+      p[2] = splat_only ? 0 : 255;
     }
   }
   q.box = mask_bounds(object, w, h, 8);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "job/job_spec.h"
@@ -39,6 +40,8 @@ struct QualityReport {
   int inside_pixels = 0;                 // the pixels where speckles are counted
   PixelBox box;                          // the objects' bounding box in the image, plus 8 px
   Image splats, reference, speckle_map;  // speckle_map: the splat image, speckles in red
+  // The reference with the pixels only the splats show in red, only the reference in blue.
+  Image outline_map;
 };
 
 // The exact scene of the job's objects at rest; InputError for a shape without one (cylinder,
@@ -53,7 +56,10 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed = nullp
 // `clip` = false draws the splats without their clip lines (the sharp edges' before,
 // docs/render-quality.md). `edge_aa` draws the splats with edge anti-aliasing
 // (RenderSettings::edge_antialiasing; the reference and the masks never use it).
+// A non-empty `state_file` keeps the simulator's state at `frame` there: read when its header
+// names the same frame and physics keys, else simulated and written (the bench's shortcut for
+// re-rendering a late frame; delete it when the simulator's code changes).
 QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true,
-                              bool edge_aa = false);
+                              bool edge_aa = false, const std::string& state_file = "");
 
 }  // namespace pba
