@@ -11,11 +11,11 @@
 // --breakdown adds, per case, the share of the squared error inside and in the edge band, and
 // the outline pixels on the splats only and on the reference only.
 // --out writes, per case, crops of the objects' box:
-// DIR/<job>_<frame>_[noclip_][edgeaa_]{splats,reference,speckles,diff,outline}.png (speckles in
-// red; diff: the reference dimmed, pixels more than 8/255 off in red; outline: the reference, the
-// pixels only the splats cover in red, only the reference in blue). --zoom adds
-// DIR/<job>_<frame>_zoom.png: the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times (nearest
-// pixel), splats, reference (where there is one) and speckles side by side.
+// DIR/<job>_<frame>_[noclip_][edgeaa_]{splats,reference,speckles,diff}.png (speckles in red; diff:
+// the reference dimmed, pixels more than 8/255 off in red), and with --breakdown
+// ..._outline.png: the reference, the pixels only the splats cover in red, only it in blue. --zoom
+// adds DIR/<job>_<frame>_zoom.png: the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times
+// (nearest pixel), splats, reference (where there is one) and speckles side by side.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -153,7 +153,7 @@ int run(int argc, char** argv) {
     }
     if (!q.has_reference) continue;
     if (!edge_aa) pba::write_png(stem + "reference.png", crop(q.reference, q.box));  // the same
-    pba::write_png(stem + "outline.png", crop(q.outline_map, q.box));
+    if (breakdown) pba::write_png(stem + "outline.png", crop(q.outline_map, q.box));
     pba::write_png(stem + "diff.png",
                    crop(pba::compare_images(q.splats, q.reference, 8).diff, q.box));
   }
