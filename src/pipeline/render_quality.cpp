@@ -218,8 +218,9 @@ void advance_or_read(Simulator& sim, FrameBuilder& builder, const JobSpec& job, 
                              key_lines(physics_keys(job)) + "end\n";
   if (!state_file.empty() && std::filesystem::exists(state_file)) {
     const std::string file = read_file_bytes(state_file);
-    if (file.compare(0, header.size(), header) == 0) {  // else another frame's or job's
-      const std::string bytes = file.substr(header.size());  // the reader keeps a reference
+    // Another frame's or job's state is simulated again; the reader keeps a reference to bytes.
+    if (file.compare(0, header.size(), header) == 0) {
+      const std::string bytes = file.substr(header.size());
       StateReader reader(bytes, state_file);
       reader(sim, builder);
       if (!reader.done()) throw InputError(state_file + ": damaged state (delete it)");
