@@ -11,9 +11,6 @@ namespace pba {
 
 namespace {
 using Index = std::ptrdiff_t;
-double dot(const Phyxels& p, std::span<const Vec3> a, std::span<const Vec3> b) {
-  return deterministic_sum<double>(p.size(), [&](std::size_t i) { return a[i].dot(b[i]); });
-}
 // Removes the component along a contact normal (none where `contact` is empty or zero).
 void filter(std::span<const Vec3> contact, std::size_t i, Vec3& x) {
   if (!contact.empty()) x -= x.dot(contact[i]) * contact[i];
@@ -50,13 +47,15 @@ ImplicitDamping::ImplicitDamping(const Phyxels& p, double tolerance, int max_ite
     if (p.pinned[i]) body_pinned_[p.body[i]] = 1;
 }
 
-// out = (M + dt K_v) x, zero at pinned phyxels (their velocity is prescribed).
-void ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, double dt,
-                                     std::span<const Vec3> x, std::span<Vec3> out) {
+// out = (M + dt K_v) x, zero at pinned phyxels (their velocity is prescribed); returns x^T out
+// (summed in the same sweep).
+double ImplicitDamping::apply_operator(InternalForces& forces, const Phyxels& p, double dt,
+                                       std::span<const Vec3> x, std::span<Vec3> out) {
   forces.viscous(p, x, out);
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+  return deterministic_sum<double>(p.size(), [&](std::size_t i) {
     out[i] = p.pinned[i] ? Vec3::Zero() : Vec3(p.mass[i] * x[i] - dt * out[i]);
+    return x[i].dot(out[i]);
+  });
 }
 
 // Removes from delta_ the rigid motion of every body without pins or collider contacts, mass
@@ -142,24 +141,25 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
       if (!p.pinned[i]) v[i] += delta_[i];
     }
   }
-  // r = b - A v0 = dt f_visc(v0) - M (v0 - v*)
-  forces.viscous(p, v, r_);
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    if (!warm || p.pinned[i]) delta_[i].setZero();
-    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * r_[i] - p.mass[i] * delta_[i]);
-    filter(contact, i, r_[i]);
-    d_[i] = r_[i] / p.mass[i];
-  }
-  // rz = r^T M^-1 r and |delta|_M^2, in one pass.
-  const auto sums = [&] {
+  // rz = r^T M^-1 r and |delta|_M^2, summed in the sweep that updates phyxel i by `update(i)`
+  // (the sums are added in a fixed order: the same bits for any thread count).
+  const auto sums = [&](auto&& update) {
     return deterministic_sum<Eigen::Vector2d>(
         p.size(),
         [&](std::size_t i) {
+          update(i);
           return Eigen::Vector2d(r_[i].dot(r_[i] / p.mass[i]), p.mass[i] * delta_[i].squaredNorm());
         },
         Eigen::Vector2d::Zero());
   };
+  // r = b - A v0 = dt f_visc(v0) - M (v0 - v*)
+  forces.viscous(p, v, r_);
+  Eigen::Vector2d s = sums([&](std::size_t i) {
+    if (!warm || p.pinned[i]) delta_[i].setZero();
+    r_[i] = p.pinned[i] ? Vec3::Zero() : Vec3(dt * r_[i] - p.mass[i] * delta_[i]);
+    filter(contact, i, r_[i]);
+    d_[i] = r_[i] / p.mass[i];
+  });
   // A floor of 1e-6 m/s, so a body at rest does not chase round-off. CG keeps sum m v and
   // sum x x m v unchanged at every iteration (the residual carries no net force or torque), so
   // stopping early never breaks momentum conservation.
@@ -168,20 +168,16 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
     return std::sqrt(std::max(s[0], 0.0)) <= std::max(tolerance_ * std::sqrt(s[1]), floor);
   };
   DampingSolve out;
-  Eigen::Vector2d s = sums();
   while (!done(s) && out.iterations < max_iterations_) {
-    apply_operator(forces, p, dt, d_, ad_);
-    const double dad = dot(p, d_, ad_);
+    const double dad = apply_operator(forces, p, dt, d_, ad_);
     if (!(dad > 0)) break;
     const double alpha = s[0] / dad;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    const Eigen::Vector2d s_new = sums([&](std::size_t i) {
       v[i] += alpha * d_[i];
       delta_[i] += alpha * d_[i];
       r_[i] -= alpha * ad_[i];
       filter(contact, i, r_[i]);
-    }
-    const Eigen::Vector2d s_new = sums();
+    });
     const double beta = s_new[0] / s[0];
     s = s_new;
 #pragma omp parallel for schedule(static)

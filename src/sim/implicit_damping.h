@@ -39,8 +39,8 @@ class ImplicitDamping {
   }
 
  private:
-  void apply_operator(InternalForces& forces, const Phyxels& p, double dt, std::span<const Vec3> x,
-                      std::span<Vec3> out);
+  double apply_operator(InternalForces& forces, const Phyxels& p, double dt,
+                        std::span<const Vec3> x, std::span<Vec3> out);
   void remove_rigid_part(const Phyxels& p, std::span<const Vec3> contact);
   double tolerance_;
   double total_mass_;  // masses are fixed for the whole run

@@ -141,8 +141,8 @@ struct HourglassRow {
   Vec3 sum;
   Mat3 moment;
 };
-inline HourglassRow hourglass_row(const Neighborhoods& nb, std::size_t i, const RowGradient& r,
-                                  double beta) {
+[[gnu::always_inline]] inline HourglassRow hourglass_row(const Neighborhoods& nb, std::size_t i,
+                                                         const RowGradient& r, double beta) {
   const Vec6& q = nb.rest_moment[i];  // (xx, yy, zz, xy, xz, yz)
   Mat3 a;
   a << q[0], q[3], q[4], q[3], q[1], q[5], q[4], q[5], q[2];
@@ -201,7 +201,7 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
     has_hourglass_ |= m.hourglass > 0;
     has_damping_ |= m.damping > 0;
   }
-  if (has_damping_) f_.assign(p.size(), Mat3::Identity());
+  if (has_damping_) f_.assign(p.size(), Mat3::Identity()), source_.assign(p.size(), Vec3::Zero());
   q_.assign(p.size(), Mat3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
   if (has_hourglass_) hourglass_beta_.assign(p.size(), 0.0);
@@ -330,8 +330,13 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     }
     set_row(i, dudf, self, force);
     if (beta != 0) q_[i] -= beta * fdot;
+    if (nb_.quadratic_row[i] == Neighborhoods::kNoQuadratic)
+      source_[i] = -(q_[i] * p.rest[i] + beta * v[i]);  // see gather_viscous
   }
-  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>());
+  if (has_hourglass_)
+    gather_viscous<true>(p, force, v);
+  else
+    gather_viscous<false>(p, force, v);
   fold_ghost_forces(p, force);
 }
 
@@ -395,6 +400,87 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
     run.template operator()<true>();
 }
 
+// The gather of the viscous pass (same terms as gather's): the linear sources' terms
+// w~_ij (Q_i x_ij + beta_i (v_j - v_i)) are linear in what is known at j, so with x_ij =
+// x_j - x_i they sum to (sum_i w~_ij Q_i) x_j + (sum_i w~_ij beta_i) v_j + sum_i w~_ij c_i,
+// c_i = -(Q_i x_i + beta_i v_i) (source_, set by the row pass): per reverse entry 9 + 3 + 1
+// products and no x_ij or v_i. Second-order sources (last in each target's list) take the
+// entry-wise form. (The folded sums cancel between |x_j| and |x_ij|, and between |v| and |v_j -
+// v_i|: relative error ~1e-16 of the larger, which stays far under CG's tolerance; the
+// elastic pass keeps the entry-wise form, so undamped jobs are unchanged bit for bit.)
+template <bool kHourglass>
+void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
+                                    std::span<const Vec3> v) const {
+  const Index n = static_cast<Index>(p.size());
+  const auto linear = [&](std::size_t i) {
+    return nb_.quadratic_row[i] == Neighborhoods::kNoQuadratic;
+  };
+#pragma omp parallel for schedule(static)
+  for (Index j = 0; j < n; ++j) {
+    const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
+    Pair sq[3][3] = {}, sc[3] = {}, sb = {};
+    std::uint32_t k = begin;
+    const auto weight = [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; };
+    const auto folded_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
+      const Mat3 &q0 = q_[i0], &q1 = q_[i1];
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) sq[r][c] += w * Pair{q0(r, c), q1(r, c)};
+      for (int c = 0; c < 3; ++c) sc[c] += w * lanes(source_, i0, i1, c);
+      if constexpr (kHourglass) sb += w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
+    };
+    for (; k + 1 < end; k += 2) {
+      const std::size_t i0 = nb_.reverse_source[k], i1 = nb_.reverse_source[k + 1];
+      if (!linear(i0) || !linear(i1)) break;
+      folded_pair(i0, i1, Pair{weight(k), weight(k + 1)});
+    }
+    if (k + 1 == end && linear(nb_.reverse_source[k])) {
+      const std::size_t i0 = nb_.reverse_source[k];
+      folded_pair(i0, i0, Pair{weight(k), 0.0});
+      k = end;
+    }
+    Vec3 out = force[j];
+    for (int r = 0; r < 3; ++r) {
+      double t = lane_sum(sc[r]);
+      for (int c = 0; c < 3; ++c) t += lane_sum(sq[r][c]) * p.rest[j][c];
+      if constexpr (kHourglass) t += lane_sum(sb) * v[j][r];
+      out[r] -= t;
+    }
+    if (k < end) {  // the second-order sources, entry-wise as in gather
+      Pair f[3] = {};
+      const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
+        Pair x[3], wx[3];
+        for (int c = 0; c < 3; ++c) {
+          x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
+          wx[c] = w * x[c];
+        }
+        const Mat3 &q0 = q_[i0], &q1 = q_[i1];
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
+        static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
+        const auto r_of = [&](std::size_t i) -> const Mat36& {
+          return linear(i) ? kNoR : r_[nb_.quadratic_row[i]];
+        };
+        const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
+        Pair q[6];
+        monomials(x, q);
+        for (int m = 0; m < 6; ++m) {
+          q[m] *= w;
+          for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, m), r1(r, m)} * q[m];
+        }
+        if constexpr (kHourglass) {
+          const Pair bw = w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
+          for (int c = 0; c < 3; ++c) f[c] += bw * (v[j][c] - lanes(v, i0, i1, c));
+        }
+      };
+      for_each_pair(
+          k, end, [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; }, weight,
+          entry_pair);
+      for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
+    }
+    force[j] = out;
+  }
+}
+
 EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> weight) const {
   std::vector<Vec3> scratch;
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, scratch);
@@ -452,7 +538,8 @@ void InternalForces::keep_gradients() {
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, r_) + capacity_bytes(hourglass_beta_, is_ghost_, mirrored_);
+  return capacity_bytes(f_, q_, r_, source_) +
+         capacity_bytes(hourglass_beta_, is_ghost_, mirrored_);
 }
 
 }  // namespace pba

@@ -83,10 +83,14 @@ class InternalForces {
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
       r_[quad].setZero();
     if (!hourglass_beta_.empty()) hourglass_beta_[i] = 0;
+    if (!source_.empty()) source_[i].setZero();
   }
   // `hourglass_field` empty = no hourglass term; else the positions (elastic pass) or the
   // velocities (viscous pass) of the last row pass.
   void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field) const;
+  // The viscous pass's gather, with the linear sources' terms folded (see the .cpp).
+  template <bool kHourglass>
+  void gather_viscous(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> v) const;
 
   const Neighborhoods& nb_;
   const MaterialTable& materials_;
@@ -97,6 +101,8 @@ class InternalForces {
   std::vector<double> hourglass_beta_;
   std::vector<Mat3> q_;   // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Mat36> r_;  // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
+  // c_i = -(Q_i x_i + beta_i v_i) of the linear rows in the last viscous pass (damping only).
+  std::vector<Vec3> source_;
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;
