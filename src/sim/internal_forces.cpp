@@ -1,5 +1,7 @@
 #include "sim/internal_forces.h"
 
+#include <cstring>
+
 #include "sim/capacity.h"
 #include "sim/continuum.h"
 #include "sim/deterministic_sum.h"
@@ -23,6 +25,12 @@ inline Pair lanes(std::span<const Vec3> a, std::size_t k0, std::size_t k1, int c
 }
 inline double lane_sum(Pair v) {
   return v[0] + v[1];
+}
+// a[0], a[1] (unaligned).
+inline Pair load_pair(const double* a) {
+  Pair v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
 }
 
 // Calls f(a, b, Pair{w_a, w_b}) for the entries k, k + 1 of [begin, end) two at a time, with
@@ -314,7 +322,8 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     const RowGradient fit = m.hourglass > 0 ? row_gradient<true>(p, nb_, i, v, false)
                                             : row_gradient<false>(p, nb_, i, v, false);
     const Mat3& fdot = fit.h;
-    const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
+    const Mat3 ftf = f.transpose() * fdot;  // (fdot^T f = ftf^T, bit for bit)
+    const Mat3 strain_rate = 0.5 * (ftf + ftf.transpose());
     Mat3 dudf = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
     if (!p.stiffness_scale.empty()) dudf *= p.stiffness_scale[i];
     Vec3 self = Vec3::Zero();
@@ -412,40 +421,46 @@ template <bool kHourglass>
 void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
                                     std::span<const Vec3> v) const {
   const Index n = static_cast<Index>(p.size());
-  const auto linear = [&](std::size_t i) {
-    return nb_.quadratic_row[i] == Neighborhoods::kNoQuadratic;
-  };
 #pragma omp parallel for schedule(static)
   for (Index j = 0; j < n; ++j) {
     const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
-    Pair sq[3][3] = {}, sc[3] = {}, sb = {};
+    // One entry at a time, the 9 entries of Q_i (column-major) as 4 pairs and one scalar: a
+    // Mat3 is contiguous, so each pair is one load.
+    Pair sq[4] = {}, sc = {};
+    double sq8 = 0, sc2 = 0, sb = 0;
     std::uint32_t k = begin;
-    const auto weight = [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; };
-    const auto folded_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
-      const Mat3 &q0 = q_[i0], &q1 = q_[i1];
-      for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) sq[r][c] += w * Pair{q0(r, c), q1(r, c)};
-      for (int c = 0; c < 3; ++c) sc[c] += w * lanes(source_, i0, i1, c);
-      if constexpr (kHourglass) sb += w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
-    };
-    for (; k + 1 < end; k += 2) {
-      const std::size_t i0 = nb_.reverse_source[k], i1 = nb_.reverse_source[k + 1];
-      if (!linear(i0) || !linear(i1)) break;
-      folded_pair(i0, i1, Pair{weight(k), weight(k + 1)});
+    // Raw pointers: GCC reloads the vectors' data pointers at every entry otherwise.
+    const std::uint32_t *source = nb_.reverse_source.data(), *edge = nb_.reverse_edge.data(),
+                        *quadratic = nb_.quadratic_row.data();
+    const double *w_of = nb_.weight.data(), *beta = hourglass_beta_.data();
+    const Mat3* q_of = q_.data();
+    const Vec3* c_of = source_.data();
+    const auto weight = [&](std::uint32_t r) { return w_of[edge[r]]; };
+    for (; k < end; ++k) {
+      const std::size_t i = source[k];
+      if (quadratic[i] != Neighborhoods::kNoQuadratic) break;
+      const double w = weight(k);
+      const Pair ww = {w, w};
+      const double* q = q_of[i].data();
+      for (int m = 0; m < 4; ++m) sq[m] += ww * load_pair(q + 2 * m);
+      sq8 += w * q[8];
+      const double* c = c_of[i].data();
+      sc += ww * load_pair(c);
+      sc2 += w * c[2];
+      if constexpr (kHourglass) sb += w * beta[i];
     }
-    if (k + 1 == end && linear(nb_.reverse_source[k])) {
-      const std::size_t i0 = nb_.reverse_source[k];
-      folded_pair(i0, i0, Pair{weight(k), 0.0});
-      k = end;
-    }
+    const double sum_q[9] = {sq[0][0], sq[0][1], sq[1][0], sq[1][1], sq[2][0],
+                             sq[2][1], sq[3][0], sq[3][1], sq8};
+    const double sum_c[3] = {sc[0], sc[1], sc2};
     Vec3 out = force[j];
     for (int r = 0; r < 3; ++r) {
-      double t = lane_sum(sc[r]);
-      for (int c = 0; c < 3; ++c) t += lane_sum(sq[r][c]) * p.rest[j][c];
-      if constexpr (kHourglass) t += lane_sum(sb) * v[j][r];
+      double t = sum_c[r];
+      for (int c = 0; c < 3; ++c) t += sum_q[3 * c + r] * p.rest[j][c];
+      if constexpr (kHourglass) t += sb * v[j][r];
       out[r] -= t;
     }
     if (k < end) {  // the second-order sources, entry-wise as in gather
+      const Mat36* r_data = r_.data();
       Pair f[3] = {};
       const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
         Pair x[3], wx[3];
@@ -453,12 +468,12 @@ void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
           x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
           wx[c] = w * x[c];
         }
-        const Mat3 &q0 = q_[i0], &q1 = q_[i1];
+        const Mat3 &q0 = q_of[i0], &q1 = q_of[i1];
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
-        static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
-        const auto r_of = [&](std::size_t i) -> const Mat36& {
-          return linear(i) ? kNoR : r_[nb_.quadratic_row[i]];
+        static const Mat36 kNoR = Mat36::Zero();  // R of a linear row (the lists' order
+        const auto r_of = [&](std::size_t i) -> const Mat36& {  // should leave none here)
+          return quadratic[i] == Neighborhoods::kNoQuadratic ? kNoR : r_data[quadratic[i]];
         };
         const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
         Pair q[6];
@@ -468,13 +483,12 @@ void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
           for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, m), r1(r, m)} * q[m];
         }
         if constexpr (kHourglass) {
-          const Pair bw = w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
+          const Pair bw = w * Pair{beta[i0], beta[i1]};
           for (int c = 0; c < 3; ++c) f[c] += bw * (v[j][c] - lanes(v, i0, i1, c));
         }
       };
       for_each_pair(
-          k, end, [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; }, weight,
-          entry_pair);
+          k, end, [&](std::uint32_t r) { return std::size_t{source[r]}; }, weight, entry_pair);
       for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
     }
     force[j] = out;
