@@ -18,13 +18,13 @@ namespace {
 // Simulator state: 913 B measured at about 25 neighbours (`pba validate` of
 // bench/jobs/box_10k.toml, 10164 phyxels), plus the first step estimate's two work vectors,
 // alive at the set-up's peak; a damped object adds the damping solve's five vectors (98 B
-// measured with box_10k_damped.toml); hourglass control adds its rest sums and beta_i
-// (Neighborhoods::rest_sum, rest_moment, 9 doubles, and one); damping, plasticity and melting
-// keep each force pass's F_i (InternalForces::keep_gradients).
+// measured with box_10k_damped.toml) and the viscous gather's c_i (InternalForces); hourglass
+// control adds its rest sums and beta_i (Neighborhoods::rest_sum, rest_moment, 9 doubles, and one);
+// damping, plasticity and melting keep each force pass's F_i (InternalForces::keep_gradients).
 // tests/pipeline/resource_estimate_test.cpp checks both against the simulator's own count.
 constexpr double kBytesPerPhyxel = 913 + 2 * 24;
 constexpr double kBytesPerGradientPhyxel = 72;
-constexpr double kBytesPerDampedPhyxel = 5 * 24;
+constexpr double kBytesPerDampedPhyxel = 6 * 24;
 constexpr double kBytesPerHourglassPhyxel = 10 * 8;
 // Rest surfels (3 Vec3 + colour + body), deformer weights (16 x (4 + 8)), the deformed copy
 // (3 Vec3) and up to 5 splat frames in flight (4 x glm::vec3 each: two queues of 3, minus

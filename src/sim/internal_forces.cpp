@@ -349,6 +349,53 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
   fold_ghost_forces(p, force);
 }
 
+namespace {
+// Adds to f the terms Pv_i d_ij (+ the hourglass direct term, beta_i = `beta`, non-empty with
+// kHourglass) of target j's reverse entries [begin, end), two per instruction: the gather's
+// entry-wise form, with q_of = Q_i and r_of_quadratic = R of the second-order rows.
+template <bool kHourglass>
+inline void add_entries(const Phyxels& p, const Neighborhoods& nb, std::span<const Mat3> q_of,
+                        std::span<const Mat36> r_of_quadratic, std::span<const double> beta,
+                        std::size_t j, std::uint32_t begin, std::uint32_t end,
+                        std::span<const Vec3> field, Pair f[3]) {
+  static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
+  const auto r_of = [&](std::size_t i) -> const Mat36& {
+    const std::uint32_t quad = nb.quadratic_row[i];
+    return quad == Neighborhoods::kNoQuadratic ? kNoR : r_of_quadratic[quad];
+  };
+  const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
+    Pair x[3], wx[3];
+    for (int c = 0; c < 3; ++c) {
+      x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
+      wx[c] = w * x[c];
+    }
+    const Mat3 &q0 = q_of[i0], &q1 = q_of[i1];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
+    // Second-order sources come last in each group: all pairs but one are of one kind.
+    if (nb.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
+        nb.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
+      const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
+      Pair q[6];
+      monomials(x, q);
+      for (int k = 0; k < 6; ++k) {
+        q[k] *= w;
+        for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
+      }
+    }
+    if constexpr (kHourglass) {
+      // The rest of bond i -> j's direct term on j, beta_i w~_ij (a_j - a_i), in the sign of
+      // Pv_i d_ij (its -beta_i w~_ij F_i x_ij is in Q_i; beta_i = 0: no term).
+      const Pair bw = w * Pair{beta[i0], beta[i1]};
+      for (int c = 0; c < 3; ++c) f[c] += bw * (field[j][c] - lanes(field, i0, i1, c));
+    }
+  };
+  for_each_pair(
+      begin, end, [&](std::uint32_t r) { return std::size_t{nb.reverse_source[r]}; },
+      [&](std::uint32_t r) { return nb.weight[nb.reverse_edge[r]]; }, entry_pair);
+}
+}  // namespace
+
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
 // self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij) is what set_row left in
 // force_j (no separate array: 24 B per phyxel less), so sum_j force_j = 0 up to
@@ -356,48 +403,13 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field) const {
   const Index n = static_cast<Index>(p.size());
-  static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
-  const auto r_of = [&](std::size_t i) -> const Mat36& {
-    const std::uint32_t quad = nb_.quadratic_row[i];
-    return quad == Neighborhoods::kNoQuadratic ? kNoR : r_[quad];
-  };
   // One loop per case, so the common one (no hourglass term) carries none of its work.
   const auto run = [&]<bool kHourglass>() {
 #pragma omp parallel for schedule(static)
     for (Index j = 0; j < n; ++j) {
       Pair f[3] = {};
-      const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
-        Pair x[3], wx[3];
-        for (int c = 0; c < 3; ++c) {
-          x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
-          wx[c] = w * x[c];
-        }
-        const Mat3 &q0 = q_[i0], &q1 = q_[i1];
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
-        // Second-order sources come last in each group: all pairs but one are of one kind.
-        if (nb_.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
-            nb_.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
-          const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
-          Pair q[6];
-          monomials(x, q);
-          for (int k = 0; k < 6; ++k) {
-            q[k] *= w;
-            for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
-          }
-        }
-        if constexpr (kHourglass) {
-          // The rest of bond i -> j's direct term on j, beta_i w~_ij (a_j - a_i), in the sign of
-          // Pv_i d_ij (its -beta_i w~_ij F_i x_ij is in Q_i; beta_i = 0: no term).
-          const Pair bw = w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
-          for (int c = 0; c < 3; ++c)
-            f[c] += bw * (hourglass_field[j][c] - lanes(hourglass_field, i0, i1, c));
-        }
-      };
-      for_each_pair(
-          nb_.reverse_offset[j], nb_.reverse_offset[j + 1],
-          [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; },
-          [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; }, entry_pair);
+      add_entries<kHourglass>(p, nb_, q_, r_, hourglass_beta_, j, nb_.reverse_offset[j],
+                              nb_.reverse_offset[j + 1], hourglass_field, f);
       Vec3 out = force[j];
       for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
       force[j] = out;
@@ -460,35 +472,8 @@ void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
       out[r] -= t;
     }
     if (k < end) {  // the second-order sources, entry-wise as in gather
-      const Mat36* r_data = r_.data();
       Pair f[3] = {};
-      const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
-        Pair x[3], wx[3];
-        for (int c = 0; c < 3; ++c) {
-          x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
-          wx[c] = w * x[c];
-        }
-        const Mat3 &q0 = q_of[i0], &q1 = q_of[i1];
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
-        static const Mat36 kNoR = Mat36::Zero();  // R of a linear row (the lists' order
-        const auto r_of = [&](std::size_t i) -> const Mat36& {  // should leave none here)
-          return quadratic[i] == Neighborhoods::kNoQuadratic ? kNoR : r_data[quadratic[i]];
-        };
-        const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
-        Pair q[6];
-        monomials(x, q);
-        for (int m = 0; m < 6; ++m) {
-          q[m] *= w;
-          for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, m), r1(r, m)} * q[m];
-        }
-        if constexpr (kHourglass) {
-          const Pair bw = w * Pair{beta[i0], beta[i1]};
-          for (int c = 0; c < 3; ++c) f[c] += bw * (v[j][c] - lanes(v, i0, i1, c));
-        }
-      };
-      for_each_pair(
-          k, end, [&](std::uint32_t r) { return std::size_t{source[r]}; }, weight, entry_pair);
+      add_entries<kHourglass>(p, nb_, q_, r_, hourglass_beta_, j, k, end, v, f);
       for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
     }
     force[j] = out;
