@@ -1,5 +1,7 @@
 #include "sim/internal_forces.h"
 
+#include <cstring>
+
 #include "sim/capacity.h"
 #include "sim/continuum.h"
 #include "sim/deterministic_sum.h"
@@ -23,6 +25,12 @@ inline Pair lanes(std::span<const Vec3> a, std::size_t k0, std::size_t k1, int c
 }
 inline double lane_sum(Pair v) {
   return v[0] + v[1];
+}
+// a[0], a[1] (unaligned).
+inline Pair load_pair(const double* a) {
+  Pair v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
 }
 
 // Calls f(a, b, Pair{w_a, w_b}) for the entries k, k + 1 of [begin, end) two at a time, with
@@ -141,8 +149,8 @@ struct HourglassRow {
   Vec3 sum;
   Mat3 moment;
 };
-inline HourglassRow hourglass_row(const Neighborhoods& nb, std::size_t i, const RowGradient& r,
-                                  double beta) {
+[[gnu::always_inline]] inline HourglassRow hourglass_row(const Neighborhoods& nb, std::size_t i,
+                                                         const RowGradient& r, double beta) {
   const Vec6& q = nb.rest_moment[i];  // (xx, yy, zz, xy, xz, yz)
   Mat3 a;
   a << q[0], q[3], q[4], q[3], q[1], q[5], q[4], q[5], q[2];
@@ -201,7 +209,7 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
     has_hourglass_ |= m.hourglass > 0;
     has_damping_ |= m.damping > 0;
   }
-  if (has_damping_) f_.assign(p.size(), Mat3::Identity());
+  if (has_damping_) f_.assign(p.size(), Mat3::Identity()), source_.assign(p.size(), Vec3::Zero());
   q_.assign(p.size(), Mat3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
   if (has_hourglass_) hourglass_beta_.assign(p.size(), 0.0);
@@ -314,7 +322,8 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     const RowGradient fit = m.hourglass > 0 ? row_gradient<true>(p, nb_, i, v, false)
                                             : row_gradient<false>(p, nb_, i, v, false);
     const Mat3& fdot = fit.h;
-    const Mat3 strain_rate = 0.5 * (f.transpose() * fdot + fdot.transpose() * f);
+    const Mat3 ftf = f.transpose() * fdot;  // (fdot^T f = ftf^T, bit for bit)
+    const Mat3 strain_rate = 0.5 * (ftf + ftf.transpose());
     Mat3 dudf = p.volume[i] * m.damping * (f * hooke_stress(strain_rate, m.lambda(), m.mu()));
     if (!p.stiffness_scale.empty()) dudf *= p.stiffness_scale[i];
     Vec3 self = Vec3::Zero();
@@ -330,10 +339,62 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     }
     set_row(i, dudf, self, force);
     if (beta != 0) q_[i] -= beta * fdot;
+    if (nb_.quadratic_row[i] == Neighborhoods::kNoQuadratic)
+      source_[i] = -(q_[i] * p.rest[i] + beta * v[i]);  // see gather_viscous
   }
-  gather(p, force, has_hourglass_ ? v : std::span<const Vec3>());
+  if (has_hourglass_)
+    gather_viscous<true>(p, force, v);
+  else
+    gather_viscous<false>(p, force, v);
   fold_ghost_forces(p, force);
 }
+
+namespace {
+// Adds to f the terms Pv_i d_ij (+ the hourglass direct term, beta_i = `beta`, non-empty with
+// kHourglass) of target j's reverse entries [begin, end), two per instruction: the gather's
+// entry-wise form, with q_of = Q_i and r_of_quadratic = R of the second-order rows.
+template <bool kHourglass>
+inline void add_entries(const Phyxels& p, const Neighborhoods& nb, std::span<const Mat3> q_of,
+                        std::span<const Mat36> r_of_quadratic, std::span<const double> beta,
+                        std::size_t j, std::uint32_t begin, std::uint32_t end,
+                        std::span<const Vec3> field, Pair f[3]) {
+  static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
+  const auto r_of = [&](std::size_t i) -> const Mat36& {
+    const std::uint32_t quad = nb.quadratic_row[i];
+    return quad == Neighborhoods::kNoQuadratic ? kNoR : r_of_quadratic[quad];
+  };
+  const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
+    Pair x[3], wx[3];
+    for (int c = 0; c < 3; ++c) {
+      x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
+      wx[c] = w * x[c];
+    }
+    const Mat3 &q0 = q_of[i0], &q1 = q_of[i1];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
+    // Second-order sources come last in each group: all pairs but one are of one kind.
+    if (nb.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
+        nb.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
+      const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
+      Pair q[6];
+      monomials(x, q);
+      for (int k = 0; k < 6; ++k) {
+        q[k] *= w;
+        for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
+      }
+    }
+    if constexpr (kHourglass) {
+      // The rest of bond i -> j's direct term on j, beta_i w~_ij (a_j - a_i), in the sign of
+      // Pv_i d_ij (its -beta_i w~_ij F_i x_ij is in Q_i; beta_i = 0: no term).
+      const Pair bw = w * Pair{beta[i0], beta[i1]};
+      for (int c = 0; c < 3; ++c) f[c] += bw * (field[j][c] - lanes(field, i0, i1, c));
+    }
+  };
+  for_each_pair(
+      begin, end, [&](std::uint32_t r) { return std::size_t{nb.reverse_source[r]}; },
+      [&](std::uint32_t r) { return nb.weight[nb.reverse_edge[r]]; }, entry_pair);
+}
+}  // namespace
 
 // force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
 // self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij) is what set_row left in
@@ -342,48 +403,13 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
                             std::span<const Vec3> hourglass_field) const {
   const Index n = static_cast<Index>(p.size());
-  static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
-  const auto r_of = [&](std::size_t i) -> const Mat36& {
-    const std::uint32_t quad = nb_.quadratic_row[i];
-    return quad == Neighborhoods::kNoQuadratic ? kNoR : r_[quad];
-  };
   // One loop per case, so the common one (no hourglass term) carries none of its work.
   const auto run = [&]<bool kHourglass>() {
 #pragma omp parallel for schedule(static)
     for (Index j = 0; j < n; ++j) {
       Pair f[3] = {};
-      const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
-        Pair x[3], wx[3];
-        for (int c = 0; c < 3; ++c) {
-          x[c] = p.rest[j][c] - lanes(p.rest, i0, i1, c);
-          wx[c] = w * x[c];
-        }
-        const Mat3 &q0 = q_[i0], &q1 = q_[i1];
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
-        // Second-order sources come last in each group: all pairs but one are of one kind.
-        if (nb_.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
-            nb_.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
-          const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
-          Pair q[6];
-          monomials(x, q);
-          for (int k = 0; k < 6; ++k) {
-            q[k] *= w;
-            for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
-          }
-        }
-        if constexpr (kHourglass) {
-          // The rest of bond i -> j's direct term on j, beta_i w~_ij (a_j - a_i), in the sign of
-          // Pv_i d_ij (its -beta_i w~_ij F_i x_ij is in Q_i; beta_i = 0: no term).
-          const Pair bw = w * Pair{hourglass_beta_[i0], hourglass_beta_[i1]};
-          for (int c = 0; c < 3; ++c)
-            f[c] += bw * (hourglass_field[j][c] - lanes(hourglass_field, i0, i1, c));
-        }
-      };
-      for_each_pair(
-          nb_.reverse_offset[j], nb_.reverse_offset[j + 1],
-          [&](std::uint32_t r) { return std::size_t{nb_.reverse_source[r]}; },
-          [&](std::uint32_t r) { return nb_.weight[nb_.reverse_edge[r]]; }, entry_pair);
+      add_entries<kHourglass>(p, nb_, q_, r_, hourglass_beta_, j, nb_.reverse_offset[j],
+                              nb_.reverse_offset[j + 1], hourglass_field, f);
       Vec3 out = force[j];
       for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
       force[j] = out;
@@ -393,6 +419,65 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
     run.template operator()<false>();
   else
     run.template operator()<true>();
+}
+
+// The gather of the viscous pass (same terms as gather's): the linear sources' terms
+// w~_ij (Q_i x_ij + beta_i (v_j - v_i)) are linear in what is known at j, so with x_ij =
+// x_j - x_i they sum to (sum_i w~_ij Q_i) x_j + (sum_i w~_ij beta_i) v_j + sum_i w~_ij c_i,
+// c_i = -(Q_i x_i + beta_i v_i) (source_, set by the row pass): per reverse entry 9 + 3 + 1
+// products and no x_ij or v_i. Second-order sources (last in each target's list) take the
+// entry-wise form. (The folded sums cancel between |x_j| and |x_ij|, and between |v| and |v_j -
+// v_i|: relative error ~1e-16 of the larger, which stays far under CG's tolerance; the
+// elastic pass keeps the entry-wise form, so undamped jobs are unchanged bit for bit.)
+template <bool kHourglass>
+void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
+                                    std::span<const Vec3> v) const {
+  const Index n = static_cast<Index>(p.size());
+#pragma omp parallel for schedule(static)
+  for (Index j = 0; j < n; ++j) {
+    const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
+    // One entry at a time, the 9 entries of Q_i (column-major) as 4 pairs and one scalar: a
+    // Mat3 is contiguous, so each pair is one load.
+    Pair sq[4] = {}, sc = {};
+    double sq8 = 0, sc2 = 0, sb = 0;
+    std::uint32_t k = begin;
+    // Raw pointers: GCC reloads the vectors' data pointers at every entry otherwise.
+    const std::uint32_t *source = nb_.reverse_source.data(), *edge = nb_.reverse_edge.data(),
+                        *quadratic = nb_.quadratic_row.data();
+    const double *w_of = nb_.weight.data(), *beta = hourglass_beta_.data();
+    const Mat3* q_of = q_.data();
+    const Vec3* c_of = source_.data();
+    const auto weight = [&](std::uint32_t r) { return w_of[edge[r]]; };
+    for (; k < end; ++k) {
+      const std::size_t i = source[k];
+      if (quadratic[i] != Neighborhoods::kNoQuadratic) break;
+      const double w = weight(k);
+      const Pair ww = {w, w};
+      const double* q = q_of[i].data();
+      for (int m = 0; m < 4; ++m) sq[m] += ww * load_pair(q + 2 * m);
+      sq8 += w * q[8];
+      const double* c = c_of[i].data();
+      sc += ww * load_pair(c);
+      sc2 += w * c[2];
+      if constexpr (kHourglass) sb += w * beta[i];
+    }
+    const double sum_q[9] = {sq[0][0], sq[0][1], sq[1][0], sq[1][1], sq[2][0],
+                             sq[2][1], sq[3][0], sq[3][1], sq8};
+    const double sum_c[3] = {sc[0], sc[1], sc2};
+    Vec3 out = force[j];
+    for (int r = 0; r < 3; ++r) {
+      double t = sum_c[r];
+      for (int c = 0; c < 3; ++c) t += sum_q[3 * c + r] * p.rest[j][c];
+      if constexpr (kHourglass) t += sb * v[j][r];
+      out[r] -= t;
+    }
+    if (k < end) {  // the second-order sources, entry-wise as in gather
+      Pair f[3] = {};
+      add_entries<kHourglass>(p, nb_, q_, r_, hourglass_beta_, j, k, end, v, f);
+      for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
+    }
+    force[j] = out;
+  }
 }
 
 EnergyParts InternalForces::energy(const Phyxels& p, std::span<const double> weight) const {
@@ -452,7 +537,8 @@ void InternalForces::keep_gradients() {
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, r_) + capacity_bytes(hourglass_beta_, is_ghost_, mirrored_);
+  return capacity_bytes(f_, q_, r_, source_) +
+         capacity_bytes(hourglass_beta_, is_ghost_, mirrored_);
 }
 
 }  // namespace pba
