@@ -152,6 +152,7 @@ void BM_SplatFrame(benchmark::State& state) {
   pba::RenderSettings settings;  // 1280×720, ground, shadows, default key light
   settings.shadows = state.range(1) != 0;
   settings.time_passes = state.range(2) != 0;
+  if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(n);
   const pba::Camera camera = bench_camera();

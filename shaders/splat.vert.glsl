@@ -11,7 +11,6 @@ out vec2 v_st;                // splat parameters; the ellipse is |st| <= 1
 out float v_z_eye;
 flat out vec3 v_color;
 flat out vec3 v_normal;       // eye space, unit
-flat out vec3 v_clip0, v_clip1;  // clip lines in (s, t): keep a·s + b·t <= c
 flat out vec2 v_center_px;    // window coordinates of the centre
 
 void cull() {

@@ -5,17 +5,25 @@ layout(std430, binding = 0) readonly buffer Centers { float centers[]; };
 layout(std430, binding = 1) readonly buffer AxesU { float axes_u[]; };
 layout(std430, binding = 2) readonly buffer AxesV { float axes_v[]; };
 layout(std430, binding = 3) readonly buffer Colors { float colors[]; };
-// Two clip lines (a, b, c) per splat, read only if u_clipped: keep a·s + b·t <= c.
+// Compiled with PBA_CLIPPED 1 for frames with clip lines, 0 without (then no clip varyings:
+// llvmpipe sets up and stores every fragment input per point, so fewer are cheaper), and
+// PBA_PREFILTER_PX, the screen-space prefilter radius R_f in pixels (a constant: no division
+// by a uniform per fragment).
+#if PBA_CLIPPED
+// Two clip lines (a, b, c) per splat: keep a·s + b·t <= c.
 layout(std430, binding = 10) readonly buffer Clips { float clips[]; };
+flat out vec3 v_clip0, v_clip1;  // clip lines in (s, t): keep a·s + b·t <= c
+#else
+vec3 v_clip0, v_clip1;  // (0, 0, 0): nothing to pass on
+#endif
+const float kPrefilterPx = float(PBA_PREFILTER_PX);
 
 uniform mat4 u_view;
 uniform mat4 u_proj;
 uniform bool u_ortho;           // orthographic projection (the shadow pass)
 uniform vec2 u_viewport;        // pixels
-uniform float u_prefilter_px;   // screen-space prefilter radius R_f in pixels
 uniform float u_depth_offset;   // visibility pass: push back by this many splat radii
 uniform vec4 u_frustum[6];      // eye-space planes, normals pointing inside
-uniform bool u_clipped;         // the frame has clip lines (storage buffer 10)
 
 const float kMaxInflate = 16.0;  // grazing splats are not stretched without bound
 
@@ -32,12 +40,14 @@ void eye_space_splat(int i, out vec3 c, out vec3 u, out vec3 v, out vec3 n) {
 
 // The clip lines of splat i (i = 3 × its index); (0, 0, 0) clips nothing.
 void clip_lines(int i, out vec3 line0, out vec3 line1) {
-  line0 = vec3(0.0);
-  line1 = vec3(0.0);
-  if (!u_clipped) return;
+#if PBA_CLIPPED
   int k = 2 * i;
   line0 = vec3(clips[k], clips[k + 1], clips[k + 2]);
   line1 = vec3(clips[k + 3], clips[k + 4], clips[k + 5]);
+#else
+  line0 = vec3(0.0);
+  line1 = vec3(0.0);
+#endif
 }
 
 // True if the splat is degenerate or faces away from the viewer.
@@ -59,7 +69,7 @@ bool outside_frustum(vec3 c, float radius) {
 vec2 prefilter_stretch(vec3 c, vec3 u, vec3 v, vec2 center_px) {
   float len_u = length(to_pixels(u_proj * vec4(c + u, 1.0)) - center_px);
   float len_v = length(to_pixels(u_proj * vec4(c + v, 1.0)) - center_px);
-  float target = 1.5 * u_prefilter_px;
+  float target = 1.5 * kPrefilterPx;
   float cap = max(kMaxInflate, target / max(max(len_u, len_v), 1e-6));
   return vec2(clamp(target / max(len_u, 1e-6), 1.0, cap),
               clamp(target / max(len_v, 1e-6), 1.0, cap));

@@ -13,9 +13,13 @@ in vec2 v_st;
 in float v_z_eye;
 #endif
 flat in vec2 v_center_px;
+// PBA_CLIPPED and PBA_PREFILTER_PX as in splat_common.vert.glsl.
+#if PBA_CLIPPED
 flat in vec3 v_clip0, v_clip1;
-
-uniform float u_prefilter_px;
+#else
+const vec3 v_clip0 = vec3(0.0), v_clip1 = vec3(0.0);  // clip nothing
+#endif
+const float kPrefilterPx = float(PBA_PREFILTER_PX);
 
 // The fragment's splat parameters (s, t) and eye depth.
 vec2 footprint_st(out float z_eye) {
@@ -33,7 +37,7 @@ vec2 footprint_st(out float z_eye) {
 // r2 = min(r_3d², r_2d²) (BHZK05's approximation of the EWA screen-space prefilter).
 bool in_footprint(vec2 st, out float r2) {
   vec2 d = gl_FragCoord.xy - v_center_px;
-  r2 = min(dot(st, st), dot(d, d) / (u_prefilter_px * u_prefilter_px));
+  r2 = min(dot(st, st), dot(d, d) / (kPrefilterPx * kPrefilterPx));
   // Clipped splats (a sharp edge: the other face's plane) end at their clip lines.
   bool outside = r2 > 1.0 || dot(v_clip0.xy, st) > v_clip0.z || dot(v_clip1.xy, st) > v_clip1.z;
 #if PBA_POINTS
@@ -57,7 +61,7 @@ float pixel_coverage(vec2 st, mat2 j) {
   float r = length(st);
   float slope = length(vec2(dot(st, j[0]), dot(st, j[1]))) / max(r, 1e-6);
   float inside_px = max((1.0 - r) / max(slope, 1e-6),
-                        u_prefilter_px - length(gl_FragCoord.xy - v_center_px));
+                        kPrefilterPx - length(gl_FragCoord.xy - v_center_px));
   inside_px = min(inside_px,
                   min(clip_distance_px(v_clip0, st, j), clip_distance_px(v_clip1, st, j)));
   return clamp(0.5 + inside_px, 0.0, 1.5);

@@ -10,7 +10,6 @@
 
 flat out vec3 v_color;
 flat out vec3 v_normal;         // eye space, unit
-flat out vec3 v_clip0, v_clip1;  // clip lines in (s, t): keep a·s + b·t <= c
 flat out vec2 v_center_px;      // window coordinates of the centre
 flat out vec4 v_inv_jacobian;   // (s, t) = mat2(v_inv_jacobian) · (pixel − centre)
 flat out vec3 v_depth;          // eye z = v_depth.x + dot((s, t), v_depth.yz), pushed back
@@ -54,7 +53,7 @@ void main() {
   // Half extents of the ellipse J·{|st| ≤ 1}: the lengths of J's rows.
   vec2 extent = vec2(length(vec2(jacobian[0][0], jacobian[1][0])),
                      length(vec2(jacobian[0][1], jacobian[1][1])));
-  float half_size = max(max(extent.x, extent.y), u_prefilter_px);
+  float half_size = max(max(extent.x, extent.y), kPrefilterPx);
 
   // The footprint is cut to the quad splat.vert.glsl would draw (its prefilter stretch, capped
   // for grazing splats), so both shapes cover the same pixels.

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -66,12 +67,20 @@ void set_planes(GLuint p, const std::array<glm::vec4, 6>& planes) {
 
 }  // namespace
 
+// The splat passes' programs: as quads and as points, for the visibility (and shadow) and the
+// attribute pass.
+struct SplatPrograms {
+  GLuint visibility = 0, attribute = 0, point_visibility = 0, point_attribute = 0;
+};
+
 struct SplatRendererGl {
-  GLuint splat_visibility = 0, splat_attribute = 0, sphere = 0, mesh = 0;
+  // Indexed by whether the frame has clip lines; the clipped ones are made for the first
+  // frame that has them.
+  std::array<SplatPrograms, 2> splats{};
+  GLuint sphere = 0, mesh = 0;
   // Shading variants (shading_regions.h): full, without shadow-map reads, ground only (0 if
   // no ground), background only.
   GLuint shade = 0, shade_lit = 0, shade_ground = 0, shade_background = 0;
-  GLuint point_visibility = 0, point_attribute = 0;  // the same passes for splats as points
   GLuint splat_vao = 0, shade_vao = 0;
   std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
@@ -114,24 +123,31 @@ int check_settings(const RenderSettings& s) {
   return scale;
 }
 
-// The splat passes (as quads and as points), the sphere and mesh programs and the shading
-// variants; `s` has at least one light.
+// The splat passes' programs for frames with clip lines or without.
+SplatPrograms make_splat_programs(const RenderSettings& s, bool clipped) {
+  auto program = [&](const char* vertex, const char* fragment, bool points) {
+    char prefilter[32];
+    std::snprintf(prefilter, sizeof prefilter, "%.9g", kPrefilterPx);
+    const std::string defines = std::string("#define PBA_POINTS ") + (points ? "1" : "0") +
+                                "\n#define PBA_EDGE_AA " + (s.edge_antialiasing ? "1" : "0") +
+                                "\n#define PBA_CLIPPED " + (clipped ? "1" : "0") +
+                                "\n#define PBA_PREFILTER_PX " + prefilter + "\n";
+    return gl::make_program(s.shader_dir,
+                            {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}}, defines);
+  };
+  SplatPrograms p;
+  p.visibility = program("splat.vert.glsl", "splat_visibility.frag.glsl", false);
+  p.attribute = program("splat.vert.glsl", "splat_attribute.frag.glsl", false);
+  p.point_visibility = program("splat_point.vert.glsl", "splat_visibility.frag.glsl", true);
+  p.point_attribute = program("splat_point.vert.glsl", "splat_attribute.frag.glsl", true);
+  return p;
+}
+
+// The splat passes without clip lines, the sphere and mesh programs and the shading variants;
+// `s` has at least one light.
 void make_programs(Gl& g, const RenderSettings& s) {
   const std::string& dir = s.shader_dir;
-  auto splat_program = [&](const char* vertex, const char* fragment, const char* defines) {
-    return gl::make_program(dir, {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}},
-                            defines);
-  };
-  const std::string edge_aa =
-      std::string("#define PBA_EDGE_AA ") + (s.edge_antialiasing ? "1" : "0") + "\n";
-  const std::string quads_defines = "#define PBA_POINTS 0\n" + edge_aa;
-  const std::string points_defines = "#define PBA_POINTS 1\n" + edge_aa;
-  const char* quads = quads_defines.c_str();
-  const char* points = points_defines.c_str();
-  g.splat_visibility = splat_program("splat.vert.glsl", "splat_visibility.frag.glsl", quads);
-  g.splat_attribute = splat_program("splat.vert.glsl", "splat_attribute.frag.glsl", quads);
-  g.point_visibility = splat_program("splat_point.vert.glsl", "splat_visibility.frag.glsl", points);
-  g.point_attribute = splat_program("splat_point.vert.glsl", "splat_attribute.frag.glsl", points);
+  g.splats[0] = make_splat_programs(s, false);
   g.sphere = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
   g.mesh = gl::make_program(
@@ -212,8 +228,6 @@ void make_shadow_map(Gl& g, int size) {
 }
 
 void set_constant_uniforms(const Gl& g, const RenderSettings& s) {
-  for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute})
-    set(p, "u_prefilter_px", kPrefilterPx);
   glEnable(GL_PROGRAM_POINT_SIZE);
   for (GLuint p : {g.shade, g.shade_lit, g.shade_ground, g.shade_background}) {
     if (p == 0) continue;
@@ -258,9 +272,11 @@ SplatRenderer::~SplatRenderer() {
     return;  // nothing can be freed without the context; it goes with it
   }
   Gl& g = *gl_;
-  for (GLuint p : {g.splat_visibility, g.splat_attribute, g.point_visibility, g.point_attribute,
-                   g.sphere, g.mesh, g.shade, g.shade_ground, g.shade_background})
-    glDeleteProgram(p);  // 0 is ignored
+  for (const SplatPrograms& p : g.splats)
+    for (GLuint program : {p.visibility, p.attribute, p.point_visibility, p.point_attribute})
+      glDeleteProgram(program);  // 0 is ignored
+  for (GLuint p : {g.sphere, g.mesh, g.shade, g.shade_ground, g.shade_background})
+    glDeleteProgram(p);
   if (g.shade_lit != g.shade) glDeleteProgram(g.shade_lit);
   const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
   glDeleteVertexArrays(2, vaos);
@@ -378,6 +394,11 @@ Counts upload_front_facing(Gl& g, const SplatFrame& frame, const View& v,
   return Counts{sel.points.size(), sel.quads.size()};
 }
 
+// The splat programs for `frame` (with or without clip lines).
+const SplatPrograms& splat_programs(const Gl& g, const SplatFrame& frame) {
+  return g.splats[frame.clips.empty() ? 0 : 1];
+}
+
 // Draws the uploaded splats, then the frame's spheres and triangles, in one pass. Points
 // first (vertex i = splat i), then the quads (vertices 4i..4i+3 of splat i, after the
 // points: the base vertex skips them).
@@ -386,7 +407,6 @@ void draw_splats(const Gl& g, const SplatFrame& frame, GLuint point_program, GLu
   for (GLuint program : {point_program, quad_program}) {
     set_view(program, v);
     set(program, "u_depth_offset", depth_offset);
-    set(program, "u_clipped", !frame.clips.empty());
   }
   glBindVertexArray(g.splat_vao);
   if (count.points > 0) {
@@ -428,7 +448,8 @@ ShadowFootprint shadow_pass(Gl& g, const SplatFrame& frame, const RenderSettings
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   const Counts lit = upload_front_facing(g, frame, light, s.lights[0].direction);
-  draw_splats(g, frame, g.point_visibility, g.splat_visibility, light, lit, kShadowDepthOffset);
+  const SplatPrograms& p = splat_programs(g, frame);
+  draw_splats(g, frame, p.point_visibility, p.visibility, light, lit, kShadowDepthOffset);
 
   const glm::mat4 to_texture =
       glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
@@ -456,7 +477,8 @@ Counts visibility_pass(Gl& g, const SplatFrame& frame, const View& cam, const gl
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   const Counts visible = upload_front_facing(g, frame, cam, eye);
-  draw_splats(g, frame, g.point_visibility, g.splat_visibility, cam, visible, kDepthOffset);
+  const SplatPrograms& p = splat_programs(g, frame);
+  draw_splats(g, frame, p.point_visibility, p.visibility, cam, visible, kDepthOffset);
   return visible;
 }
 
@@ -468,7 +490,8 @@ void attribute_pass(const Gl& g, const SplatFrame& frame, const View& cam, Count
   glEnable(GL_BLEND);
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
-  draw_splats(g, frame, g.point_attribute, g.splat_attribute, cam, visible, 0.0f);
+  const SplatPrograms& p = splat_programs(g, frame);
+  draw_splats(g, frame, p.point_attribute, p.attribute, cam, visible, 0.0f);
 }
 
 // The ground plane of `s` as a disc under the frame's bounds (disabled without ground).
@@ -561,6 +584,8 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
     slot = ms_since(t);
   };
 
+  if (!frame.clips.empty() && g.splats[1].visibility == 0)
+    g.splats[1] = make_splat_programs(s, true);
   upload_shapes(g, frame);
   const Bounds bounds = frame_bounds(frame);
   const View cam = camera_view(camera, bounds, g.width, g.height);
