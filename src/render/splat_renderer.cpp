@@ -30,6 +30,10 @@ constexpr float kShadowDepthOffset = 1.0f;
 constexpr float kPrefilterPx = 1.0f;
 // The ground disc fades out between 0.5 and 1 times this many scene radii.
 constexpr float kGroundRadiusScale = 4.0f;
+// Points per draw call, each followed by a glFlush: llvmpipe rasterizes a scene only once it is
+// flushed (or full, at tens of MB of binned points), so without it its threads wait while the
+// GL thread culls and bins the first pass. Same pixels: scenes are rasterized in order.
+constexpr size_t kPointsPerFlush = 32768;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point& start) {
@@ -411,7 +415,11 @@ void draw_splats(const Gl& g, const SplatFrame& frame, GLuint point_program, GLu
   glBindVertexArray(g.splat_vao);
   if (count.points > 0) {
     glUseProgram(point_program);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count.points));
+    for (size_t first = 0; first < count.points; first += kPointsPerFlush) {
+      glDrawArrays(GL_POINTS, static_cast<GLint>(first),
+                   static_cast<GLsizei>(std::min(kPointsPerFlush, count.points - first)));
+      glFlush();
+    }
   }
   if (count.quads > 0) {
     glUseProgram(quad_program);
@@ -476,6 +484,7 @@ Counts visibility_pass(Gl& g, const SplatFrame& frame, const View& cam, const gl
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glFlush();  // llvmpipe's threads clear while this thread culls and uploads
   const Counts visible = upload_front_facing(g, frame, cam, eye);
   const SplatPrograms& p = splat_programs(g, frame);
   draw_splats(g, frame, p.point_visibility, p.visibility, cam, visible, kDepthOffset);
