@@ -1,7 +1,8 @@
 // Three-pass EWA frame at 1280×720 for 100k/200k/500k splats on a bumpy sphere (about 2×
 // overlap), with ground and shadow map. Reports ms per frame and per pass (glFinish after
 // each pass when per_pass = 1; frame_ms without it is the real frame time). llvmpipe's
-// thread count is LP_NUM_THREADS from the environment (4 when unset: osmesa_context.cpp).
+// thread count is LP_NUM_THREADS from the environment (4 when unset: osmesa_context.cpp);
+// PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants per pass).
 //
 // `render_bench --frames N SPLATS SHADOWS` instead renders N frames of one case after the
 // warm-up and prints the process CPU time per frame: run it under
