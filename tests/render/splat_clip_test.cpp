@@ -14,15 +14,24 @@ struct Covered {
   int left = 0, right = 0, top = 0, bottom = 0;  // non-white pixels per half of the image
 };
 
-// One splat of radius r at the origin, normal +z (u = r·x, v = r·y), seen head-on from z = 4,
-// with the given clip lines.
-Image render_clipped(float r, const SplatClip& clip, bool with_clips = true) {
+RenderSettings clip_settings() {
   RenderSettings settings;
   settings.width = 120;
   settings.height = 120;
   settings.ground = false;
   settings.shadows = true;
-  SplatRenderer renderer(settings);
+  return settings;
+}
+
+Camera clip_camera() {
+  Camera camera;
+  camera.position = {0, 0, 4};
+  return camera;
+}
+
+// One splat of radius r at the origin, normal +z (u = r·x, v = r·y), seen head-on from z = 4,
+// with the given clip lines.
+SplatFrame clip_frame(float r, const SplatClip& clip, bool with_clips) {
   SplatFrame frame;
   test::add_splat(frame, {0, 0, 0}, {0, 0, 1}, r, {0.6f, 0.4f, 0.2f});
   // Two small far splats keep the framing (the camera fits the bounds of all).
@@ -31,9 +40,12 @@ Image render_clipped(float r, const SplatClip& clip, bool with_clips = true) {
   EXPECT_NEAR(frame.axis_u[0].x, r, 1e-6f);
   EXPECT_NEAR(frame.axis_v[0].y, r, 1e-6f);
   if (with_clips) frame.clips = {clip, SplatClip{}, SplatClip{}};
-  Camera camera;
-  camera.position = {0, 0, 4};
-  return renderer.render(frame, camera);
+  return frame;
+}
+
+Image render_clipped(float r, const SplatClip& clip, bool with_clips = true) {
+  SplatRenderer renderer(clip_settings());
+  return renderer.render(clip_frame(r, clip, with_clips), clip_camera());
 }
 
 bool covered(const Image& image, int x, int y, glm::vec2 centre) {
@@ -94,6 +106,20 @@ TEST(SplatClip, QuadEndsAtItsClipLines) {
 }
 TEST(SplatClip, PointEndsAtItsClipLines) {
   expect_clips(0.25f);  // about 19 px: a point
+}
+
+// The renderer compiles its splat programs for frames with clip lines when the first such frame
+// comes: one renderer switching between both kinds gives each frame a fresh renderer's bytes.
+TEST(SplatClip, OneRendererSwitchesBetweenFramesWithAndWithoutClipLines) {
+  SplatRenderer renderer(clip_settings());
+  for (float r : {0.4f, 0.25f}) {  // a quad and a point
+    const SplatClip half{{1, 0, 0}, {0, 0, 0}};
+    for (bool with_clips : {false, true, false, true}) {
+      const Image image = renderer.render(clip_frame(r, half, with_clips), clip_camera());
+      EXPECT_EQ(image.rgba, render_clipped(r, half, with_clips).rgba)
+          << "r " << r << ", clip lines " << with_clips;
+    }
+  }
 }
 
 }  // namespace
