@@ -1,7 +1,8 @@
 // Three-pass EWA frame at 1280×720 for 100k/200k/500k splats on a bumpy sphere (about 2×
 // overlap), with ground and shadow map. Reports ms per frame and per pass (glFinish after
 // each pass when per_pass = 1; frame_ms without it is the real frame time). llvmpipe's
-// thread count is LP_NUM_THREADS from the environment (4 when unset: osmesa_context.cpp).
+// thread count is LP_NUM_THREADS from the environment (4 when unset: osmesa_context.cpp);
+// PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants per pass).
 //
 // `render_bench --frames N SPLATS SHADOWS` instead renders N frames of one case after the
 // warm-up and prints the process CPU time per frame: run it under
@@ -152,6 +153,7 @@ void BM_SplatFrame(benchmark::State& state) {
   pba::RenderSettings settings;  // 1280×720, ground, shadows, default key light
   settings.shadows = state.range(1) != 0;
   settings.time_passes = state.range(2) != 0;
+  if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(n);
   const pba::Camera camera = bench_camera();
