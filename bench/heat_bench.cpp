@@ -36,9 +36,10 @@ int main(int argc, char** argv) {
         total += sec;
       }
       std::printf(
-          "  | total %.0f ns (%.2f M phyxel-steps/s); heat substeps %zu, list rebuilds %zu, "
+          "  | total %.0f ns (%.2f M phyxel-steps/s); heat steps %zu, substeps %zu, list rebuilds "
+          "%zu, "
           "damping CG iterations %zu\n",
-          1e9 * total / ps, ps / total / 1e6, sim.heat()->diffusion_substeps(),
+          1e9 * total / ps, ps / total / 1e6, sim.heat()->steps(), sim.heat()->diffusion_substeps(),
           sim.sph_neighbors()->rebuilds(), sim.damping_iterations());
     }
   }

@@ -24,7 +24,7 @@ namespace {
 // each row's drift (an incremental rebase), 3 since the neighbourhoods hold the hourglass
 // term's row weight and rest sums.
 constexpr const char* kFormat = "pba-checkpoint ";
-constexpr const char* kHead = "pba-checkpoint 3";
+constexpr const char* kHead = "pba-checkpoint 4";
 
 }  // namespace
 

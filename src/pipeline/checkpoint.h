@@ -6,7 +6,7 @@
 // --resume reads it into a simulator built from the same job and goes on from the next frame:
 // the cache (and a render's frames) are byte-identical to an uninterrupted run's.
 //
-// Format: text lines (pba-checkpoint 3, version, frame, state bytes and CRC-32, the physics keys,
+// Format: text lines (pba-checkpoint 4, version, frame, state bytes and CRC-32, the physics keys,
 // one line per cache frame), "end", then the state bytes. A checkpoint of another pba version or
 // of other physics (the job's keys after --set, except the look keys of pipeline/sim_cache.h) is
 // refused, naming the first key that differs.

@@ -17,6 +17,8 @@ constexpr double kDiffusionSafety = 0.5;
 // A phyxel touches a collider within this multiple of its contact radius (the collider stage
 // keeps it at one radius).
 constexpr double kTouch = 1.5;
+// max_interval(): this fraction of the fastest rate's time constant.
+constexpr double kIntervalFraction = 0.25;
 
 // -w'(r)/r of the poly6 kernel: 6 c (h^2 - r^2)^2 (positive, smooth at r = 0).
 double poly6_minus_derivative_over_r(double r2, double h) {
@@ -59,12 +61,46 @@ Heat::Heat(Phyxels& p, const Neighborhoods& rest, const SimulationSetup& setup,
 }
 
 void Heat::step(Phyxels& p, const SphNeighbors& nb, double dt) {
-  diffuse(p, nb, dt);
-  exchange(p, nb, dt);
+  ++steps_;
+  const double rate = std::max(diffuse(p, nb, dt), exchange_air(p, nb, dt));
+  max_interval_ = rate > 0 ? kIntervalFraction / rate : INFINITY;
+  if (!melts_) return;
+  liquid_before_ = p.liquid_fraction;
   update_phase(p);
+  phase_lag_ = 0;
+  const Index n = static_cast<Index>(p.size());
+  double change = 0;  // max_i |d phi_i| since the last step
+#pragma omp parallel for schedule(static) reduction(max : change)
+  for (Index i = 0; i < n; ++i)
+    change = std::max(change, std::abs(p.liquid_fraction[i] - liquid_before_[i]));
+  if (change > 0) max_interval_ = std::min(max_interval_, dt * kLiquidFractionPerStep / change);
 }
 
-void Heat::diffuse(Phyxels& p, const SphNeighbors& nb, double dt) {
+void Heat::touch_colliders(Phyxels& p, double dt) {
+  if (colliders_.empty()) return;
+  const Index n = static_cast<Index>(p.size());
+  double lag = phase_lag_;
+#pragma omp parallel for schedule(static) reduction(max : lag)
+  for (Index i = 0; i < n; ++i) {
+    if (capacity_[i] <= 0) continue;
+    double t = p.temperature[i];
+    bool touched = false;
+    for (std::size_t c = 0; c < colliders_.size(); ++c) {
+      Vec3 outward;
+      if (colliders_[c].distance(p.position[i], &outward) > touch_radius_[i]) continue;
+      const double area = std::cbrt(p.volume[i]) * std::cbrt(p.volume[i]);
+      const double tc = collider_heat_[c].temperature;
+      t = tc + (t - tc) * std::exp(-collider_heat_[c].heat_transfer * area * dt / capacity_[i]);
+      touched = true;
+    }
+    p.temperature[i] = t;
+    if (const std::optional<MeltingParams>& m = melting_[p.body[i]]; touched && m)
+      lag = std::max(lag, std::abs(m->liquid_fraction(t) - p.liquid_fraction[i]));
+  }
+  phase_lag_ = lag;
+}
+
+double Heat::diffuse(Phyxels& p, const SphNeighbors& nb, double dt) {
   const NeighborList& l = nb.list();
   const Index n = static_cast<Index>(p.size());
   edge_k_.resize(l.edge_count());
@@ -86,7 +122,7 @@ void Heat::diffuse(Phyxels& p, const SphNeighbors& nb, double dt) {
     }
     if (capacity_[i] > 0) rate = std::max(rate, sum / capacity_[i]);
   }
-  if (!(rate > 0)) return;
+  if (!(rate > 0)) return 0;
   const long sub = std::max(1L, static_cast<long>(std::ceil(dt * rate / kDiffusionSafety)));
   const double h = dt / static_cast<double>(sub);
   for (long s = 0; s < sub; ++s) {
@@ -103,38 +139,30 @@ void Heat::diffuse(Phyxels& p, const SphNeighbors& nb, double dt) {
       if (capacity_[i] > 0) p.temperature[i] += h * flux_[i] / capacity_[i];
   }
   substeps_ += static_cast<std::size_t>(sub);
+  return rate;
 }
 
-void Heat::exchange(Phyxels& p, const SphNeighbors& nb, double dt) {
+double Heat::exchange_air(Phyxels& p, const SphNeighbors& nb, double dt) {
+  if (!(air_heat_transfer_ > 0)) return 0;
   const NeighborList& l = nb.list();
   const Index n = static_cast<Index>(p.size());
-  const bool air = air_heat_transfer_ > 0;
-#pragma omp parallel for schedule(static)
+  double fastest = 0;
+#pragma omp parallel for schedule(static) reduction(max : fastest)
   for (Index i = 0; i < n; ++i) {
     if (capacity_[i] <= 0) continue;
-    double t = p.temperature[i];
-    for (std::size_t c = 0; c < colliders_.size(); ++c) {
-      Vec3 outward;
-      if (colliders_[c].distance(p.position[i], &outward) > touch_radius_[i]) continue;
-      const double area = std::cbrt(p.volume[i]) * std::cbrt(p.volume[i]);
-      const double tc = collider_heat_[c].temperature;
-      t = tc + (t - tc) * std::exp(-collider_heat_[c].heat_transfer * area * dt / capacity_[i]);
+    // Colour-field gradient sum_j V_j grad w_ij = -sum_j V_j (-w'/r) (x_i - x_j).
+    Vec3 g = Vec3::Zero();
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      const std::size_t j = l.index[e];
+      const Vec3 d = p.position[i] - p.position[j];
+      g -= p.volume[j] * poly6_minus_derivative_over_r(d.squaredNorm(), nb.pair_support(i, j)) * d;
     }
-    if (air) {
-      // Colour-field gradient sum_j V_j grad w_ij = -sum_j V_j (-w'/r) (x_i - x_j).
-      Vec3 g = Vec3::Zero();
-      for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
-        const std::size_t j = l.index[e];
-        const Vec3 d = p.position[i] - p.position[j];
-        g -=
-            p.volume[j] * poly6_minus_derivative_over_r(d.squaredNorm(), nb.pair_support(i, j)) * d;
-      }
-      const double area = p.volume[i] * g.norm();
-      const double ta = air_temperature_;
-      t = ta + (t - ta) * std::exp(-air_heat_transfer_ * area * dt / capacity_[i]);
-    }
-    p.temperature[i] = t;
+    const double rate = air_heat_transfer_ * (p.volume[i] * g.norm()) / capacity_[i];
+    const double ta = air_temperature_;
+    p.temperature[i] = ta + (p.temperature[i] - ta) * std::exp(-rate * dt);
+    fastest = std::max(fastest, rate);
   }
+  return fastest;
 }
 
 void Heat::update_phase(Phyxels& p) {

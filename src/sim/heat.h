@@ -14,8 +14,15 @@
 //   collider: C_i dT_i/dt = H_c a_i (T_c - T_i) for phyxels touching it, a_i = V_i^(2/3);
 //   air:      C_i dT_i/dt = H_air a_i (T_air - T_i), a_i = V_i |sum_j V_j grad w_ij| (the SPH
 //             colour-field gradient: ~0 inside, the phyxel's share of the surface area at it).
+//
+// Heat changes over ~0.1-1 s, the mechanics over a substep ~1e4 times shorter, so one step()
+// may cover many substeps (the simulator lumps them, up to max_interval()). Only the exchange
+// with colliders runs every substep (touch_colliders): whether a phyxel touches one can change
+// from one substep to the next, and sampling it once per step would heat a bouncing phyxel for
+// a whole step or not at all.
 #pragma once
 
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -32,8 +39,20 @@ class Heat {
   Heat(Phyxels& p, const Neighborhoods& rest, const SimulationSetup& setup,
        std::span<const double> contact_radius);
 
-  // Advances the temperatures over dt, then updates liquid fraction and stiffness scale.
+  // Diffusion and the exchange with the air over dt, then liquid fraction and stiffness scale.
   void step(Phyxels& p, const SphNeighbors& nb, double dt);
+  // The exchange with hot or cold colliders over one substep dt.
+  void touch_colliders(Phyxels& p, double dt);
+  // A phyxel warmed or cooled by a collider since the last step() would have its liquid
+  // fraction moved by more than the step limit below: step now.
+  bool phase_due() const { return phase_lag_ > kLiquidFractionPerStep; }
+  static constexpr double kLiquidFractionPerStep = 0.05;
+  // The longest dt the next step() should cover, from the last one: a quarter of the time
+  // constant of the fastest diffusion and air exchange (the explicit diffusion bound is
+  // C_i / sum_j K_ij), and for a melting body the time in which the fastest-changing phyxel's
+  // liquid fraction moves by kLiquidFractionPerStep (the stiffness follows it in steps that
+  // small). 0 before the first step.
+  double max_interval() const { return max_interval_; }
   // Liquid fraction phi_i from T_i (reversible: see heat.cpp); stiffness scale s_i = sigma_i
   // * mean_j sigma_j over i's elastic neighbours, sigma = liquid_stiffness + (1 - liquid_stiffness)
   // (1 - phi)^3. The mean matters: a phyxel's elastic energy ties it to its rest-state neighbours,
@@ -41,8 +60,9 @@ class Heat {
   // (and itself) in the old shape, hovering above the puddle.
   void update_phase(Phyxels& p);
 
-  // Diffusion only (no exchange), over dt, with substeps: the conservative core.
-  void diffuse(Phyxels& p, const SphNeighbors& nb, double dt);
+  // Diffusion only (no exchange), over dt, with substeps: the conservative core. Returns the
+  // largest sum_j K_ij / C_i (1/s).
+  double diffuse(Phyxels& p, const SphNeighbors& nb, double dt);
   // sum_i m_i c_i T_i (J, relative to 0 K) over phyxels with thermal parameters.
   double heat_energy(const Phyxels& p) const;
   bool melts() const { return melts_; }
@@ -50,15 +70,18 @@ class Heat {
   // order), e.g. a plate switched off.
   void set_collider_temperature(std::size_t k, double t) { collider_heat_.at(k).temperature = t; }
   std::size_t diffusion_substeps() const { return substeps_; }
+  std::size_t steps() const { return steps_; }  // calls of step()
 
   // Its evolving state (sim/state_archive.h).
   template <class A>
   void state(A& a) {
-    a(conductivity_, capacity_, touch_radius_, own_scale_, edge_k_, flux_, substeps_);
+    a(conductivity_, capacity_, touch_radius_, own_scale_, edge_k_, flux_, substeps_, steps_,
+      max_interval_, phase_lag_);
   }
 
  private:
-  void exchange(Phyxels& p, const SphNeighbors& nb, double dt);
+  // Returns the largest H_air a_i / C_i (1/s).
+  double exchange_air(Phyxels& p, const SphNeighbors& nb, double dt);
 
   std::vector<Collider> colliders_;          // those that exchange heat
   std::vector<ColliderHeat> collider_heat_;  // matching colliders_
@@ -72,7 +95,10 @@ class Heat {
   bool melts_ = false;
   std::vector<double> edge_k_;  // K_ij per edge of the current neighbour list
   std::vector<double> flux_;    // sum_j K_ij (T_j - T_i) per phyxel
-  std::size_t substeps_ = 0;
+  std::size_t substeps_ = 0, steps_ = 0;
+  double max_interval_ = 0;
+  double phase_lag_ = 0;  // largest |phi(T_i) - phi_i| of the phyxels touch_colliders changed
+  std::vector<double> liquid_before_;  // liquid fractions before a step's update_phase
 };
 
 }  // namespace pba

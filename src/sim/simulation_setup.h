@@ -39,6 +39,8 @@ struct SimulationSetup {
   double air_temperature = 293.15;  // K
   double air_heat_transfer = 10.0;  // W/(m^2 K)
   std::vector<ColliderHeat> collider_heat;
+  // false: a heat step every substep (what the lumped steps of sim/heat.h are tested against).
+  bool lump_heat = true;
 };
 
 }  // namespace pba

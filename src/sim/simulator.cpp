@@ -189,7 +189,17 @@ void Simulator::order_stages() {
   };
   const bool colliders = !setup_.colliders.empty();
   if (sph_) add("sph_neighbors", [this](double) { sph_->update(p_); });
-  if (heat_) add("heat", [this](double dt) { heat_->step(p_, *sph_, dt); });
+  // Heat is lumped over substeps (sim/heat.h): it steps once the next substep would carry it
+  // past max_interval or a collider has moved a phyxel's liquid fraction too far, over the
+  // substeps since its last step and this one; advance_to ends with it up to date. The
+  // colliders' exchange runs every substep.
+  if (heat_)
+    add("heat", [this](double dt) {
+      heat_->touch_colliders(p_, dt);
+      heat_pending_ += dt;
+      if (!setup_.lump_heat || heat_pending_ + dt > heat_->max_interval() || heat_->phase_due())
+        step_heat();
+    });
   if (plasticity_ && heat_ && heat_->melts())
     add("plasticity", [this](double) { plasticity_->follow_melting(p_); });
   add("elastic", [this](double) { forces_->compute(p_, p_.force); });
@@ -231,6 +241,11 @@ void Simulator::order_stages() {
       const std::vector<std::uint8_t> due = reference_->due(p_, forces_->last_gradients(), time_);
       if (!due.empty()) rebase_bodies(due);
     });
+}
+
+void Simulator::step_heat() {
+  if (heat_pending_ > 0) heat_->step(p_, *sph_, heat_pending_);
+  heat_pending_ = 0;
 }
 
 void Simulator::add_reference_update() {
@@ -330,6 +345,11 @@ void Simulator::advance_to(double t) {
       }
     }
   }
+  if (heat_pending_ > 0)
+    timed("heat", [&] {
+      sph_->update(p_);  // the lists of the positions the last substep left
+      step_heat();
+    });
   time_ = t;  // no drift from summing steps
 }
 

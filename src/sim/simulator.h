@@ -97,7 +97,7 @@ class Simulator {
     if constexpr (A::reading)
       if (has_reference) add_reference_update();
     a(p_, nb_, contact_radius_, contact_normal_, rebased_, rebase_energy_, time_, dt_, dt_cfl_,
-      omega_max_, dt_wave_, power_direction_, substeps_, damping_iterations_);
+      omega_max_, dt_wave_, power_direction_, substeps_, damping_iterations_, heat_pending_);
     const auto stage = [&](auto& s) {
       if (s) a(*s);
     };
@@ -120,6 +120,7 @@ class Simulator {
   void add_reference_update();  // the one stage a run may add (a rebase, a checkpoint)
   void kick(double dt);
   void drift(double dt);
+  void step_heat();  // advances the heat over heat_pending_
   void check_finite() const;
   void report_non_finite(std::ptrdiff_t first_bad) const;  // throws unless first_bad == size
   void update_time_step(int power_iterations);
@@ -140,6 +141,7 @@ class Simulator {
   std::optional<SphNeighbors> sph_;     // heat and fluid: current-configuration neighbours
   std::optional<Heat> heat_;            // only when a body has thermal parameters
   std::optional<FluidForces> fluid_;    // only when a body melts
+  double heat_pending_ = 0;             // s of substeps the heat has not been advanced over
   std::vector<double> contact_radius_;  // of each phyxel against colliders
   std::vector<Vec3> contact_normal_;    // colliders touched in this substep (damping solve)
 

@@ -129,6 +129,47 @@ TEST(Melting, BitIdenticalForOneAndTwoThreads) {
     for (int c = 0; c < 3; ++c) ASSERT_EQ(a[i][c], b[i][c]) << "phyxel " << i;
 }
 
+// Heat is stepped once per many substeps (sim/heat.h, max_interval), against the same run with
+// a heat step every substep: the block melting on the plate for 0.6 s, the front part way up.
+// The liquid's flow tells the runs' phyxels apart, so the block is compared as a whole (heat
+// content, melted share, height); the solid one, the same block that does not melt, phyxel by
+// phyxel.
+TEST(Melting, HeatLumpedOverSubstepsAgreesWithAStepEverySubstep) {
+  for (const bool melts : {true, false}) {
+    SimulationSetup lumped = block_on_hot_plate();
+    if (!melts) lumped.bodies[0].melting.reset();
+    SimulationSetup every = lumped;
+    every.lump_heat = false;
+    Simulator a(lumped), b(every);
+    for (int frame = 1; frame <= 12; ++frame)
+      a.advance_to(frame * 0.05), b.advance_to(frame * 0.05);
+    const Phyxels &p = a.phyxels(), &q = b.phyxels();
+    const double n = static_cast<double>(p.size());
+    double t_max = 0, t = 0, t_ref = 0, phi = 0, phi_ref = 0, y = 0, y_ref = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      t_max = std::max(t_max, std::abs(p.temperature[i] - q.temperature[i]));
+      t += p.temperature[i] / n, t_ref += q.temperature[i] / n;
+      if (melts) phi += p.liquid_fraction[i] / n, phi_ref += q.liquid_fraction[i] / n;
+      y += p.position[i].y() / n, y_ref += q.position[i].y() / n;
+    }
+    SCOPED_TRACE(melts ? "melting" : "solid");
+    RecordProperty(melts ? "melting_heat_steps" : "solid_heat_steps",
+                   std::to_string(a.heat()->steps()) + " of " + std::to_string(b.heat()->steps()));
+    // Measured: melting 286 of 1820 steps, mean T +0.26 K, mean phi 0.657 / 0.655, mean height
+    // +0.13 mm; solid 37 of 564, mean T +0.10 K, largest difference 1.18 K (of 85 K).
+    EXPECT_LT(5 * a.heat()->steps(), b.heat()->steps()) << "lumped heat steps";
+    EXPECT_NEAR(t, t_ref, 0.5) << "mean temperature (K)";
+    EXPECT_NEAR(y, y_ref, 0.05 * kSpacing) << "mean height (m)";
+    if (melts) {
+      EXPECT_GT(phi_ref, 0.2) << "the reference has melted in part";
+      EXPECT_LT(phi_ref, 0.9) << "the reference has melted in part";
+      EXPECT_NEAR(phi, phi_ref, 0.02) << "mean liquid fraction";
+    } else {
+      EXPECT_LT(t_max, 2.0) << "largest temperature difference (K)";
+    }
+  }
+}
+
 // A liquid block (345 K, above the melting range) spreads on a plate held at 345 K for 0.3 s;
 // then the plate is turned cold (250 K) and the puddle freezes. Melting bodies are rebased while
 // their liquid flows, so the frozen puddle stays a puddle: its height stays within 1.2x of the
