@@ -164,8 +164,9 @@ DampingSolve ImplicitDamping::apply(InternalForces& forces, const Phyxels& p, do
   // sum x x m v unchanged at every iteration (the residual carries no net force or torque), so
   // stopping early never breaks momentum conservation.
   const double floor = 1e-6 * std::sqrt(total_mass_);
-  const auto done = [&](const Eigen::Vector2d& s) {
-    return std::sqrt(std::max(s[0], 0.0)) <= std::max(tolerance_ * std::sqrt(s[1]), floor);
+  const auto done = [&](const Eigen::Vector2d& rz_delta) {
+    return std::sqrt(std::max(rz_delta[0], 0.0)) <=
+           std::max(tolerance_ * std::sqrt(rz_delta[1]), floor);
   };
   DampingSolve out;
   while (!done(s) && out.iterations < max_iterations_) {
