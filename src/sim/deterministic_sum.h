@@ -1,5 +1,6 @@
 // Sums that do not depend on the thread count: fixed blocks are summed in parallel, then the
-// block sums are added in block order (docs/design.md, Determinism).
+// block sums are added in block order (docs/design.md, Determinism). term(i) is called exactly
+// once per i, so a caller may update element i inside it (ImplicitDamping fuses its sweeps so).
 #pragma once
 
 #include <algorithm>

@@ -163,7 +163,7 @@ TEST(Melting, HeatLumpedOverSubstepsAgreesWithAStepEverySubstep) {
     if (melts) {
       EXPECT_GT(phi_ref, 0.2) << "the reference has melted in part";
       EXPECT_LT(phi_ref, 0.9) << "the reference has melted in part";
-      EXPECT_NEAR(phi, phi_ref, 0.02) << "mean liquid fraction";
+      EXPECT_NEAR(phi, phi_ref, 0.01) << "mean liquid fraction";
     } else {
       EXPECT_LT(t_max, 2.0) << "largest temperature difference (K)";
     }
