@@ -77,19 +77,28 @@ target_link_libraries(pba_tools PUBLIC pba_pipeline)
 target_include_directories(pba_tools PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(pba_tools PRIVATE PBA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# The command line: main.cpp plus pba_app (the thread plan and other helpers the tests use too).
+# The command line: main.cpp (pba-core, every command) and sim_main.cpp (pba-sim) on pba_app
+# (main's frame, the thread plan and other helpers the tests use too).
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
-list(REMOVE_ITEM app_srcs ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
+list(REMOVE_ITEM app_srcs ${CMAKE_SOURCE_DIR}/src/app/main.cpp
+     ${CMAKE_SOURCE_DIR}/src/app/sim_main.cpp)
 add_library(pba_app STATIC ${app_srcs})
-target_link_libraries(pba_app PUBLIC pba_pipeline)
+target_link_libraries(pba_app PUBLIC pba_pipeline pba_tools CLI11::CLI11)
 add_executable(pba_core src/app/main.cpp)
 set_target_properties(pba_core PROPERTIES OUTPUT_NAME pba-core)
-target_link_libraries(pba_core PRIVATE pba_app pba_tools CLI11::CLI11)
-# `pba` is a launcher that blocks SIGINT / SIGTERM until pba-core's main has its handlers
-# (src/launcher/launcher.c); it runs the pba-core next to it.
+target_link_libraries(pba_core PRIVATE pba_app)
+# pba-sim: simulate and validate only, which the launcher runs instead of pba-core. Linked with
+# --as-needed, it records none of the renderer's, video's and figure's libraries that pba_pipeline
+# names, since none of its objects calls them (tests/app/executables_test.cpp checks).
+add_executable(pba_sim_exe src/app/sim_main.cpp)
+set_target_properties(pba_sim_exe PROPERTIES OUTPUT_NAME pba-sim)
+target_link_libraries(pba_sim_exe PRIVATE pba_app)
+target_link_options(pba_sim_exe PRIVATE LINKER:--as-needed)
+# `pba` is a launcher that blocks SIGINT / SIGTERM until the program's main has its handlers
+# (src/launcher/launcher.c); it runs the pba-sim or pba-core next to it.
 add_executable(pba src/launcher/launcher.c)
 target_compile_definitions(pba PRIVATE _GNU_SOURCE)
-add_dependencies(pba pba_core)
+add_dependencies(pba pba_core pba_sim_exe)
 
 if(PBA_FUZZ)
   add_subdirectory(tests/fuzz)

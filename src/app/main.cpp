@@ -1,18 +1,16 @@
-// pba command line: thin; all logic lives in the library. Exit codes: 0
-// success, 2 bad input, 1 internal failure or instability, 128 + signal when
-// interrupted.
+// pba-core: every command of pba (the launcher src/launcher/launcher.c runs simulate and
+// validate with pba-sim, src/app/sim_main.cpp, instead). Thin; all logic lives in the library,
+// main's frame and pba's exit codes in app/cli_main.h.
 #include <omp.h>
 
-#include <malloc.h>
-
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
-#include <new>
 
+#include "app/cli_main.h"
 #include "app/cli_support.h"
+#include "app/command.h"
+#include "app/job_commands.h"
 #include "app/pieces.h"
 #include "app/sweep.h"
 #include "app/sweep_collect.h"
@@ -20,7 +18,6 @@
 #include "job/job_parser.h"
 #include "pipeline/figure.h"
 #include "pipeline/frame_selection.h"
-#include "pipeline/resource_estimate.h"
 #include "pipeline/run_job.h"
 #include "render/render_settings.h"
 #include "render/splat_renderer.h"
@@ -28,7 +25,6 @@
 #include "tools/stress_suite.h"
 #include "util/error.h"
 #include "util/interrupt.h"
-#include "util/version.h"
 #include "video/ffmpeg_log.h"
 #include "video/image_compare.h"
 #include "video/png_io.h"
@@ -36,6 +32,9 @@
 #include "video/video_probe.h"
 
 namespace {
+
+using pba::Command;
+using pba::Summary;
 
 int compare(const std::string& a, const std::string& b, const std::string& diff_path, int max_diff,
             double min_psnr, int threshold, double max_fraction) {
@@ -59,81 +58,6 @@ int info() {
   std::printf("\nthreads: %d (OpenMP)\n", omp_get_max_threads());
   return 0;
 }
-
-// Options every job subcommand shares: --set, --threads, --quiet, -n.
-struct JobOptions {
-  std::string job;
-  std::vector<std::string> sets;
-  std::string threads = "0";
-  bool quiet = false, no_clobber = false;
-};
-
-void add_job_options(CLI::App* sub, JobOptions& o, const std::string& threads_help) {
-  sub->add_option("job", o.job, "Job file (TOML)")->required();
-  sub->add_option("--set", o.sets,
-                  "Change a job key: --set render.width=640 (repeatable; "
-                  "checked like the file)");
-  sub->add_option("--threads", o.threads, threads_help);
-  sub->add_flag("--quiet", o.quiet, "No progress output and no closing summary");
-  sub->add_flag("-n,--no-clobber", o.no_clobber, "Refuse to overwrite any existing output");
-}
-
-std::vector<pba::Override> overrides(const JobOptions& o, const std::string& video,
-                                     const std::string& png_dir) {
-  std::vector<pba::Override> v;
-  for (const std::string& s : o.sets) v.push_back(pba::parse_set_option(s));
-  // -o and --png-dir name the outputs: the job's other output is not written.
-  if (!video.empty() || !png_dir.empty()) {
-    const auto set = [&](const std::string& key, const std::string& value, const char* option) {
-      pba::Override x{key, value, std::string(option) + " " + value};
-      x.erase = value.empty();
-      v.push_back(x);
-    };
-    set("output.video", video, "-o");
-    set("output.frames", png_dir, "--png-dir");
-  }
-  return v;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::string outputs_text(const std::vector<std::string>& outputs) {
-  std::string s;
-  for (const std::string& o : outputs)
-    if (!o.empty()) s += (s.empty() ? "" : ", ") + o;
-  return s.empty() ? "nothing written" : s;
-}
-
-// Everything the command line can say, filled by define_cli.
-struct Command {
-  CLI::App *sim = nullptr, *render = nullptr, *validate = nullptr, *cmp = nullptr, *fig = nullptr,
-           *str = nullptr, *inf = nullptr, *sweep = nullptr, *sweep_task = nullptr,
-           *sweep_collect = nullptr, *concat = nullptr, *pieces = nullptr;
-  JobOptions jo;
-  std::string stats, export_dir, cache_dir, from_cache;
-  bool export_surfels = false;
-  bool resume = false;  // simulate, render: --resume, --checkpoint-every
-  int checkpoint_every = pba::kDefaultCheckpointEvery;
-  std::string frames, video, png_dir;  // render
-  pba::RenderOptions ropt;
-  std::string img_a, img_b, diff_path;  // compare
-  int max_diff = 16,
-      threshold = 2;  // defaults: the golden-image tolerance (docs/testing.md)
-  double min_psnr = 40, max_fraction = 0.001;
-  pba::FigureOptions fopt;
-  std::string fig_at, fig_frames, fig_background = "job";
-  pba::StressOptions sopt;
-  std::vector<std::string> varies;  // sweep
-  std::string sweep_dir, jobs = "0", cpus = "0";
-  bool slurm = false;
-  int task_index = 0;
-  std::vector<std::string> concat_inputs;  // concat
-  pba::ConcatSettings copt;
-  pba::PiecesOptions popt;             // render-pieces
-  std::vector<std::string> kept_dirs;  // where an interrupted run may leave finished files
-};
 
 void define_sweep_cli(CLI::App& app, Command& c) {
   auto* sw = c.sweep = app.add_subcommand(
@@ -199,30 +123,8 @@ int run_sweep_command(Command& c, int threads) {
   return pba::run_sweep(o);
 }
 
-void add_resume_options(CLI::App* sub, Command& c) {
-  sub->add_flag("--resume", c.resume,
-                "Continue the interrupted run whose --cache DIR holds a checkpoint");
-  sub->add_option("--checkpoint-every", c.checkpoint_every,
-                  "With --cache: checkpoint every N frames (0 = only when interrupted; default " +
-                      std::to_string(pba::kDefaultCheckpointEvery) + ")")
-      ->check(CLI::Range(0, 1000000));
-}
-
 void define_cli(CLI::App& app, Command& c) {
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("pba ") + pba::pba_version());
-
-  auto* sim = c.sim =
-      app.add_subcommand("simulate", "Simulate a job; optionally export phyxel PLY frames");
-  add_job_options(sim, c.jo, "OpenMP threads (0 = all cores)");
-  sim->add_option("--export", c.export_dir,
-                  "Write DIR/phyxels_NNNNN.ply for every frame, and phyxels.ply.series");
-  sim->add_flag("--surfels", c.export_surfels,
-                "With --export: also DIR/surfels_NNNNN.ply (the surface) and "
-                "surfels.ply.series");
-  sim->add_option("--stats", c.stats, "Write run statistics as JSON");
-  sim->add_option("--cache", c.cache_dir, "Keep every frame for render --from-cache in DIR");
-  add_resume_options(sim, c);
+  define_simulate_cli(app, c);
 
   auto* render = c.render =
       app.add_subcommand("render", "Simulate and render a job to video and/or PNG frames");
@@ -236,8 +138,7 @@ void define_cli(CLI::App& app, Command& c) {
                      "Render from the cache in DIR instead of simulating (same physics)");
   add_resume_options(render, c);
 
-  c.validate = app.add_subcommand("validate", "Check a job file and its meshes without running it");
-  add_job_options(c.validate, c.jo, "OpenMP threads for sampling (0 = all cores)");
+  define_validate_cli(app, c);
 
   auto* cmp = c.cmp = app.add_subcommand("compare", "Compare two PNG images (golden-image tests)");
   cmp->add_option("a", c.img_a, "First image")->required();
@@ -294,45 +195,6 @@ void define_cli(CLI::App& app, Command& c) {
 
   c.inf = app.add_subcommand("info", "Print the GL renderer and the available encoders");
   define_sweep_cli(app, c);
-}
-
-// The closing line: what was done, in how long, and where it went (stderr, even
-// without a terminal; --quiet turns it off).
-class Summary {
- public:
-  explicit Summary(bool quiet) : quiet_(quiet), t0_(std::chrono::steady_clock::now()) {}
-  void operator()(const std::string& what, const std::vector<std::string>& outputs) const {
-    if (quiet_) return;
-    std::fprintf(stderr, "pba: %s in %.1f s: %s\n", what.c_str(), seconds_since(t0_),
-                 outputs_text(outputs).c_str());
-  }
-
- private:
-  bool quiet_;
-  std::chrono::steady_clock::time_point t0_;
-};
-
-void run_simulate(Command& c, const Summary& summary) {
-  const pba::JobSpec job = pba::load_job(c.jo.job, overrides(c.jo, "", ""));
-  if (c.export_surfels && c.export_dir.empty())
-    throw pba::InputError("--surfels: needs --export DIR (where the PLY files go)");
-  if (c.jo.no_clobber)
-    pba::check_no_clobber({c.stats}, {{c.export_dir, "phyxels_"},
-                                      {c.export_dir, c.export_surfels ? "surfels_" : "phyxels_"},
-                                      {c.resume ? "" : c.cache_dir, "frame_"}});
-  c.kept_dirs = {c.export_dir, c.cache_dir};
-  const pba::SimulateOptions o{c.export_dir,     c.stats,
-                               c.jo.quiet,       c.cache_dir,
-                               c.export_surfels, c.checkpoint_every,
-                               c.resume,         pba::nan_injection_hook()};
-  const pba::RunStats s = pba::simulate_job(job, o);
-  summary(
-      "simulated " + std::to_string(s.frames) + " frames of " + std::to_string(s.phyxels) +
-          " phyxels",
-      {c.export_dir.empty() ? "" : c.export_dir + "/ (PLY)",
-       c.cache_dir.empty() ? ""
-                           : c.cache_dir + "/ (cache, " + pba::format_bytes(s.cache_bytes) + ")",
-       c.stats});
 }
 
 void run_render(Command& c, const pba::ThreadPlan& plan, const Summary& summary) {
@@ -414,7 +276,7 @@ int run(Command& c) {
   if (*c.sim) run_simulate(c, summary);
   if (*c.render) run_render(c, plan, summary);
   if (*c.fig) run_figure(c, summary);
-  if (*c.validate) std::cout << pba::describe_job(pba::load_job(c.jo.job, overrides(c.jo, "", "")));
+  if (*c.validate) run_validate(c);
   if (*c.str) {
     c.sopt.quiet = c.jo.quiet;
     return pba::run_stress(c.sopt) == 0 ? 0 : 1;
@@ -429,66 +291,5 @@ int run(Command& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Arrays over 1 MiB get their own mapping, given back when freed: glibc's default threshold
-  // grows with the arrays freed, and the set-up's freed search rows then stay resident under
-  // the simulator's arrays (1M phyxels: 32 MB of the peak, docs/performance.md).
-  mallopt(M_MMAP_THRESHOLD, 1 << 20);
-  pba::install_interrupt_handlers();  // before anything slow: loading a job can take a while
-  CLI::App app{"pba: point-based animation of elastic, plastic and melting objects"};
-  Command c;
-  define_cli(app, c);
-
-  // A word that names no subcommand gets pba's own message (CLI11 would say "A
-  // subcommand is required"); options of the wrong kind get the pba: prefix
-  // like every other error.
-  std::vector<std::string> names;
-  for (const CLI::App* s : app.get_subcommands({})) names.push_back(s->get_name());
-  if (argc > 1 && argv[1][0] != '-' &&
-      std::find(names.begin(), names.end(), argv[1]) == names.end()) {
-    std::cerr << "pba: error: " << pba::unknown_subcommand_message(argv[1], names) << "\n";
-    return 2;
-  }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "pba: error: " << e.what() << " (pba --help lists the options)\n";
-    return 2;
-  }
-
-  const auto started = std::filesystem::file_time_type::clock::now();
-  try {
-    return run(c);
-  } catch (const pba::Interrupted& e) {
-    const std::vector<std::string> left = pba::files_left(c.kept_dirs, started);
-    const std::string said = "pba: interrupted" + (e.at.empty() ? "" : " " + e.at) + "; ";
-    if (!e.left.empty()) std::cerr << said << e.left << "\n";
-    if (left.empty()) {
-      if (e.left.empty()) std::cerr << said << "no output was left under the requested names\n";
-    } else {
-      std::cerr << (e.left.empty() ? said : "pba: ")
-                << "unfinished outputs were removed; finished files remain in\n";
-      for (const std::string& l : left) std::cerr << "  " << l << "\n";
-    }
-    return 128 + e.signal;
-  } catch (const pba::InputError& e) {
-    std::cerr << "pba: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::bad_alloc&) {
-    const std::string note = pba::memory_estimate_note();
-    std::cerr << "pba: internal error: out of memory" << (note.empty() ? "" : ": " + note)
-              << "; use a larger phyxel_spacing or surfel_spacing, or a smaller frame\n";
-    return 1;
-  } catch (const pba::SimulationError& e) {
-    std::cerr << "pba: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "pba: internal error: " << e.what() << "\n";
-    return 1;
-  }
+  return pba::cli_main(argc, argv, define_cli, run);
 }

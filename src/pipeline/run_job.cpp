@@ -9,7 +9,7 @@
 #include "pipeline/live_sim.h"
 #include "pipeline/phyxel_export.h"
 #include "pipeline/progress.h"
-#include "pipeline/render_pipeline.h"
+#include "pipeline/run_outputs.h"
 #include "pipeline/scene_builder.h"
 #include "pipeline/sim_cache.h"
 #include "pipeline/surfel_export.h"
@@ -17,59 +17,12 @@
 #include "util/interrupt.h"
 #include "util/output_paths.h"
 #include "video/atomic_file.h"
-#include "video/video_encoder.h"
 
 namespace pba {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-void make_parent_dirs(const std::string& file) {
-  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
-  if (dir.empty()) return;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw_cannot_create(file + ": cannot create output directory '" + dir.string() + "'",
-                        ec.value());  // a full disk (no inodes left) is exit 1
-}
-
-void make_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw_cannot_create(dir + ": cannot create output directory", ec.value());
-  if (!std::filesystem::is_directory(dir))
-    throw InputError(dir + ": cannot create output directory");
-}
-
-// --resume needs the cache to resume and no output it cannot resume (`other`, the option
-// `other_option`): checked before the scene is built.
-void check_resume(bool resume, const std::string& cache_dir, const std::string& other,
-                  const char* other_option) {
-  if (resume && cache_dir.empty())
-    throw InputError("--resume: needs --cache DIR (the cache and checkpoint to continue)");
-  if (resume && !other.empty()) throw InputError(std::string("--resume: not with ") + other_option);
-}
-
-// Refuses outputs that cannot be written (path, problem), before the scene is built.
-void refuse_unwritable(std::initializer_list<std::pair<std::string, std::string>> outputs) {
-  for (const auto& [path, problem] : outputs)
-    if (!problem.empty()) throw InputError("cannot write '" + path + "': " + problem);
-}
-
-// The --stats file's directory, made and checked with the other outputs.
-void make_stats_dir(const std::string& path) {
-  if (!path.empty()) make_parent_dirs(path), check_output_directory(path);
-}
-
-void finish_stats(RunStats& s, Clock::time_point t0, const std::string& path) {
-  s.wall_seconds = since(t0);
-  if (!path.empty()) write_stats(path, s);
-}
+using Clock = RunClock;
 
 // simulate --export: a phyxel PLY (with --surfels also a surfel PLY) per frame, then the series
 // files (ParaView opens each as a time series) and, last, the manifest that marks it complete.
@@ -138,58 +91,6 @@ RunEstimate estimate_for(const JobSpec& job, const Simulator& sim, int threads) 
                       sim.state_bytes());
 }
 
-VideoSettings video_settings(const JobSpec& job, const std::string& video) {
-  VideoSettings vs;
-  vs.path = video;
-  vs.width = job.render.width;
-  vs.height = job.render.height;
-  vs.fps = job.render.fps;
-  vs.codec = job.output.codec;
-  vs.crf = job.output.crf;
-  vs.preset = job.output.preset;
-  return vs;
-}
-
-RenderPlan plan_render(const JobSpec& job, const RenderOptions& opt) {
-  RenderPlan p;
-  p.video = !opt.video.empty() ? opt.video : job.output.video;
-  p.png_dir = !opt.png_dir.empty() ? opt.png_dir : job.output.frames;
-  if (p.video.empty() && p.png_dir.empty())
-    throw InputError(job.path +
-                     ": nothing to render: set [output] video or frames, or pass -o / --png-dir");
-  const int total = job.frame_count();
-  p.first = std::clamp(opt.first_frame, 0, total);
-  p.last = opt.last_frame < 0 ? total : std::min(opt.last_frame, total);
-  if (p.first >= p.last)
-    throw InputError("--frames selects no frames (job has " + std::to_string(total) + ")");
-  check_resume(opt.resume, opt.cache_dir, opt.from_cache, "--from-cache (nothing is simulated)");
-  p.vs = video_settings(job, p.video);
-  // Everything that can be rejected (settings, meshes, memory) is checked before any
-  // directory is made.
-  if (!p.video.empty()) validate_video_settings(p.vs);
-  // Impossible outputs (-o, --png-dir and --stats too) are refused before the scene is built.
-  refuse_unwritable({{p.video, output_file_problem(p.video)},
-                     {p.png_dir, output_dir_problem(p.png_dir)},
-                     {opt.stats_path, output_file_problem(opt.stats_path)}});
-  return p;
-}
-
-// render --from-cache: the cache, with the selected frames verified before anything is written.
-std::optional<CacheReader> open_from_cache(const JobSpec& job, const std::string& dir,
-                                           const RenderPlan& plan) {
-  if (dir.empty()) return std::nullopt;
-  std::optional<CacheReader> cache(std::in_place, dir, job);
-  for (int k = plan.first; k < plan.last; ++k) cache->verify(k);
-  return cache;
-}
-
-// From a cache only the view is built (no sampling, no simulator).
-Scene view_scene(const JobSpec& job, const CacheReader& cache) {
-  Scene scene;
-  set_render_view(job, cache.ground_y(), scene.render, scene.camera);
-  return scene;
-}
-
 }  // namespace
 
 RunEstimate estimate_job(const JobSpec& job, int threads) {
@@ -242,37 +143,6 @@ RunStats simulate_job(const JobSpec& job, const SimulateOptions& opt) {
   s.frames = frames;
   if (ply) s.stages["export"] = ply->seconds();
   if (cache) s.stages["cache"] = cache_seconds, s.cache_bytes = cache->bytes();
-  finish_stats(s, t0, opt.stats_path);
-  return s;
-}
-
-RunStats render_job(const JobSpec& job, const RenderOptions& opt) {
-  const auto t0 = Clock::now();
-  const RenderPlan plan = plan_render(job, opt);
-  const std::optional<CacheReader> from_cache = open_from_cache(job, opt.from_cache, plan);
-  Scene scene = from_cache ? view_scene(job, *from_cache) : build_scene(job);
-  std::optional<CacheWriter> to_cache;
-  if (!opt.cache_dir.empty() && !from_cache)
-    to_cache.emplace(opt.cache_dir, job, lowest_rest_y(scene.sim));
-  if (!plan.video.empty()) make_parent_dirs(plan.video);
-  if (!plan.png_dir.empty()) make_dir(plan.png_dir);
-  make_stats_dir(opt.stats_path);
-
-  std::unique_ptr<LiveSim> live;  // what a direct render simulates with
-  if (!from_cache) {
-    live = std::make_unique<LiveSim>(std::move(scene.sim));
-    live->build_surfels(scene, job);
-    if (to_cache) live->cache = &*to_cache;
-  }
-  defer_interrupts();  // outputs from here on: every stage stops cleanly on a signal
-  int start = 0;       // frames before it are in the cache (--resume)
-  if (live) {
-    live->start_checkpoints(job, opt.cache_dir, opt.checkpoint_every, opt.resume);
-    if (opt.resume) start = live->resume(opt.quiet);
-  }
-
-  RunStats s = run_render_pipeline(job, opt, plan, scene, from_cache ? &*from_cache : nullptr,
-                                   live.get(), start);
   finish_stats(s, t0, opt.stats_path);
   return s;
 }

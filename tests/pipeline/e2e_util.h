@@ -120,10 +120,11 @@ struct ChildOptions {
   bool ignore_sigxfsz = true;
   long long max_address_bytes = -1;  // < 0: unlimited
   long long max_open_files = -1;     // < 0: unlimited
+  fs::path program;                  // empty: PBA_BINARY (the launcher)
 };
 
-// A child process running PBA_BINARY with `args`; stdout/stderr go to files in `capture_dir`.
-// `env` entries are set (or, with an empty value, unset) in the child only.
+// A child process running PBA_BINARY (or options.program) with `args`; stdout/stderr go to files in
+// `capture_dir`. `env` entries are set (or, with an empty value, unset) in the child only.
 class Child {
  public:
   Child(const std::vector<std::string>& args, const fs::path& capture_dir,
@@ -132,7 +133,8 @@ class Child {
     const std::string tag = std::to_string(counter++);
     out_path_ = (capture_dir / ("stdout_" + tag + ".txt")).string();
     err_path_ = (capture_dir / ("stderr_" + tag + ".txt")).string();
-    std::vector<std::string> argv_s = {pba_binary()};
+    std::vector<std::string> argv_s = {options.program.empty() ? pba_binary()
+                                                               : options.program.string()};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     start_ = std::chrono::steady_clock::now();
     pid_ = ::fork();

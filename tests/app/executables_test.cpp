@@ -1,0 +1,114 @@
+// pba's executables (docs/design.md): the launcher runs simulate and validate with pba-sim, which
+// maps none of the renderer's, video's and figure's libraries (a large simulation's memory,
+// docs/performance.md), and every other command with pba-core; the two give the same output and
+// exit codes for the commands they share.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <string>
+#include <vector>
+
+#include "tests/pipeline/e2e_util.h"
+
+namespace pba {
+namespace {
+
+using e2e::TempDir;
+namespace fs = std::filesystem;
+
+// A scene that takes a while to sample (tens of thousands of phyxels), so the process is still
+// running when its mappings are read.
+const char* kSlowSceneJob = R"(
+[[object]]
+shape = "sphere"
+size = [0.1]
+phyxel_spacing = 0.0025
+neighbors = 12
+)";
+
+const std::vector<std::string> kRenderLibraries = {"libLLVM",     "libOSMesa",  "libavcodec",
+                                                   "libavformat", "libswscale", "libcairo"};
+
+fs::path pba_core() {
+  return fs::path(e2e::pba_binary()).parent_path() / "pba-core";
+}
+
+struct Mapped {
+  std::string exe, maps;  // /proc/PID/exe's target, /proc/PID/maps
+};
+
+// What a child maps once its main runs (its handlers are installed after the loader is done).
+Mapped mapped(e2e::Child& child) {
+  child.wait_until([&] { return child.catches(SIGTERM); }, 120, 0.01);
+  const std::string proc = "/proc/" + std::to_string(child.pid());
+  std::error_code ec;
+  Mapped m{fs::read_symlink(proc + "/exe", ec).filename().string(), e2e::read_text(proc + "/maps")};
+  EXPECT_TRUE(child.running()) << "the job ended before its mappings were read";
+  return m;
+}
+
+bool maps_library(const Mapped& m, const std::string& name) {
+  return m.maps.find("/" + name) != std::string::npos;
+}
+
+TEST(Executables, SimulateAndValidateMapNoRenderLibraries) {
+  TempDir tmp;
+  const std::string job = tmp.file("slow.toml");
+  e2e::write_text(job, kSlowSceneJob);
+  for (const std::string command : {"simulate", "validate"}) {
+    e2e::Child child({command, job, "--quiet"}, tmp.path());
+    const Mapped m = mapped(child);
+    EXPECT_EQ(m.exe, "pba-sim") << command;
+    EXPECT_TRUE(maps_library(m, "libgomp")) << command << ": the mappings were not read\n"
+                                            << m.maps;
+    for (const std::string& lib : kRenderLibraries)
+      EXPECT_FALSE(maps_library(m, lib)) << command << " maps " << lib << "\n" << m.maps;
+  }
+  // The check can see them: pba-core, with every command, maps them all.
+  e2e::ChildOptions core;
+  core.program = pba_core();
+  e2e::Child child({"validate", job}, tmp.path(), {}, core);
+  const Mapped m = mapped(child);
+  EXPECT_EQ(m.exe, "pba-core");
+  for (const std::string& lib : kRenderLibraries)
+    EXPECT_TRUE(maps_library(m, lib)) << "pba-core does not map " << lib << "\n" << m.maps;
+}
+
+// The same run through the launcher (pba-sim) and pba-core: the same exit code, stdout, stderr
+// (pba-core's name replaced by the launcher's) and exported files, byte for byte.
+TEST(Executables, LauncherRunsSimulateAndValidateLikePbaCore) {
+  TempDir tmp;
+  const std::string sphere = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
+  const std::string bad = e2e::source_dir() + "/tests/jobs/bad/box_size_negative.toml";
+  const std::vector<std::vector<std::string>> runs = {
+      {"validate", sphere},
+      {"validate", bad},
+      {"validate", tmp.file("missing.toml")},
+      {"simulate", "--help"},
+      {"simulate", sphere, "--bogus"},
+      {"simulate", sphere, "--threads", "x"},
+      {"simulate", sphere, "--quiet", "--threads", "2", "--set", "simulation.duration=0.05",
+       "--export", "EXPORT"},
+  };
+  e2e::ChildOptions core;
+  core.program = pba_core();
+  for (std::vector<std::string> args : runs) {
+    std::string what;
+    for (const std::string& a : args) what += " " + a;
+    std::vector<std::string> core_args = args;
+    for (std::size_t i = 0; i < args.size(); ++i)
+      if (args[i] == "EXPORT") args[i] = tmp.file("launcher"), core_args[i] = tmp.file("core");
+    const e2e::ProcessResult a = e2e::run_pba(args, tmp.path());
+    const e2e::ProcessResult b = e2e::run_pba(core_args, tmp.path(), {}, 120, core);
+    std::string b_out = b.out;
+    for (std::size_t at; (at = b_out.find(core.program.string())) != std::string::npos;)
+      b_out.replace(at, core.program.string().size(), e2e::pba_binary());
+    EXPECT_EQ(a.exit_code, b.exit_code) << what;
+    EXPECT_EQ(a.out, b_out) << what;
+    EXPECT_EQ(a.err, b.err) << what;
+    if (args != core_args) e2e::expect_same_files(tmp.file("launcher"), tmp.file("core"));
+  }
+}
+
+}  // namespace
+}  // namespace pba
