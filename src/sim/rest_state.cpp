@@ -1,5 +1,7 @@
 #include "sim/rest_state.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <memory>
 #include <numeric>
@@ -222,6 +224,10 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   assemble_rows(p, rows, nb, s.hourglass_sums, report);
   count_rows(rows, report);
   std::vector<Row>().swap(rows);  // before the reverse arrays: a lower peak of memory
+  // The rows' neighbour lists were a million small arrays at 1M phyxels, most made on the
+  // OpenMP threads in their own malloc arenas; freed, glibc keeps those pages resident (about
+  // 100 B per phyxel, under every array allocated after them), so they are given back here.
+  malloc_trim(0);
   set_mls_sums(p, nb);
   set_reverse_adjacency(nb);
   return report;

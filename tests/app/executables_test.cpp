@@ -78,10 +78,11 @@ TEST(Executables, SimulateAndValidateMapNoRenderLibraries) {
 // (pba-core's name replaced by the launcher's) and exported files, byte for byte.
 TEST(Executables, LauncherRunsSimulateAndValidateLikePbaCore) {
   TempDir tmp;
+  const std::string good = e2e::source_dir() + "/tests/jobs/good/minimal.toml";
   const std::string sphere = e2e::source_dir() + "/tests/golden/sphere_drop.toml";
   const std::string bad = e2e::source_dir() + "/tests/jobs/bad/box_size_negative.toml";
   const std::vector<std::vector<std::string>> runs = {
-      {"validate", sphere},
+      {"validate", good},
       {"validate", bad},
       {"validate", tmp.file("missing.toml")},
       {"simulate", "--help"},

@@ -47,27 +47,34 @@ void wait_until_running_main(e2e::Child& child) {
 
 // A signal before pba-core's main has its handlers (while ~150 libraries load) used to kill pba
 // with the default action. The launcher blocks SIGINT / SIGTERM first: sent as soon as it has,
-// and a little later (inside the loading), the signal must still end pba through its handler.
+// and a little later (inside the loading), the signal must still end pba through its handler,
+// in pba-sim (validate) and pba-core (render) alike.
 TEST(Signal, SignalWhileTheLibrariesLoadEndsThroughTheHandler) {
   TempDir tmp;
   const std::string job = tmp.file("slow.toml");
   e2e::write_text(job, kSlowSceneJob);
   int early = 0;  // signals sent before the handler was installed
-  for (const double delay : {0.0, 0.0, 0.01, 0.03}) {
-    for (const int sig : {SIGTERM, SIGINT}) {
-      e2e::Child child({"validate", job}, tmp.path());
-      child.wait_until([&] { return child.blocks(sig) || child.catches(sig); }, 60, 0.0002);
-      wait_seconds(delay);
-      early += !child.catches(sig);
-      child.signal(sig);
-      const e2e::ProcessResult r = child.wait(300);
-      EXPECT_EQ(r.exit_code, 128 + sig) << "delay " << delay << " s\n" << describe(r);
-      EXPECT_FALSE(r.killed) << "the handler must end pba, not the default action\n" << describe(r);
-      EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
-      EXPECT_EQ(r.out, "") << "validate must not have finished";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"validate", job},
+        std::vector<std::string>{"render", job, "-o", tmp.file("out.mp4")}}) {
+    for (const double delay : {0.0, 0.0, 0.01, 0.03}) {
+      for (const int sig : {SIGTERM, SIGINT}) {
+        e2e::Child child(args, tmp.path());
+        child.wait_until([&] { return child.blocks(sig) || child.catches(sig); }, 60, 0.0002);
+        wait_seconds(delay);
+        early += !child.catches(sig);
+        child.signal(sig);
+        const e2e::ProcessResult r = child.wait(300);
+        EXPECT_EQ(r.exit_code, 128 + sig) << args[0] << ", delay " << delay << " s\n"
+                                          << describe(r);
+        EXPECT_FALSE(r.killed) << "the handler must end pba, not the default action\n"
+                               << describe(r);
+        EXPECT_NE(r.err.find("interrupted"), std::string::npos) << describe(r);
+        EXPECT_EQ(r.out, "") << args[0] << " must not have finished";
+      }
     }
   }
-  EXPECT_GT(early, 0) << "no signal arrived before pba-core's main: the test proves nothing";
+  EXPECT_GT(early, 0) << "no signal arrived before main: the test proves nothing";
 }
 
 TEST(Signal, SigtermDuringValidateEndsItAtOnce) {
