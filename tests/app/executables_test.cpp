@@ -8,26 +8,18 @@
 #include <string>
 #include <vector>
 
-#include "tests/pipeline/e2e_util.h"
+#include "../pipeline/e2e_util.h"
+#include "../pipeline/test_jobs.h"
 
 namespace pba {
 namespace {
 
 using e2e::TempDir;
+using test::kSlowSceneJob;
 namespace fs = std::filesystem;
 
-// A scene that takes a while to sample (tens of thousands of phyxels), so the process is still
-// running when its mappings are read.
-const char* kSlowSceneJob = R"(
-[[object]]
-shape = "sphere"
-size = [0.1]
-phyxel_spacing = 0.0025
-neighbors = 12
-)";
-
-const std::vector<std::string> kRenderLibraries = {"libLLVM",     "libOSMesa",  "libavcodec",
-                                                   "libavformat", "libswscale", "libcairo"};
+const std::vector<std::string> kRenderLibraries = {
+    "libLLVM", "libOSMesa", "libavcodec", "libavutil", "libavformat", "libswscale", "libcairo"};
 
 fs::path pba_core() {
   return fs::path(e2e::pba_binary()).parent_path() / "pba-core";

@@ -17,23 +17,8 @@ namespace {
 
 using e2e::describe;
 using e2e::TempDir;
+using test::kSlowSceneJob;
 namespace fs = std::filesystem;
-
-// About 350k phyxels: sampling and the rest-state neighbourhoods take seconds, far longer than
-// the test waits before it sends the signal.
-const char* kSlowSceneJob = R"(
-[[object]]
-shape = "sphere"
-size = [0.1]
-phyxel_spacing = 0.0025
-neighbors = 12
-[camera]
-position = [0.0, 0.3, 0.8]
-target = [0.0, 0.0, 0.0]
-[render]
-width = 64
-height = 48
-)";
 
 void wait_seconds(double s) {
   std::this_thread::sleep_for(std::chrono::duration<double>(s));

@@ -1,5 +1,6 @@
 // Job files that several tests run, written once: the wax box on a hot plate (heat, melting,
-// the liquid) and the sphere dropped on a plane that the signal tests interrupt.
+// the liquid), the sphere dropped on a plane that the signal tests interrupt, and a scene slow
+// to build.
 #pragma once
 
 #include <string>
@@ -66,5 +67,21 @@ target = [0.0, 0.15, 0.0]
 width = )" +
          width + "\nheight = " + height + "\nfps = " + fps + "\n";
 }
+
+// About 350k phyxels: sampling and the rest-state neighbourhoods take seconds, far longer than
+// a test waits before it signals the process or reads its mappings.
+inline const char* kSlowSceneJob = R"(
+[[object]]
+shape = "sphere"
+size = [0.1]
+phyxel_spacing = 0.0025
+neighbors = 12
+[camera]
+position = [0.0, 0.3, 0.8]
+target = [0.0, 0.0, 0.0]
+[render]
+width = 64
+height = 48
+)";
 
 }  // namespace pba::test
