@@ -1,9 +1,9 @@
 #include "pipeline/run_job.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
-#include <initializer_list>
-#include <memory>
+#include <optional>
 
 #include "pipeline/frame_builder.h"
 #include "pipeline/live_sim.h"

@@ -1,5 +1,6 @@
-// Running a job: `simulate` (phyxels only, optional PLY export) and `render` (the three-thread
-// pipeline: simulation -> splat renderer -> video encoder / PNG writer).
+// Running a job: `simulate` (phyxels only, optional PLY export; pipeline/run_job.cpp) and
+// `render` (the three-thread pipeline: simulation -> splat renderer -> video encoder / PNG
+// writer; pipeline/render_job.cpp, apart, so that pba-sim links no renderer or video library).
 #pragma once
 
 #include <functional>
