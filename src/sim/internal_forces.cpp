@@ -209,7 +209,13 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
     has_hourglass_ |= m.hourglass > 0;
     has_damping_ |= m.damping > 0;
   }
-  if (has_damping_) f_.assign(p.size(), Mat3::Identity()), source_.assign(p.size(), Vec3::Zero());
+  if (has_damping_) {
+    f_.assign(p.size(), Mat3::Identity()), source_.assign(p.size(), Vec3::Zero());
+    for (std::size_t i = p.size(); i-- > 0;) {  // each body's first phyxel
+      if (p.body[i] >= body_origin_.size()) body_origin_.resize(p.body[i] + 1u, 0);
+      body_origin_[p.body[i]] = static_cast<std::uint32_t>(i);
+    }
+  }
   q_.assign(p.size(), Mat3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
   if (has_hourglass_) hourglass_beta_.assign(p.size(), 0.0);
@@ -303,6 +309,26 @@ void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct
   force[i] = dudf * nb_.mls_sum[i] + direct;  // the gather adds the neighbours' terms
 }
 
+// Row i's term on a target j, w~_ij (Q_i x_ij + R_i q(x_ij) + beta_i (v_j - v_i)), with x_ij =
+// y_j - y_i in coordinates y = x - o centred on a point o of the body, is linear in y_j and
+// q(y_j): w~_ij (G_i y_j + R_i q(y_j) + beta_i v_j + c_i). q(y_j - y_i) = q(y_j) + L_i y_j +
+// q(y_i) per monomial ((a - b)^2 = a^2 - 2ab + b^2, (a - b)(c - d) = ac - ad - bc + bd), so
+// G_i = Q_i + R_i L(y_i) (into q_) and c_i = -Q_i y_i + R_i q(y_i) - beta_i v_i (into source_),
+// for gather_viscous. The origin keeps the cancellation between |q(y_j)| and |q(x_ij)| at the
+// body's extent over its spacing, squared (~1e-13 relative, far under CG's tolerance).
+void InternalForces::fold_source(const Phyxels& p, std::size_t i, const Vec3& beta_v) {
+  const Vec3 y = p.rest[i] - p.rest[body_origin_[p.body[i]]];
+  Vec3 c = -(q_[i] * y + beta_v);
+  if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
+    const Mat36& r = r_[quad];  // columns: x^2, y^2, z^2, xy, xz, yz
+    q_[i].col(0) -= 2 * y.x() * r.col(0) + y.y() * r.col(3) + y.z() * r.col(4);
+    q_[i].col(1) -= 2 * y.y() * r.col(1) + y.x() * r.col(3) + y.z() * r.col(5);
+    q_[i].col(2) -= 2 * y.z() * r.col(2) + y.x() * r.col(4) + y.y() * r.col(5);
+    c += r * quadratic_monomials(y);
+  }
+  source_[i] = c;
+}
+
 // Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
 // no MLS strain, so the hourglass penalty gets the same viscous counterpart (the rate of its
 // bond error), or zig-zag motion excited by contacts would ring undamped.
@@ -339,8 +365,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     }
     set_row(i, dudf, self, force);
     if (beta != 0) q_[i] -= beta * fdot;
-    if (nb_.quadratic_row[i] == Neighborhoods::kNoQuadratic)
-      source_[i] = -(q_[i] * p.rest[i] + beta * v[i]);  // see gather_viscous
+    fold_source(p, i, beta * v[i]);
   }
   if (has_hourglass_)
     gather_viscous<true>(p, force, v);
@@ -421,14 +446,13 @@ void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
     run.template operator()<true>();
 }
 
-// The gather of the viscous pass (same terms as gather's): the linear sources' terms
-// w~_ij (Q_i x_ij + beta_i (v_j - v_i)) are linear in what is known at j, so with x_ij =
-// x_j - x_i they sum to (sum_i w~_ij Q_i) x_j + (sum_i w~_ij beta_i) v_j + sum_i w~_ij c_i,
-// c_i = -(Q_i x_i + beta_i v_i) (source_, set by the row pass): per reverse entry 9 + 3 + 1
-// products and no x_ij or v_i. Second-order sources (last in each target's list) take the
-// entry-wise form. (The folded sums cancel between |x_j| and |x_ij|, and between |v| and |v_j -
-// v_i|: relative error ~1e-16 of the larger, which stays far under CG's tolerance; the
-// elastic pass keeps the entry-wise form, so undamped jobs are unchanged bit for bit.)
+// The gather of the viscous pass (same terms as gather's), folded (fold_source): target j sums
+// (sum_i w~_ij G_i) y_j + (sum_i w~_ij beta_i) v_j + sum_i w~_ij c_i, and over the second-order
+// sources (last in each target's list) (sum_i w~_ij R_i) q(y_j): per reverse entry 9 + 3 + 1
+// (+ 18) products and no x_ij or v_i. (The folded sums cancel between |y_j| and |x_ij|, and
+// between |v| and |v_j - v_i|: a relative error ~1e-16 of the larger, squared ratios for the
+// quadratic part, which stays far under CG's tolerance; the elastic pass keeps the entry-wise
+// form, so undamped jobs are unchanged bit for bit.)
 template <bool kHourglass>
 void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
                                     std::span<const Vec3> v) const {
@@ -436,22 +460,18 @@ void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
 #pragma omp parallel for schedule(static)
   for (Index j = 0; j < n; ++j) {
     const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
-    // One entry at a time, the 9 entries of Q_i (column-major) as 4 pairs and one scalar: a
-    // Mat3 is contiguous, so each pair is one load.
-    Pair sq[4] = {}, sc = {};
+    // One entry at a time, the 9 entries of G_i (column-major) as 4 pairs and one scalar, the
+    // 18 of R_i as 9 pairs: a Mat3 or Mat36 is contiguous, so each pair is one load.
+    Pair sq[4] = {}, sc = {}, sr[9] = {};
     double sq8 = 0, sc2 = 0, sb = 0;
-    std::uint32_t k = begin;
     // Raw pointers: GCC reloads the vectors' data pointers at every entry otherwise.
     const std::uint32_t *source = nb_.reverse_source.data(), *edge = nb_.reverse_edge.data(),
                         *quadratic = nb_.quadratic_row.data();
     const double *w_of = nb_.weight.data(), *beta = hourglass_beta_.data();
     const Mat3* q_of = q_.data();
+    const Mat36* r_of = r_.data();
     const Vec3* c_of = source_.data();
-    const auto weight = [&](std::uint32_t r) { return w_of[edge[r]]; };
-    for (; k < end; ++k) {
-      const std::size_t i = source[k];
-      if (quadratic[i] != Neighborhoods::kNoQuadratic) break;
-      const double w = weight(k);
+    const auto add = [&](std::size_t i, double w) {
       const Pair ww = {w, w};
       const double* q = q_of[i].data();
       for (int m = 0; m < 4; ++m) sq[m] += ww * load_pair(q + 2 * m);
@@ -460,21 +480,41 @@ void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
       sc += ww * load_pair(c);
       sc2 += w * c[2];
       if constexpr (kHourglass) sb += w * beta[i];
+      return ww;
+    };
+    std::uint32_t k = begin;
+    for (; k < end; ++k) {
+      const std::size_t i = source[k];
+      if (quadratic[i] != Neighborhoods::kNoQuadratic) break;
+      add(i, w_of[edge[k]]);
+    }
+    const bool second_order = k < end;
+    for (; k < end; ++k) {
+      const std::size_t i = source[k];
+      const Pair ww = add(i, w_of[edge[k]]);
+      const double* r = r_of[quadratic[i]].data();
+      for (int m = 0; m < 9; ++m) sr[m] += ww * load_pair(r + 2 * m);
     }
     const double sum_q[9] = {sq[0][0], sq[0][1], sq[1][0], sq[1][1], sq[2][0],
                              sq[2][1], sq[3][0], sq[3][1], sq8};
     const double sum_c[3] = {sc[0], sc[1], sc2};
+    const Vec3 y = p.rest[j] - p.rest[body_origin_[p.body[j]]];
     Vec3 out = force[j];
     for (int r = 0; r < 3; ++r) {
       double t = sum_c[r];
-      for (int c = 0; c < 3; ++c) t += sum_q[3 * c + r] * p.rest[j][c];
+      for (int c = 0; c < 3; ++c) t += sum_q[3 * c + r] * y[c];
       if constexpr (kHourglass) t += sb * v[j][r];
       out[r] -= t;
     }
-    if (k < end) {  // the second-order sources, entry-wise as in gather
-      Pair f[3] = {};
-      add_entries<kHourglass>(p, nb_, q_, r_, hourglass_beta_, j, k, end, v, f);
-      for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
+    if (second_order) {
+      const Vec6 qy = quadratic_monomials(y);
+      double sum_r[18];  // column-major 3 x 6, as R_i
+      std::memcpy(sum_r, sr, sizeof sum_r);
+      for (int r = 0; r < 3; ++r) {
+        double t = 0;
+        for (int m = 0; m < 6; ++m) t += sum_r[3 * m + r] * qy[m];
+        out[r] -= t;
+      }
     }
     force[j] = out;
   }

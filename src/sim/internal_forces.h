@@ -88,7 +88,10 @@ class InternalForces {
   // `hourglass_field` empty = no hourglass term; else the positions (elastic pass) or the
   // velocities (viscous pass) of the last row pass.
   void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field) const;
-  // The viscous pass's gather, with the linear sources' terms folded (see the .cpp).
+  // G_i (into q_) and c_i (into source_) of row i for gather_viscous (see the .cpp); beta_v =
+  // beta_i v_i.
+  void fold_source(const Phyxels& p, std::size_t i, const Vec3& beta_v);
+  // The viscous pass's gather, with the sources' terms folded (see the .cpp).
   template <bool kHourglass>
   void gather_viscous(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> v) const;
 
@@ -101,8 +104,10 @@ class InternalForces {
   std::vector<double> hourglass_beta_;
   std::vector<Mat3> q_;   // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Mat36> r_;  // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
-  // c_i = -(Q_i x_i + beta_i v_i) of the linear rows in the last viscous pass (damping only).
+  // After a viscous pass q_ holds G_i and source_ c_i of fold_source (damping only), in
+  // coordinates centred on the rest position of each body's first phyxel (body_origin_).
   std::vector<Vec3> source_;
+  std::vector<std::uint32_t> body_origin_;
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
   std::vector<Vec3> mirrored_;
