@@ -84,6 +84,8 @@ class StateReader {
   static constexpr bool reading = true;
   // `what` names the source in errors ("DIR/checkpoint.pbak").
   StateReader(const std::string& bytes, std::string what) : b_(bytes), what_(std::move(what)) {}
+  // The reader views `bytes`: a temporary would dangle.
+  StateReader(std::string&&, std::string) = delete;
   template <typename... T>
   void operator()(T&... v) {
     (get(v), ...);
