@@ -41,11 +41,11 @@ bool is_point(const SplatFrame& f, size_t i, const View& view, float prefilter_p
 }
 
 template <typename Facing>
-void select_if(const SplatFrame& f, Facing facing, const View& view, float prefilter_px,
-               SplatSelection& out) {
+void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, const View& view,
+               float prefilter_px, SplatSelection& out) {
   out.points.clear();
   out.quads.clear();
-  for (size_t i = 0; i < f.centers.size(); ++i) {
+  for (size_t i = begin; i < end; ++i) {
     if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
     (is_point(f, i, view, prefilter_px) ? out.points : out.quads).push_back(f, i);
   }
@@ -53,18 +53,22 @@ void select_if(const SplatFrame& f, Facing facing, const View& view, float prefi
 
 }  // namespace
 
-void select_front_facing_perspective(const SplatFrame& frame, const glm::vec3& eye,
-                                     const View& view, float prefilter_px, SplatSelection& out) {
+void select_front_facing_perspective(const SplatFrame& frame, size_t begin, size_t end,
+                                     const glm::vec3& eye, const View& view, float prefilter_px,
+                                     SplatSelection& out) {
   select_if(
-      frame, [&](const glm::vec3& n, const glm::vec3& c) { return glm::dot(n, eye - c) > 0; }, view,
+      frame, begin, end,
+      [&](const glm::vec3& n, const glm::vec3& c) { return glm::dot(n, eye - c) > 0; }, view,
       prefilter_px, out);
 }
 
-void select_front_facing_orthographic(const SplatFrame& frame, const glm::vec3& view_direction,
-                                      const View& view, float prefilter_px, SplatSelection& out) {
+void select_front_facing_orthographic(const SplatFrame& frame, size_t begin, size_t end,
+                                      const glm::vec3& view_direction, const View& view,
+                                      float prefilter_px, SplatSelection& out) {
   select_if(
-      frame, [&](const glm::vec3& n, const glm::vec3&) { return glm::dot(n, view_direction) < 0; },
-      view, prefilter_px, out);
+      frame, begin, end,
+      [&](const glm::vec3& n, const glm::vec3&) { return glm::dot(n, view_direction) < 0; }, view,
+      prefilter_px, out);
 }
 
 }  // namespace pba

@@ -31,12 +31,15 @@ struct SplatSelection {
 // a small fraction of a pixel below it, and the point size stays far under llvmpipe's 255.
 constexpr float kMaxPointRadiusPx = 24.0f;
 
-// The splats of `frame` whose normal cross(u, v) faces the viewer of `view`, in their original
-// order, split into points and quads: a perspective eye at `eye`, or (orthographic) a viewer
-// looking along `view_direction`. `prefilter_px` is the screen-space prefilter radius.
-void select_front_facing_perspective(const SplatFrame& frame, const glm::vec3& eye,
-                                     const View& view, float prefilter_px, SplatSelection& out);
-void select_front_facing_orthographic(const SplatFrame& frame, const glm::vec3& view_direction,
-                                      const View& view, float prefilter_px, SplatSelection& out);
+// The splats begin..end-1 of `frame` whose normal cross(u, v) faces the viewer of `view`, in
+// their original order, split into points and quads: a perspective eye at `eye`, or
+// (orthographic) a viewer looking along `view_direction`. `prefilter_px` is the screen-space
+// prefilter radius.
+void select_front_facing_perspective(const SplatFrame& frame, size_t begin, size_t end,
+                                     const glm::vec3& eye, const View& view, float prefilter_px,
+                                     SplatSelection& out);
+void select_front_facing_orthographic(const SplatFrame& frame, size_t begin, size_t end,
+                                      const glm::vec3& view_direction, const View& view,
+                                      float prefilter_px, SplatSelection& out);
 
 }  // namespace pba

@@ -30,10 +30,12 @@ constexpr float kShadowDepthOffset = 1.0f;
 constexpr float kPrefilterPx = 1.0f;
 // The ground disc fades out between 0.5 and 1 times this many scene radii.
 constexpr float kGroundRadiusScale = 4.0f;
-// Points per draw call, each followed by a glFlush: llvmpipe rasterizes a scene only once it is
-// flushed (or full, at tens of MB of binned points), so without it its threads wait while the
-// GL thread culls and bins the first pass. Same pixels: scenes are rasterized in order.
-constexpr size_t kPointsPerFlush = 32768;
+// The frame's splats are culled, uploaded and drawn in chunks of this many, each followed by a
+// glFlush: llvmpipe rasterizes a scene only once it is flushed (or full, at tens of MB of
+// binned points), so its threads rasterize one chunk while the GL thread culls and bins the
+// next. Same pixels: scenes are rasterized in order, and the blended pass draws the points and
+// then the quads in the frame's order, as one draw of each would.
+constexpr size_t kSplatsPerChunk = 32768;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point& start) {
@@ -77,6 +79,18 @@ struct SplatPrograms {
   GLuint visibility = 0, attribute = 0, point_visibility = 0, point_attribute = 0;
 };
 
+// The splats one view draws: the first `points` as points, the next `quads` as quads.
+struct Counts {
+  size_t points = 0, quads = 0;
+};
+
+// One chunk of the frame's splats (kSplatsPerChunk), culled for the view being drawn: storage
+// buffers 0–3 (centers, axis_u, axis_v, colors) and 10 (clip lines), the points first.
+struct SplatChunk {
+  std::array<GLuint, 5> buffers{};
+  Counts drawn;
+};
+
 struct SplatRendererGl {
   // Indexed by whether the frame has clip lines; the clipped ones are made for the first
   // frame that has them.
@@ -86,10 +100,10 @@ struct SplatRendererGl {
   // no ground), background only.
   GLuint shade = 0, shade_lit = 0, shade_ground = 0, shade_background = 0;
   GLuint splat_vao = 0, shade_vao = 0;
-  std::array<GLuint, 4> splat_vbo{};   // storage buffers 0–3: centers, axis_u, axis_v, colors
+  std::vector<SplatChunk> chunks;  // as many as the largest frame had; `used` of this one
+  size_t used_chunks = 0;
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
   std::array<GLuint, 3> mesh_vbo{};    // storage buffers 7–9: vertices, normals, colors
-  GLuint clip_vbo = 0;                 // storage buffer 10: clip lines (if the frame has any)
   int scale = 1;                       // supersampling: scale × scale samples per pixel
   int width = 0, height = 0;           // the render targets: the image times `scale`
   GLuint quad_indices = 0;             // 6 indices (2 triangles) per quad
@@ -98,7 +112,7 @@ struct SplatRendererGl {
   GLuint output = 0, output_fbo = 0;
   GLuint shadow_map = 0, shadow_fbo = 0;
   std::vector<std::uint8_t> pixels;
-  SplatSelection selected;  // scratch: the splats one view draws, as points and as quads
+  SplatSelection selected;  // scratch: the splats of one chunk a view draws
 };
 
 namespace {
@@ -177,10 +191,8 @@ void make_programs(Gl& g, const RenderSettings& s) {
 // (Instanced draws cost ~0.5 µs per instance in llvmpipe's draw module, which loops over
 // instances; one indexed draw of 2 triangles per splat does not.)
 void make_buffers(Gl& g) {
-  glGenBuffers(4, g.splat_vbo.data());
   glGenBuffers(3, g.sphere_vbo.data());
   glGenBuffers(3, g.mesh_vbo.data());
-  glGenBuffers(1, &g.clip_vbo);
   glGenBuffers(1, &g.quad_indices);
   glGenVertexArrays(1, &g.splat_vao);
   glBindVertexArray(g.splat_vao);
@@ -284,10 +296,9 @@ SplatRenderer::~SplatRenderer() {
   if (g.shade_lit != g.shade) glDeleteProgram(g.shade_lit);
   const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
   glDeleteVertexArrays(2, vaos);
-  glDeleteBuffers(4, g.splat_vbo.data());
+  for (const SplatChunk& c : g.chunks) glDeleteBuffers(5, c.buffers.data());
   glDeleteBuffers(3, g.sphere_vbo.data());
   glDeleteBuffers(3, g.mesh_vbo.data());
-  glDeleteBuffers(1, &g.clip_vbo);
   glDeleteBuffers(1, &g.quad_indices);
   const GLuint fbos[3] = {g.accum_fbo, g.output_fbo, g.shadow_fbo};
   glDeleteFramebuffers(3, fbos);
@@ -376,56 +387,56 @@ void upload_shapes(Gl& g, const SplatFrame& frame) {
                GL_STATIC_DRAW);
 }
 
-// The splats one view draws: the first `points` as points, the next `quads` as quads.
-struct Counts {
-  size_t points = 0, quads = 0;
-};
-
-// Uploads the splats of `frame` facing view `v` into storage buffers 0–3 (and their clip
-// lines into 10), the points first, then the quads.
-Counts upload_front_facing(Gl& g, const SplatFrame& frame, const View& v,
-                           const glm::vec3& eye_or_direction) {
-  SplatSelection& sel = g.selected;
-  if (v.ortho)
-    select_front_facing_orthographic(frame, eye_or_direction, v, kPrefilterPx, sel);
-  else
-    select_front_facing_perspective(frame, eye_or_direction, v, kPrefilterPx, sel);
-  upload(g.splat_vbo[0], 0, sel.points.centers, sel.quads.centers);
-  upload(g.splat_vbo[1], 1, sel.points.axis_u, sel.quads.axis_u);
-  upload(g.splat_vbo[2], 2, sel.points.axis_v, sel.quads.axis_v);
-  upload(g.splat_vbo[3], 3, sel.points.colors, sel.quads.colors);
-  upload(g.clip_vbo, 10, sel.points.clips, sel.quads.clips);  // empty: 16 bytes
-  return Counts{sel.points.size(), sel.quads.size()};
-}
-
 // The splat programs for `frame` (with or without clip lines).
 const SplatPrograms& splat_programs(const Gl& g, const SplatFrame& frame) {
   return g.splats[frame.clips.empty() ? 0 : 1];
 }
 
-// Draws the uploaded splats, then the frame's spheres and triangles, in one pass. Points
-// first (vertex i = splat i), then the quads (vertices 4i..4i+3 of splat i, after the
-// points: the base vertex skips them).
-void draw_splats(const Gl& g, const SplatFrame& frame, GLuint point_program, GLuint quad_program,
-                 const View& v, Counts count, float depth_offset) {
+void bind_chunk(const SplatChunk& c) {
+  for (GLuint k = 0; k < 4; ++k) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, k, c.buffers[k]);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 10, c.buffers[4]);
+}
+
+// Uploads the splats begin..end-1 of `frame` facing view `v` into chunk `c`, the points first,
+// then the quads, and binds it.
+void upload_front_facing(Gl& g, const SplatFrame& frame, size_t begin, size_t end, const View& v,
+                         const glm::vec3& eye_or_direction, SplatChunk& c) {
+  SplatSelection& sel = g.selected;
+  if (v.ortho)
+    select_front_facing_orthographic(frame, begin, end, eye_or_direction, v, kPrefilterPx, sel);
+  else
+    select_front_facing_perspective(frame, begin, end, eye_or_direction, v, kPrefilterPx, sel);
+  upload(c.buffers[0], 0, sel.points.centers, sel.quads.centers);
+  upload(c.buffers[1], 1, sel.points.axis_u, sel.quads.axis_u);
+  upload(c.buffers[2], 2, sel.points.axis_v, sel.quads.axis_v);
+  upload(c.buffers[3], 3, sel.points.colors, sel.quads.colors);
+  upload(c.buffers[4], 10, sel.points.clips, sel.quads.clips);  // empty: 16 bytes
+  c.drawn = Counts{sel.points.size(), sel.quads.size()};
+}
+
+// The bound chunk's points (vertex i = splat i) or quads (vertices 4i..4i+3 of splat i, after
+// the points: the base vertex skips them).
+void draw_points(const SplatChunk& c, GLuint program) {
+  if (c.drawn.points == 0) return;
+  glUseProgram(program);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(c.drawn.points));
+}
+void draw_quads(const SplatChunk& c, GLuint program) {
+  if (c.drawn.quads == 0) return;
+  glUseProgram(program);
+  glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(6 * c.drawn.quads), GL_UNSIGNED_INT,
+                           nullptr, static_cast<GLint>(4 * c.drawn.points));
+}
+
+void set_splat_view(GLuint point_program, GLuint quad_program, const View& v, float depth_offset) {
   for (GLuint program : {point_program, quad_program}) {
     set_view(program, v);
     set(program, "u_depth_offset", depth_offset);
   }
-  glBindVertexArray(g.splat_vao);
-  if (count.points > 0) {
-    glUseProgram(point_program);
-    for (size_t first = 0; first < count.points; first += kPointsPerFlush) {
-      glDrawArrays(GL_POINTS, static_cast<GLint>(first),
-                   static_cast<GLsizei>(std::min(kPointsPerFlush, count.points - first)));
-      glFlush();
-    }
-  }
-  if (count.quads > 0) {
-    glUseProgram(quad_program);
-    glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(6 * count.quads), GL_UNSIGNED_INT,
-                             nullptr, static_cast<GLint>(4 * count.points));
-  }
+}
+
+// The frame's spheres and triangles.
+void draw_shapes(const Gl& g, const SplatFrame& frame, const View& v) {
   const size_t n_spheres = frame.sphere_centers.size();
   if (n_spheres > 0) {
     set_view(g.sphere, v);
@@ -443,6 +454,31 @@ void draw_splats(const Gl& g, const SplatFrame& frame, GLuint point_program, GLu
   }
 }
 
+// A depth-only pass (the shadow map, the visibility pass): culls, uploads and draws the splats
+// facing `v` chunk by chunk (the depth test keeps the nearest whatever the order), then the
+// spheres and triangles. Leaves the chunks for the attribute pass.
+void draw_depth(Gl& g, const SplatFrame& frame, GLuint point_program, GLuint quad_program,
+                const View& v, const glm::vec3& eye_or_direction, float depth_offset) {
+  set_splat_view(point_program, quad_program, v, depth_offset);
+  glBindVertexArray(g.splat_vao);
+  const size_t n = frame.centers.size();
+  g.used_chunks = (n + kSplatsPerChunk - 1) / kSplatsPerChunk;
+  while (g.chunks.size() < g.used_chunks) {
+    g.chunks.emplace_back();
+    glGenBuffers(5, g.chunks.back().buffers.data());
+  }
+  for (size_t k = 0; k < g.used_chunks; ++k) {
+    SplatChunk& c = g.chunks[k];
+    const size_t begin = k * kSplatsPerChunk;
+    upload_front_facing(g, frame, begin, std::min(n, begin + kSplatsPerChunk), v, eye_or_direction,
+                        c);
+    draw_points(c, point_program);
+    draw_quads(c, quad_program);
+    glFlush();
+  }
+  draw_shapes(g, frame, v);
+}
+
 // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, pushed back
 // by kShadowDepthOffset. Splats facing away from the light are culled (half the work): on
 // closed surfaces the lit side casts the same shadow. Sets the full shading variant's shadow
@@ -451,13 +487,15 @@ ShadowFootprint shadow_pass(Gl& g, const SplatFrame& frame, const RenderSettings
                             const Bounds& bounds, const View& cam) {
   const View light = light_view(s.lights[0].direction, bounds, s.shadow_map_size);
   const float r = bounds.radius;
+  glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
   glViewport(0, 0, s.shadow_map_size, s.shadow_map_size);
+  glDepthMask(GL_TRUE);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
-  const Counts lit = upload_front_facing(g, frame, light, s.lights[0].direction);
   const SplatPrograms& p = splat_programs(g, frame);
-  draw_splats(g, frame, p.point_visibility, p.visibility, light, lit, kShadowDepthOffset);
+  draw_depth(g, frame, p.point_visibility, p.visibility, light, s.lights[0].direction,
+             kShadowDepthOffset);
 
   const glm::mat4 to_texture =
       glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
@@ -469,30 +507,41 @@ ShadowFootprint shadow_pass(Gl& g, const SplatFrame& frame, const RenderSettings
   return {true, light, 1.5f * texel_world, texel_world};
 }
 
-// Pass 1: visibility, the depth of the splats pushed back by ε. Clears the accumulation
-// targets first; returns what it drew, for pass 2.
-Counts visibility_pass(Gl& g, const SplatFrame& frame, const View& cam, const glm::vec3& eye) {
+// Clears the accumulation targets (and the shadow map, with shadows; an empty frame leaves it
+// cleared: no shadows), then flushes: llvmpipe's threads clear while this thread computes the
+// bounds, culls and uploads.
+void clear_targets(const Gl& g, bool shadows) {
   glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
-  glViewport(0, 0, g.width, g.height);
   const float zero[4] = {0, 0, 0, 0};
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // clears obey the masks
   glClearBufferfv(GL_COLOR, 0, zero);
   glClearBufferfv(GL_COLOR, 1, zero);
   glDepthMask(GL_TRUE);
   glClear(GL_DEPTH_BUFFER_BIT);
+  if (shadows) {
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+    glClear(GL_DEPTH_BUFFER_BIT);
+  }
+  glFlush();
+}
+
+// Pass 1: visibility, the depth of the splats pushed back by ε into the cleared targets; leaves
+// the culled chunks for pass 2.
+void visibility_pass(Gl& g, const SplatFrame& frame, const View& cam, const glm::vec3& eye) {
+  glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+  glViewport(0, 0, g.width, g.height);
+  glDepthMask(GL_TRUE);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  glFlush();  // llvmpipe's threads clear while this thread culls and uploads
-  const Counts visible = upload_front_facing(g, frame, cam, eye);
   const SplatPrograms& p = splat_programs(g, frame);
-  draw_splats(g, frame, p.point_visibility, p.visibility, cam, visible, kDepthOffset);
-  return visible;
+  draw_depth(g, frame, p.point_visibility, p.visibility, cam, eye, kDepthOffset);
 }
 
-// Pass 2: attributes, blended within ε of the front surface.
-void attribute_pass(const Gl& g, const SplatFrame& frame, const View& cam, Counts visible) {
+// Pass 2: attributes, blended within ε of the front surface: the chunks' points, then their
+// quads, in the frame's order (the sums' rounding depends on it), then spheres and triangles.
+void attribute_pass(const Gl& g, const SplatFrame& frame, const View& cam) {
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthMask(GL_FALSE);
   glDepthFunc(GL_LEQUAL);
@@ -500,7 +549,18 @@ void attribute_pass(const Gl& g, const SplatFrame& frame, const View& cam, Count
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE);
   const SplatPrograms& p = splat_programs(g, frame);
-  draw_splats(g, frame, p.point_attribute, p.attribute, cam, visible, 0.0f);
+  set_splat_view(p.point_attribute, p.attribute, cam, 0.0f);
+  glBindVertexArray(g.splat_vao);
+  for (size_t k = 0; k < g.used_chunks; ++k) {
+    bind_chunk(g.chunks[k]);
+    draw_points(g.chunks[k], p.point_attribute);
+    glFlush();
+  }
+  for (size_t k = 0; k < g.used_chunks; ++k) {
+    bind_chunk(g.chunks[k]);
+    draw_quads(g.chunks[k], p.attribute);
+  }
+  draw_shapes(g, frame, cam);
 }
 
 // The ground plane of `s` as a disc under the frame's bounds (disabled without ground).
@@ -595,25 +655,20 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
 
   if (!frame.clips.empty() && g.splats[1].visibility == 0)
     g.splats[1] = make_splat_programs(s, true);
+  clear_targets(g, s.shadows);
   upload_shapes(g, frame);
   const Bounds bounds = frame_bounds(frame);
   const View cam = camera_view(camera, bounds, g.width, g.height);
   end_pass(times_.upload);
 
-  // An empty frame leaves the shadow map cleared: no shadows.
-  if (s.shadows) {
-    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
-    glDepthMask(GL_TRUE);
-    glClear(GL_DEPTH_BUFFER_BIT);
-  }
   ShadowFootprint footprint;
   if (s.shadows && !bounds.empty) {
     footprint = shadow_pass(g, frame, s, bounds, cam);
     end_pass(times_.shadow);
   }
-  const Counts visible = visibility_pass(g, frame, cam, camera.position);
+  visibility_pass(g, frame, cam, camera.position);
   end_pass(times_.visibility);
-  attribute_pass(g, frame, cam, visible);
+  attribute_pass(g, frame, cam);
   end_pass(times_.attribute);
   shade_pass(g, s, cam, bounds, footprint);
   end_pass(times_.shade);

@@ -31,7 +31,8 @@ TEST(SplatCulling, KeepsFrontFacingInOrder) {
   test::add_splat(frame, {0.1f, 0, 0}, {0, 0, 1}, 0.01f, {0, 0, 1});  // faces +z
   SplatSelection out;
 
-  select_front_facing_perspective(frame, {0, 0, 5}, view_from({0, 0, 5}, {0, 0, 0}), 1.0f, out);
+  select_front_facing_perspective(frame, 0, 3, {0, 0, 5}, view_from({0, 0, 5}, {0, 0, 0}), 1.0f,
+                                  out);
   ASSERT_EQ(out.points.size(), 2u);
   EXPECT_EQ(out.quads.size(), 0u);
   EXPECT_EQ(out.points.colors[0], glm::vec3(1, 0, 0));
@@ -39,15 +40,21 @@ TEST(SplatCulling, KeepsFrontFacingInOrder) {
   EXPECT_EQ(out.points.axis_u[1], frame.axis_u[2]);
 
   // The eye between the splats at z = 0 and z = 1 sees the -z one from its front side too.
-  select_front_facing_perspective(frame, {0, 0, 0.5f}, view_from({0, 0, 0.5f}, {0, 0, 0}), 1.0f,
-                                  out);
+  select_front_facing_perspective(frame, 0, 3, {0, 0, 0.5f}, view_from({0, 0, 0.5f}, {0, 0, 0}),
+                                  1.0f, out);
   EXPECT_EQ(total(out), 3u);
 
   const View ortho = light_view({0, 0, 1}, Bounds{{0, 0, 0.5f}, 2, false}, 256);
-  select_front_facing_orthographic(frame, {0, 0, 1}, ortho, 1.0f, out);  // looking along +z
+  select_front_facing_orthographic(frame, 0, 3, {0, 0, 1}, ortho, 1.0f, out);  // looking along +z
   ASSERT_EQ(total(out), 1u);
   ASSERT_EQ(out.points.size(), 1u);
   EXPECT_EQ(out.points.colors[0], glm::vec3(0, 1, 0));
+
+  // A range: the splats 1 and 2 only, seen from +z.
+  select_front_facing_perspective(frame, 1, 3, {0, 0, 5}, view_from({0, 0, 5}, {0, 0, 0}), 1.0f,
+                                  out);
+  ASSERT_EQ(total(out), 1u);
+  EXPECT_EQ(out.points.colors[0], glm::vec3(0, 0, 1));
 }
 
 TEST(SplatCulling, LargeSplatsAndSplatsAtTheBorderAreQuads) {
@@ -61,7 +68,7 @@ TEST(SplatCulling, LargeSplatsAndSplatsAtTheBorderAreQuads) {
   test::add_splat(frame, {x_border - 0.01f, 0, 0}, {0, 0, 1}, 0.01f, {1, 1, 0});  // at the border
   test::add_splat(frame, {x_border + 0.01f, 0, 0}, {0, 0, 1}, 0.01f, {1, 0, 1});  // just outside
   SplatSelection out;
-  select_front_facing_perspective(frame, {0, 0, 5}, v, 1.0f, out);
+  select_front_facing_perspective(frame, 0, frame.centers.size(), {0, 0, 5}, v, 1.0f, out);
   ASSERT_EQ(out.points.size(), 1u);
   EXPECT_EQ(out.points.colors[0], glm::vec3(1, 0, 0));
   ASSERT_EQ(out.quads.size(), 4u);
