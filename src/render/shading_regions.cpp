@@ -26,6 +26,10 @@ class ScreenBox {
     hi_ = glm::max(hi_, px);
     return true;
   }
+  void add_pixels(const glm::vec2& px) {
+    lo_ = glm::min(lo_, px);
+    hi_ = glm::max(hi_, px);
+  }
   // The rectangle grown by `margin` pixels, clipped to the screen; the screen if unbounded.
   PixelRect rect(float margin) const {
     const int w = static_cast<int>(view_.viewport.x), h = static_cast<int>(view_.viewport.y);
@@ -81,19 +85,32 @@ std::vector<PixelRect> subtract(const PixelRect& outer, const PixelRect& inner_i
 }
 
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
-                               const GroundDisc& ground, const ShadowFootprint& shadow) {
+                               const GroundDisc& ground, const ShadowFootprint& shadow,
+                               const DrawnSplats* drawn) {
   const PixelRect screen{0, 0, static_cast<int>(camera.viewport.x),
                          static_cast<int>(camera.viewport.y)};
   // Splats: the bounding box, grown by half the largest radius (c + s·u + t·v with s² + t² ≤ 1
   // lies within √2 of the larger axis from c, whatever the angle between u and v).
-  PixelRect splats;
-  if (!bounds.empty) {
+  // With `drawn`: the points' squares, and the quads' box.
+  auto box_rect = [&](const glm::vec3& lo, const glm::vec3& hi) {
     ScreenBox box(camera);
-    const glm::vec3 lo = bounds.lo - 0.5f * bounds.max_splat_radius,
-                    hi = bounds.hi + 0.5f * bounds.max_splat_radius;
     for (int k = 0; k < 8; ++k)
       box.add(glm::vec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z));
-    splats = box.rect(kMarginPx + prefilter_px + 2.0f);  // + the points' affine error
+    return box.rect(kMarginPx + prefilter_px + 2.0f);  // + the points' affine error
+  };
+  PixelRect splats;
+  if (drawn) {
+    if (drawn->points_lo.x <= drawn->points_hi.x) {
+      ScreenBox points(camera);
+      points.add_pixels(drawn->points_lo);
+      points.add_pixels(drawn->points_hi);
+      splats = points.rect(kMarginPx + prefilter_px + 2.0f);
+    }
+    if (drawn->quads_lo.x <= drawn->quads_hi.x)
+      splats = hull(splats, box_rect(drawn->quads_lo, drawn->quads_hi));
+  } else if (!bounds.empty) {
+    splats = box_rect(bounds.lo - 0.5f * bounds.max_splat_radius,
+                      bounds.hi + 0.5f * bounds.max_splat_radius);
   }
   // Ground: the square around the disc.
   PixelRect ground_rect;

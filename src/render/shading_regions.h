@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 #include <vector>
 
+#include "render/splat_culling.h"
 #include "render/view_setup.h"
 
 namespace pba {
@@ -43,9 +44,11 @@ struct ShadowFootprint {
 };
 
 // `bounds` = frame_bounds of the frame (the splats cover no pixel outside its projection,
-// plus the prefilter radius `prefilter_px`).
+// plus the prefilter radius `prefilter_px`). `drawn`, if given, is where the splats the camera
+// draws lie (the frame has no spheres or triangles): their pixels, tighter than the box.
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
-                               const GroundDisc& ground, const ShadowFootprint& shadow);
+                               const GroundDisc& ground, const ShadowFootprint& shadow,
+                               const DrawnSplats* drawn = nullptr);
 
 // `outer` minus `inner` as at most four disjoint rectangles (`inner` clipped to `outer`).
 std::vector<PixelRect> subtract(const PixelRect& outer, const PixelRect& inner);

@@ -5,6 +5,13 @@
 
 namespace pba {
 
+void DrawnSplats::merge(const DrawnSplats& o) {
+  points_lo = glm::min(points_lo, o.points_lo);
+  points_hi = glm::max(points_hi, o.points_hi);
+  quads_lo = glm::min(quads_lo, o.quads_lo);
+  quads_hi = glm::max(quads_hi, o.quads_hi);
+}
+
 void SplatArrays::clear() {
   centers.clear();
   axis_u.clear();
@@ -23,21 +30,44 @@ void SplatArrays::push_back(const SplatFrame& f, size_t i) {
 
 namespace {
 
-// True if splat i is drawn as a point: its estimated image radius (generous for off-axis
-// stretch) is at most kMaxPointRadiusPx, its centre lies in front of the eye, and its point
-// lies inside the image (GL drops a point whose centre is clipped, even if part of it shows).
-bool is_point(const SplatFrame& f, size_t i, const View& view, float prefilter_px) {
+// How splat i is drawn: `point` if its estimated image radius (generous for off-axis stretch)
+// is at most kMaxPointRadiusPx, its centre lies in front of the eye, and its point lies inside
+// the image (GL drops a point whose centre is clipped, even if part of it shows). Then `px` is
+// its centre's window position and `half_px` half the side of the square splat_point.vert.glsl
+// draws (the extent of its affine image, the rows of the Jacobian J, or the prefilter radius).
+struct Shape {
+  bool point = false;
+  float radius = 0;  // the longer axis, world units
+  glm::vec2 px{0};
+  float half_px = 0;
+};
+
+Shape shape(const SplatFrame& f, size_t i, const View& view, float prefilter_px) {
+  Shape out;
   const glm::vec4 c = view.view * glm::vec4(f.centers[i], 1.0f);
   const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
+  out.radius = r;
   const float depth = view.ortho ? 1.0f : -c.z;
-  if (!(depth > 4 * r)) return false;  // close to the eye: perspective is far from affine
+  if (!(depth > 4 * r)) return out;  // close to the eye: perspective is far from affine
   const float px_per_unit = 0.5f * view.viewport.y * view.proj[1][1] / depth;
   const float radius_px = 1.5f * r * px_per_unit + 1.5f * prefilter_px + 2.0f;
-  if (radius_px > kMaxPointRadiusPx) return false;
+  if (radius_px > kMaxPointRadiusPx) return out;
   const glm::vec4 clip = view.proj * c;
-  const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * view.viewport;
-  return px.x >= radius_px && px.y >= radius_px && px.x <= view.viewport.x - radius_px &&
-         px.y <= view.viewport.y - radius_px;
+  const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+  out.px = (ndc * 0.5f + 0.5f) * view.viewport;
+  out.point = out.px.x >= radius_px && out.px.y >= radius_px &&
+              out.px.x <= view.viewport.x - radius_px && out.px.y <= view.viewport.y - radius_px;
+  if (!out.point) return out;
+  const glm::mat3 linear(view.view);
+  auto column = [&](const glm::vec3& axis) {  // pixels per unit s (or t)
+    const glm::vec4 a = view.proj * glm::vec4(linear * axis, 0.0f);
+    return 0.5f * view.viewport * (glm::vec2(a) - ndc * a.w) / clip.w;
+  };
+  const glm::vec2 ju = column(f.axis_u[i]), jv = column(f.axis_v[i]);
+  const float extent =
+      std::max(glm::length(glm::vec2(ju.x, jv.x)), glm::length(glm::vec2(ju.y, jv.y)));
+  out.half_px = std::max(extent, prefilter_px) + 0.025f;
+  return out;
 }
 
 template <typename Facing>
@@ -45,9 +75,20 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
                float prefilter_px, SplatSelection& out) {
   out.points.clear();
   out.quads.clear();
+  out.drawn = DrawnSplats{};
+  DrawnSplats& d = out.drawn;
   for (size_t i = begin; i < end; ++i) {
     if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
-    (is_point(f, i, view, prefilter_px) ? out.points : out.quads).push_back(f, i);
+    const Shape s = shape(f, i, view, prefilter_px);
+    if (s.point) {
+      out.points.push_back(f, i);
+      d.points_lo = glm::min(d.points_lo, s.px - s.half_px);
+      d.points_hi = glm::max(d.points_hi, s.px + s.half_px);
+    } else {
+      out.quads.push_back(f, i);
+      d.quads_lo = glm::min(d.quads_lo, f.centers[i] - 1.5f * s.radius);
+      d.quads_hi = glm::max(d.quads_hi, f.centers[i] + 1.5f * s.radius);
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 // group, so results stay deterministic.
 #pragma once
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
 
@@ -23,8 +24,19 @@ struct SplatArrays {
   void push_back(const SplatFrame& frame, size_t i);
 };
 
+// Where selected splats can cover pixels: the screen box of the points' squares (window
+// coordinates, pixels) and the world box of the quads' splats, each centre ± 1.5 radii (which
+// holds c + s·u + t·v, s² + t² ≤ 1; the quads' prefilter stretch is a pixel or two on screen).
+// Empty boxes (lo > hi) when there are none.
+struct DrawnSplats {
+  glm::vec2 points_lo{1e30f}, points_hi{-1e30f};
+  glm::vec3 quads_lo{1e30f}, quads_hi{-1e30f};
+  void merge(const DrawnSplats& other);
+};
+
 struct SplatSelection {
   SplatArrays points, quads;
+  DrawnSplats drawn;
 };
 
 // Largest splat radius, in pixels, drawn as a point: the affine image of a splat is exact to

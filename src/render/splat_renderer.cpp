@@ -100,8 +100,9 @@ struct SplatRendererGl {
   // no ground), background only.
   GLuint shade = 0, shade_lit = 0, shade_ground = 0, shade_background = 0;
   GLuint splat_vao = 0, shade_vao = 0;
-  std::vector<SplatChunk> chunks;  // as many as the largest frame had; `used` of this one
+  std::vector<SplatChunk> chunks;  // as many as the largest frame had, `used_chunks` of them now
   size_t used_chunks = 0;
+  DrawnSplats drawn;                   // where the last view's chunks lie
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
   std::array<GLuint, 3> mesh_vbo{};    // storage buffers 7–9: vertices, normals, colors
   int scale = 1;                       // supersampling: scale × scale samples per pixel
@@ -412,6 +413,7 @@ void upload_front_facing(Gl& g, const SplatFrame& frame, size_t begin, size_t en
   upload(c.buffers[3], 3, sel.points.colors, sel.quads.colors);
   upload(c.buffers[4], 10, sel.points.clips, sel.quads.clips);  // empty: 16 bytes
   c.drawn = Counts{sel.points.size(), sel.quads.size()};
+  g.drawn.merge(sel.drawn);
 }
 
 // The bound chunk's points (vertex i = splat i) or quads (vertices 4i..4i+3 of splat i, after
@@ -467,6 +469,7 @@ void draw_depth(Gl& g, const SplatFrame& frame, GLuint point_program, GLuint qua
     g.chunks.emplace_back();
     glGenBuffers(5, g.chunks.back().buffers.data());
   }
+  g.drawn = DrawnSplats{};
   for (size_t k = 0; k < g.used_chunks; ++k) {
     SplatChunk& c = g.chunks[k];
     const size_t begin = k * kSplatsPerChunk;
@@ -604,8 +607,8 @@ void set_shading_uniforms(const Gl& g, const RenderSettings& s, const View& cam,
 
 // Pass 3: normalization and deferred shading into the output target, each region of the
 // screen with the cheapest shading variant that gives the same pixels there.
-void shade_pass(const Gl& g, const RenderSettings& s, const View& cam, const Bounds& bounds,
-                const ShadowFootprint& footprint) {
+void shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettings& s, const View& cam,
+                const Bounds& bounds, const ShadowFootprint& footprint) {
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
@@ -618,7 +621,11 @@ void shade_pass(const Gl& g, const RenderSettings& s, const View& cam, const Bou
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
   glBindVertexArray(g.shade_vao);
-  ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint);
+  // The splats the camera drew (visibility_pass) bound the pixels they shade, unless the
+  // frame has spheres or triangles.
+  const bool splats_only = frame.sphere_centers.empty() && frame.triangle_vertices.empty();
+  ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint,
+                                           splats_only ? &g.drawn : nullptr);
   if (!s.shading_regions) regions = {{{0, 0, g.width, g.height}}, {}, {}, {}};
   glEnable(GL_SCISSOR_TEST);
   for (const auto& [program, rects] :
@@ -670,7 +677,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   end_pass(times_.visibility);
   attribute_pass(g, frame, cam);
   end_pass(times_.attribute);
-  shade_pass(g, s, cam, bounds, footprint);
+  shade_pass(g, frame, s, cam, bounds, footprint);
   end_pass(times_.shade);
 
   // Read back; GL rows run bottom-up, Image rows top-down.

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "render/splat_culling.h"
 #include "render/splat_renderer.h"
 #include "render_test_util.h"
 
@@ -75,7 +76,15 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"from_below", true, true, {0, -0.6f, 2.0f}, {-0.5f, -1, -0.45f}},
         Case{"patch", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true},
         Case{"edge_aa", true, true, {0.2f, 0.7f, 0.75f}, {-0.5f, -1, -0.45f}, false, true},
-        Case{"patch_edge_aa", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true, true}),
+        Case{"patch_edge_aa", true, true, {0, 0.5f, 1.6f}, {-0.3f, -1, -0.5f}, true, true},
+        Case{"sphere_at_the_border", false, true, {0.75f, 0.55f, 0.6f}, {-0.5f, -1, -0.45f}},
+        Case{"sphere_at_the_border_edge_aa",
+             false,
+             true,
+             {0.75f, 0.55f, 0.6f},
+             {-0.5f, -1, -0.45f},
+             false,
+             true}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // Every pixel of the screen is in exactly one rectangle.
@@ -129,6 +138,36 @@ TEST(ShadingRegions, TileTheScreenAndLeaveOutTheEmptySky) {
       shading_regions(camera_view(inside, bounds, 320, 240), bounds, 1.0f, GroundDisc{}, {});
   expect_tiling(all, 320, 240);
   EXPECT_TRUE(all.background.empty());
+}
+
+// The splats the camera draws (the culling's DrawnSplats) bound the lit rectangle more tightly
+// than the frame's box, and it still holds every drawn point's centre with its square.
+TEST(ShadingRegions, DrawnSplatsBoundTheLitRectangleTighterThanTheBox) {
+  SplatFrame frame = test::fibonacci_sphere(4000, {0, 0.5f, 0}, 0.4f, {1, 1, 1});
+  const Bounds bounds = frame_bounds(frame);
+  Camera camera;
+  camera.position = {0, 0.9f, 1.6f};
+  camera.target = {0, 0.4f, 0};
+  const View cam = camera_view(camera, bounds, 320, 240);
+  SplatSelection sel;
+  select_front_facing_perspective(frame, 0, frame.centers.size(), camera.position, cam, 1.0f, sel);
+  ASSERT_GT(sel.points.size(), 1000u);
+  const ShadingRegions box = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {});
+  const ShadingRegions tight = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn);
+  expect_tiling(tight, 320, 240);
+  ASSERT_EQ(box.lit.size(), 1u);
+  ASSERT_EQ(tight.lit.size(), 1u);
+  const PixelRect& b = box.lit[0];
+  const PixelRect& t = tight.lit[0];
+  EXPECT_LT((t.x1 - t.x0) * (t.y1 - t.y0), 0.8 * (b.x1 - b.x0) * (b.y1 - b.y0));
+  for (const glm::vec3& c : sel.points.centers) {
+    const glm::vec4 clip = cam.proj * cam.view * glm::vec4(c, 1.0f);
+    const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * cam.viewport;
+    EXPECT_GE(px.x - 1.0f, t.x0);
+    EXPECT_GE(px.y - 1.0f, t.y0);
+    EXPECT_LE(px.x + 1.0f, t.x1);
+    EXPECT_LE(px.y + 1.0f, t.y1);
+  }
 }
 
 }  // namespace
