@@ -30,7 +30,6 @@ uniform sampler2D u_normal_sum;  // (Σ w·n, Σ w·z_eye)
 uniform mat4 u_inv_proj;
 uniform vec2 u_viewport;
 
-uniform vec3 u_background;
 uniform vec3 u_ground_point;
 uniform vec3 u_ground_center;
 uniform float u_ground_radius;
@@ -46,11 +45,10 @@ const float kSeparation = 0.02;
 #if PBA_GROUND && !PBA_SPLATS
 flat in vec3 v_ground_radiance;  // shade.vert.glsl: the ground's shaded colour
 #endif
+#if PBA_BACKGROUND_ONLY
+flat in vec3 v_background_srgb;  // shade.vert.glsl
+#endif
 
-vec3 linear_to_srgb(vec3 c) {
-  c = clamp(c, 0.0, 1.0);
-  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
-}
 
 // 0.5 + the distance in pixels from the pixel centre in to the outline of the splat surface it
 // shows, from 0.5 (on the outline) to 1.5 (a pixel or more inside), so that coverage of this
@@ -118,7 +116,7 @@ vec3 pixel_color(ivec2 pixel, bool splats, out float coverage, out float z) {
 
 void main() {
 #if PBA_BACKGROUND_ONLY
-  o_rgba = vec4(linear_to_srgb(u_background), 1.0);
+  o_rgba = vec4(v_background_srgb, 1.0);
   return;
 #endif
   ivec2 pixel = ivec2(gl_FragCoord.xy);

@@ -1,5 +1,6 @@
 // Included by shade.frag.glsl and shade.vert.glsl: the lights, the ground's material, the
-// shadow map and the shading and tone curve of a surface point, in eye space.
+// shadow map, the shading and tone curve of a surface point (in eye space), and the sRGB
+// transfer.
 
 uniform vec3 u_light_to[PBA_LIGHT_COUNT];  // unit vector towards each light
 uniform vec3 u_light_radiance[PBA_LIGHT_COUNT];
@@ -7,6 +8,7 @@ uniform float u_ambient;
 uniform float u_specular;
 uniform float u_shininess;
 uniform float u_exposure;
+uniform vec3 u_background;
 
 uniform vec3 u_ground_normal;  // unit
 uniform vec3 u_ground_color;
@@ -57,4 +59,9 @@ vec3 filmic(vec3 c) {
   c *= u_exposure;
   float span = 1.0 - kToneKnee;
   return min(c, vec3(kToneKnee)) + span * (1.0 - exp(-max(c - kToneKnee, 0.0) / span));
+}
+
+vec3 linear_to_srgb(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
