@@ -30,11 +30,21 @@ void SplatArrays::push_back(const SplatFrame& f, size_t i) {
 
 namespace {
 
+// Per view: the lengths of the projection's rows 0, 1 and 3 (x, y, w) over eye-space xyz.
+struct ProjectionRows {
+  float x, y, w;
+  explicit ProjectionRows(const glm::mat4& p)
+      : x(glm::length(glm::vec3(p[0][0], p[1][0], p[2][0]))),
+        y(glm::length(glm::vec3(p[0][1], p[1][1], p[2][1]))),
+        w(glm::length(glm::vec3(p[0][3], p[1][3], p[2][3]))) {}
+};
+
 // How splat i is drawn: `point` if its estimated image radius (generous for off-axis stretch)
 // is at most kMaxPointRadiusPx, its centre lies in front of the eye, and its point lies inside
 // the image (GL drops a point whose centre is clipped, even if part of it shows). Then `px` is
-// its centre's window position and `half_px` half the side of the square splat_point.vert.glsl
-// draws (the extent of its affine image, the rows of the Jacobian J, or the prefilter radius).
+// its centre's window position and `half_px` at least half the side of the square
+// splat_point.vert.glsl draws: the rows of its Jacobian J, d(px)/d(eye) · (u, v), are no
+// longer than |d(px)/d(eye)| · √(|u|² + |v|²), and d(px.x)/d(eye) = (W/2)(P₀ − ndc.x P₃)/w.
 struct Shape {
   bool point = false;
   float radius = 0;  // the longer axis, world units
@@ -42,7 +52,8 @@ struct Shape {
   float half_px = 0;
 };
 
-Shape shape(const SplatFrame& f, size_t i, const View& view, float prefilter_px) {
+Shape shape(const SplatFrame& f, size_t i, const View& view, const ProjectionRows& rows,
+            float prefilter_px) {
   Shape out;
   const glm::vec4 c = view.view * glm::vec4(f.centers[i], 1.0f);
   const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
@@ -57,16 +68,9 @@ Shape shape(const SplatFrame& f, size_t i, const View& view, float prefilter_px)
   out.px = (ndc * 0.5f + 0.5f) * view.viewport;
   out.point = out.px.x >= radius_px && out.px.y >= radius_px &&
               out.px.x <= view.viewport.x - radius_px && out.px.y <= view.viewport.y - radius_px;
-  if (!out.point) return out;
-  const glm::mat3 linear(view.view);
-  auto column = [&](const glm::vec3& axis) {  // pixels per unit s (or t)
-    const glm::vec4 a = view.proj * glm::vec4(linear * axis, 0.0f);
-    return 0.5f * view.viewport * (glm::vec2(a) - ndc * a.w) / clip.w;
-  };
-  const glm::vec2 ju = column(f.axis_u[i]), jv = column(f.axis_v[i]);
-  const float extent =
-      std::max(glm::length(glm::vec2(ju.x, jv.x)), glm::length(glm::vec2(ju.y, jv.y)));
-  out.half_px = std::max(extent, prefilter_px) + 0.025f;
+  const float gain = std::max(view.viewport.x * (rows.x + std::abs(ndc.x) * rows.w),
+                              view.viewport.y * (rows.y + std::abs(ndc.y) * rows.w));
+  out.half_px = std::max(0.5f * gain / clip.w * std::sqrt(2.0f) * r, prefilter_px) + 0.05f;
   return out;
 }
 
@@ -77,9 +81,10 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
   out.quads.clear();
   out.drawn = DrawnSplats{};
   DrawnSplats& d = out.drawn;
+  const ProjectionRows rows(view.proj);
   for (size_t i = begin; i < end; ++i) {
     if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
-    const Shape s = shape(f, i, view, prefilter_px);
+    const Shape s = shape(f, i, view, rows, prefilter_px);
     if (s.point) {
       out.points.push_back(f, i);
       d.points_lo = glm::min(d.points_lo, s.px - s.half_px);

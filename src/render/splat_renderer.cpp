@@ -35,7 +35,7 @@ constexpr float kGroundRadiusScale = 4.0f;
 // binned points), so its threads rasterize one chunk while the GL thread culls and bins the
 // next. Same pixels: scenes are rasterized in order, and the blended pass draws the points and
 // then the quads in the frame's order, as one draw of each would.
-constexpr size_t kSplatsPerChunk = 32768;
+constexpr size_t kSplatsPerChunk = 65536;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point& start) {
