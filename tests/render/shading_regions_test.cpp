@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
              {-0.5f, -1, -0.45f},
              false,
              true}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& view) { return std::string(view.param.name); });
 
 // Every pixel of the screen is in exactly one rectangle.
 void expect_tiling(const ShadingRegions& r, int w, int h) {
@@ -103,13 +103,18 @@ void expect_tiling(const ShadingRegions& r, int w, int h) {
   for (int k : count) ASSERT_EQ(k, 1);
 }
 
+// A 320×240 view of `bounds` from `eye`, looking at (0, 0.4, 0).
+View view_of(const Bounds& bounds, const glm::vec3& eye) {
+  Camera camera;
+  camera.position = eye;
+  camera.target = {0, 0.4f, 0};
+  return camera_view(camera, bounds, 320, 240);
+}
+
 TEST(ShadingRegions, TileTheScreenAndLeaveOutTheEmptySky) {
   SplatFrame frame = test::fibonacci_sphere(500, {0, 0.5f, 0}, 0.4f, {1, 1, 1});
   const Bounds bounds = frame_bounds(frame);
-  Camera camera;
-  camera.position = {0, 1.2f, 3.5f};
-  camera.target = {0, 0.4f, 0};
-  const View cam = camera_view(camera, bounds, 320, 240);
+  const View cam = view_of(bounds, {0, 1.2f, 3.5f});
   GroundDisc ground{true, {0, 0, 0}, {0, 1, 0}, {0, 0, 0}, 4 * bounds.radius};
   const View light = light_view({-0.5f, -1, -0.45f}, bounds, 512);
   const float texel = 2 * bounds.radius / 512;
@@ -145,12 +150,10 @@ TEST(ShadingRegions, TileTheScreenAndLeaveOutTheEmptySky) {
 TEST(ShadingRegions, DrawnSplatsBoundTheLitRectangleTighterThanTheBox) {
   SplatFrame frame = test::fibonacci_sphere(4000, {0, 0.5f, 0}, 0.4f, {1, 1, 1});
   const Bounds bounds = frame_bounds(frame);
-  Camera camera;
-  camera.position = {0, 0.9f, 1.6f};
-  camera.target = {0, 0.4f, 0};
-  const View cam = camera_view(camera, bounds, 320, 240);
+  const glm::vec3 eye(0, 0.9f, 1.6f);
+  const View cam = view_of(bounds, eye);
   SplatSelection sel;
-  select_front_facing_perspective(frame, 0, frame.centers.size(), camera.position, cam, 1.0f, sel);
+  select_front_facing_perspective(frame, 0, frame.centers.size(), eye, cam, 1.0f, sel);
   ASSERT_GT(sel.points.size(), 1000u);
   const ShadingRegions box = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {});
   const ShadingRegions tight = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn);
