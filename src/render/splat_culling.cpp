@@ -5,6 +5,13 @@
 
 namespace pba {
 
+void DrawnSplats::merge(const DrawnSplats& o) {
+  points_lo = glm::min(points_lo, o.points_lo);
+  points_hi = glm::max(points_hi, o.points_hi);
+  quads_lo = glm::min(quads_lo, o.quads_lo);
+  quads_hi = glm::max(quads_hi, o.quads_hi);
+}
+
 void SplatArrays::clear() {
   centers.clear();
   axis_u.clear();
@@ -23,48 +30,91 @@ void SplatArrays::push_back(const SplatFrame& f, size_t i) {
 
 namespace {
 
-// True if splat i is drawn as a point: its estimated image radius (generous for off-axis
-// stretch) is at most kMaxPointRadiusPx, its centre lies in front of the eye, and its point
-// lies inside the image (GL drops a point whose centre is clipped, even if part of it shows).
-bool is_point(const SplatFrame& f, size_t i, const View& view, float prefilter_px) {
+// Per view: the lengths of the projection's rows 0, 1 and 3 (x, y, w) over eye-space xyz.
+struct ProjectionRows {
+  float x, y, w;
+  explicit ProjectionRows(const glm::mat4& p)
+      : x(glm::length(glm::vec3(p[0][0], p[1][0], p[2][0]))),
+        y(glm::length(glm::vec3(p[0][1], p[1][1], p[2][1]))),
+        w(glm::length(glm::vec3(p[0][3], p[1][3], p[2][3]))) {}
+};
+
+// How splat i is drawn: `point` if its estimated image radius (generous for off-axis stretch)
+// is at most kMaxPointRadiusPx, its centre lies in front of the eye, and its point lies inside
+// the image (GL drops a point whose centre is clipped, even if part of it shows). Then `px` is
+// its centre's window position and `half_px` at least half the side of the square
+// splat_point.vert.glsl draws: the rows of its Jacobian J, d(px)/d(eye) · (u, v), are no
+// longer than |d(px)/d(eye)| · √(|u|² + |v|²), and d(px.x)/d(eye) = (W/2)(P₀ − ndc.x P₃)/w.
+struct Shape {
+  bool point = false;
+  float radius = 0;  // the longer axis, world units
+  glm::vec2 px{0};
+  float half_px = 0;
+};
+
+Shape shape(const SplatFrame& f, size_t i, const View& view, const ProjectionRows& rows,
+            float prefilter_px) {
+  Shape out;
   const glm::vec4 c = view.view * glm::vec4(f.centers[i], 1.0f);
   const float r = std::max(glm::length(f.axis_u[i]), glm::length(f.axis_v[i]));
+  out.radius = r;
   const float depth = view.ortho ? 1.0f : -c.z;
-  if (!(depth > 4 * r)) return false;  // close to the eye: perspective is far from affine
+  if (!(depth > 4 * r)) return out;  // close to the eye: perspective is far from affine
   const float px_per_unit = 0.5f * view.viewport.y * view.proj[1][1] / depth;
   const float radius_px = 1.5f * r * px_per_unit + 1.5f * prefilter_px + 2.0f;
-  if (radius_px > kMaxPointRadiusPx) return false;
+  if (radius_px > kMaxPointRadiusPx) return out;
   const glm::vec4 clip = view.proj * c;
-  const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * view.viewport;
-  return px.x >= radius_px && px.y >= radius_px && px.x <= view.viewport.x - radius_px &&
-         px.y <= view.viewport.y - radius_px;
+  const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+  out.px = (ndc * 0.5f + 0.5f) * view.viewport;
+  out.point = out.px.x >= radius_px && out.px.y >= radius_px &&
+              out.px.x <= view.viewport.x - radius_px && out.px.y <= view.viewport.y - radius_px;
+  const float gain = std::max(view.viewport.x * (rows.x + std::abs(ndc.x) * rows.w),
+                              view.viewport.y * (rows.y + std::abs(ndc.y) * rows.w));
+  out.half_px = std::max(0.5f * gain / clip.w * std::sqrt(2.0f) * r, prefilter_px) + 0.05f;
+  return out;
 }
 
 template <typename Facing>
-void select_if(const SplatFrame& f, Facing facing, const View& view, float prefilter_px,
-               SplatSelection& out) {
+void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, const View& view,
+               float prefilter_px, SplatSelection& out) {
   out.points.clear();
   out.quads.clear();
-  for (size_t i = 0; i < f.centers.size(); ++i) {
+  out.drawn = DrawnSplats{};
+  DrawnSplats& d = out.drawn;
+  const ProjectionRows rows(view.proj);
+  for (size_t i = begin; i < end; ++i) {
     if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
-    (is_point(f, i, view, prefilter_px) ? out.points : out.quads).push_back(f, i);
+    const Shape s = shape(f, i, view, rows, prefilter_px);
+    if (s.point) {
+      out.points.push_back(f, i);
+      d.points_lo = glm::min(d.points_lo, s.px - s.half_px);
+      d.points_hi = glm::max(d.points_hi, s.px + s.half_px);
+    } else {
+      out.quads.push_back(f, i);
+      d.quads_lo = glm::min(d.quads_lo, f.centers[i] - 1.5f * s.radius);
+      d.quads_hi = glm::max(d.quads_hi, f.centers[i] + 1.5f * s.radius);
+    }
   }
 }
 
 }  // namespace
 
-void select_front_facing_perspective(const SplatFrame& frame, const glm::vec3& eye,
-                                     const View& view, float prefilter_px, SplatSelection& out) {
+void select_front_facing_perspective(const SplatFrame& frame, size_t begin, size_t end,
+                                     const glm::vec3& eye, const View& view, float prefilter_px,
+                                     SplatSelection& out) {
   select_if(
-      frame, [&](const glm::vec3& n, const glm::vec3& c) { return glm::dot(n, eye - c) > 0; }, view,
+      frame, begin, end,
+      [&](const glm::vec3& n, const glm::vec3& c) { return glm::dot(n, eye - c) > 0; }, view,
       prefilter_px, out);
 }
 
-void select_front_facing_orthographic(const SplatFrame& frame, const glm::vec3& view_direction,
-                                      const View& view, float prefilter_px, SplatSelection& out) {
+void select_front_facing_orthographic(const SplatFrame& frame, size_t begin, size_t end,
+                                      const glm::vec3& view_direction, const View& view,
+                                      float prefilter_px, SplatSelection& out) {
   select_if(
-      frame, [&](const glm::vec3& n, const glm::vec3&) { return glm::dot(n, view_direction) < 0; },
-      view, prefilter_px, out);
+      frame, begin, end,
+      [&](const glm::vec3& n, const glm::vec3&) { return glm::dot(n, view_direction) < 0; }, view,
+      prefilter_px, out);
 }
 
 }  // namespace pba
