@@ -148,7 +148,7 @@ Collider collider(const ColliderSpec& c) {
 // Surfels from surface samples of `solid` placed by rotation r and translation t; splat radii
 // for hole-free coverage, shortened along directions of high convex curvature; the sample's own
 // colour where the mesh has one, else `color`; clip lines where a splat reaches over one of the
-// solid's sharp edges.
+// solid's sharp edges or past a thin rim of its surface.
 void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples, const Mat3& r,
                     const Vec3& t, const Color& color, std::size_t body, Surfels& out) {
   std::vector<Vec3> centers;
@@ -161,16 +161,23 @@ void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples
   curvature_limited_axes(centers, normals, radii, CurvatureLimit{}, axis_u, axis_v, &inset);
   // Secant splats: each centre sunk by (most of) its rim height, so the rim meets the surface
   // instead of standing out of it past the outline.
+  const std::vector<Vec3> points = centers;
   for (std::size_t k = 0; k < centers.size(); ++k) centers[k] -= inset[k] * normals[k];
+  std::vector<ClipLines> clips(samples.size(),
+                               ClipLines{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()});
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const SurfacePoint& p = samples[k];
-    const Vec3 &u = axis_u[k], &v = axis_v[k];
-    ClipLines clip{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
     // The splat's quad reaches past its disc by the prefilter's stretch: two radii.
     const std::vector<ClipPlane> planes = solid.sharp_edges(p.position, p.normal, 2 * radii[k]);
     for (std::size_t j = 0; j < std::min<std::size_t>(planes.size(), 2); ++j)
-      clip[j] = clip_line(p.position - inset[k] * p.normal, r.transpose() * u, r.transpose() * v,
-                          planes[j].m, planes[j].h);
+      clips[k][j] = clip_line(p.position - inset[k] * p.normal, r.transpose() * axis_u[k],
+                              r.transpose() * axis_v[k], planes[j].m, planes[j].h);
+  }
+  add_rim_clip_lines(points, axis_u, axis_v, radii, RimClip{}, clips);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const SurfacePoint& p = samples[k];
+    const Vec3 &u = axis_u[k], &v = axis_v[k];
+    const ClipLines& clip = clips[k];
     out.center.push_back(centers[k]);
     out.axis_u.push_back(u);
     out.axis_v.push_back(v);

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "sim/point_index.h"
 
@@ -97,6 +98,56 @@ void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<
       if (inset) (*inset)[s] = limit.inset * rim;
       axis_u[s] = axis[0] * d0;
       axis_v[s] = axis[1] * d1;
+    }
+  }
+}
+
+void add_rim_clip_lines(const std::vector<Vec3>& points, const std::vector<Vec3>& axis_u,
+                        const std::vector<Vec3>& axis_v, const std::vector<double>& radii,
+                        const RimClip& rim, std::vector<ClipLines>& clip) {
+  constexpr int kDirections = 32;
+  const PointIndex index(points);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> neighbours;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ps = 0; ps < static_cast<std::ptrdiff_t>(points.size()); ++ps) {
+      const auto s = static_cast<std::size_t>(ps);
+      ClipLines& lines = clip[s];
+      const double lu = axis_u[s].norm(), lv = axis_v[s].norm(), r = radii[s];
+      if (lu <= 0 || lv <= 0) continue;
+      const Vec3 eu = axis_u[s] / lu, ev = axis_v[s] / lv;
+      auto free_slot = [&]() -> int {
+        for (int j = 0; j < 2; ++j)
+          if (lines[j].head<2>().isZero()) return j;
+        return -1;
+      };
+      if (free_slot() < 0) continue;
+      index.within(points[s], rim.reach * r, s, neighbours);
+      for (int slot = free_slot(); slot >= 0; slot = free_slot()) {
+        // The direction d (in the unit axes) that cuts deepest into the ellipse.
+        double best_cut = rim.min_cut * r, best_h = 0;
+        Eigen::Vector2d best = Eigen::Vector2d::Zero();
+        for (int k = 0; k < kDirections; ++k) {
+          const double a = 2 * std::numbers::pi * k / kDirections;
+          const Eigen::Vector2d d(std::cos(a), std::sin(a));
+          bool apart = true;  // from the lines already there
+          for (const Eigen::Vector3f& l : lines)
+            if (!l.head<2>().isZero() &&
+                Eigen::Vector2d(l.x() / lu, l.y() / lv).normalized().dot(d) > 0.5)
+              apart = false;
+          if (!apart) continue;
+          const Vec3 m = d.x() * eu + d.y() * ev;
+          double h = 0;
+          for (std::uint32_t j : neighbours) h = std::max(h, m.dot(points[j] - points[s]));
+          const double cut = std::hypot(d.x() * lu, d.y() * lv) - h;
+          if (cut > best_cut) best_cut = cut, best_h = h, best = d;
+        }
+        if (best.isZero()) break;
+        // m·x <= m·p + h in the splat's (s, t): m·u = d.x·|u|, m·v = d.y·|v|, and m lies in
+        // the tangent plane, so m·centre = m·p.
+        lines[slot] = Eigen::Vector3d(best.x() * lu, best.y() * lv, best_h).cast<float>();
+      }
     }
   }
 }

@@ -81,4 +81,21 @@ void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<
                             std::vector<Vec3>& axis_u, std::vector<Vec3>& axis_v,
                             std::vector<double>* inset = nullptr);
 
+// Clip lines along thin rims, where the surface folds back within a splat's reach (an ear's
+// rim, a paw's edge): a splat whose ellipse reaches, in some direction m of its tangent
+// plane, past every surface point within `reach` radii of it (past their support
+// m·x <= m·p + h) stands out beyond the rim there, and gets that support plane as a clip
+// line, so it ends at the rim's outermost point. Flat and gently curved surfaces have points
+// farther out in every direction and get none. `points` are the surfels' surface points
+// (before the secant inset, which moves a centre along its normal and so changes no line);
+// lines already in `clip` stay, and a rim line goes only into a free slot, more than 60° from
+// the line there (a box's edge keeps its own).
+struct RimClip {
+  double reach = 2.0;     // the points' ball, in splat radii
+  double min_cut = 0.05;  // least depth cut off the ellipse, in splat radii
+};
+void add_rim_clip_lines(const std::vector<Vec3>& points, const std::vector<Vec3>& axis_u,
+                        const std::vector<Vec3>& axis_v, const std::vector<double>& radii,
+                        const RimClip& rim, std::vector<ClipLines>& clip);
+
 }  // namespace pba
