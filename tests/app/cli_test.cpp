@@ -79,9 +79,9 @@ TEST_P(BadJobs, FailValidationAndRenderWithTheirMessage) {
           std::make_unique<e2e::Child>(std::vector<std::string>{"validate", job}, capture);
       e2e::ChildOptions in_case_dir;
       in_case_dir.cwd = cases[i].cwd;
-      cases[i].render = std::make_unique<e2e::Child>(
-          std::vector<std::string>{"render", job, "--quiet"}, capture,
-          std::map<std::string, std::string>{}, in_case_dir);
+      cases[i].render =
+          std::make_unique<e2e::Child>(std::vector<std::string>{"render", job, "--quiet"}, capture,
+                                       std::map<std::string, std::string>{}, in_case_dir);
     }
     for (std::size_t i = b; i < e; ++i) {
       const Case& c = cases[i];
