@@ -113,7 +113,8 @@ std::string encode(const CachedFrame& f) {
   put_vecs(b, s.sphere_centers);
   put_vecs(b, s.sphere_colors);
   b.append(reinterpret_cast<const char*>(s.sphere_radii.data()), s.sphere_radii.size() * 4);
-  // Clip lines of the clipped splats only (those at sharp edges): their indices, then the lines.
+  // Clip lines of the clipped splats only (sharp edges and thin rims): their indices, then the
+  // lines.
   std::vector<std::uint32_t> clipped;
   for (std::size_t i = 0; i < s.clips.size(); ++i)
     if (s.clips[i].a != glm::vec3(0.0f) || s.clips[i].b != glm::vec3(0.0f))
