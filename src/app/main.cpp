@@ -248,17 +248,15 @@ void run_figure(Command& c, const Summary& summary) {
 // Runs the parsed command; pba's exceptions propagate to main.
 int run(Command& c) {
   pba::quiet_ffmpeg_log();
-  const int threads = pba::parse_count(c.jo.threads, "--threads");
   const pba::ThreadUse use =
       *c.render ? (c.from_cache.empty() ? pba::ThreadUse::SimAndRender : pba::ThreadUse::RenderOnly)
       : *c.fig  ? pba::ThreadUse::RenderOnly
       : *c.str  ? pba::ThreadUse::SmallBodies
                 : pba::ThreadUse::Simulate;
-  const pba::ThreadPlan plan =
-      pba::plan_threads(threads, use, omp_get_num_procs(), std::getenv("LP_NUM_THREADS"));
-  pba::apply_thread_plan(plan);
+  const pba::ThreadPlan plan = pba::apply_threads(c.jo.threads, use);
   const Summary summary(c.jo.quiet);
-  if (*c.sweep || *c.sweep_task || *c.sweep_collect) return run_sweep_command(c, threads);
+  if (*c.sweep || *c.sweep_task || *c.sweep_collect)
+    return run_sweep_command(c, pba::parse_count(c.jo.threads, "--threads"));
   if (*c.pieces) {
     c.popt.jobs = pba::parse_count(c.jobs, "--jobs");
     c.popt.cpus = pba::parse_count(c.cpus, "--cpus");
