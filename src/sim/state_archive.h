@@ -123,6 +123,7 @@ class StateReader {
   }
   void take(void* dst, std::size_t n) {
     if (n > b_.size() - at_) damaged();
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
     std::memcpy(dst, b_.data() + at_, n);
     at_ += n;
   }
