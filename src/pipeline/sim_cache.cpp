@@ -71,6 +71,7 @@ class Input {
  private:
   void take(void* dst, std::size_t n) {
     if (n > b_.size() - at_) throw InputError(path_ + ": truncated cache frame");
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
     std::memcpy(dst, b_.data() + at_, n);
     at_ += n;
   }
