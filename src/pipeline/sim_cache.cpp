@@ -10,6 +10,7 @@
 #include "pipeline/atomic_write.h"
 #include "pipeline/file_bytes.h"
 #include "pipeline/header_lines.h"
+#include "util/byte_reader.h"
 #include "util/error.h"
 #include "util/output_paths.h"
 #include "util/version.h"
@@ -54,30 +55,23 @@ void put_vecs(std::string& b, const std::vector<glm::vec3>& v) {
 
 class Input {
  public:
-  Input(const std::string& bytes, const std::string& path) : b_(bytes), path_(path) {}
+  Input(const std::string& bytes, const std::string& path)
+      : in_(bytes, path + ": truncated cache frame") {}
   template <typename T>
   T get() {
     T v;
-    take(&v, sizeof v);
+    in_.take(&v, sizeof v);
     return v;
   }
   template <typename T>
   void get(std::vector<T>& v, std::size_t n) {
     v.resize(n);
-    take(v.data(), n * sizeof(T));
+    in_.take(v.data(), n * sizeof(T));
   }
-  bool done() const { return at_ == b_.size(); }
+  bool done() const { return in_.done(); }
 
  private:
-  void take(void* dst, std::size_t n) {
-    if (n > b_.size() - at_) throw InputError(path_ + ": truncated cache frame");
-    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
-    std::memcpy(dst, b_.data() + at_, n);
-    at_ += n;
-  }
-  const std::string& b_;
-  const std::string& path_;
-  std::size_t at_ = 0;
+  ByteReader in_;
 };
 
 // Splat colours are few (one per object, a few for colliders): a palette and a 16-bit index

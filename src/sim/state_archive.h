@@ -9,13 +9,12 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <cstring>
 #include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-#include "util/error.h"
+#include "util/byte_reader.h"
 
 namespace pba {
 
@@ -83,14 +82,15 @@ class StateReader {
  public:
   static constexpr bool reading = true;
   // `what` names the source in errors ("DIR/checkpoint.pbak").
-  StateReader(const std::string& bytes, std::string what) : b_(bytes), what_(std::move(what)) {}
+  StateReader(const std::string& bytes, const std::string& what)
+      : in_(bytes, what + ": damaged checkpoint (its state is shorter than it says)") {}
   // The reader views `bytes`: a temporary would dangle.
-  StateReader(std::string&&, std::string) = delete;
+  StateReader(std::string&&, const std::string&) = delete;
   template <typename... T>
   void operator()(T&... v) {
     (get(v), ...);
   }
-  bool done() const { return at_ == b_.size(); }
+  bool done() const { return in_.done(); }
 
  private:
   template <typename T>
@@ -99,15 +99,15 @@ class StateReader {
     if constexpr (requires(T & t, StateReader & r) { t.state(r); }) {
       v.state(*this);
     } else if constexpr (is_flat<T>()) {
-      take(&v, sizeof v);
+      in_.take(&v, sizeof v);
     } else if constexpr (is_vector<T>::value) {
       std::uint64_t n = 0;
       get(n);
       using E = typename T::value_type;
-      if (n > b_.size() - at_) damaged();  // every element takes at least one byte
+      if (n > in_.left()) in_.too_short();  // every element takes at least one byte
       v.resize(n);
       if constexpr (is_flat<E>())
-        take(v.data(), n * sizeof(E));
+        in_.take(v.data(), n * sizeof(E));
       else
         for (auto& e : v) get(e);
     } else if constexpr (is_optional<T>::value) {
@@ -121,18 +121,7 @@ class StateReader {
       }
     }
   }
-  void take(void* dst, std::size_t n) {
-    if (n > b_.size() - at_) damaged();
-    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
-    std::memcpy(dst, b_.data() + at_, n);
-    at_ += n;
-  }
-  [[noreturn]] void damaged() const {
-    throw InputError(what_ + ": damaged checkpoint (its state is shorter than it says)");
-  }
-  const std::string& b_;
-  std::string what_;
-  std::size_t at_ = 0;
+  ByteReader in_;
 };
 
 }  // namespace pba
