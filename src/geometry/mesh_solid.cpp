@@ -2,7 +2,8 @@
 // (winding_number.h), answered in O(1) away from the surface by a cell grid (inside_grid.h)
 // and exactly near it; volume = signed volume, surface samples by area-weighted candidates and
 // Poisson-disk elimination with smooth (vertex-interpolated) normals and interpolated vertex
-// colours; its convex creases clip the splats near them (sharp_edges).
+// colours; its convex creases clip the splats near them (sharp_edges), and so do the faces of
+// its convex patches (supporting_faces).
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -44,17 +45,29 @@ class MeshSolid final : public Solid {
       for (int k = 0; k < 3; ++k) vertex_normals_[t[k]] += n;
     }
     for (Eigen::Vector3d& vn : vertex_normals_) vn.normalize();
+    for (const Eigen::Vector3i& t : mesh_.triangles) {
+      const Eigen::Vector3d c =
+          (mesh_.vertices[t[0]] + mesh_.vertices[t[1]] + mesh_.vertices[t[2]]) / 3.0;
+      double radius = 0;
+      for (int k = 0; k < 3; ++k) radius = std::max(radius, (mesh_.vertices[t[k]] - c).norm());
+      face_centre_.push_back(c);
+      face_radius_.push_back(radius);
+    }
     find_creases();
   }
 
-  // Smooth shading normal: vertex normals interpolated across the face, except across sharp
-  // creases (more than 60 degrees from the face normal), where the face normal is kept.
+  // Smooth shading normal: the corners' normals interpolated across the face, a corner's normal
+  // being its vertex normal, or the face normal where that is more than 60 degrees away (a
+  // crease: the vertex normal split there, as a renderer splits it). The reference picture of
+  // docs/render-quality.md shades the triangles with the same corners.
   Eigen::Vector3d shading_normal(std::size_t f, double w0, double w1, double w2) const {
     const Eigen::Vector3i& t = mesh_.triangles[f];
-    const Eigen::Vector3d n =
-        (w0 * vertex_normals_[t[0]] + w1 * vertex_normals_[t[1]] + w2 * vertex_normals_[t[2]])
-            .normalized();
-    return n.allFinite() && n.dot(normals_[f]) > 0.5 ? n : normals_[f];
+    auto corner = [&](int k) -> const Eigen::Vector3d& {
+      const Eigen::Vector3d& vn = vertex_normals_[t[k]];
+      return vn.dot(normals_[f]) > 0.5 ? vn : normals_[f];
+    };
+    const Eigen::Vector3d n = (w0 * corner(0) + w1 * corner(1) + w2 * corner(2)).normalized();
+    return n.allFinite() ? n : normals_[f];
   }
 
   // The plane of the face across each convex crease within `reach` of p, nearest first; the
@@ -81,6 +94,31 @@ class MeshSolid final : public Solid {
               [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<ClipPlane> planes;
     for (const auto& q : near) planes.push_back(q.second);
+    return planes;
+  }
+
+  // The faces within `reach` of p whose planes have every vertex of those faces behind them
+  // (to a thousandth of the reach): the facets of a convex patch, as at the ear's thin tip.
+  std::vector<ClipPlane> supporting_faces(const Eigen::Vector3d& p, double reach) const override {
+    std::vector<std::size_t> near;
+    for (std::size_t f = 0; f < mesh_.triangles.size(); ++f)
+      if ((p - face_centre_[f]).norm() < face_radius_[f] + reach && distance_to_face(f, p) < reach)
+        near.push_back(f);
+    // The local surface: the vertices of the faces within reach.
+    std::vector<int> verts;
+    for (std::size_t f : near)
+      for (int k = 0; k < 3; ++k) verts.push_back(mesh_.triangles[f][k]);
+    std::sort(verts.begin(), verts.end());
+    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+    const double tol = 1e-3 * reach;
+    std::vector<ClipPlane> planes;
+    for (std::size_t f : near) {
+      const Eigen::Vector3d& m = normals_[f];
+      const double h = m.dot(mesh_.vertices[mesh_.triangles[f][0]]);
+      const bool supporting = std::all_of(
+          verts.begin(), verts.end(), [&](int v) { return m.dot(mesh_.vertices[v]) <= h + tol; });
+      if (supporting) planes.push_back({m, h});
+    }
     return planes;
   }
 
@@ -147,6 +185,32 @@ class MeshSolid final : public Solid {
       }
   }
 
+  // Distance from p to face f.
+  double distance_to_face(std::size_t f, const Eigen::Vector3d& p) const {
+    const Eigen::Vector3i& t = mesh_.triangles[f];
+    const Eigen::Vector3d &a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]],
+                          &c = mesh_.vertices[t[2]];
+    // Ericson, Real-Time Collision Detection 5.1.5: the closest point by Voronoi regions.
+    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return ap.norm();
+    const Eigen::Vector3d bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return bp.norm();
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+    const Eigen::Vector3d cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return cp.norm();
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+      return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+    const double denom = 1.0 / (va + vb + vc);
+    return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+  }
+
   TriangleMesh mesh_;
   WindingNumber winding_;
   InsideGrid grid_;
@@ -154,6 +218,8 @@ class MeshSolid final : public Solid {
   Aabb bounds_;
   std::vector<double> cumulative_area_;
   std::vector<Eigen::Vector3d> normals_, vertex_normals_;
+  std::vector<Eigen::Vector3d> face_centre_;  // a ball around each face: a quick distance bound
+  std::vector<double> face_radius_;
   std::vector<Crease> creases_;
 };
 

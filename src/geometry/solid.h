@@ -50,6 +50,13 @@ class Solid {
     (void)p, (void)n, (void)reach;
     return {};
   }
+  // The planes of the surface's own faces within `reach` of p that the surface within
+  // `reach` lies behind (a convex patch's facets, as at a mesh's thin tip): bounds on where a
+  // splat there may reach. None on solids without faces.
+  virtual std::vector<ClipPlane> supporting_faces(const Eigen::Vector3d& p, double reach) const {
+    (void)p, (void)reach;
+    return {};
+  }
 };
 
 // === Primitives (all dimensions in metres, centred at the origin)

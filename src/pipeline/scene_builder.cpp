@@ -148,7 +148,7 @@ Collider collider(const ColliderSpec& c) {
 // Surfels from surface samples of `solid` placed by rotation r and translation t; splat radii
 // for hole-free coverage, shortened along directions of high convex curvature; the sample's own
 // colour where the mesh has one, else `color`; clip lines where a splat reaches over one of the
-// solid's sharp edges or past a thin rim of its surface.
+// solid's sharp edges, past its convex patch's faces or past a thin rim of its surface.
 void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples, const Mat3& r,
                     const Vec3& t, const Color& color, std::size_t body, Surfels& out) {
   std::vector<Vec3> centers;
@@ -169,9 +169,13 @@ void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples
     const SurfacePoint& p = samples[k];
     // The splat's quad reaches past its disc by the prefilter's stretch: two radii.
     const std::vector<ClipPlane> planes = solid.sharp_edges(p.position, p.normal, 2 * radii[k]);
+    const Vec3 c = p.position - inset[k] * p.normal, u = r.transpose() * axis_u[k],
+               v = r.transpose() * axis_v[k];
     for (std::size_t j = 0; j < std::min<std::size_t>(planes.size(), 2); ++j)
-      clips[k][j] = clip_line(p.position - inset[k] * p.normal, r.transpose() * axis_u[k],
-                              r.transpose() * axis_v[k], planes[j].m, planes[j].h);
+      clips[k][j] = clip_line(c, u, v, planes[j].m, planes[j].h);
+    const FaceClip face;
+    add_face_clip_lines(c, u, v, radii[k],
+                        solid.supporting_faces(p.position, face.reach * radii[k]), face, clips[k]);
   }
   add_rim_clip_lines(points, axis_u, axis_v, radii, RimClip{}, clips);
   for (std::size_t k = 0; k < samples.size(); ++k) {

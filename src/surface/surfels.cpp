@@ -152,4 +152,36 @@ void add_rim_clip_lines(const std::vector<Vec3>& points, const std::vector<Vec3>
   }
 }
 
+void add_face_clip_lines(const Vec3& c, const Vec3& u, const Vec3& v, double r,
+                         const std::vector<ClipPlane>& faces, const FaceClip& face,
+                         ClipLines& lines) {
+  const double lu = u.norm(), lv = v.norm();
+  if (lu <= 0 || lv <= 0) return;
+  // A line's direction in the unit axes, to keep two lines apart.
+  auto direction = [&](const Eigen::Vector3f& l) {
+    return Eigen::Vector2d(l.x() / lu, l.y() / lv).normalized();
+  };
+  std::vector<std::pair<double, Eigen::Vector3f>> cuts;  // (how far it stands out, line)
+  for (const ClipPlane& f : faces) {
+    const Eigen::Vector3f l = clip_line(c, u, v, f.m, f.h + face.offset * r);
+    // The ellipse reaches √(a² + b²) along m from its centre, the line lies c from it.
+    const double out = std::hypot(l.x(), l.y()) - l.z();
+    if (out > face.min_cut * r) cuts.push_back({out, l});
+  }
+  std::sort(cuts.begin(), cuts.end(),
+            [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (const auto& cut : cuts) {
+    int slot = -1;
+    bool apart = true;
+    for (int j = 1; j >= 0; --j) {
+      if (lines[j].head<2>().isZero())
+        slot = j;
+      else if (direction(lines[j]).dot(direction(cut.second)) > 0.5)
+        apart = false;
+    }
+    if (slot < 0) return;
+    if (apart) lines[slot] = cut.second;
+  }
+}
+
 }  // namespace pba

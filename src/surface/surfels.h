@@ -5,6 +5,7 @@
 #include <array>
 #include <vector>
 
+#include "geometry/solid.h"
 #include "sim/phyxels.h"
 
 namespace pba {
@@ -97,5 +98,20 @@ struct RimClip {
 void add_rim_clip_lines(const std::vector<Vec3>& points, const std::vector<Vec3>& axis_u,
                         const std::vector<Vec3>& axis_v, const std::vector<double>& radii,
                         const RimClip& rim, std::vector<ClipLines>& clip);
+
+// Clip lines from the solid's own faces (Solid::supporting_faces): a splat on a mesh's
+// convex patch that stands more than `offset` past a face's plane m·x <= h there (its smooth
+// normal tilts it out of the coarse facets at a thin tip) gets the line of m·x <= h + offset,
+// in (s, t) of the splat (c, u, v), where it stands out by more than `min_cut`, deepest first,
+// into the free slots of `lines`, more than 60° from the line already there. All lengths in
+// splat radii r.
+struct FaceClip {
+  double reach = 2.0;    // the faces' reach, as the rim lines' ball
+  double offset = 0.05;  // how far past a face the splat may reach
+  double min_cut = 0.05;
+};
+void add_face_clip_lines(const Vec3& c, const Vec3& u, const Vec3& v, double r,
+                         const std::vector<ClipPlane>& faces, const FaceClip& face,
+                         ClipLines& lines);
 
 }  // namespace pba
