@@ -34,6 +34,44 @@ TEST(GeomMeshSolid, RejectsOpenMeshAndBadScale) {
       {"cube.obj", "scale"});
 }
 
+// An octahedron of unit radius whose top vertex is pushed down to y = −0.3: a convex bottom
+// half and a dent on top.
+TriangleMesh dented_octahedron() {
+  TriangleMesh m;
+  m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, -0.3, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int sx : {1, -1})
+    for (int sy : {1, -1})
+      for (int sz : {1, -1}) {
+        const int x = sx > 0 ? 0 : 1, y = sy > 0 ? 2 : 3, z = sz > 0 ? 4 : 5;
+        if (sx * sy * sz > 0)
+          m.triangles.emplace_back(x, y, z);
+        else
+          m.triangles.emplace_back(x, z, y);
+      }
+  return m;
+}
+
+// The faces a splat may not reach past (clip lines from the mesh's own faces): on a convex
+// patch its faces, at a dent none (its faces' planes cut through the surface around it).
+TEST(GeomMeshSolid, SupportingFacesAreAConvexPatchsFaces) {
+  const auto cube = make_mesh_solid(load_mesh(test::geometry_data("cube.obj")), 2.0, "cube.obj");
+  const auto corner = cube->supporting_faces({0.95, 0.95, 0.95}, 0.2);
+  Eigen::Vector3d seen = Eigen::Vector3d::Zero();
+  for (const ClipPlane& p : corner) {
+    EXPECT_NEAR(p.m.maxCoeff(), 1.0, 1e-12);  // an axis, the face at +1
+    EXPECT_NEAR(p.h, 1.0, 1e-12);
+    seen += p.m;
+  }
+  EXPECT_TRUE((seen.array() > 0.5).all());                      // all three faces
+  EXPECT_TRUE(cube->supporting_faces({0, 0, 0}, 0.5).empty());  // no face within reach
+  // Recentred on its box: the dent's vertex at y = 0.2, a bottom face's centre at y = 1/6.
+  const auto dented = make_mesh_solid(dented_octahedron(), 1.0, "dented");
+  EXPECT_TRUE(dented->supporting_faces({0, 0.2, 0}, 0.3).empty());
+  const auto bottom = dented->supporting_faces({1.0 / 3, 1.0 / 6, 1.0 / 3}, 0.1);
+  ASSERT_EQ(bottom.size(), 1u);
+  EXPECT_TRUE(bottom[0].m.isApprox(Eigen::Vector3d(1, -1, 1).normalized()));
+}
+
 // A mesh's convex creases clip like a box's edges: a flat-shaded sample near one gets the
 // other face's plane; the face diagonals (coplanar triangles) and smooth samples get none.
 TEST(GeomMeshSolid, ConvexCreasesAreSharpEdges) {

@@ -33,11 +33,13 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   const QualityReport q = measure_quality(load_job(quality_job("bunny_closeup")), 0);
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);
-  EXPECT_GE(q.inside_psnr_db, 35.0);  // 39.8 dB measured
-  EXPECT_GE(q.psnr_db, 32.3);         // 32.8 (30.4 tangent ellipses, 27.0 round splats)
-  EXPECT_GE(q.ssim, 0.97);            // 0.9766
-  EXPECT_LT(q.silhouette_px, 0.45);   // 0.38 (0.64 tangent ellipses, 1.40 round splats)
-  EXPECT_EQ(q.speckles, 0);           // 94 before the shadow pass pushed the splats back
+  EXPECT_GE(q.inside_psnr_db, 40.5);  // 41.7 dB measured (39.8 with the crease rule per point)
+  // 34.0 (33.6 without the face clip lines, 33.1 with neither, 30.4 tangent ellipses, 27.0
+  // round splats)
+  EXPECT_GE(q.psnr_db, 33.7);
+  EXPECT_GE(q.ssim, 0.975);          // 0.9793
+  EXPECT_LT(q.silhouette_px, 0.34);  // 0.30 (0.35 before, 0.64 tangent ellipses, 1.40 round)
+  EXPECT_EQ(q.speckles, 0);          // 94 before the shadow pass pushed the splats back
 }
 
 // A deformed frame's reference is the mesh moved by the surfels' displacement field: the
@@ -47,8 +49,8 @@ TEST(RenderQuality, DeformedFrameMatchesTheDisplacedMesh) {
   const JobSpec job = load_job(quality_job("bunny_closeup"));
   const QualityReport q = measure_quality(job, 1);
   ASSERT_TRUE(q.has_reference);
-  EXPECT_GE(q.inside_psnr_db, 35.0);  // 39.7 dB measured (32.8 over the box)
-  EXPECT_LT(q.silhouette_px, 0.45);   // 0.41
+  EXPECT_GE(q.inside_psnr_db, 35.0);  // 41.3 dB measured (33.8 over the box)
+  EXPECT_LT(q.silhouette_px, 0.45);   // 0.33
   EXPECT_EQ(q.speckles, 0);
   const QualityReport rest = measure_quality(job, 0);
   ASSERT_GT(psnr_db(q.splats, rest.reference, q.box), 0.0);
