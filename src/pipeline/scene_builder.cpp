@@ -165,7 +165,10 @@ void append_surfels(const Solid& solid, const std::vector<SurfacePoint>& samples
   for (std::size_t k = 0; k < centers.size(); ++k) centers[k] -= inset[k] * normals[k];
   std::vector<ClipLines> clips(samples.size(),
                                ClipLines{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()});
-  for (std::size_t k = 0; k < samples.size(); ++k) {
+  // Each splat's lines are its own (the face search is the set-up's costly part on a mesh).
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t pk = 0; pk < static_cast<std::ptrdiff_t>(samples.size()); ++pk) {
+    const auto k = static_cast<std::size_t>(pk);
     const SurfacePoint& p = samples[k];
     // The splat's quad reaches past its disc by the prefilter's stretch: two radii.
     const std::vector<ClipPlane> planes = solid.sharp_edges(p.position, p.normal, 2 * radii[k]);
