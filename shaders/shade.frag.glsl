@@ -6,10 +6,11 @@
 // Everything is in eye space. Compiled per renderer with PBA_LIGHT_COUNT, PBA_SHADOWS and
 // PBA_GROUND defined: constant loops and no dead branches are several times faster on
 // llvmpipe than uniform-driven ones. The pass is drawn in scissor rectangles
-// (render/shading_regions.h) with four variants: the full one where the shadow map may be
-// read, PBA_SHADOWS 0 where it cannot be, PBA_SPLATS 0 (and no shadows) where only the
-// ground can show, and PBA_BACKGROUND_ONLY where neither a splat nor the ground can show
-// (llvmpipe would run every branch for every pixel).
+// (render/shading_regions.h) with six variants: the full one where a splat may show and the
+// shadow map may be read, PBA_SHADOWS 0 where it cannot be, PBA_SPLATS 0 where only the
+// ground can show (with shadows or without), PBA_INNER_GROUND where only the ground's inner
+// disc can, and PBA_BACKGROUND_ONLY where neither a splat nor the ground can show (llvmpipe
+// would run every branch for every pixel); the last two are one colour (shade.vert.glsl).
 #ifndef PBA_LIGHT_COUNT
 #define PBA_LIGHT_COUNT 1
 #define PBA_SHADOWS 1
@@ -23,6 +24,9 @@
 #endif
 #ifndef PBA_EDGE_AA
 #define PBA_EDGE_AA 0
+#endif
+#ifndef PBA_INNER_GROUND
+#define PBA_INNER_GROUND 0
 #endif
 
 uniform sampler2D u_color_sum;   // (Σ w·rgb, Σ w)
@@ -42,11 +46,11 @@ const float kSeparation = 0.02;
 
 #include "shade_lighting.glsl"
 
-#if PBA_GROUND && !PBA_SPLATS
+#if PBA_GROUND && !PBA_SPLATS && !PBA_SHADOWS
 flat in vec3 v_ground_radiance;  // shade.vert.glsl: the ground's shaded colour
 #endif
-#if PBA_BACKGROUND_ONLY
-flat in vec3 v_background_srgb;  // shade.vert.glsl
+#if PBA_INNER_GROUND || PBA_BACKGROUND_ONLY
+flat in vec3 v_srgb;  // shade.vert.glsl: the output
 #endif
 
 
@@ -107,7 +111,7 @@ vec3 pixel_color(ivec2 pixel, bool splats, out float coverage, out float z) {
     }
   }
 #endif
-#if PBA_GROUND && !PBA_SPLATS
+#if PBA_GROUND && !PBA_SPLATS && !PBA_SHADOWS
   return hit ? mix(u_background, v_ground_radiance, fade) : u_background;
 #else
   return hit ? mix(u_background, filmic(shade(p, n, albedo, specular)), fade) : u_background;
@@ -115,8 +119,8 @@ vec3 pixel_color(ivec2 pixel, bool splats, out float coverage, out float z) {
 }
 
 void main() {
-#if PBA_BACKGROUND_ONLY
-  o_rgba = vec4(v_background_srgb, 1.0);
+#if PBA_INNER_GROUND || PBA_BACKGROUND_ONLY
+  o_rgba = vec4(v_srgb, 1.0);
   return;
 #endif
   ivec2 pixel = ivec2(gl_FragCoord.xy);

@@ -1,64 +1,13 @@
 #include "render/shading_regions.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <glm/glm.hpp>
-#include <optional>
 
 namespace pba {
 namespace {
-
-// Pixels of margin around every projected bound: float rounding of the projection and the
-// affine (point) approximation of the splats' images stay far below it.
-constexpr float kMarginPx = 3.0f;
-
-// Screen bounding rectangle of world points, or nothing if one of them is not in front of
-// the eye (its image is then unbounded).
-class ScreenBox {
- public:
-  explicit ScreenBox(const View& v) : view_(v) {}
-  bool add(const glm::vec3& world) {
-    const glm::vec4 clip = view_.proj * view_.view * glm::vec4(world, 1.0f);
-    if (!(clip.w > 1e-6f)) return ok_ = false;
-    const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * view_.viewport;
-    if (!std::isfinite(px.x) || !std::isfinite(px.y)) return ok_ = false;
-    lo_ = glm::min(lo_, px);
-    hi_ = glm::max(hi_, px);
-    return true;
-  }
-  void add_pixels(const glm::vec2& px) {
-    lo_ = glm::min(lo_, px);
-    hi_ = glm::max(hi_, px);
-  }
-  // The rectangle grown by `margin` pixels, clipped to the screen; the screen if unbounded.
-  PixelRect rect(float margin) const {
-    const int w = static_cast<int>(view_.viewport.x), h = static_cast<int>(view_.viewport.y);
-    if (!ok_) return {0, 0, w, h};
-    if (lo_.x > hi_.x) return {};
-    auto clamp_to = [](float v, int n) {
-      return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(n)));
-    };
-    return {clamp_to(std::floor(lo_.x - margin), w), clamp_to(std::floor(lo_.y - margin), h),
-            clamp_to(std::ceil(hi_.x + margin), w), clamp_to(std::ceil(hi_.y + margin), h)};
-  }
-
- private:
-  const View& view_;
-  glm::vec2 lo_{1e30f}, hi_{-1e30f};
-  bool ok_ = true;
-};
-
-PixelRect hull(const PixelRect& a, const PixelRect& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
-}
-
-PixelRect intersect(const PixelRect& a, const PixelRect& b) {
-  PixelRect r{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1),
-              std::min(a.y1, b.y1)};
-  return r.empty() ? PixelRect{} : r;
-}
 
 // Two unit vectors spanning the plane with unit normal n.
 void plane_axes(const glm::vec3& n, glm::vec3& e1, glm::vec3& e2) {
@@ -67,53 +16,202 @@ void plane_axes(const glm::vec3& n, glm::vec3& e1, glm::vec3& e2) {
   e2 = glm::cross(n, e1);
 }
 
-}  // namespace
+// What a tile of the screen may show, in the order a tile takes the first that applies:
+// splats, nothing but the background, the ground with a shadow, the ground's inner disc, the
+// ground.
+enum TileClass : std::uint8_t { kBackground, kInnerGround, kGround, kGroundShadowed, kSplats };
 
-std::vector<PixelRect> subtract(const PixelRect& outer, const PixelRect& inner_in) {
-  const PixelRect inner = intersect(outer, inner_in);
-  if (outer.empty()) return {};
-  if (inner.empty()) return {outer};
-  std::vector<PixelRect> out;
-  auto keep = [&](PixelRect r) {
-    if (!r.empty()) out.push_back(r);
-  };
-  keep({outer.x0, outer.y0, outer.x1, inner.y0});  // below
-  keep({outer.x0, inner.y1, outer.x1, outer.y1});  // above
-  keep({outer.x0, inner.y0, inner.x0, inner.y1});  // left
-  keep({inner.x1, inner.y0, outer.x1, inner.y1});  // right
+// What the ground can show in a tile.
+enum class GroundShows : std::uint8_t {
+  kNothing,  // every pixel's ray misses the plane, or meets it where the fade is 0
+  kInner,    // every pixel's ray meets the plane where the fade is exactly 1
+  kAny
+};
+
+// Distance from the origin to the convex quadrilateral q[0..3] (in order round it).
+double distance_to_quad(const std::array<glm::dvec2, 4>& q) {
+  double side = 0, nearest = 1e300;
+  bool inside = true;
+  for (int k = 0; k < 4; ++k) {
+    const glm::dvec2 a = q[k], b = q[(k + 1) % 4], ab = b - a;
+    const double cross = ab.x * -a.y - ab.y * -a.x;  // which side of a→b the origin is
+    if (k == 0) side = cross;
+    inside = inside && cross * side > 0;
+    const double t = std::clamp(glm::dot(-a, ab) / std::max(glm::dot(ab, ab), 1e-300), 0.0, 1.0);
+    nearest = std::min(nearest, glm::length(a + t * ab));
+  }
+  return inside ? 0.0 : nearest;
+}
+
+// What the ground shows in each tile (row by row), as shade.frag decides it per pixel: the
+// ray through the pixel centre meets the plane if it faces it, at a distance d from the disc's
+// centre, and fades as 1 − smoothstep(R/2, R, d). The ray's facing is affine in the pixel's
+// position, so if the four corners of a tile face the plane so do all its pixels, and their
+// points on the plane lie in the convex quadrilateral of the corners' points: within R/2 of
+// the centre if those are, beyond R if it is. Margins cover the float rounding on the GPU.
+std::vector<GroundShows> ground_in_tiles(const View& camera, const GroundDisc& ground, int cols,
+                                         int rows, const PixelRect& screen) {
+  const glm::dmat4 inv_proj = glm::inverse(glm::dmat4(camera.proj));
+  const glm::dmat4 inv_view = glm::inverse(glm::dmat4(camera.view));
+  const glm::dvec3 eye(inv_view[3]), n(ground.normal), center(ground.center);
+  glm::vec3 e1f, e2f;
+  plane_axes(ground.normal, e1f, e2f);
+  const glm::dvec3 e1(e1f), e2(e2f);
+  const double radius = ground.radius;
+  const double margin = 1e-3 * radius + 1e-4 * glm::length(center - eye);
+  // Per corner of the tile grid: the facing's sign (-1 meets the plane, +1 misses, 0 too
+  // close to tell) and the point on the plane, in (e1, e2) about the centre.
+  const int w = cols + 1;
+  std::vector<int> facing(static_cast<size_t>(w) * (rows + 1));
+  std::vector<glm::dvec2> on_plane(facing.size());
+  for (int r = 0; r <= rows; ++r)
+    for (int c = 0; c <= cols; ++c) {
+      const glm::dvec2 px(std::min(c * kTilePx, screen.x1), std::min(r * kTilePx, screen.y1));
+      const glm::dvec4 near =
+          inv_proj * glm::dvec4(px / glm::dvec2(camera.viewport) * 2.0 - 1.0, -1.0, 1.0);
+      const glm::dvec3 dir = glm::dvec3(inv_view * glm::dvec4(glm::dvec3(near) / near.w, 0.0));
+      const double f = glm::dot(n, dir) / glm::length(dir);
+      const size_t k = static_cast<size_t>(r) * w + c;
+      facing[k] = f < -1e-4 ? -1 : f > 1e-4 ? 1 : 0;
+      if (facing[k] < 0) {
+        const glm::dvec3 g = eye + dir * (glm::dot(center - eye, n) / glm::dot(dir, n)) - center;
+        on_plane[k] = {glm::dot(g, e1), glm::dot(g, e2)};
+      }
+    }
+  std::vector<GroundShows> out(static_cast<size_t>(cols) * rows, GroundShows::kAny);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const std::array<size_t, 4> k = {
+          static_cast<size_t>(r) * w + c, static_cast<size_t>(r) * w + c + 1,
+          static_cast<size_t>(r + 1) * w + c + 1, static_cast<size_t>(r + 1) * w + c};
+      int meets = 0, misses = 0;
+      for (size_t j : k) meets += facing[j]<0, misses += facing[j]> 0;
+      GroundShows& shows = out[static_cast<size_t>(r) * cols + c];
+      if (misses == 4) shows = GroundShows::kNothing;
+      if (meets != 4) continue;
+      const std::array<glm::dvec2, 4> q = {on_plane[k[0]], on_plane[k[1]], on_plane[k[2]],
+                                           on_plane[k[3]]};
+      double farthest = 0;
+      for (const glm::dvec2& p : q) farthest = std::max(farthest, glm::length(p));
+      if (farthest < 0.5 * radius - margin) shows = GroundShows::kInner;
+      if (distance_to_quad(q) > radius + margin) shows = GroundShows::kNothing;
+    }
   return out;
 }
+
+// The tiles of class `c` as disjoint rectangles clipped to `screen`: runs along each row, a
+// run merged into the rectangle above it when that spans the same columns.
+std::vector<PixelRect> rects_of(const std::vector<std::uint8_t>& classes, int cols, int rows,
+                                std::uint8_t c, const PixelRect& screen) {
+  std::vector<PixelRect> out;
+  std::vector<size_t> above, here;  // rectangles ending at the row below / this row
+  for (int r = 0; r < rows; ++r) {
+    here.clear();
+    for (int c0 = 0; c0 < cols;) {
+      if (classes[static_cast<size_t>(r) * cols + c0] != c) {
+        ++c0;
+        continue;
+      }
+      int c1 = c0 + 1;
+      while (c1 < cols && classes[static_cast<size_t>(r) * cols + c1] == c) ++c1;
+      const PixelRect run{c0 * kTilePx, r * kTilePx, std::min(c1 * kTilePx, screen.x1),
+                          std::min((r + 1) * kTilePx, screen.y1)};
+      size_t k = 0;
+      while (k < above.size() && !(out[above[k]].x0 == run.x0 && out[above[k]].x1 == run.x1)) ++k;
+      if (k < above.size()) {
+        out[above[k]].y1 = run.y1;
+        here.push_back(above[k]);
+      } else {
+        here.push_back(out.size());
+        out.push_back(run);
+      }
+      c0 = c1;
+    }
+    std::swap(above, here);
+  }
+  return out;
+}
+
+// The ground points whose shadow test (at p + n · offset) reads the light-space rectangle
+// [lo, hi] (light eye coordinates across the light): its four edges along the light meet the
+// raised ground in a parallelogram, whose screen rectangle this is.
+PixelRect ground_under(const View& camera, const GroundDisc& ground, const ShadowFootprint& shadow,
+                       const glm::vec2& lo, const glm::vec2& hi) {
+  const glm::mat4 light_to_world = glm::inverse(shadow.light.view);
+  const glm::vec3 dir = glm::normalize(glm::vec3(light_to_world * glm::vec4(0, 0, -1, 0)));
+  const float along = glm::dot(dir, ground.normal);
+  const glm::vec3 raised = ground.point + ground.normal * shadow.normal_offset;
+  ScreenBox box(camera);
+  if (std::abs(along) < 1e-4f) box.add(glm::vec3(NAN));  // grazing light: unbounded
+  for (int k = 0; k < 4; ++k) {
+    const glm::vec3 edge =
+        glm::vec3(light_to_world * glm::vec4(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, 0, 1));
+    const float t = glm::dot(raised - edge, ground.normal) / along;
+    box.add(edge + t * dir - ground.normal * shadow.normal_offset);
+  }
+  return box.rect(kMarginPx);
+}
+
+// Marks in `tiles` the ground whose shadow test can read a texel that a caster wrote: under
+// each tile of the light's view of the casters (their box if `shadow.casters` is null), grown
+// by the taps' reach (one texel each way, plus the 2×2 filter) and a texel of rounding.
+// Elsewhere every tap reads the cleared depth 1 and the full shader's visibility is exactly 1.
+void mark_ground_shadow(TileMask& tiles, const View& camera, const Bounds& bounds,
+                        float prefilter_px, const GroundDisc& ground,
+                        const ShadowFootprint& shadow) {
+  const glm::vec2 reach(4.0f * shadow.texel);
+  if (!shadow.casters) {
+    const glm::vec3 lo = bounds.lo - 0.5f * bounds.max_splat_radius,
+                    hi = bounds.hi + 0.5f * bounds.max_splat_radius;
+    glm::vec2 light_lo(1e30f), light_hi(-1e30f);
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+      const glm::vec2 q(shadow.light.view * glm::vec4(corner, 1.0f));
+      light_lo = glm::min(light_lo, q);
+      light_hi = glm::max(light_hi, q);
+    }
+    mark(tiles, ground_under(camera, ground, shadow, light_lo - reach, light_hi + reach));
+    return;
+  }
+  // Shadow-map pixels to light eye coordinates (the projection is orthographic).
+  const glm::mat4 unproject = glm::inverse(shadow.light.proj);
+  auto light_eye = [&](int px, int py) {
+    const glm::vec2 ndc = glm::vec2(px, py) / shadow.light.viewport * 2.0f - 1.0f;
+    return glm::vec2(unproject * glm::vec4(ndc, 0, 1));
+  };
+  const TileMask casters = drawn_tiles(shadow.light, *shadow.casters, prefilter_px);
+  for (int r = 0; r < casters.rows(); ++r)
+    for (int c = 0; c < casters.cols(); ++c) {
+      if (!casters.at(c, r)) continue;
+      const glm::vec2 a = light_eye(c * kTilePx, r * kTilePx),
+                      b = light_eye((c + 1) * kTilePx, (r + 1) * kTilePx);
+      mark(tiles,
+           ground_under(camera, ground, shadow, glm::min(a, b) - reach, glm::max(a, b) + reach));
+    }
+}
+
+}  // namespace
 
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
                                const GroundDisc& ground, const ShadowFootprint& shadow,
                                const DrawnSplats* drawn) {
-  const PixelRect screen{0, 0, static_cast<int>(camera.viewport.x),
-                         static_cast<int>(camera.viewport.y)};
-  // Splats: the bounding box, grown by half the largest radius (c + s·u + t·v with s² + t² ≤ 1
-  // lies within √2 of the larger axis from c, whatever the angle between u and v).
-  // With `drawn`: the points' squares, and the quads' box.
-  auto box_rect = [&](const glm::vec3& lo, const glm::vec3& hi) {
-    ScreenBox box(camera);
-    for (int k = 0; k < 8; ++k)
-      box.add(glm::vec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z));
-    return box.rect(kMarginPx + prefilter_px + 2.0f);  // + the points' affine error
-  };
-  PixelRect splats;
+  const PixelRect screen = viewport_rect(camera);
+  // Splats: the tiles of the points' squares and of the quads' box. Without `drawn`, the
+  // bounding box, grown by half the largest radius (c + s·u + t·v with s² + t² ≤ 1 lies
+  // within √2 of the larger axis from c, whatever the angle between u and v).
+  TileMask splats;
   if (drawn) {
-    if (drawn->points_lo.x <= drawn->points_hi.x) {
-      ScreenBox points(camera);
-      points.add_pixels(drawn->points_lo);
-      points.add_pixels(drawn->points_hi);
-      splats = points.rect(kMarginPx + prefilter_px + 2.0f);
-    }
-    if (drawn->quads_lo.x <= drawn->quads_hi.x)
-      splats = hull(splats, box_rect(drawn->quads_lo, drawn->quads_hi));
-  } else if (!bounds.empty) {
-    splats = box_rect(bounds.lo - 0.5f * bounds.max_splat_radius,
-                      bounds.hi + 0.5f * bounds.max_splat_radius);
+    splats = drawn_tiles(camera, *drawn, prefilter_px);
+  } else {
+    splats.reset(screen.x1, screen.y1);
+    if (!bounds.empty)
+      mark(splats,
+           box_rect(camera, bounds.lo - 0.5f * bounds.max_splat_radius,
+                    bounds.hi + 0.5f * bounds.max_splat_radius, drawn_margin_px(prefilter_px)));
   }
   // Ground: the square around the disc.
-  PixelRect ground_rect;
+  TileMask ground_tiles;
+  ground_tiles.reset(screen.x1, screen.y1);
   if (ground.enabled) {
     glm::vec3 e1, e2;
     plane_axes(ground.normal, e1, e2);
@@ -121,55 +219,37 @@ ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float p
     for (int k = 0; k < 4; ++k)
       box.add(ground.center +
               ground.radius * ((k & 1 ? 1.0f : -1.0f) * e1 + (k & 2 ? 1.0f : -1.0f) * e2));
-    ground_rect = box.rect(kMarginPx);
+    mark(ground_tiles, box.rect(kMarginPx));
   }
-  const PixelRect shown = hull(splats, ground_rect);
+  // Shadow-map reads that can find a caster: the splats (their own tiles), and the ground
+  // under the light's view of them.
+  const bool shadows = shadow.enabled && !bounds.empty;
+  TileMask shadow_tiles;
+  shadow_tiles.reset(screen.x1, screen.y1);
+  if (shadows && ground.enabled)
+    mark_ground_shadow(shadow_tiles, camera, bounds, prefilter_px, ground, shadow);
 
-  // Shadow map reads that can find a caster: the splats, and the ground points whose test
-  // point p + n · offset lies in the light's view of the casters. Elsewhere every tap reads
-  // the cleared depth 1 and the full shader's visibility is exactly 1. The casters' extent
-  // across the light (their box, seen from the light) is grown by the taps' reach (one texel
-  // each way, plus the 2×2 filter) and a texel of rounding; its four edges along the light
-  // meet the raised ground in a parallelogram.
-  PixelRect shadowed;
-  if (shadow.enabled && !bounds.empty) {
-    shadowed = splats;
-    if (ground.enabled) {
-      const glm::vec3 lo = bounds.lo - 0.5f * bounds.max_splat_radius,
-                      hi = bounds.hi + 0.5f * bounds.max_splat_radius;
-      glm::vec2 light_lo(1e30f), light_hi(-1e30f);
-      for (int k = 0; k < 8; ++k) {
-        const glm::vec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
-        const glm::vec2 q(shadow.light.view * glm::vec4(corner, 1.0f));
-        light_lo = glm::min(light_lo, q);
-        light_hi = glm::max(light_hi, q);
-      }
-      light_lo -= 4.0f * shadow.texel;
-      light_hi += 4.0f * shadow.texel;
-      const glm::mat4 light_to_world = glm::inverse(shadow.light.view);
-      const glm::vec3 dir = glm::normalize(glm::vec3(light_to_world * glm::vec4(0, 0, -1, 0)));
-      const float along = glm::dot(dir, ground.normal);
-      const glm::vec3 raised = ground.point + ground.normal * shadow.normal_offset;
-      ScreenBox box(camera);
-      if (std::abs(along) < 1e-4f) box.add(glm::vec3(NAN));  // grazing light: unbounded
-      for (int k = 0; k < 4; ++k) {
-        const glm::vec3 edge =
-            glm::vec3(light_to_world * glm::vec4(k & 1 ? light_hi.x : light_lo.x,
-                                                 k & 2 ? light_hi.y : light_lo.y, 0, 1));
-        const float t = glm::dot(raised - edge, ground.normal) / along;
-        box.add(edge + t * dir - ground.normal * shadow.normal_offset);
-      }
-      shadowed = hull(shadowed, box.rect(kMarginPx));
+  const int cols = splats.cols(), rows = splats.rows();
+  const std::vector<GroundShows> shows =
+      ground.enabled ? ground_in_tiles(camera, ground, cols, rows, screen)
+                     : std::vector<GroundShows>(static_cast<size_t>(cols) * rows);
+  std::vector<std::uint8_t> classes(static_cast<size_t>(cols) * rows, kBackground);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const GroundShows g = shows[static_cast<size_t>(r) * cols + c];
+      classes[static_cast<size_t>(r) * cols + c] =
+          splats.at(c, r)                                        ? kSplats
+          : !ground_tiles.at(c, r) || g == GroundShows::kNothing ? kBackground
+          : shadow_tiles.at(c, r)                                ? kGroundShadowed
+          : g == GroundShows::kInner                             ? kInnerGround
+                                                                 : kGround;
     }
-    shadowed = intersect(shadowed, shown);
-  }
-
-  // With shadows the splats lie within `shadowed`.
   ShadingRegions out;
-  if (!shadowed.empty()) out.shadowed.push_back(shadowed);
-  if (shadowed.empty() && !splats.empty()) out.lit.push_back(splats);
-  out.ground = subtract(shown, shadowed.empty() ? splats : shadowed);
-  out.background = subtract(screen, shown);
+  (shadows ? out.shadowed : out.lit) = rects_of(classes, cols, rows, kSplats, screen);
+  out.ground_shadowed = rects_of(classes, cols, rows, kGroundShadowed, screen);
+  out.ground = rects_of(classes, cols, rows, kGround, screen);
+  out.inner_ground = rects_of(classes, cols, rows, kInnerGround, screen);
+  out.background = rects_of(classes, cols, rows, kBackground, screen);
   return out;
 }
 

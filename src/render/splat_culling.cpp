@@ -5,9 +5,18 @@
 
 namespace pba {
 
+void DrawnSplats::reset(const View& view) {
+  points_lo = glm::vec2(1e30f);
+  points_hi = glm::vec2(-1e30f);
+  quads_lo = glm::vec3(1e30f);
+  quads_hi = glm::vec3(-1e30f);
+  point_tiles.reset(static_cast<int>(view.viewport.x), static_cast<int>(view.viewport.y));
+}
+
 void DrawnSplats::merge(const DrawnSplats& o) {
   points_lo = glm::min(points_lo, o.points_lo);
   points_hi = glm::max(points_hi, o.points_hi);
+  point_tiles.merge(o.point_tiles);
   quads_lo = glm::min(quads_lo, o.quads_lo);
   quads_hi = glm::max(quads_hi, o.quads_hi);
 }
@@ -79,8 +88,9 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
                float prefilter_px, SplatSelection& out) {
   out.points.clear();
   out.quads.clear();
-  out.drawn = DrawnSplats{};
   DrawnSplats& d = out.drawn;
+  d.reset(view);
+  const float margin = drawn_margin_px(prefilter_px);
   const ProjectionRows rows(view.proj);
   for (size_t i = begin; i < end; ++i) {
     if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
@@ -89,6 +99,7 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
       out.points.push_back(f, i);
       d.points_lo = glm::min(d.points_lo, s.px - s.half_px);
       d.points_hi = glm::max(d.points_hi, s.px + s.half_px);
+      d.point_tiles.mark(s.px - (s.half_px + margin), s.px + (s.half_px + margin));
     } else {
       out.quads.push_back(f, i);
       d.quads_lo = glm::min(d.quads_lo, f.centers[i] - 1.5f * s.radius);

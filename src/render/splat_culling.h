@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "render/splat_frame.h"
+#include "render/tile_mask.h"
 #include "render/view_setup.h"
 
 namespace pba {
@@ -24,14 +25,27 @@ struct SplatArrays {
   void push_back(const SplatFrame& frame, size_t i);
 };
 
+// Pixels of margin around every projected bound: float rounding of the projection and the
+// affine (point) approximation of the splats' images stay far below it.
+constexpr float kMarginPx = 3.0f;
+// The margin around each point's square where DrawnSplats records it: kMarginPx, the
+// prefilter radius and the points' affine error.
+inline float drawn_margin_px(float prefilter_px) {
+  return kMarginPx + prefilter_px + 2.0f;
+}
+
 // Where selected splats can cover pixels: the screen box of the points' squares (window
-// coordinates, pixels) and the world box of the quads' splats, each centre ± 1.5 radii (which
-// holds c + s·u + t·v, s² + t² ≤ 1; the quads' prefilter stretch is a pixel or two on screen).
-// Empty boxes (lo > hi) when there are none.
+// coordinates, pixels) and the tiles they touch, grown by drawn_margin_px, and the world box
+// of the quads' splats, each centre ± 1.5 radii (which holds c + s·u + t·v, s² + t² ≤ 1; the
+// quads' prefilter stretch is a pixel or two on screen). Empty boxes (lo > hi) when there
+// are none.
 struct DrawnSplats {
   glm::vec2 points_lo{1e30f}, points_hi{-1e30f};
+  TileMask point_tiles;
   glm::vec3 quads_lo{1e30f}, quads_hi{-1e30f};
-  void merge(const DrawnSplats& other);
+  // Nothing drawn yet in `view`.
+  void reset(const View& view);
+  void merge(const DrawnSplats& other);  // of the same view
 };
 
 struct SplatSelection {
@@ -44,9 +58,9 @@ struct SplatSelection {
 constexpr float kMaxPointRadiusPx = 24.0f;
 
 // The splats begin..end-1 of `frame` whose normal cross(u, v) faces the viewer of `view`, in
-// their original order, split into points and quads: a perspective eye at `eye`, or
-// (orthographic) a viewer looking along `view_direction`. `prefilter_px` is the screen-space
-// prefilter radius.
+// their original order, split into points and quads, and where they lie (`out.drawn`): a
+// perspective eye at `eye`, or (orthographic) a viewer looking along `view_direction`.
+// `prefilter_px` is the screen-space prefilter radius.
 void select_front_facing_perspective(const SplatFrame& frame, size_t begin, size_t end,
                                      const glm::vec3& eye, const View& view, float prefilter_px,
                                      SplatSelection& out);

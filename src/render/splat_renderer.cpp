@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/gl_util.h"
+#include "render/screen_area.h"
 #include "render/shading_regions.h"
 #include "render/splat_culling.h"
 #include "render/supersample.h"
@@ -91,18 +92,29 @@ struct SplatChunk {
   Counts drawn;
 };
 
+// The shading variants (shading_regions.h, shade.frag.glsl), one per ShadingRegions member.
+enum Shading {
+  kShadeFull,            // splats, shadows (without shadows: the same as kShadeLit)
+  kShadeLit,             // splats, no shadow-map reads
+  kShadeGroundShadowed,  // ground only, shadows (none without ground or shadows)
+  kShadeGround,          // ground only (none without ground)
+  kShadeInnerGround,     // the ground's one colour where it fades by nothing (none without)
+  kShadeBackground,      // the background colour
+  kShadings
+};
+
 struct SplatRendererGl {
   // Indexed by whether the frame has clip lines; the clipped ones are made for the first
   // frame that has them.
   std::array<SplatPrograms, 2> splats{};
   GLuint sphere = 0, mesh = 0;
-  // Shading variants (shading_regions.h): full, without shadow-map reads, ground only (0 if
-  // no ground), background only.
-  GLuint shade = 0, shade_lit = 0, shade_ground = 0, shade_background = 0;
+  std::array<GLuint, kShadings> shade{};  // by Shading; 0 where the settings need none
   GLuint splat_vao = 0, shade_vao = 0;
+  GLuint region_vao = 0, region_vbo = 0;  // the shading regions' rectangles as triangles
   std::vector<SplatChunk> chunks;  // as many as the largest frame had, `used_chunks` of them now
   size_t used_chunks = 0;
   DrawnSplats drawn;                   // where the last view's chunks lie
+  DrawnSplats casters;                 // where the shadow map's splats lie
   std::array<GLuint, 3> sphere_vbo{};  // storage buffers 4–6: centers, radii, colors
   std::array<GLuint, 3> mesh_vbo{};    // storage buffers 7–9: vertices, normals, colors
   int scale = 1;                       // supersampling: scale × scale samples per pixel
@@ -112,6 +124,10 @@ struct SplatRendererGl {
   GLuint color_sum = 0, normal_sum = 0, depth = 0, accum_fbo = 0;
   GLuint output = 0, output_fbo = 0;
   GLuint shadow_map = 0, shadow_fbo = 0;
+  // Where the last frame may have left other values than the clear ones, in the accumulation
+  // targets and in the shadow map (the whole of each before the first frame): clearing that
+  // leaves the whole target cleared.
+  PixelRect accum_written, shadow_written;
   std::vector<std::uint8_t> pixels;
   SplatSelection selected;  // scratch: the splats of one chunk a view draws
 };
@@ -171,21 +187,27 @@ void make_programs(Gl& g, const RenderSettings& s) {
       dir, {{GL_VERTEX_SHADER, "sphere.vert.glsl"}, {GL_FRAGMENT_SHADER, "sphere.frag.glsl"}});
   g.mesh = gl::make_program(
       dir, {{GL_VERTEX_SHADER, "mesh.vert.glsl"}, {GL_FRAGMENT_SHADER, "mesh.frag.glsl"}});
-  auto shade_program = [&](bool shadows, bool splats, bool background_only) {
-    const std::string defines = "#define PBA_LIGHT_COUNT " + std::to_string(s.lights.size()) +
-                                "\n#define PBA_SHADOWS " + (shadows ? "1" : "0") +
-                                "\n#define PBA_GROUND " + (s.ground ? "1" : "0") +
-                                "\n#define PBA_SPLATS " + (splats ? "1" : "0") +
-                                "\n#define PBA_BACKGROUND_ONLY " + (background_only ? "1" : "0") +
-                                "\n#define PBA_EDGE_AA " + (s.edge_antialiasing ? "1" : "0") + "\n";
+  auto shade_program = [&](Shading v) {
+    auto flag = [](bool on) { return on ? "1" : "0"; };
+    const bool shadows = v == kShadeFull ? s.shadows : v == kShadeGroundShadowed;
+    const std::string defines =
+        "#define PBA_LIGHT_COUNT " + std::to_string(s.lights.size()) + "\n#define PBA_SHADOWS " +
+        flag(shadows) + "\n#define PBA_GROUND " + flag(s.ground) + "\n#define PBA_SPLATS " +
+        flag(v == kShadeFull || v == kShadeLit) + "\n#define PBA_INNER_GROUND " +
+        flag(v == kShadeInnerGround) + "\n#define PBA_BACKGROUND_ONLY " +
+        flag(v == kShadeBackground) + "\n#define PBA_EDGE_AA " + flag(s.edge_antialiasing) + "\n";
     return gl::make_program(
         dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
         defines);
   };
-  g.shade = shade_program(s.shadows, true, false);
-  g.shade_lit = s.shadows ? shade_program(false, true, false) : g.shade;
-  if (s.ground) g.shade_ground = shade_program(false, false, false);
-  g.shade_background = shade_program(false, false, true);
+  for (int v = 0; v < kShadings; ++v) {
+    const bool needed = v == kShadeGroundShadowed                     ? s.ground && s.shadows
+                        : v == kShadeGround || v == kShadeInnerGround ? s.ground
+                        : v == kShadeLit                              ? s.shadows
+                                                                      : true;
+    if (needed) g.shade[v] = shade_program(static_cast<Shading>(v));
+  }
+  if (!s.shadows) g.shade[kShadeLit] = g.shade[kShadeFull];
 }
 
 // No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
@@ -199,6 +221,12 @@ void make_buffers(Gl& g) {
   glBindVertexArray(g.splat_vao);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.quad_indices);
   glGenVertexArrays(1, &g.shade_vao);
+  glGenVertexArrays(1, &g.region_vao);
+  glGenBuffers(1, &g.region_vbo);
+  glBindVertexArray(g.region_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.region_vbo);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(0);
   glBindVertexArray(0);
   gl::check("vertex arrays");
 }
@@ -246,7 +274,7 @@ void make_shadow_map(Gl& g, int size) {
 
 void set_constant_uniforms(const Gl& g, const RenderSettings& s) {
   glEnable(GL_PROGRAM_POINT_SIZE);
-  for (GLuint p : {g.shade, g.shade_lit, g.shade_ground, g.shade_background}) {
+  for (GLuint p : g.shade) {
     if (p == 0) continue;
     set(p, "u_color_sum", 0);
     set(p, "u_normal_sum", 1);
@@ -276,6 +304,8 @@ SplatRenderer::SplatRenderer(const RenderSettings& settings)
   make_buffers(g);
   make_targets(g);
   make_shadow_map(g, s.shadows ? s.shadow_map_size : 1);
+  g.accum_written = {0, 0, g.width, g.height};
+  g.shadow_written = {0, 0, s.shadow_map_size, s.shadow_map_size};
   set_constant_uniforms(g, s);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   g.pixels.resize(static_cast<size_t>(g.width) * g.height * 4);
@@ -292,11 +322,13 @@ SplatRenderer::~SplatRenderer() {
   for (const SplatPrograms& p : g.splats)
     for (GLuint program : {p.visibility, p.attribute, p.point_visibility, p.point_attribute})
       glDeleteProgram(program);  // 0 is ignored
-  for (GLuint p : {g.sphere, g.mesh, g.shade, g.shade_ground, g.shade_background})
-    glDeleteProgram(p);
-  if (g.shade_lit != g.shade) glDeleteProgram(g.shade_lit);
-  const GLuint vaos[2] = {g.splat_vao, g.shade_vao};
-  glDeleteVertexArrays(2, vaos);
+  for (int v = 0; v < kShadings; ++v)
+    if (v != kShadeLit || g.shade[kShadeLit] != g.shade[kShadeFull]) glDeleteProgram(g.shade[v]);
+  glDeleteProgram(g.sphere);
+  glDeleteProgram(g.mesh);
+  const GLuint vaos[3] = {g.splat_vao, g.shade_vao, g.region_vao};
+  glDeleteVertexArrays(3, vaos);
+  glDeleteBuffers(1, &g.region_vbo);
   for (const SplatChunk& c : g.chunks) glDeleteBuffers(5, c.buffers.data());
   glDeleteBuffers(3, g.sphere_vbo.data());
   glDeleteBuffers(3, g.mesh_vbo.data());
@@ -469,7 +501,7 @@ void draw_depth(Gl& g, const SplatFrame& frame, GLuint point_program, GLuint qua
     g.chunks.emplace_back();
     glGenBuffers(5, g.chunks.back().buffers.data());
   }
-  g.drawn = DrawnSplats{};
+  g.drawn.reset(v);
   for (size_t k = 0; k < g.used_chunks; ++k) {
     SplatChunk& c = g.chunks[k];
     const size_t begin = k * kSplatsPerChunk;
@@ -480,6 +512,17 @@ void draw_depth(Gl& g, const SplatFrame& frame, GLuint point_program, GLuint qua
     glFlush();
   }
   draw_shapes(g, frame, v);
+}
+
+// Whether the splats bound all a view of `frame` draws: it has no spheres or triangles.
+bool splats_only(const SplatFrame& frame) {
+  return frame.sphere_centers.empty() && frame.triangle_vertices.empty();
+}
+
+// The pixels of view `v` that a draw_depth of `frame` (and the attribute pass after it) can
+// have written: those of the splats it drew (`drawn`), or all with spheres or triangles.
+PixelRect written_rect(const SplatFrame& frame, const View& v, const DrawnSplats& drawn) {
+  return splats_only(frame) ? drawn_rect(v, drawn, kPrefilterPx) : viewport_rect(v);
 }
 
 // Shadow map: depth of all splats and spheres seen from lights[0], orthographic, pushed back
@@ -499,31 +542,53 @@ ShadowFootprint shadow_pass(Gl& g, const SplatFrame& frame, const RenderSettings
   const SplatPrograms& p = splat_programs(g, frame);
   draw_depth(g, frame, p.point_visibility, p.visibility, light, s.lights[0].direction,
              kShadowDepthOffset);
+  std::swap(g.casters, g.drawn);
+  g.shadow_written = written_rect(frame, light, g.casters);
 
   const glm::mat4 to_texture =
       glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
   const float texel_world = 2 * r / static_cast<float>(s.shadow_map_size);
-  set(g.shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
-  set(g.shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
-  set(g.shade, "u_shadow_normal_offset", 1.5f * texel_world);
-  set(g.shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
-  return {true, light, 1.5f * texel_world, texel_world};
+  for (GLuint shade : {g.shade[kShadeFull], g.shade[kShadeGroundShadowed]}) {
+    if (shade == 0) continue;
+    set(shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
+    set(shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
+    set(shade, "u_shadow_normal_offset", 1.5f * texel_world);
+    set(shade, "u_shadow_bias", 1.5f * texel_world / (2 * r));
+  }
+  return {true, light, 1.5f * texel_world, texel_world, splats_only(frame) ? &g.casters : nullptr};
 }
 
-// Clears the accumulation targets (and the shadow map, with shadows; an empty frame leaves it
-// cleared: no shadows), then flushes: llvmpipe's threads clear while this thread computes the
-// bounds, culls and uploads.
-void clear_targets(const Gl& g, bool shadows) {
-  glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
-  const float zero[4] = {0, 0, 0, 0};
+// Clears `r` of the bound framebuffer's attachments (`depth_only`: its depth), the whole of
+// them at once where `r` is most of `whole`: a scissored clear is a drawn quad in Mesa, a few
+// times the cost per pixel of llvmpipe's whole-tile clears.
+void clear_rect(const PixelRect& r, const PixelRect& whole, bool depth_only) {
+  if (r.empty()) return;
+  const bool scissored = 2 * r.area() < whole.area();
+  if (scissored) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+  }
+  // One clear of every attachment: scissored, one quad for all of them.
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);  // clears obey the masks
-  glClearBufferfv(GL_COLOR, 0, zero);
-  glClearBufferfv(GL_COLOR, 1, zero);
   glDepthMask(GL_TRUE);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  if (shadows) {
+  glClearColor(0, 0, 0, 0);
+  glClearDepth(1);
+  glClear(depth_only ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
+}
+
+// Clears what the last frame wrote of the accumulation targets (and of the shadow map, with
+// shadows; an empty frame leaves it cleared: no shadows), then flushes: llvmpipe's threads
+// clear while this thread computes the bounds, culls and uploads. Everything else is still
+// at its clear value.
+void clear_targets(Gl& g, const RenderSettings& s) {
+  glBindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+  clear_rect(g.accum_written, {0, 0, g.width, g.height}, false);
+  g.accum_written = {};
+  if (s.shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
-    glClear(GL_DEPTH_BUFFER_BIT);
+    clear_rect(g.shadow_written, {0, 0, s.shadow_map_size, s.shadow_map_size}, true);
+    g.shadow_written = {};
   }
   glFlush();
 }
@@ -540,6 +605,7 @@ void visibility_pass(Gl& g, const SplatFrame& frame, const View& cam, const glm:
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   const SplatPrograms& p = splat_programs(g, frame);
   draw_depth(g, frame, p.point_visibility, p.visibility, cam, eye, kDepthOffset);
+  g.accum_written = written_rect(frame, cam, g.drawn);
 }
 
 // Pass 2: attributes, blended within ε of the front surface: the chunks' points, then their
@@ -591,7 +657,7 @@ void set_shading_uniforms(const Gl& g, const RenderSettings& s, const View& cam,
     radiance[i] = s.lights[i].color * s.lights[i].intensity;
   }
   const auto light_count = static_cast<GLsizei>(s.lights.size());
-  for (GLuint p : {g.shade, g.shade_lit, g.shade_ground}) {
+  for (GLuint p : g.shade) {
     if (p == 0) continue;
     set(p, "u_inv_proj", glm::inverse(cam.proj));
     glProgramUniform3fv(p, loc(p, "u_light_to"), light_count, glm::value_ptr(light_to[0]));
@@ -620,26 +686,40 @@ void shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettings& s, c
   glBindTexture(GL_TEXTURE_2D, g.normal_sum);
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
-  glBindVertexArray(g.shade_vao);
   // The splats the camera drew (visibility_pass) bound the pixels they shade, unless the
   // frame has spheres or triangles.
-  const bool splats_only = frame.sphere_centers.empty() && frame.triangle_vertices.empty();
   ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint,
-                                           splats_only ? &g.drawn : nullptr);
-  if (!s.shading_regions) regions = {{{0, 0, g.width, g.height}}, {}, {}, {}};
-  glEnable(GL_SCISSOR_TEST);
-  for (const auto& [program, rects] :
-       {std::pair{g.shade, &regions.shadowed}, std::pair{g.shade_lit, &regions.lit},
-        std::pair{g.shade_ground, &regions.ground},
-        std::pair{g.shade_background, &regions.background}}) {
-    if (rects->empty()) continue;
-    glUseProgram(program);
+                                           splats_only(frame) ? &g.drawn : nullptr);
+  if (!s.shading_regions) regions = {{{0, 0, g.width, g.height}}, {}, {}, {}, {}, {}};
+  // Every region's rectangles as two triangles each, in one buffer; one draw per variant.
+  const std::array<std::pair<GLuint, const std::vector<PixelRect>*>, kShadings> variants = {
+      {{g.shade[kShadeFull], &regions.shadowed},
+       {g.shade[kShadeLit], &regions.lit},
+       {g.shade[kShadeGroundShadowed], &regions.ground_shadowed},
+       {g.shade[kShadeGround], &regions.ground},
+       {g.shade[kShadeInnerGround], &regions.inner_ground},
+       {g.shade[kShadeBackground], &regions.background}}};
+  std::vector<glm::vec2> corners;
+  for (const auto& [program, rects] : variants)
     for (const PixelRect& r : *rects) {
-      glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
-      glDrawArrays(GL_TRIANGLES, 0, 3);
+      const glm::vec2 a(r.x0, r.y0), b(r.x1, r.y1);
+      for (const glm::vec2& c : {a, glm::vec2(b.x, a.y), glm::vec2(a.x, b.y), glm::vec2(a.x, b.y),
+                                 glm::vec2(b.x, a.y), b})
+        corners.push_back(c);
     }
+  glBindVertexArray(g.region_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.region_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.size() * sizeof(glm::vec2)),
+               corners.data(), GL_STREAM_DRAW);
+  GLint first = 0;
+  for (const auto& [program, rects] : variants) {
+    if (rects->empty()) continue;
+    PBA_CHECK(program != 0);
+    const auto count = static_cast<GLsizei>(6 * rects->size());
+    glUseProgram(program);
+    glDrawArrays(GL_TRIANGLES, first, count);
+    first += count;
   }
-  glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace
@@ -662,7 +742,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
 
   if (!frame.clips.empty() && g.splats[1].visibility == 0)
     g.splats[1] = make_splat_programs(s, true);
-  clear_targets(g, s.shadows);
+  clear_targets(g, s);
   upload_shapes(g, frame);
   const Bounds bounds = frame_bounds(frame);
   const View cam = camera_view(camera, bounds, g.width, g.height);

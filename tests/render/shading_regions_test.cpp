@@ -19,6 +19,9 @@ struct Case {
   glm::vec3 eye, light;
   bool patch = false;    // a flat square facing the eye: its box bounds its image tightly
   bool edge_aa = false;  // with edge anti-aliasing (its blends reach one pixel past outlines)
+  // Pixels per side: large ones put outlines and shadow edges at every offset within a
+  // tile, so that a bound a few pixels too small shows.
+  int width = 160, height = 120;
 };
 
 // A square of splats in the plane z = 0, facing +z, its lower edge above the ground.
@@ -36,8 +39,8 @@ class ShadingRegionsBytes : public ::testing::TestWithParam<Case> {};
 TEST_P(ShadingRegionsBytes, SameBytesAsTheFullShaderOnEveryPixel) {
   const Case& c = GetParam();
   RenderSettings settings;
-  settings.width = 160;
-  settings.height = 120;
+  settings.width = c.width;
+  settings.height = c.height;
   settings.shadows = c.shadows;
   settings.ground = c.ground;
   settings.shadow_map_size = 256;
@@ -84,13 +87,41 @@ INSTANTIATE_TEST_SUITE_P(
              {0.75f, 0.55f, 0.6f},
              {-0.5f, -1, -0.45f},
              false,
-             true}),
+             true},
+        Case{"large_far_shadows",
+             true,
+             true,
+             {0, 1.2f, 3.5f},
+             {-0.5f, -1, -0.45f},
+             false,
+             false,
+             480,
+             360},
+        Case{"large_low_light",
+             true,
+             true,
+             {-1, 0.6f, 2.5f},
+             {-1, -0.15f, 0.2f},
+             false,
+             false,
+             480,
+             360},
+        Case{"large_patch_edge_aa",
+             true,
+             true,
+             {0, 0.5f, 1.6f},
+             {-0.3f, -1, -0.5f},
+             true,
+             true,
+             480,
+             360}),
     [](const auto& view) { return std::string(view.param.name); });
 
 // Every pixel of the screen is in exactly one rectangle.
 void expect_tiling(const ShadingRegions& r, int w, int h) {
   std::vector<int> count(static_cast<size_t>(w) * h, 0);
-  for (const auto* set : {&r.shadowed, &r.lit, &r.ground, &r.background})
+  for (const auto* set :
+       {&r.shadowed, &r.lit, &r.ground_shadowed, &r.ground, &r.inner_ground, &r.background})
     for (const PixelRect& q : *set) {
       ASSERT_FALSE(q.empty());
       ASSERT_GE(q.x0, 0);
@@ -101,6 +132,18 @@ void expect_tiling(const ShadingRegions& r, int w, int h) {
         for (int x = q.x0; x < q.x1; ++x) ++count[static_cast<size_t>(y) * w + x];
     }
   for (int k : count) ASSERT_EQ(k, 1);
+}
+
+long area(const std::vector<PixelRect>& rects) {
+  long sum = 0;
+  for (const PixelRect& q : rects) sum += q.area();
+  return sum;
+}
+
+bool inside(const std::vector<PixelRect>& rects, const glm::vec2& px) {
+  for (const PixelRect& q : rects)
+    if (px.x >= q.x0 && px.y >= q.y0 && px.x <= q.x1 && px.y <= q.y1) return true;
+  return false;
 }
 
 // A 320×240 view of `bounds` from `eye`, looking at (0, 0.4, 0).
@@ -121,18 +164,19 @@ TEST(ShadingRegions, TileTheScreenAndLeaveOutTheEmptySky) {
   const ShadingRegions r =
       shading_regions(cam, bounds, 1.0f, ground, {true, light, 1.5f * texel, texel});
   expect_tiling(r, 320, 240);
-  ASSERT_EQ(r.shadowed.size(), 1u);
-  EXPECT_TRUE(r.lit.empty());  // with shadows the splats are in the shadowed rectangle
+  ASSERT_FALSE(r.shadowed.empty());
+  EXPECT_TRUE(r.lit.empty());  // with shadows the splats are in the shadowed rectangles
+  EXPECT_FALSE(r.ground_shadowed.empty());  // the shadow reaches past the sphere's image
   EXPECT_FALSE(r.ground.empty());
   EXPECT_FALSE(r.background.empty());
-  const PixelRect& s = r.shadowed[0];
-  EXPECT_LT((s.x1 - s.x0) * (s.y1 - s.y0), 320 * 240 / 2);
+  EXPECT_LT(area(r.shadowed) + area(r.ground_shadowed), 320 * 240 / 2);
 
   // Without shadows or ground: the splats' rectangle and the background.
   const ShadingRegions plain = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {});
   expect_tiling(plain, 320, 240);
   EXPECT_TRUE(plain.shadowed.empty());
-  EXPECT_EQ(plain.lit.size(), 1u);
+  EXPECT_FALSE(plain.lit.empty());
+  EXPECT_TRUE(plain.ground_shadowed.empty());
   EXPECT_TRUE(plain.ground.empty());
 
   // An eye inside the splats' box cannot bound their image: the whole screen is shaded.
@@ -145,8 +189,8 @@ TEST(ShadingRegions, TileTheScreenAndLeaveOutTheEmptySky) {
   EXPECT_TRUE(all.background.empty());
 }
 
-// The splats the camera draws (the culling's DrawnSplats) bound the lit rectangle more tightly
-// than the frame's box, and it still holds every drawn point's centre with its square.
+// The splats the camera draws (the culling's DrawnSplats) bound the lit rectangles more tightly
+// than the frame's box, and they still hold every drawn point's centre with its square.
 TEST(ShadingRegions, DrawnSplatsBoundTheLitRectangleTighterThanTheBox) {
   SplatFrame frame = test::fibonacci_sphere(4000, {0, 0.5f, 0}, 0.4f, {1, 1, 1});
   const Bounds bounds = frame_bounds(frame);
@@ -158,19 +202,45 @@ TEST(ShadingRegions, DrawnSplatsBoundTheLitRectangleTighterThanTheBox) {
   const ShadingRegions box = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {});
   const ShadingRegions tight = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn);
   expect_tiling(tight, 320, 240);
-  ASSERT_EQ(box.lit.size(), 1u);
-  ASSERT_EQ(tight.lit.size(), 1u);
-  const PixelRect& b = box.lit[0];
-  const PixelRect& t = tight.lit[0];
-  EXPECT_LT((t.x1 - t.x0) * (t.y1 - t.y0), 0.8 * (b.x1 - b.x0) * (b.y1 - b.y0));
+  EXPECT_LT(area(tight.lit), 0.8 * area(box.lit));
   for (const glm::vec3& c : sel.points.centers) {
     const glm::vec4 clip = cam.proj * cam.view * glm::vec4(c, 1.0f);
     const glm::vec2 px = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * cam.viewport;
-    EXPECT_GE(px.x - 1.0f, t.x0);
-    EXPECT_GE(px.y - 1.0f, t.y0);
-    EXPECT_LE(px.x + 1.0f, t.x1);
-    EXPECT_LE(px.y + 1.0f, t.y1);
+    for (const glm::vec2& corner :
+         {px - 1.0f, px + 1.0f, glm::vec2(px.x - 1, px.y + 1), glm::vec2(px.x + 1, px.y - 1)})
+      EXPECT_TRUE(inside(tight.lit, corner));
   }
+}
+
+// Two small spheres far apart: the tiles of the splats the light's view draws bound the
+// ground under their shadows much more tightly than the frame's box, which spans the gap.
+TEST(ShadingRegions, CastersBoundTheGroundShadowTighterThanTheBox) {
+  SplatFrame frame = test::fibonacci_sphere(800, {-0.9f, 0.3f, 0}, 0.15f, {1, 1, 1});
+  const SplatFrame other = test::fibonacci_sphere(800, {0.9f, 0.3f, -0.5f}, 0.15f, {1, 1, 1});
+  frame.centers.insert(frame.centers.end(), other.centers.begin(), other.centers.end());
+  frame.axis_u.insert(frame.axis_u.end(), other.axis_u.begin(), other.axis_u.end());
+  frame.axis_v.insert(frame.axis_v.end(), other.axis_v.begin(), other.axis_v.end());
+  frame.colors.insert(frame.colors.end(), other.colors.begin(), other.colors.end());
+  const Bounds bounds = frame_bounds(frame);
+  const glm::vec3 eye(0, 1.2f, 3.0f);
+  const View cam = view_of(bounds, eye);
+  const glm::vec3 light_dir(-0.5f, -1, -0.45f);
+  const View light = light_view(light_dir, bounds, 512);
+  SplatSelection seen, casting;
+  select_front_facing_perspective(frame, 0, frame.centers.size(), eye, cam, 1.0f, seen);
+  select_front_facing_orthographic(frame, 0, frame.centers.size(), light_dir, light, 1.0f, casting);
+  const float texel = 2 * bounds.radius / 512;
+  GroundDisc ground{true, {0, 0, 0}, {0, 1, 0}, {0, 0, 0}, 4 * bounds.radius};
+  const ShadowFootprint box{true, light, 1.5f * texel, texel};
+  ShadowFootprint tiles = box;
+  tiles.casters = &casting.drawn;
+  const ShadingRegions loose = shading_regions(cam, bounds, 1.0f, ground, box, &seen.drawn);
+  const ShadingRegions tight = shading_regions(cam, bounds, 1.0f, ground, tiles, &seen.drawn);
+  expect_tiling(loose, 320, 240);
+  expect_tiling(tight, 320, 240);
+  EXPECT_GT(area(tight.ground_shadowed), 0);
+  EXPECT_LT(area(tight.ground_shadowed), area(loose.ground_shadowed) / 2);
+  EXPECT_EQ(area(tight.shadowed), area(loose.shadowed));  // the same splats' tiles
 }
 
 }  // namespace
