@@ -54,8 +54,10 @@ struct ProjectionRows {
 // its centre's window position and `half_px` at least half the side of the square
 // splat_point.vert.glsl draws: the rows of its Jacobian J, d(px)/d(eye) · (u, v), are no
 // longer than |d(px)/d(eye)| · √(|u|² + |v|²), and d(px.x)/d(eye) = (W/2)(P₀ − ndc.x P₃)/w.
+// `square` says px and half_px are set, for a quad too where the view is orthographic (its
+// image is then exactly affine: within the same square, plus its prefilter stretch).
 struct Shape {
-  bool point = false;
+  bool point = false, square = false;
   float radius = 0;  // the longer axis, world units
   glm::vec2 px{0};
   float half_px = 0;
@@ -71,12 +73,13 @@ Shape shape(const SplatFrame& f, size_t i, const View& view, const ProjectionRow
   if (!(depth > 4 * r)) return out;  // close to the eye: perspective is far from affine
   const float px_per_unit = 0.5f * view.viewport.y * view.proj[1][1] / depth;
   const float radius_px = 1.5f * r * px_per_unit + 1.5f * prefilter_px + 2.0f;
-  if (radius_px > kMaxPointRadiusPx) return out;
+  if (radius_px > kMaxPointRadiusPx && !view.ortho) return out;
   const glm::vec4 clip = view.proj * c;
   const glm::vec2 ndc = glm::vec2(clip) / clip.w;
   out.px = (ndc * 0.5f + 0.5f) * view.viewport;
-  out.point = out.px.x >= radius_px && out.px.y >= radius_px &&
+  out.point = radius_px <= kMaxPointRadiusPx && out.px.x >= radius_px && out.px.y >= radius_px &&
               out.px.x <= view.viewport.x - radius_px && out.px.y <= view.viewport.y - radius_px;
+  out.square = out.point || view.ortho;
   const float gain = std::max(view.viewport.x * (rows.x + std::abs(ndc.x) * rows.w),
                               view.viewport.y * (rows.y + std::abs(ndc.y) * rows.w));
   out.half_px = std::max(0.5f * gain / clip.w * std::sqrt(2.0f) * r, prefilter_px) + 0.05f;
@@ -95,13 +98,15 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
   for (size_t i = begin; i < end; ++i) {
     if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
     const Shape s = shape(f, i, view, rows, prefilter_px);
-    if (s.point) {
+    if (s.point)
       out.points.push_back(f, i);
+    else
+      out.quads.push_back(f, i);
+    if (s.square) {
       d.points_lo = glm::min(d.points_lo, s.px - s.half_px);
       d.points_hi = glm::max(d.points_hi, s.px + s.half_px);
       d.point_tiles.mark(s.px - (s.half_px + margin), s.px + (s.half_px + margin));
     } else {
-      out.quads.push_back(f, i);
       d.quads_lo = glm::min(d.quads_lo, f.centers[i] - 1.5f * s.radius);
       d.quads_hi = glm::max(d.quads_hi, f.centers[i] + 1.5f * s.radius);
     }

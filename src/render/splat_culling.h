@@ -35,10 +35,10 @@ inline float drawn_margin_px(float prefilter_px) {
 }
 
 // Where selected splats can cover pixels: the screen box of the points' squares (window
-// coordinates, pixels) and the tiles they touch, grown by drawn_margin_px, and the world box
-// of the quads' splats, each centre ± 1.5 radii (which holds c + s·u + t·v, s² + t² ≤ 1; the
-// quads' prefilter stretch is a pixel or two on screen). Empty boxes (lo > hi) when there
-// are none.
+// coordinates, pixels; in an orthographic view the quads' too, whose image is exactly affine)
+// and the tiles they touch, grown by drawn_margin_px, and the world box of the other quads'
+// splats, each centre ± 1.5 radii (which holds c + s·u + t·v, s² + t² ≤ 1; the quads'
+// prefilter stretch is a pixel or two on screen). Empty boxes (lo > hi) when there are none.
 struct DrawnSplats {
   glm::vec2 points_lo{1e30f}, points_hi{-1e30f};
   TileMask point_tiles;
