@@ -18,7 +18,8 @@
 // the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants),
 // PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size. PBA_SAMPLES=1|4|16 sets the
 // supersampling and PBA_SHADER_DIR the shaders of either form (docs/render-quality.md);
-// PBA_EDGE_AA (set) turns on the shading pass's edge anti-aliasing.
+// PBA_EDGE_AA (set) turns on the shading pass's edge anti-aliasing. Last, the share of the
+// pixels each shading variant drew (render/shading_regions.h).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -144,6 +145,13 @@ int job_frames(const char* job_path, int frames, int frame_index, int shadows, c
       "attribute %.1f, shade %.1f, readback %.1f ms\n",
       sum.upload * k, sum.shadow * k, sum.visibility * k, sum.attribute * k, sum.shade * k,
       sum.readback * k);
+  const pba::ShadedPixels& px = timed.last_shaded_pixels();
+  const double all = 0.01 * settings.width * settings.height;
+  std::printf(
+      "shading pass, %% of the pixels: splats %.1f (with shadows %.1f), ground with shadows %.1f, "
+      "ground %.1f, inner ground %.1f, background %.1f\n",
+      (px.shadowed + px.lit) / all, px.shadowed / all, px.ground_shadowed / all, px.ground / all,
+      px.inner_ground / all, px.background / all);
   if (png) pba::write_png(png, image);
   return 0;
 }

@@ -671,10 +671,17 @@ void set_shading_uniforms(const Gl& g, const RenderSettings& s, const View& cam,
   }
 }
 
+long area(const std::vector<PixelRect>& rects) {
+  long sum = 0;
+  for (const PixelRect& r : rects) sum += r.area();
+  return sum;
+}
+
 // Pass 3: normalization and deferred shading into the output target, each region of the
-// screen with the cheapest shading variant that gives the same pixels there.
-void shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettings& s, const View& cam,
-                const Bounds& bounds, const ShadowFootprint& footprint) {
+// screen with the cheapest shading variant that gives the same pixels there; returns how many
+// pixels each variant drew.
+ShadedPixels shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettings& s,
+                        const View& cam, const Bounds& bounds, const ShadowFootprint& footprint) {
   glBindFramebuffer(GL_FRAMEBUFFER, g.output_fbo);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
@@ -720,6 +727,8 @@ void shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettings& s, c
     glDrawArrays(GL_TRIANGLES, first, count);
     first += count;
   }
+  return {area(regions.shadowed), area(regions.lit),          area(regions.ground_shadowed),
+          area(regions.ground),   area(regions.inner_ground), area(regions.background)};
 }
 
 }  // namespace
@@ -757,7 +766,7 @@ Image SplatRenderer::render(const SplatFrame& frame, const Camera& camera) {
   end_pass(times_.visibility);
   attribute_pass(g, frame, cam);
   end_pass(times_.attribute);
-  shade_pass(g, frame, s, cam, bounds, footprint);
+  shaded_ = shade_pass(g, frame, s, cam, bounds, footprint);
   end_pass(times_.shade);
 
   // Read back; GL rows run bottom-up, Image rows top-down.

@@ -26,6 +26,13 @@ struct PassTimes {
   double total = 0;
 };
 
+// The pixels of the last render() that each shading variant drew (shading_regions.h): splats
+// with shadows, splats without, the ground with shadows, the ground, its one-colour inner
+// disc, the background.
+struct ShadedPixels {
+  long shadowed = 0, lit = 0, ground_shadowed = 0, ground = 0, inner_ground = 0, background = 0;
+};
+
 struct SplatRendererGl;  // GL object names (splat_renderer.cpp); keeps GL headers out of here
 
 class SplatRenderer {
@@ -43,12 +50,14 @@ class SplatRenderer {
   std::string gl_description() const;
 
   const PassTimes& last_pass_ms() const { return times_; }
+  const ShadedPixels& last_shaded_pixels() const { return shaded_; }
 
  private:
   RenderSettings settings_;
   std::unique_ptr<GlContext> context_;  // declared first: destroyed last
   std::unique_ptr<SplatRendererGl> gl_;
   PassTimes times_;
+  ShadedPixels shaded_;
 };
 
 }  // namespace pba
