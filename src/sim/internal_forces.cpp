@@ -1,5 +1,6 @@
 #include "sim/internal_forces.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "sim/capacity.h"
@@ -209,15 +210,14 @@ InternalForces::InternalForces(const Phyxels& p, const Neighborhoods& nb,
     has_hourglass_ |= m.hourglass > 0;
     has_damping_ |= m.damping > 0;
   }
-  if (has_damping_) {
-    f_.assign(p.size(), Mat3::Identity()), source_.assign(p.size(), Vec3::Zero());
-    for (std::size_t i = p.size(); i-- > 0;) {  // each body's first phyxel
-      if (p.body[i] >= body_origin_.size()) body_origin_.resize(p.body[i] + 1u, 0);
-      body_origin_[p.body[i]] = static_cast<std::uint32_t>(i);
-    }
+  if (has_damping_) f_.assign(p.size(), Mat3::Identity()), source_.assign(p.size(), Vec3::Zero());
+  for (std::size_t i = p.size(); i-- > 0;) {  // each body's first phyxel
+    if (p.body[i] >= body_origin_.size()) body_origin_.resize(p.body[i] + 1u, 0);
+    body_origin_[p.body[i]] = static_cast<std::uint32_t>(i);
   }
   q_.assign(p.size(), Mat3::Zero());
   r_.assign(nb.quadratic.size(), Mat36::Zero());
+  quadratic_source_.assign(nb.quadratic.size(), Vec3::Zero());
   if (has_hourglass_) hourglass_beta_.assign(p.size(), 0.0);
   if (!p.ghosts.empty()) {
     is_ghost_.assign(p.size(), 0);
@@ -261,6 +261,7 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
   // A reference update (sim/reference_update.h) may change the number of second-order rows.
   if (r_.size() != nb_.quadratic.size()) r_.resize(nb_.quadratic.size());
+  if (quadratic_source_.size() != r_.size()) quadratic_source_.resize(r_.size());
   const std::span<const Vec3> position = with_ghosts(p, p.position, true, mirrored_);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
@@ -291,6 +292,11 @@ void InternalForces::compute(const Phyxels& p, std::span<Vec3> force) {
     if (!f_.empty()) f_[i] = f;
     set_row(i, dudf, self, force);
     if (beta != 0) q_[i] -= beta * f;  // see set_row
+    // The gather folds second-order sources (fold_source): positions relative to the body's
+    // first phyxel, as the gather takes them.
+    if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
+      quadratic_source_[quad] =
+          fold_source(p, i, beta * (position[i] - position[body_origin_[p.body[i]]]));
   }
   gather(p, force, has_hourglass_ ? position : std::span<const Vec3>());
   fold_ghost_forces(p, force);
@@ -309,16 +315,17 @@ void InternalForces::set_row(std::size_t i, const Mat3& dudf, const Vec3& direct
   force[i] = dudf * nb_.mls_sum[i] + direct;  // the gather adds the neighbours' terms
 }
 
-// Row i's term on a target j, w~_ij (Q_i x_ij + R_i q(x_ij) + beta_i (v_j - v_i)), with x_ij =
-// y_j - y_i in coordinates y = x - o centred on a point o of the body, is linear in y_j and
-// q(y_j): w~_ij (G_i y_j + R_i q(y_j) + beta_i v_j + c_i). q(y_j - y_i) = q(y_j) + L_i y_j +
-// q(y_i) per monomial ((a - b)^2 = a^2 - 2ab + b^2, (a - b)(c - d) = ac - ad - bc + bd), so
-// G_i = Q_i + R_i L(y_i) (into q_) and c_i = -Q_i y_i + R_i q(y_i) - beta_i v_i (into source_),
-// for gather_viscous. The origin keeps the cancellation between |q(y_j)| and |q(x_ij)| at the
-// body's extent over its spacing, squared (~1e-13 relative, far under CG's tolerance).
-void InternalForces::fold_source(const Phyxels& p, std::size_t i, const Vec3& beta_v) {
+// Row i's term on a target j, w~_ij (Q_i x_ij + R_i q(x_ij) + beta_i (a_j - a_i)), with x_ij =
+// y_j - y_i in coordinates y = x - o centred on a point o of the body and a the hourglass field
+// (velocities, or positions relative to the body's first phyxel), is linear in y_j and q(y_j):
+// w~_ij (G_i y_j + R_i q(y_j) + beta_i a_j + c_i). q(y_j - y_i) = q(y_j) + L_i y_j + q(y_i) per
+// monomial ((a - b)^2 = a^2 - 2ab + b^2, (a - b)(c - d) = ac - ad - bc + bd), so G_i = Q_i +
+// R_i L(y_i) (into q_) and c_i = -Q_i y_i + R_i q(y_i) - beta_i a_i (returned; beta_a = beta_i
+// a_i), for the gathers. The origin keeps the cancellation between |q(y_j)| and |q(x_ij)| at
+// the body's extent over its spacing, squared (~1e-13 relative of the terms).
+Vec3 InternalForces::fold_source(const Phyxels& p, std::size_t i, const Vec3& beta_a) {
   const Vec3 y = p.rest[i] - p.rest[body_origin_[p.body[i]]];
-  Vec3 c = -(q_[i] * y + beta_v);
+  Vec3 c = -(q_[i] * y + beta_a);
   if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
     const Mat36& r = r_[quad];  // columns: x^2, y^2, z^2, xy, xz, yz
     q_[i].col(0) -= 2 * y.x() * r.col(0) + y.y() * r.col(3) + y.z() * r.col(4);
@@ -326,7 +333,7 @@ void InternalForces::fold_source(const Phyxels& p, std::size_t i, const Vec3& be
     q_[i].col(2) -= 2 * y.z() * r.col(2) + y.x() * r.col(4) + y.y() * r.col(5);
     c += r * quadratic_monomials(y);
   }
-  source_[i] = c;
+  return c;
 }
 
 // Kelvin-Voigt: the stress of the strain rate, times the retardation time. Hourglass modes have
@@ -365,7 +372,7 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
     }
     set_row(i, dudf, self, force);
     if (beta != 0) q_[i] -= beta * fdot;
-    fold_source(p, i, beta * v[i]);
+    source_[i] = fold_source(p, i, beta * v[i]);
   }
   if (has_hourglass_)
     gather_viscous<true>(p, force, v);
@@ -376,18 +383,12 @@ void InternalForces::viscous(const Phyxels& p, std::span<const Vec3> velocity,
 
 namespace {
 // Adds to f the terms Pv_i d_ij (+ the hourglass direct term, beta_i = `beta`, non-empty with
-// kHourglass) of target j's reverse entries [begin, end), two per instruction: the gather's
-// entry-wise form, with q_of = Q_i and r_of_quadratic = R of the second-order rows.
+// kHourglass) of target j's reverse entries [begin, end), all linear sources, two per
+// instruction: the gather's entry-wise form, with q_of = Q_i.
 template <bool kHourglass>
 inline void add_entries(const Phyxels& p, const Neighborhoods& nb, std::span<const Mat3> q_of,
-                        std::span<const Mat36> r_of_quadratic, std::span<const double> beta,
-                        std::size_t j, std::uint32_t begin, std::uint32_t end,
-                        std::span<const Vec3> field, Pair f[3]) {
-  static const Mat36 kNoR = Mat36::Zero();  // R of a linear row
-  const auto r_of = [&](std::size_t i) -> const Mat36& {
-    const std::uint32_t quad = nb.quadratic_row[i];
-    return quad == Neighborhoods::kNoQuadratic ? kNoR : r_of_quadratic[quad];
-  };
+                        std::span<const double> beta, std::size_t j, std::uint32_t begin,
+                        std::uint32_t end, std::span<const Vec3> field, Pair f[3]) {
   const auto entry_pair = [&](std::size_t i0, std::size_t i1, Pair w) {
     Pair x[3], wx[3];
     for (int c = 0; c < 3; ++c) {
@@ -397,17 +398,6 @@ inline void add_entries(const Phyxels& p, const Neighborhoods& nb, std::span<con
     const Mat3 &q0 = q_of[i0], &q1 = q_of[i1];
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) f[r] += Pair{q0(r, c), q1(r, c)} * wx[c];
-    // Second-order sources come last in each group: all pairs but one are of one kind.
-    if (nb.quadratic_row[i0] != Neighborhoods::kNoQuadratic ||
-        nb.quadratic_row[i1] != Neighborhoods::kNoQuadratic) {
-      const Mat36 &r0 = r_of(i0), &r1 = r_of(i1);
-      Pair q[6];
-      monomials(x, q);
-      for (int k = 0; k < 6; ++k) {
-        q[k] *= w;
-        for (int r = 0; r < 3; ++r) f[r] += Pair{r0(r, k), r1(r, k)} * q[k];
-      }
-    }
     if constexpr (kHourglass) {
       // The rest of bond i -> j's direct term on j, beta_i w~_ij (a_j - a_i), in the sign of
       // Pv_i d_ij (its -beta_i w~_ij F_i x_ij is in Q_i; beta_i = 0: no term).
@@ -419,91 +409,43 @@ inline void add_entries(const Phyxels& p, const Neighborhoods& nb, std::span<con
       begin, end, [&](std::uint32_t r) { return std::size_t{nb.reverse_source[r]}; },
       [&](std::uint32_t r) { return nb.weight[nb.reverse_edge[r]]; }, entry_pair);
 }
-}  // namespace
 
-// force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
-// self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij) is what set_row left in
-// force_j (no separate array: 24 B per phyxel less), so sum_j force_j = 0 up to
-// round-off. Pv_i d_ij = w~_ij (Q_i x_ij + R_i q(x_ij)), two reverse entries per instruction.
-void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
-                            std::span<const Vec3> hourglass_field) const {
-  const Index n = static_cast<Index>(p.size());
-  // One loop per case, so the common one (no hourglass term) carries none of its work.
-  const auto run = [&]<bool kHourglass>() {
-#pragma omp parallel for schedule(static)
-    for (Index j = 0; j < n; ++j) {
-      Pair f[3] = {};
-      add_entries<kHourglass>(p, nb_, q_, r_, hourglass_beta_, j, nb_.reverse_offset[j],
-                              nb_.reverse_offset[j + 1], hourglass_field, f);
-      Vec3 out = force[j];
-      for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
-      force[j] = out;
-    }
-  };
-  if (hourglass_field.empty())
-    run.template operator()<false>();
-  else
-    run.template operator()<true>();
-}
+// A target's sums over folded sources (InternalForces::fold_source): sum_i w~_ij G_i, w~_ij c_i,
+// w~_ij beta_i and, over the second-order ones, w~_ij R_i, one entry at a time: the 9 entries of
+// G_i (column-major) as 4 pairs and one scalar, the 18 of R_i as 9 pairs (a Mat3 or Mat36 is
+// contiguous, so each pair is one load).
+struct FoldedSums {
+  Pair sq[4] = {}, sc = {}, sr[9] = {};
+  double sq8 = 0, sc2 = 0, sb = 0;
+  bool second_order = false;
 
-// The gather of the viscous pass (same terms as gather's), folded (fold_source): target j sums
-// (sum_i w~_ij G_i) y_j + (sum_i w~_ij beta_i) v_j + sum_i w~_ij c_i, and over the second-order
-// sources (last in each target's list) (sum_i w~_ij R_i) q(y_j): per reverse entry 9 + 3 + 1
-// (+ 18) products and no x_ij or v_i. (The folded sums cancel between |y_j| and |x_ij|, and
-// between |v| and |v_j - v_i|: a relative error ~1e-16 of the larger, squared ratios for the
-// quadratic part, which stays far under CG's tolerance; the elastic pass keeps the entry-wise
-// form, so undamped jobs are unchanged bit for bit.)
-template <bool kHourglass>
-void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
-                                    std::span<const Vec3> v) const {
-  const Index n = static_cast<Index>(p.size());
-#pragma omp parallel for schedule(static)
-  for (Index j = 0; j < n; ++j) {
-    const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
-    // One entry at a time, the 9 entries of G_i (column-major) as 4 pairs and one scalar, the
-    // 18 of R_i as 9 pairs: a Mat3 or Mat36 is contiguous, so each pair is one load.
-    Pair sq[4] = {}, sc = {}, sr[9] = {};
-    double sq8 = 0, sc2 = 0, sb = 0;
-    // Raw pointers: GCC reloads the vectors' data pointers at every entry otherwise.
-    const std::uint32_t *source = nb_.reverse_source.data(), *edge = nb_.reverse_edge.data(),
-                        *quadratic = nb_.quadratic_row.data();
-    const double *w_of = nb_.weight.data(), *beta = hourglass_beta_.data();
-    const Mat3* q_of = q_.data();
-    const Mat36* r_of = r_.data();
-    const Vec3* c_of = source_.data();
-    const auto add = [&](std::size_t i, double w) {
-      const Pair ww = {w, w};
-      const double* q = q_of[i].data();
-      for (int m = 0; m < 4; ++m) sq[m] += ww * load_pair(q + 2 * m);
-      sq8 += w * q[8];
-      const double* c = c_of[i].data();
-      sc += ww * load_pair(c);
-      sc2 += w * c[2];
-      if constexpr (kHourglass) sb += w * beta[i];
-      return ww;
-    };
-    std::uint32_t k = begin;
-    for (; k < end; ++k) {
-      const std::size_t i = source[k];
-      if (quadratic[i] != Neighborhoods::kNoQuadratic) break;
-      add(i, w_of[edge[k]]);
-    }
-    const bool second_order = k < end;
-    for (; k < end; ++k) {
-      const std::size_t i = source[k];
-      const Pair ww = add(i, w_of[edge[k]]);
-      const double* r = r_of[quadratic[i]].data();
-      for (int m = 0; m < 9; ++m) sr[m] += ww * load_pair(r + 2 * m);
-    }
+  template <bool kHourglass>
+  Pair add(double w, const Mat3& g, const Vec3& c, double beta) {
+    const Pair ww = {w, w};
+    const double* q = g.data();
+    for (int m = 0; m < 4; ++m) sq[m] += ww * load_pair(q + 2 * m);
+    sq8 += w * q[8];
+    sc += ww * load_pair(c.data());
+    sc2 += w * c[2];
+    if constexpr (kHourglass) sb += w * beta;
+    return ww;
+  }
+  void add_quadratic(Pair ww, const Mat36& r) {
+    for (int m = 0; m < 9; ++m) sr[m] += ww * load_pair(r.data() + 2 * m);
+    second_order = true;
+  }
+  // Subtracts the sources' terms, (sum G) y + sum c + (sum beta) a (+ (sum R) q(y)), from `out`,
+  // with y the target's rest position and a its hourglass field, both relative to the body's
+  // first phyxel (a: as fold_source's beta_a took it).
+  template <bool kHourglass>
+  void subtract_from(Vec3& out, const Vec3& y, const Vec3& a) const {
     const double sum_q[9] = {sq[0][0], sq[0][1], sq[1][0], sq[1][1], sq[2][0],
                              sq[2][1], sq[3][0], sq[3][1], sq8};
     const double sum_c[3] = {sc[0], sc[1], sc2};
-    const Vec3 y = p.rest[j] - p.rest[body_origin_[p.body[j]]];
-    Vec3 out = force[j];
     for (int r = 0; r < 3; ++r) {
       double t = sum_c[r];
       for (int c = 0; c < 3; ++c) t += sum_q[3 * c + r] * y[c];
-      if constexpr (kHourglass) t += sb * v[j][r];
+      if constexpr (kHourglass) t += sb * a[r];
       out[r] -= t;
     }
     if (second_order) {
@@ -516,6 +458,97 @@ void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
         out[r] -= t;
       }
     }
+  }
+};
+}  // namespace
+
+// force_j = self_j - sum over i with j in N_i of [Pv_i d_ij + hourglass direct term], where
+// self_i = sum_j [Pv_i d_ij + direct term] (d_ii = -sum_j d_ij) is what set_row left in
+// force_j (no separate array: 24 B per phyxel less), so sum_j force_j = 0 up to round-off.
+// Linear sources (first in each target's list) in the entry-wise form, Pv_i d_ij = w~_ij Q_i
+// x_ij, two reverse entries per instruction; second-order sources folded (fold_source), which
+// spares the six monomials of x_ij and the 18 products of R_i per entry.
+void InternalForces::gather(const Phyxels& p, std::span<Vec3> force,
+                            std::span<const Vec3> hourglass_field) const {
+  const Index n = static_cast<Index>(p.size());
+  // One loop per case, so the common one (no hourglass term) carries none of its work.
+  const auto run = [&]<bool kHourglass>() {
+#pragma omp parallel for schedule(static)
+    for (Index j = 0; j < n; ++j) {
+      // Raw pointers: GCC reloads the vectors' data pointers at every entry otherwise.
+      const std::uint32_t *source = nb_.reverse_source.data(), *edge = nb_.reverse_edge.data(),
+                          *quadratic = nb_.quadratic_row.data();
+      const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
+      const std::uint32_t mid = static_cast<std::uint32_t>(
+          std::partition_point(
+              source + begin, source + end,
+              [&](std::uint32_t i) { return quadratic[i] == Neighborhoods::kNoQuadratic; }) -
+          source);
+      Pair f[3] = {};
+      add_entries<kHourglass>(p, nb_, q_, hourglass_beta_, j, begin, mid, hourglass_field, f);
+      Vec3 out = force[j];
+      for (int c = 0; c < 3; ++c) out[c] -= lane_sum(f[c]);
+      if (mid < end) {
+        const double *w_of = nb_.weight.data(), *beta = hourglass_beta_.data();
+        const Mat3* q_of = q_.data();
+        const Mat36* r_of = r_.data();
+        const Vec3* c_of = quadratic_source_.data();
+        FoldedSums s;
+        for (std::uint32_t k = mid; k < end; ++k) {
+          const std::size_t i = source[k], quad = quadratic[i];
+          s.add_quadratic(
+              s.add<kHourglass>(w_of[edge[k]], q_of[i], c_of[quad], kHourglass ? beta[i] : 0.0),
+              r_of[quad]);
+        }
+        const std::size_t o = body_origin_[p.body[j]];
+        const Vec3 a = kHourglass ? Vec3(hourglass_field[j] - hourglass_field[o]) : Vec3::Zero();
+        s.subtract_from<kHourglass>(out, p.rest[j] - p.rest[o], a);
+      }
+      force[j] = out;
+    }
+  };
+  if (hourglass_field.empty())
+    run.template operator()<false>();
+  else
+    run.template operator()<true>();
+}
+
+// The gather of the viscous pass (same terms as gather's), every source folded (fold_source):
+// target j sums (sum_i w~_ij G_i) y_j + (sum_i w~_ij beta_i) v_j + sum_i w~_ij c_i, and over the
+// second-order sources (last in each target's list) (sum_i w~_ij R_i) q(y_j): per reverse entry
+// 9 + 3 + 1 (+ 18) products and no x_ij or v_i. (The folded sums cancel between |y_j| and
+// |x_ij|, and between |v| and |v_j - v_i|: a relative error ~1e-16 of the larger, squared
+// ratios for the quadratic part, which stays far under CG's tolerance.)
+template <bool kHourglass>
+void InternalForces::gather_viscous(const Phyxels& p, std::span<Vec3> force,
+                                    std::span<const Vec3> v) const {
+  const Index n = static_cast<Index>(p.size());
+#pragma omp parallel for schedule(static)
+  for (Index j = 0; j < n; ++j) {
+    const std::uint32_t begin = nb_.reverse_offset[j], end = nb_.reverse_offset[j + 1];
+    // Raw pointers: GCC reloads the vectors' data pointers at every entry otherwise.
+    const std::uint32_t *source = nb_.reverse_source.data(), *edge = nb_.reverse_edge.data(),
+                        *quadratic = nb_.quadratic_row.data();
+    const double *w_of = nb_.weight.data(), *beta = hourglass_beta_.data();
+    const Mat3* q_of = q_.data();
+    const Mat36* r_of = r_.data();
+    const Vec3* c_of = source_.data();
+    FoldedSums s;
+    const auto add = [&](std::size_t i, double w) {
+      return s.add<kHourglass>(w, q_of[i], c_of[i], kHourglass ? beta[i] : 0.0);
+    };
+    std::uint32_t k = begin;
+    for (; k < end; ++k) {
+      const std::size_t i = source[k];
+      if (quadratic[i] != Neighborhoods::kNoQuadratic) break;
+      add(i, w_of[edge[k]]);
+    }
+    for (; k < end; ++k) {
+      const std::size_t i = source[k];
+      s.add_quadratic(add(i, w_of[edge[k]]), r_of[quadratic[i]]);
+    }
+    Vec3 out = force[j];
+    s.subtract_from<kHourglass>(out, p.rest[j] - p.rest[body_origin_[p.body[j]]], v[j]);
     force[j] = out;
   }
 }
@@ -577,7 +610,7 @@ void InternalForces::keep_gradients() {
 }
 
 std::size_t InternalForces::state_bytes() const {
-  return capacity_bytes(f_, q_, r_, source_) +
+  return capacity_bytes(f_, q_, r_, source_, quadratic_source_) +
          capacity_bytes(hourglass_beta_, is_ghost_, mirrored_);
 }
 

@@ -7,7 +7,8 @@
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
 // d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods), so pass 1
 // keeps Q_i = Pv_i M_i (and R_i = Pv_i N_i on second-order rows) and pass 2 only needs x_ij,
-// w~_ij and Q_i: no per-edge floating-point arrays besides w~. Hourglass control weighs every
+// w~_ij and Q_i (second-order sources, and all sources in the viscous pass: their terms folded,
+// fold_source): no per-edge floating-point arrays besides w~. Hourglass control weighs every
 // bond of row i by one row scalar beta_i times w~_ij, so its row terms are sums pass 1 makes
 // anyway, and pass 2 adds beta_i and the field at i to what it reads. Both passes work on two
 // edges per SSE2 instruction in a fixed order (internal_forces.cpp).
@@ -81,16 +82,16 @@ class InternalForces {
     q_[i].setZero();
     force[i].setZero();
     if (const std::uint32_t quad = nb_.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic)
-      r_[quad].setZero();
+      r_[quad].setZero(), quadratic_source_[quad].setZero();
     if (!hourglass_beta_.empty()) hourglass_beta_[i] = 0;
     if (!source_.empty()) source_[i].setZero();
   }
   // `hourglass_field` empty = no hourglass term; else the positions (elastic pass) or the
   // velocities (viscous pass) of the last row pass.
   void gather(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> hourglass_field) const;
-  // G_i (into q_) and c_i (into source_) of row i for gather_viscous (see the .cpp); beta_v =
-  // beta_i v_i.
-  void fold_source(const Phyxels& p, std::size_t i, const Vec3& beta_v);
+  // G_i (into q_) and c_i (returned) of row i for the gathers' folded sources (see the .cpp);
+  // beta_a = beta_i times the hourglass field at i.
+  Vec3 fold_source(const Phyxels& p, std::size_t i, const Vec3& beta_a);
   // The viscous pass's gather, with the sources' terms folded (see the .cpp).
   template <bool kHourglass>
   void gather_viscous(const Phyxels& p, std::span<Vec3> force, std::span<const Vec3> v) const;
@@ -105,8 +106,10 @@ class InternalForces {
   std::vector<Mat3> q_;   // Q_i = v_i dPsi/dF_i M_i: Pv_i d_ij = Q_i x_ij w~_ij
   std::vector<Mat36> r_;  // R = dU_i/dF_i N_i of the second-order rows (Neighborhoods)
   // After a viscous pass q_ holds G_i and source_ c_i of fold_source (damping only), in
-  // coordinates centred on the rest position of each body's first phyxel (body_origin_).
+  // coordinates centred on the rest position of each body's first phyxel (body_origin_); after
+  // an elastic pass q_ holds G_i on the second-order rows and quadratic_source_ their c_i.
   std::vector<Vec3> source_;
+  std::vector<Vec3> quadratic_source_;
   std::vector<std::uint32_t> body_origin_;
   // Clamp ghosts: their rows carry no energy (the wall is not part of the body).
   std::vector<std::uint8_t> is_ghost_;
