@@ -22,9 +22,9 @@ namespace {
 
 // The number counts the layouts of the state that follows: 2 since the reference update keeps
 // each row's drift (an incremental rebase), 3 since the neighbourhoods hold the hourglass
-// term's row weight and rest sums.
+// term's row weight and rest sums, 5 since they hold the second-order rows' d_ij.
 constexpr const char* kFormat = "pba-checkpoint ";
-constexpr const char* kHead = "pba-checkpoint 4";
+constexpr const char* kHead = "pba-checkpoint 5";
 
 }  // namespace
 

@@ -16,13 +16,16 @@ namespace pba {
 namespace {
 
 // Simulator state: 913 B measured at about 25 neighbours (`pba validate` of
-// bench/jobs/box_10k.toml, 10164 phyxels), plus the first step estimate's two work vectors,
-// alive at the set-up's peak; a damped object adds the damping solve's five vectors (98 B
-// measured with box_10k_damped.toml) and the viscous gather's c_i (InternalForces); hourglass
-// control adds its rest sums and beta_i (Neighborhoods::rest_sum, rest_moment, 9 doubles, and one);
-// damping, plasticity and melting keep each force pass's F_i (InternalForces::keep_gradients).
-// tests/pipeline/resource_estimate_test.cpp checks both against the simulator's own count.
-constexpr double kBytesPerPhyxel = 913 + 2 * 24;
+// bench/jobs/box_10k.toml, 10164 phyxels), plus the second-order rows' d_ij
+// (Neighborhoods::quadratic_mls, 48 B per pair of edges: 133 B per phyxel of that box, whose
+// surface rows are second-order; a thin body has more of them, a large one fewer), plus the first
+// step estimate's two work vectors, alive at the set-up's peak; a damped object adds the damping
+// solve's five vectors (98 B measured with box_10k_damped.toml) and the viscous gather's c_i
+// (InternalForces); hourglass control adds its rest sums and beta_i (Neighborhoods::rest_sum,
+// rest_moment, 9 doubles, and one); damping, plasticity and melting keep each force pass's F_i
+// (InternalForces::keep_gradients). tests/pipeline/resource_estimate_test.cpp checks both against
+// the simulator's own count.
+constexpr double kBytesPerPhyxel = 913 + 133 + 2 * 24;
 constexpr double kBytesPerGradientPhyxel = 72;
 constexpr double kBytesPerDampedPhyxel = 6 * 24;
 constexpr double kBytesPerHourglassPhyxel = 10 * 8;

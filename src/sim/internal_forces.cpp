@@ -51,60 +51,64 @@ inline void for_each_edge_pair(const Neighborhoods& nb, std::size_t i, F&& f) {
       [&](std::uint32_t e) { return nb.weight[e]; }, f);
 }
 
-// quadratic_monomials, lane-wise.
-inline void monomials(const Pair x[3], Pair q[6]) {
-  q[0] = x[0] * x[0], q[1] = x[1] * x[1], q[2] = x[2] * x[2];
-  q[3] = x[0] * x[1], q[4] = x[0] * x[2], q[5] = x[1] * x[2];
-}
-
-// The sums over row i's edges that its gradient needs: g = sum_j w~_ij (a_j - a_i) x_ij^T and,
-// on second-order rows, g2 = sum_j w~_ij (a_j - a_i) q(x_ij)^T; kHourglass adds
-// d = sum_j w~_ij (a_j - a_i) for the hourglass term. kDisplacement: `a` holds positions and the
-// difference is that of the displacements, (a_j - a_i) - x_ij (which does not cancel against
-// the rest positions when a body has moved far from them); else `a` is a velocity field.
+// The sums over row i's edges that its gradient needs: on a linear row g = sum_j w~_ij
+// (a_j - a_i) x_ij^T, on a second-order row h = sum_j (a_j - a_i) d_ij^T with the stored d_ij
+// (Neighborhoods::quadratic_mls; as g M_i + g2 N_i^T with g2 = sum_j w~_ij (a_j - a_i) q(x_ij)^T,
+// but 9 accumulators instead of 27) and g only for the hourglass term; kHourglass adds
+// d = sum_j w~_ij (a_j - a_i). kDisplacement: `a` holds positions and the difference is that of
+// the displacements, (a_j - a_i) - x_ij (which does not cancel against the rest positions when a
+// body has moved far from them); else `a` is a velocity field.
 struct RowSums {
-  Mat3 g;
-  Mat36 g2;
+  Mat3 g, h;
   Vec3 d = Vec3::Zero();
 };
 template <bool kSecondOrder, bool kDisplacement, bool kHourglass>
 RowSums row_sums(const Neighborhoods& nb, std::span<const Vec3> rest, std::span<const Vec3> a,
                  std::size_t i) {
-  Pair g[3][3] = {}, g2[3][6] = {}, dsum[3] = {};
+  constexpr bool kG = !kSecondOrder || kHourglass;  // g needed
+  Pair g[3][3] = {}, h[3][3] = {}, dsum[3] = {};
+  const double* mls = nullptr;  // the row's d_ij, 3 pairs per pair of edges
+  if constexpr (kSecondOrder)
+    mls = nb.quadratic_mls.data() + nb.quadratic_mls_offset[nb.quadratic_row[i]];
   const auto edge_pair = [&](std::size_t j0, std::size_t j1, Pair w) {
     Pair x[3], d[3];
     for (int c = 0; c < 3; ++c) {
       x[c] = lanes(rest, j0, j1, c) - rest[i][c];
       d[c] = lanes(a, j0, j1, c) - a[i][c];
       if constexpr (kDisplacement) d[c] -= x[c];
-      d[c] *= w;
+    }
+    if constexpr (kSecondOrder) {
+      for (int c = 0; c < 3; ++c) {
+        const Pair dc = load_pair(mls + 2 * c);
+        for (int r = 0; r < 3; ++r) h[r][c] += d[r] * dc;
+      }
+      mls += 6;
+    }
+    for (int c = 0; c < 3; ++c) {
+      if constexpr (kG) d[c] *= w;
       if constexpr (kHourglass) dsum[c] += d[c];
     }
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) g[r][c] += d[r] * x[c];
-    if constexpr (kSecondOrder) {
-      Pair q[6];
-      monomials(x, q);
-      for (int k = 0; k < 6; ++k)
-        for (int r = 0; r < 3; ++r) g2[r][k] += d[r] * q[k];
-    }
+    if constexpr (kG)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) g[r][c] += d[r] * x[c];
   };
   for_each_edge_pair(nb, i, edge_pair);
   RowSums out;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out.g(r, c) = lane_sum(g[r][c]);
+  if constexpr (kG)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out.g(r, c) = lane_sum(g[r][c]);
   if constexpr (kSecondOrder)
     for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 6; ++k) out.g2(r, k) = lane_sum(g2[r][k]);
+      for (int c = 0; c < 3; ++c) out.h(r, c) = lane_sum(h[r][c]);
   if constexpr (kHourglass)
     for (int c = 0; c < 3; ++c) out.d[c] = lane_sum(dsum[c]);
   return out;
 }
 
-// The MLS gradient H = sum_j (a_j - a_i) d_ij^T = g M_i (+ g2 N_i^T on second-order rows: one
-// 3x3 product per phyxel instead of one per edge) of `field` at row i, and with kHourglass the
-// sums g and d it was made of. F_i = I + H in the displacement form (it stays I in directions a
-// regularised A^-1 cannot resolve); dF_i/dt = H of the velocities.
+// The MLS gradient H = sum_j (a_j - a_i) d_ij^T (g M_i on a linear row: one 3x3 product per
+// phyxel instead of one per edge) of `field` at row i, and with kHourglass the sums g and d.
+// F_i = I + H in the displacement form (it stays I in directions a regularised A^-1 cannot
+// resolve); dF_i/dt = H of the velocities.
 struct RowGradient {
   Mat3 h, g;
   Vec3 d;
@@ -115,7 +119,7 @@ RowGradient row_gradient(const Phyxels& p, const Neighborhoods& nb, std::size_t 
   const RowSums s = row_sums<kSecondOrder, kDisplacement, kHourglass>(nb, p.rest, field, i);
   RowGradient out;
   if constexpr (kSecondOrder)
-    out.h = s.g * nb.moment_inverse[i] + s.g2 * nb.quadratic[nb.quadratic_row[i]].transpose();
+    out.h = s.h;
   else
     out.h = s.g * nb.moment_inverse[i];
   if constexpr (kHourglass) out.g = s.g, out.d = s.d;

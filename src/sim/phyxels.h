@@ -42,6 +42,12 @@ struct Neighborhoods {
   std::vector<std::uint32_t> quadratic_row;  // size n
   std::vector<Mat36> quadratic;              // N_i of the second-order rows
   std::vector<Vec3> mls_sum;                 // sum_j d_ij = -d_ii (the own force's d)
+  // d_ij of every edge of the second-order rows, so their gradient sums (a_j - a_i) d_ij^T
+  // (9 accumulators instead of the 27 of g and g2): per pair of edges k, k + 1 of a row (the
+  // force pass's pairs) x of both, then y, then z; an odd last edge's partner is zero. Row
+  // `quad` starts at quadratic_mls_offset[quad] (a multiple of 6).
+  std::vector<double> quadratic_mls;
+  std::vector<std::uint32_t> quadratic_mls_offset;
   // Reverse adjacency for gathering: the phyxels i whose rows hold j, those with linear rows
   // first, then those with second-order rows, each ascending.
   std::vector<std::uint32_t> reverse_offset;  // size n + 1
@@ -52,7 +58,8 @@ struct Neighborhoods {
   template <class A>
   void state(A& a) {  // sim/state_archive.h: a reference update rewrites all of it
     a(offset, index, weight, moment_inverse, hourglass_scale, rest_sum, rest_moment, quadratic_row,
-      quadratic, mls_sum, reverse_offset, reverse_source, reverse_edge);
+      quadratic, mls_sum, reverse_offset, reverse_source, reverse_edge, quadratic_mls,
+      quadratic_mls_offset);
   }
   // Unnormalised kernel w~ for squared distance r2 inside support^2 = h2 (0 outside).
   static double kernel_shape(double r2, double h2) { return poly6_falloff(h2 - r2); }

@@ -164,6 +164,33 @@ void set_mls_sums(const Phyxels& p, Neighborhoods& nb) {
   }
 }
 
+// Neighborhoods::quadratic_mls: d_ij = w~_ij (M_i x_ij + N_i q(x_ij)) of the second-order rows'
+// edges, two edges' lanes interleaved.
+void set_quadratic_mls(const Phyxels& p, Neighborhoods& nb) {
+  const std::size_t n = p.size();
+  nb.quadratic_mls_offset.assign(nb.quadratic.size(), 0);
+  std::size_t size = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (const std::uint32_t quad = nb.quadratic_row[i]; quad != Neighborhoods::kNoQuadratic) {
+      nb.quadratic_mls_offset[quad] = static_cast<std::uint32_t>(size);
+      size += 6 * ((nb.offset[i + 1] - nb.offset[i] + 1) / 2);
+    }
+  nb.quadratic_mls.assign(size, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+    const std::uint32_t quad = nb.quadratic_row[i];
+    if (quad == Neighborhoods::kNoQuadratic) continue;
+    double* out = nb.quadratic_mls.data() + nb.quadratic_mls_offset[quad];
+    for (std::uint32_t e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+      const Vec3 x = p.rest[nb.index[e]] - p.rest[i];
+      const Vec3 d =
+          nb.weight[e] * (nb.moment_inverse[i] * x + nb.quadratic[quad] * quadratic_monomials(x));
+      const std::uint32_t k = e - nb.offset[i];
+      for (int c = 0; c < 3; ++c) out[6 * (k / 2) + 2 * c + k % 2] = d[c];
+    }
+  }
+}
+
 // Reverse adjacency, grouped by target j; in each group the sources i with linear rows
 // first, then those with second-order rows, each ascending (counting sort, two passes), so
 // the gather's pairs of entries are all of one kind but one.
@@ -229,6 +256,7 @@ RestStateReport build(Phyxels& p, Neighborhoods& nb, const std::vector<std::size
   // 100 B per phyxel, under every array allocated after them), so they are given back here.
   malloc_trim(0);
   set_mls_sums(p, nb);
+  set_quadratic_mls(p, nb);
   set_reverse_adjacency(nb);
   return report;
 }

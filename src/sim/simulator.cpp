@@ -442,6 +442,7 @@ std::size_t Simulator::state_bytes() const {
   b += capacity_bytes(nb_.offset, nb_.index, nb_.weight, nb_.moment_inverse, nb_.hourglass_scale,
                       nb_.reverse_offset, nb_.reverse_source, nb_.reverse_edge, nb_.mls_sum,
                       nb_.quadratic_row, nb_.quadratic, nb_.rest_sum, nb_.rest_moment);
+  b += capacity_bytes(nb_.quadratic_mls, nb_.quadratic_mls_offset);
   b += forces_->state_bytes();
   b += capacity_bytes(p_.plastic_strain, p_.rest_jacobian);
   if (damping_) b += damping_->state_bytes();

@@ -54,7 +54,7 @@ TEST(HeaderLines, ACheckpointThatCannotBeReadIsRefusedNamingTheLine) {
            {"cached 1 x\n", "bad line: cached 1 x"}}) {
     const fs::path dir = tmp.path() / "cache";
     fs::create_directories(dir);
-    e2e::write_text((dir / "checkpoint.pbak").string(), "pba-checkpoint 4\n" + header + "end\n");
+    e2e::write_text((dir / "checkpoint.pbak").string(), "pba-checkpoint 5\n" + header + "end\n");
     const e2e::ProcessResult r = pba({"simulate", kJob, "--cache", dir.string(), "--resume"}, tmp);
     EXPECT_EQ(r.exit_code, 2) << describe(r);
     EXPECT_NE(r.err.find((dir / "checkpoint.pbak").string() + ": " + message + again),
@@ -73,7 +73,7 @@ TEST(HeaderLines, ACheckpointOfAnotherFormatIsRefused) {
   const e2e::ProcessResult r = pba({"simulate", kJob, "--cache", dir.string(), "--resume"}, tmp);
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_NE(r.err.find("a checkpoint in another format (pba-checkpoint 3, this pba reads "
-                       "pba-checkpoint 4)"),
+                       "pba-checkpoint 5)"),
             std::string::npos)
       << describe(r);
 }
