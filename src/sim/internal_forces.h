@@ -5,10 +5,11 @@
 // Forces are gathered, not scattered (docs/design.md, Determinism): pass 1 computes each phyxel's
 // first-Piola-like matrix Pv_i = dU_i/dF_i and its own force; pass 2 lets every phyxel j sum the
 // contributions -Pv_i d_ij of the phyxels i whose neighbourhood holds it, in order of i.
-// d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods), so pass 1
-// keeps Q_i = Pv_i M_i (and R_i = Pv_i N_i on second-order rows) and pass 2 only needs x_ij,
-// w~_ij and Q_i (second-order sources, and all sources in the viscous pass: their terms folded,
-// fold_source): no per-edge floating-point arrays besides w~. Hourglass control weighs every
+// d_ij = w~_ij (M_i x_ij [+ N_i q(x_ij)]) is rebuilt on the fly (see Neighborhoods; pass 1 of a
+// second-order row reads its stored d_ij), so pass 1 keeps Q_i = Pv_i M_i (and R_i = Pv_i N_i
+// on second-order rows) and pass 2 only needs x_ij, w~_ij and Q_i (second-order sources, and
+// all sources in the viscous pass: their terms folded, fold_source): no per-edge
+// floating-point arrays besides w~ and the second-order rows' d_ij. Hourglass control weighs every
 // bond of row i by one row scalar beta_i times w~_ij, so its row terms are sums pass 1 makes
 // anyway, and pass 2 adds beta_i and the field at i to what it reads. Both passes work on two
 // edges per SSE2 instruction in a fixed order (internal_forces.cpp).
