@@ -70,8 +70,9 @@ TEST(ResourceEstimate, OverTheLimitIsAnInputErrorWithTheEstimate) {
     FAIL() << "no error";
   } catch (const InputError& error) {
     const std::string m = error.what();
-    EXPECT_NE(m.find("job.toml: the job needs an estimated 1.02e+03 GiB of memory (about 1e+09 phyxels"),
-              std::string::npos)
+    EXPECT_NE(
+        m.find("job.toml: the job needs an estimated 1.02e+03 GiB of memory (about 1e+09 phyxels"),
+        std::string::npos)
         << m;
     EXPECT_NE(m.find("more than the 954 MiB available (MemAvailable)"), std::string::npos) << m;
   }
