@@ -12,27 +12,6 @@ PixelRect hull(const PixelRect& a, const PixelRect& b) {
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
-PixelRect intersect(const PixelRect& a, const PixelRect& b) {
-  PixelRect r{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1),
-              std::min(a.y1, b.y1)};
-  return r.empty() ? PixelRect{} : r;
-}
-
-std::vector<PixelRect> subtract(const PixelRect& outer, const PixelRect& inner_in) {
-  const PixelRect inner = intersect(outer, inner_in);
-  if (outer.empty()) return {};
-  if (inner.empty()) return {outer};
-  std::vector<PixelRect> out;
-  auto keep = [&](PixelRect r) {
-    if (!r.empty()) out.push_back(r);
-  };
-  keep({outer.x0, outer.y0, outer.x1, inner.y0});  // below
-  keep({outer.x0, inner.y1, outer.x1, outer.y1});  // above
-  keep({outer.x0, inner.y0, inner.x0, inner.y1});  // left
-  keep({inner.x1, inner.y0, outer.x1, inner.y1});  // right
-  return out;
-}
-
 PixelRect viewport_rect(const View& view) {
   return {0, 0, static_cast<int>(view.viewport.x), static_cast<int>(view.viewport.y)};
 }

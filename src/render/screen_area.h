@@ -23,12 +23,8 @@ struct PixelRect {
   }
 };
 
-// The smallest rectangle holding both, and their overlap (empty ones are ignored / empty).
+// The smallest rectangle holding both (an empty one is ignored).
 PixelRect hull(const PixelRect& a, const PixelRect& b);
-PixelRect intersect(const PixelRect& a, const PixelRect& b);
-
-// `outer` minus `inner` as at most four disjoint rectangles (`inner` clipped to `outer`).
-std::vector<PixelRect> subtract(const PixelRect& outer, const PixelRect& inner);
 
 // The whole viewport of `view`.
 PixelRect viewport_rect(const View& view);

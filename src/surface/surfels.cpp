@@ -61,6 +61,25 @@ Eigen::Matrix2d shape_operator(const Vec3& x, const Vec3& n, const Vec3& t1, con
   return shape;
 }
 
+// A clip line's direction in the splat's unit axes (|u| = lu, |v| = lv).
+Eigen::Vector2d line_direction(const Eigen::Vector3f& l, double lu, double lv) {
+  return Eigen::Vector2d(l.x() / lu, l.y() / lv).normalized();
+}
+
+// Whether unit direction d (in the unit axes) lies more than 60° from every line in `lines`.
+bool apart_from_lines(const ClipLines& lines, const Eigen::Vector2d& d, double lu, double lv) {
+  for (const Eigen::Vector3f& l : lines)
+    if (!l.head<2>().isZero() && line_direction(l, lu, lv).dot(d) > 0.5) return false;
+  return true;
+}
+
+// The first slot of `lines` without a line, or -1.
+int free_slot(const ClipLines& lines) {
+  for (int j = 0; j < 2; ++j)
+    if (lines[j].head<2>().isZero()) return j;
+  return -1;
+}
+
 }  // namespace
 
 void curvature_limited_axes(const std::vector<Vec3>& centers, const std::vector<Vec3>& normals,
@@ -117,26 +136,16 @@ void add_rim_clip_lines(const std::vector<Vec3>& points, const std::vector<Vec3>
       const double lu = axis_u[s].norm(), lv = axis_v[s].norm(), r = radii[s];
       if (lu <= 0 || lv <= 0) continue;
       const Vec3 eu = axis_u[s] / lu, ev = axis_v[s] / lv;
-      auto free_slot = [&]() -> int {
-        for (int j = 0; j < 2; ++j)
-          if (lines[j].head<2>().isZero()) return j;
-        return -1;
-      };
-      if (free_slot() < 0) continue;
+      if (free_slot(lines) < 0) continue;
       index.within(points[s], rim.reach * r, s, neighbours);
-      for (int slot = free_slot(); slot >= 0; slot = free_slot()) {
+      for (int slot = free_slot(lines); slot >= 0; slot = free_slot(lines)) {
         // The direction d (in the unit axes) that cuts deepest into the ellipse.
         double best_cut = rim.min_cut * r, best_h = 0;
         Eigen::Vector2d best = Eigen::Vector2d::Zero();
         for (int k = 0; k < kDirections; ++k) {
           const double a = 2 * std::numbers::pi * k / kDirections;
           const Eigen::Vector2d d(std::cos(a), std::sin(a));
-          bool apart = true;  // from the lines already there
-          for (const Eigen::Vector3f& l : lines)
-            if (!l.head<2>().isZero() &&
-                Eigen::Vector2d(l.x() / lu, l.y() / lv).normalized().dot(d) > 0.5)
-              apart = false;
-          if (!apart) continue;
+          if (!apart_from_lines(lines, d, lu, lv)) continue;
           const Vec3 m = d.x() * eu + d.y() * ev;
           double h = 0;
           for (std::uint32_t j : neighbours) h = std::max(h, m.dot(points[j] - points[s]));
@@ -157,10 +166,6 @@ void add_face_clip_lines(const Vec3& c, const Vec3& u, const Vec3& v, double r,
                          ClipLines& lines) {
   const double lu = u.norm(), lv = v.norm();
   if (lu <= 0 || lv <= 0) return;
-  // A line's direction in the unit axes, to keep two lines apart.
-  auto direction = [&](const Eigen::Vector3f& l) {
-    return Eigen::Vector2d(l.x() / lu, l.y() / lv).normalized();
-  };
   std::vector<std::pair<double, Eigen::Vector3f>> cuts;  // (how far it stands out, line)
   for (const ClipPlane& f : faces) {
     const Eigen::Vector3f l = clip_line(c, u, v, f.m, f.h + face.offset * r);
@@ -170,17 +175,10 @@ void add_face_clip_lines(const Vec3& c, const Vec3& u, const Vec3& v, double r,
   }
   std::sort(cuts.begin(), cuts.end(),
             [](const auto& x, const auto& y) { return x.first > y.first; });
-  for (const auto& cut : cuts) {
-    int slot = -1;
-    bool apart = true;
-    for (int j = 1; j >= 0; --j) {
-      if (lines[j].head<2>().isZero())
-        slot = j;
-      else if (direction(lines[j]).dot(direction(cut.second)) > 0.5)
-        apart = false;
-    }
+  for (const auto& [out, line] : cuts) {
+    const int slot = free_slot(lines);
     if (slot < 0) return;
-    if (apart) lines[slot] = cut.second;
+    if (apart_from_lines(lines, line_direction(line, lu, lv), lu, lv)) lines[slot] = line;
   }
 }
 
