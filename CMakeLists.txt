@@ -56,7 +56,7 @@ function(pba_module name)
 endfunction()
 
 # Leaves first; docs/design.md says who may include whom.
-pba_module(util)
+pba_module(util DEPS Eigen3::Eigen)
 # Only version.cpp sees the version, so a new version rebuilds one file.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/util/version.cpp PROPERTIES
                             COMPILE_DEFINITIONS PBA_VERSION="${PROJECT_VERSION}")

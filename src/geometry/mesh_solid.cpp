@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "geometry/inside_grid.h"
@@ -16,6 +17,7 @@
 #include "geometry/solid.h"
 #include "geometry/winding_number.h"
 #include "util/error.h"
+#include "util/point_index.h"
 
 namespace pba {
 namespace {
@@ -52,7 +54,9 @@ class MeshSolid final : public Solid {
       for (int k = 0; k < 3; ++k) radius = std::max(radius, (mesh_.vertices[t[k]] - c).norm());
       face_centre_.push_back(c);
       face_radius_.push_back(radius);
+      max_face_radius_ = std::max(max_face_radius_, radius);
     }
+    face_index_ = std::make_unique<PointIndex>(face_centre_);
     find_creases();
   }
 
@@ -100,8 +104,13 @@ class MeshSolid final : public Solid {
   // The faces within `reach` of p whose planes have every vertex of those faces behind them
   // (to a thousandth of the reach): the facets of a convex patch, as at the ear's thin tip.
   std::vector<ClipPlane> supporting_faces(const Eigen::Vector3d& p, double reach) const override {
+    // Candidates by their centres (a face within reach has its centre within reach plus the
+    // largest face radius; a hair more against rounding), ascending, as a scan over every face
+    // gives them.
+    std::vector<std::uint32_t> candidates;
+    face_index_->within(p, (reach + max_face_radius_) * (1 + 1e-9), PointIndex::kNone, candidates);
     std::vector<std::size_t> near;
-    for (std::size_t f = 0; f < mesh_.triangles.size(); ++f)
+    for (std::uint32_t f : candidates)
       if ((p - face_centre_[f]).norm() < face_radius_[f] + reach && distance_to_face(f, p) < reach)
         near.push_back(f);
     // The local surface: the vertices of the faces within reach.
@@ -220,6 +229,8 @@ class MeshSolid final : public Solid {
   std::vector<Eigen::Vector3d> normals_, vertex_normals_;
   std::vector<Eigen::Vector3d> face_centre_;  // a ball around each face: a quick distance bound
   std::vector<double> face_radius_;
+  double max_face_radius_ = 0;
+  std::unique_ptr<PointIndex> face_index_;  // over face_centre_
   std::vector<Crease> creases_;
 };
 

@@ -3,7 +3,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "sim/kernel.h"
-#include "sim/point_index.h"
+#include "util/point_index.h"
 
 namespace pba {
 

@@ -8,7 +8,7 @@
 
 #include "sim/kernel.h"
 #include "sim/mls.h"
-#include "sim/point_index.h"
+#include "util/point_index.h"
 
 namespace pba {
 

@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "sim/kernel.h"
-#include "sim/point_index.h"
+#include "util/point_index.h"
 #include "surface/surfel_binding.h"
 #include "util/error.h"
 

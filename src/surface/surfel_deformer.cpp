@@ -4,7 +4,7 @@
 #include <span>
 
 #include "sim/kernel.h"
-#include "sim/point_index.h"
+#include "util/point_index.h"
 #include "util/error.h"
 
 namespace pba {

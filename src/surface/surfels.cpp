@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/point_index.h"
+#include "util/point_index.h"
 
 namespace pba {
 

@@ -1,17 +1,21 @@
-// k-nearest and radius queries over a fixed point set (nanoflann kd-tree), used to build the
-// rest-state neighbourhoods. Results are sorted by index, so they never depend on tree order.
+// k-nearest and radius queries over a fixed point set (nanoflann kd-tree): the rest-state
+// neighbourhoods, the surfels' phyxels, a mesh's faces near a point. Results are sorted by
+// index, so they never depend on tree order.
 #pragma once
 
+#include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
-
-#include "sim/phyxels.h"
 
 namespace pba {
 
 class PointIndex {
  public:
+  using Vec3 = Eigen::Vector3d;
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
   explicit PointIndex(std::span<const Vec3> points);
   ~PointIndex();
   PointIndex(const PointIndex&) = delete;
@@ -19,7 +23,8 @@ class PointIndex {
 
   // Distances to the k nearest points other than `self`, ascending.
   std::vector<double> nearest_distances(const Vec3& p, int k, std::size_t self) const;
-  // Indices of the points strictly within `radius` of p, other than `self`, ascending.
+  // Indices of the points strictly within `radius` of p, other than `self` (kNone: no point
+  // left out), ascending.
   void within(const Vec3& p, double radius, std::size_t self,
               std::vector<std::uint32_t>& out) const;
 

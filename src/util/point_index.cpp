@@ -1,4 +1,4 @@
-#include "sim/point_index.h"
+#include "util/point_index.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +7,8 @@
 namespace pba {
 
 namespace {
+using Vec3 = PointIndex::Vec3;
+
 struct Cloud {
   std::span<const Vec3> pts;
   std::size_t kdtree_get_point_count() const { return pts.size(); }
