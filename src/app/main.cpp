@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/cli_main.h"
@@ -56,6 +57,10 @@ int info() {
   std::printf("encoders:");
   for (const std::string& e : pba::available_encoders()) std::printf(" %s", e.c_str());
   std::printf("\nthreads: %d (OpenMP)\n", omp_get_max_threads());
+  // The launcher sets OMP_WAIT_POLICY=passive on a busy machine (src/launcher/launcher.c).
+  const char* wait = std::getenv("OMP_WAIT_POLICY");
+  std::printf("OpenMP wait policy: %s\n",
+              wait != nullptr ? wait : "libgomp's default (spin, then sleep)");
   return 0;
 }
 

@@ -7,11 +7,19 @@
  * across exec until main has installed the handlers and unblocks it (util/interrupt.h): pba then
  * ends with its own message and 128 + signal. pba-sim maps none of libLLVM, OSMesa, FFmpeg or
  * cairo, which are most of pba-core's own memory (docs/design.md). Plain C with libc only, so it
- * starts at once. */
+ * starts at once.
+ *
+ * It also chooses how OpenMP's threads wait, which libgomp reads once when it loads, before any
+ * main: on a machine whose cores are busy with other work it sets OMP_WAIT_POLICY=passive, so
+ * that threads waiting at a barrier sleep instead of spinning on a core another thread needs
+ * (two spinning threads on a busy 2-core machine ran a job 5-15x slower than one thread; passive,
+ * as fast as one thread: docs/performance.md, "OpenMP wait policy"). On an idle machine, and
+ * whenever the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT, it leaves libgomp's default. */
 #include <errno.h>
 #include <limits.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -22,12 +30,53 @@ static const char* program(const char* command) {
   return "pba-core";
 }
 
+/* The tasks running or ready to run other than this one, averaged over a few reads of
+ * /proc/loadavg ("runnable/total" is its fourth field) 1 ms apart; 0 if it cannot be read. */
+static double other_runnable(void) {
+  enum { kReads = 5 };
+  double sum = 0;
+  for (int k = 0; k < kReads; ++k) {
+    if (k > 0) usleep(1000);
+    FILE* f = fopen("/proc/loadavg", "r");
+    int runnable = 0;
+    const int read = f != NULL ? fscanf(f, "%*f %*f %*f %d/", &runnable) : 0;
+    if (f != NULL) fclose(f);
+    if (read != 1) return 0;
+    sum += runnable - 1;
+  }
+  return sum / kReads;
+}
+
+/* The OpenMP threads the command asks for: --threads N (or --threads=N), all cores for 0 or
+ * none. */
+static long requested_threads(int argc, char** argv, long cores) {
+  long threads = 0;
+  for (int k = 1; k < argc; ++k) {
+    if (strcmp(argv[k], "--threads") == 0 && k + 1 < argc)
+      threads = strtol(argv[k + 1], NULL, 10);
+    else if (strncmp(argv[k], "--threads=", 10) == 0)
+      threads = strtol(argv[k] + 10, NULL, 10);
+  }
+  return threads > 0 ? threads : cores;
+}
+
+/* Passive waiting when this run's threads and the other work need more cores than there are. */
+static void choose_wait_policy(int argc, char** argv) {
+  if (getenv("OMP_WAIT_POLICY") != NULL || getenv("GOMP_SPINCOUNT") != NULL) return;
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (cores < 1) return;
+  const long threads = requested_threads(argc, argv, cores);
+  if (threads > 1 && (double)threads + other_runnable() > (double)cores + 0.5)
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+}
+
 int main(int argc, char** argv) {
   sigset_t block;
   sigemptyset(&block);
   sigaddset(&block, SIGINT);
   sigaddset(&block, SIGTERM);
   sigprocmask(SIG_BLOCK, &block, NULL);
+  choose_wait_policy(argc, argv);
   const char* name = program(argc > 1 ? argv[1] : NULL);
   const size_t size = strlen(name) + 1;
   char path[PATH_MAX];

@@ -4,8 +4,12 @@
 // exit codes for the commands they share.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../pipeline/e2e_util.h"
@@ -101,6 +105,51 @@ TEST(Executables, LauncherRunsSimulateAndValidateLikePbaCore) {
     EXPECT_EQ(a.err, b.err) << what;
     if (args != core_args) e2e::expect_same_files(tmp.file("launcher"), tmp.file("core"));
   }
+}
+
+// Processes that keep every core busy until the object goes away.
+class BusyCores {
+ public:
+  explicit BusyCores(unsigned count) {
+    for (unsigned k = 0; k < count; ++k) {
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        volatile unsigned long spin = 0;
+        for (;;) spin = spin + 1;
+      }
+      if (pid > 0) pids_.push_back(pid);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ~BusyCores() {
+    for (pid_t pid : pids_) ::kill(pid, SIGKILL), ::waitpid(pid, nullptr, 0);
+  }
+  BusyCores(const BusyCores&) = delete;
+  BusyCores& operator=(const BusyCores&) = delete;
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
+std::string wait_policy(const e2e::ProcessResult& r) {
+  const std::string key = "OpenMP wait policy: ";
+  const std::size_t at = r.out.find(key);
+  if (at == std::string::npos) return "(none in the output)\n" + e2e::describe(r);
+  return r.out.substr(at + key.size(), r.out.find('\n', at) - at - key.size());
+}
+
+// libgomp reads the policy when it loads, so the launcher chooses it: passive when the cores are
+// busy with other work (spinning threads there ran 5-15x slower), and never over the user's own.
+TEST(Executables, LauncherMakesOpenMPWaitPassiveWhenTheCoresAreBusy) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (cores < 2) GTEST_SKIP() << "one core: a single OpenMP thread never waits at a barrier";
+  TempDir tmp;
+  const BusyCores busy(cores);
+  EXPECT_EQ(wait_policy(e2e::run_pba({"info"}, tmp.path())), "passive");
+  EXPECT_EQ(wait_policy(e2e::run_pba({"info"}, tmp.path(), {{"OMP_WAIT_POLICY", "active"}})),
+            "active");
+  EXPECT_EQ(wait_policy(e2e::run_pba({"info"}, tmp.path(), {{"GOMP_SPINCOUNT", "1000000"}})),
+            "libgomp's default (spin, then sleep)");
 }
 
 }  // namespace
