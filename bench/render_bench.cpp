@@ -93,6 +93,11 @@ int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   std::printf("%d frames of %d splats, shadows %d: %.1f ms wall, %.1f ms process CPU per frame\n",
               frames, splats, shadows ? 1 : 0, frames ? wall / frames : 0.0,
               frames ? 1e3 * cpu / frames : 0.0);
+  const pba::ShadedPixels& px = renderer.last_shaded_pixels();
+  std::printf(
+      "shading pass, %% of the pixels: splats %.1f, edge anti-aliased %.1f\n",
+      100.0 * static_cast<double>(px.shadowed + px.lit) / (settings.width * settings.height),
+      100.0 * static_cast<double>(px.outline) / (settings.width * settings.height));
   if (png) pba::write_png(png, image);
   return 0;
 }
@@ -148,10 +153,10 @@ int job_frames(const char* job_path, int frames, int frame_index, int shadows, c
   const pba::ShadedPixels& px = timed.last_shaded_pixels();
   const double all = 0.01 * settings.width * settings.height;
   std::printf(
-      "shading pass, %% of the pixels: splats %.1f (with shadows %.1f), ground with shadows %.1f, "
-      "ground %.1f, inner ground %.1f, background %.1f\n",
-      (px.shadowed + px.lit) / all, px.shadowed / all, px.ground_shadowed / all, px.ground / all,
-      px.inner_ground / all, px.background / all);
+      "shading pass, %% of the pixels: splats %.1f (with shadows %.1f, edge anti-aliased %.1f), "
+      "ground with shadows %.1f, ground %.1f, inner ground %.1f, background %.1f\n",
+      (px.shadowed + px.lit) / all, px.shadowed / all, px.outline / all, px.ground_shadowed / all,
+      px.ground / all, px.inner_ground / all, px.background / all);
   if (png) pba::write_png(png, image);
   return 0;
 }

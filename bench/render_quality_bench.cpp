@@ -1,18 +1,19 @@
 // Picture quality of job frames (docs/render-quality.md, pipeline/render_quality.h): prints a
 // Markdown table with, per case, PSNR and SSIM of the splats against the reference, the
 // silhouette error and the speckle count. Usage:
-//   render_quality_bench [--samples N] [--no-clip] [--edge-aa] [--breakdown]
+//   render_quality_bench [--samples N] [--no-clip] [--[no-]edge-aa] [--breakdown]
 //                        [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
 // FRAME (default 0) is the output frame the job is simulated to. --samples overrides the
 // jobs' [render] samples. --no-clip draws the splats without their clip lines (sharp edges).
-// --edge-aa draws them with the shading pass's edge anti-aliasing (off by default).
+// --edge-aa / --no-edge-aa draw them with or without the shading pass's edge anti-aliasing
+// (default: the job's [render] edge_antialiasing, on unless the job says otherwise).
 // --state DIR keeps the simulator's state at each later frame in DIR/<job>_<frame>.state and
 // reads it on the next run instead of simulating (delete DIR when the simulator changes).
 // --breakdown adds, per case, the share of the squared error inside and in the edge band, and
 // the outline pixels on the splats only and on the reference only.
 // --out writes, per case, crops of the objects' box:
-// DIR/<job>_<frame>_[noclip_][edgeaa_]{splats,reference,speckles,diff}.png (speckles in red; diff:
-// the reference dimmed, pixels more than 8/255 off in red), and with --breakdown
+// DIR/<job>_<frame>_[noclip_][edgeaa_|hard_]{splats,reference,speckles,diff}.png (speckles in red;
+// diff: the reference dimmed, pixels more than 8/255 off in red), and with --breakdown
 // ..._outline.png: the reference, the pixels only the splats cover in red, only it in blue. --zoom
 // adds DIR/<job>_<frame>_zoom.png: the pixels [X, X+W) × [Y, Y+H) of the crops enlarged K times
 // (nearest pixel), splats, reference (where there is one) and speckles side by side.
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,7 +57,8 @@ pba::Image zoom(const std::vector<const pba::Image*>& images, const pba::PixelBo
 
 int run(int argc, char** argv) {
   int samples = 0;
-  bool clip = true, breakdown = false, edge_aa = false;
+  bool clip = true, breakdown = false;
+  std::optional<bool> edge_aa;  // the job's [render] edge_antialiasing unless given
   std::string out, state_dir;
   pba::PixelBox zoom_box;
   int zoom_k = 0;
@@ -64,8 +67,8 @@ int run(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--samples" && i + 1 < argc) {
       samples = std::atoi(argv[++i]);
-    } else if (a == "--edge-aa") {
-      edge_aa = true;
+    } else if (a == "--edge-aa" || a == "--no-edge-aa") {
+      edge_aa = a == "--edge-aa";
     } else if (a == "--breakdown") {
       breakdown = true;
     } else if (a == "--no-clip") {
@@ -90,8 +93,8 @@ int run(int argc, char** argv) {
   }
   if (cases.empty()) {
     std::fprintf(stderr,
-                 "usage: render_quality_bench [--samples N] [--no-clip] [--edge-aa] [--breakdown] "
-                 "[--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...\n");
+                 "usage: render_quality_bench [--samples N] [--no-clip] [--[no-]edge-aa] "
+                 "[--breakdown] [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...\n");
     return 2;
   }
   if (!out.empty()) std::filesystem::create_directories(out);
@@ -111,15 +114,17 @@ int run(int argc, char** argv) {
                                   : state_dir + "/" + name + "_" + std::to_string(frame) + ".state";
     const pba::QualityReport q = pba::measure_quality(job, frame, samples, clip, edge_aa, state);
     const int n = samples > 0 ? samples : job.render.samples;
+    const std::string drawn = std::string(clip ? "yes" : "no") +
+                              (edge_aa.value_or(job.render.edge_antialiasing) ? ", edge AA" : "");
     if (q.has_reference)
       std::printf(
           "| %s | %d | %dx%d | %d | %s | %.1f | %.1f | %.1f | %.4f | %.2f | %d (%d) / %d |\n",
-          name.c_str(), frame, q.splats.width, q.splats.height, n, clip ? "yes" : "no", q.psnr_db,
+          name.c_str(), frame, q.splats.width, q.splats.height, n, drawn.c_str(), q.psnr_db,
           q.inside_psnr_db, q.edge_psnr_db, q.ssim, q.silhouette_px, q.speckles,
           q.reference_speckles, q.inside_pixels);
     else
       std::printf("| %s | %d | %dx%d | %d | %s | – | – | – | – | – | %d / %d |\n", name.c_str(),
-                  frame, q.splats.width, q.splats.height, n, clip ? "yes" : "no", q.speckles,
+                  frame, q.splats.width, q.splats.height, n, drawn.c_str(), q.speckles,
                   q.inside_pixels);
     if (breakdown && q.has_reference) {
       // Squared error per region, from each region's PSNR and pixel count.
@@ -135,7 +140,10 @@ int run(int argc, char** argv) {
     std::fflush(stdout);
     if (out.empty()) continue;
     const std::string stem = out + "/" + name + "_" + std::to_string(frame) + "_" +
-                             (clip ? "" : "noclip_") + (edge_aa ? "edgeaa_" : "");
+                             (clip ? "" : "noclip_") +
+                             (!edge_aa   ? ""
+                              : *edge_aa ? "edgeaa_"
+                                         : "hard_");
     pba::write_png(stem + "splats.png", crop(q.splats, q.box));
     pba::write_png(stem + "speckles.png", crop(q.speckle_map, q.box));
     if (zoom_k > 0) {

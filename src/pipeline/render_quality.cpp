@@ -265,8 +265,8 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed) {
   return f;
 }
 
-QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip, bool edge_aa,
-                              const std::string& state_file) {
+QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip,
+                              std::optional<bool> edge_aa, const std::string& state_file) {
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   const Surfels no_colliders;
@@ -278,7 +278,7 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool c
   const int n = samples > 0 ? samples : scene.render.samples;
 
   QualityReport q;
-  q.splats = render(splats, scene, n, false, edge_aa);
+  q.splats = render(splats, scene, n, false, edge_aa.value_or(scene.render.edge_antialiasing));
   const int w = q.splats.width, h = q.splats.height;
   const std::vector<std::uint8_t> splat_mask =
       foreground_mask(render(splats, scene, 1, true), kMaskBackground);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,12 +55,13 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed = nullp
 // against the reference when there is one (QualityReport::has_reference), else only the
 // speckles (the mask from the splats). `samples` overrides the job's [render] samples when > 0.
 // `clip` = false draws the splats without their clip lines (the sharp edges' before,
-// docs/render-quality.md). `edge_aa` draws the splats with edge anti-aliasing
-// (RenderSettings::edge_antialiasing; the reference and the masks never use it).
+// docs/render-quality.md). `edge_aa` overrides the job's [render] edge_antialiasing for the
+// splats when set (RenderSettings::edge_antialiasing; the reference and the masks never use it).
 // A non-empty `state_file` keeps the simulator's state at `frame` there: read when its header
 // names the same frame and physics keys, else simulated and written (the bench's shortcut for
 // re-rendering a late frame; delete it when the simulator's code changes).
 QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true,
-                              bool edge_aa = false, const std::string& state_file = "");
+                              std::optional<bool> edge_aa = std::nullopt,
+                              const std::string& state_file = "");
 
 }  // namespace pba

@@ -19,7 +19,14 @@ void plane_axes(const glm::vec3& n, glm::vec3& e1, glm::vec3& e2) {
 // What a tile of the screen may show, in the order a tile takes the first that applies:
 // splats, nothing but the background, the ground with a shadow, the ground's inner disc, the
 // ground.
-enum TileClass : std::uint8_t { kBackground, kInnerGround, kGround, kGroundShadowed, kSplats };
+enum TileClass : std::uint8_t {
+  kBackground,
+  kInnerGround,
+  kGround,
+  kGroundShadowed,
+  kSplats,
+  kSplatOutline
+};
 
 // What the ground can show in a tile.
 enum class GroundShows : std::uint8_t {
@@ -194,14 +201,18 @@ void mark_ground_shadow(TileMask& tiles, const View& camera, const Bounds& bound
 
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
                                const GroundDisc& ground, const ShadowFootprint& shadow,
-                               const DrawnSplats* drawn) {
+                               const DrawnSplats* drawn, bool outlines) {
   const PixelRect screen = viewport_rect(camera);
   // Splats: the tiles of the points' squares and of the quads' box. Without `drawn`, the
   // bounding box, grown by half the largest radius (c + s·u + t·v with s² + t² ≤ 1 lies
   // within √2 of the larger axis from c, whatever the angle between u and v).
-  TileMask splats;
+  TileMask splats, outline;
   if (drawn) {
     splats = drawn_tiles(camera, *drawn, prefilter_px);
+    outline = drawn->outline_tiles;
+    if (drawn->quads_lo.x <= drawn->quads_hi.x)
+      mark(outline,
+           box_rect(camera, drawn->quads_lo, drawn->quads_hi, drawn_margin_px(prefilter_px)));
   } else {
     splats.reset(screen.x1, screen.y1);
     if (!bounds.empty)
@@ -238,13 +249,16 @@ ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float p
     for (int c = 0; c < cols; ++c) {
       const GroundShows g = shows[static_cast<size_t>(r) * cols + c];
       classes[static_cast<size_t>(r) * cols + c] =
-          splats.at(c, r)                                        ? kSplats
+          outlines && outline.at(c, r)                           ? kSplatOutline
+          : splats.at(c, r)                                      ? kSplats
           : !ground_tiles.at(c, r) || g == GroundShows::kNothing ? kBackground
           : shadow_tiles.at(c, r)                                ? kGroundShadowed
           : g == GroundShows::kInner                             ? kInnerGround
                                                                  : kGround;
     }
   ShadingRegions out;
+  (shadows ? out.shadowed_outline : out.lit_outline) =
+      rects_of(classes, cols, rows, kSplatOutline, screen);
   (shadows ? out.shadowed : out.lit) = rects_of(classes, cols, rows, kSplats, screen);
   out.ground_shadowed = rects_of(classes, cols, rows, kGroundShadowed, screen);
   out.ground = rects_of(classes, cols, rows, kGround, screen);

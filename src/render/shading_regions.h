@@ -23,8 +23,13 @@
 
 namespace pba {
 
+// With `outlines` (edge anti-aliasing), `shadowed_outline` and `lit_outline` take the splat
+// tiles that may hold an outline (DrawnSplats::outline_tiles, or all without `drawn`), drawn
+// with the edge anti-aliasing variants; the other splat tiles are inside the surface's image,
+// where the blend would change nothing, and take the plain ones.
 struct ShadingRegions {
-  std::vector<PixelRect> shadowed, lit, ground_shadowed, ground, inner_ground, background;
+  std::vector<PixelRect> shadowed_outline, lit_outline, shadowed, lit, ground_shadowed, ground,
+      inner_ground, background;
 };
 
 struct GroundDisc {
@@ -49,6 +54,6 @@ struct ShadowFootprint {
 // draws lie (the frame has no spheres or triangles): their tiles, tighter than the box.
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
                                const GroundDisc& ground, const ShadowFootprint& shadow,
-                               const DrawnSplats* drawn = nullptr);
+                               const DrawnSplats* drawn = nullptr, bool outlines = false);
 
 }  // namespace pba

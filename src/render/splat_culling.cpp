@@ -11,12 +11,14 @@ void DrawnSplats::reset(const View& view) {
   quads_lo = glm::vec3(1e30f);
   quads_hi = glm::vec3(-1e30f);
   point_tiles.reset(static_cast<int>(view.viewport.x), static_cast<int>(view.viewport.y));
+  outline_tiles.reset(static_cast<int>(view.viewport.x), static_cast<int>(view.viewport.y));
 }
 
 void DrawnSplats::merge(const DrawnSplats& o) {
   points_lo = glm::min(points_lo, o.points_lo);
   points_hi = glm::max(points_hi, o.points_hi);
   point_tiles.merge(o.point_tiles);
+  outline_tiles.merge(o.outline_tiles);
   quads_lo = glm::min(quads_lo, o.quads_lo);
   quads_hi = glm::max(quads_hi, o.quads_hi);
 }
@@ -86,8 +88,19 @@ Shape shape(const SplatFrame& f, size_t i, const View& view, const ProjectionRow
   return out;
 }
 
-template <typename Facing>
-void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, const View& view,
+// Whether splat i, with normal n (unnormalized) and facing = n · to_viewer > 0, may hold an
+// outline of the surface (kOutlineCosine).
+bool may_hold_outline(const SplatFrame& f, size_t i, const glm::vec3& n, float facing,
+                      const glm::vec3& to_viewer) {
+  if (!f.clips.empty() && (f.clips[i].a != glm::vec3(0.0f) || f.clips[i].b != glm::vec3(0.0f)))
+    return true;
+  return facing * facing <
+         kOutlineCosine * kOutlineCosine * glm::dot(n, n) * glm::dot(to_viewer, to_viewer);
+}
+
+// `to_viewer(c)`: the direction from a splat centre c towards the viewer.
+template <typename ToViewer>
+void select_if(const SplatFrame& f, size_t begin, size_t end, ToViewer to_viewer, const View& view,
                float prefilter_px, SplatSelection& out) {
   out.points.clear();
   out.quads.clear();
@@ -96,7 +109,9 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
   const float margin = drawn_margin_px(prefilter_px);
   const ProjectionRows rows(view.proj);
   for (size_t i = begin; i < end; ++i) {
-    if (!facing(glm::cross(f.axis_u[i], f.axis_v[i]), f.centers[i])) continue;
+    const glm::vec3 n = glm::cross(f.axis_u[i], f.axis_v[i]), to_eye = to_viewer(f.centers[i]);
+    const float facing = glm::dot(n, to_eye);
+    if (!(facing > 0)) continue;
     const Shape s = shape(f, i, view, rows, prefilter_px);
     if (s.point)
       out.points.push_back(f, i);
@@ -106,6 +121,8 @@ void select_if(const SplatFrame& f, size_t begin, size_t end, Facing facing, con
       d.points_lo = glm::min(d.points_lo, s.px - s.half_px);
       d.points_hi = glm::max(d.points_hi, s.px + s.half_px);
       d.point_tiles.mark(s.px - (s.half_px + margin), s.px + (s.half_px + margin));
+      if (may_hold_outline(f, i, n, facing, to_eye))
+        d.outline_tiles.mark(s.px - (s.half_px + margin), s.px + (s.half_px + margin));
     } else {
       d.quads_lo = glm::min(d.quads_lo, f.centers[i] - 1.5f * s.radius);
       d.quads_hi = glm::max(d.quads_hi, f.centers[i] + 1.5f * s.radius);
@@ -119,18 +136,15 @@ void select_front_facing_perspective(const SplatFrame& frame, size_t begin, size
                                      const glm::vec3& eye, const View& view, float prefilter_px,
                                      SplatSelection& out) {
   select_if(
-      frame, begin, end,
-      [&](const glm::vec3& n, const glm::vec3& c) { return glm::dot(n, eye - c) > 0; }, view,
-      prefilter_px, out);
+      frame, begin, end, [&](const glm::vec3& c) { return eye - c; }, view, prefilter_px, out);
 }
 
 void select_front_facing_orthographic(const SplatFrame& frame, size_t begin, size_t end,
                                       const glm::vec3& view_direction, const View& view,
                                       float prefilter_px, SplatSelection& out) {
   select_if(
-      frame, begin, end,
-      [&](const glm::vec3& n, const glm::vec3&) { return glm::dot(n, view_direction) < 0; }, view,
-      prefilter_px, out);
+      frame, begin, end, [&](const glm::vec3&) { return -view_direction; }, view, prefilter_px,
+      out);
 }
 
 }  // namespace pba

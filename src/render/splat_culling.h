@@ -42,6 +42,9 @@ inline float drawn_margin_px(float prefilter_px) {
 struct DrawnSplats {
   glm::vec2 points_lo{1e30f}, points_hi{-1e30f};
   TileMask point_tiles;
+  // The tiles of the points that may hold an outline of the splat surface (kOutlineCosine):
+  // where the shading pass's edge anti-aliasing is drawn. The quads' box counts as outline.
+  TileMask outline_tiles;
   glm::vec3 quads_lo{1e30f}, quads_hi{-1e30f};
   // Nothing drawn yet in `view`.
   void reset(const View& view);
@@ -52,6 +55,13 @@ struct SplatSelection {
   SplatArrays points, quads;
   DrawnSplats drawn;
 };
+
+// A closed surface's outline (its silhouette, an occluding contour) lies where it is seen
+// edge-on, or along a sharp edge: a point whose normal makes a cosine below this with the view
+// ray, or that has clip lines, may hold one; the others lie inside the surface's image. On the
+// quality jobs and the demo's frames 0, 12 and 60, 0.1 already gives the same pixels as edge
+// anti-aliasing on every splat tile (0 does not); 0.3 leaves a margin for other shapes.
+constexpr float kOutlineCosine = 0.3f;
 
 // Largest splat radius, in pixels, drawn as a point: the affine image of a splat is exact to
 // a small fraction of a pixel below it, and the point size stays far under llvmpipe's 255.

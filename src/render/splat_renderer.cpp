@@ -94,6 +94,8 @@ struct SplatChunk {
 
 // The shading variants (shading_regions.h, shade.frag.glsl), one per ShadingRegions member.
 enum Shading {
+  kShadeFullOutline,     // kShadeFull with edge anti-aliasing (none without it)
+  kShadeLitOutline,      // kShadeLit with edge anti-aliasing (none without it)
   kShadeFull,            // splats, shadows (without shadows: the same as kShadeLit)
   kShadeLit,             // splats, no shadow-map reads
   kShadeGroundShadowed,  // ground only, shadows (none without ground or shadows)
@@ -189,13 +191,15 @@ void make_programs(Gl& g, const RenderSettings& s) {
       dir, {{GL_VERTEX_SHADER, "mesh.vert.glsl"}, {GL_FRAGMENT_SHADER, "mesh.frag.glsl"}});
   auto shade_program = [&](Shading v) {
     auto flag = [](bool on) { return on ? "1" : "0"; };
-    const bool shadows = v == kShadeFull ? s.shadows : v == kShadeGroundShadowed;
+    const bool outline = v == kShadeFullOutline || v == kShadeLitOutline;
+    const bool shadows =
+        v == kShadeFull || v == kShadeFullOutline ? s.shadows : v == kShadeGroundShadowed;
     const std::string defines =
         "#define PBA_LIGHT_COUNT " + std::to_string(s.lights.size()) + "\n#define PBA_SHADOWS " +
         flag(shadows) + "\n#define PBA_GROUND " + flag(s.ground) + "\n#define PBA_SPLATS " +
-        flag(v == kShadeFull || v == kShadeLit) + "\n#define PBA_INNER_GROUND " +
+        flag(outline || v == kShadeFull || v == kShadeLit) + "\n#define PBA_INNER_GROUND " +
         flag(v == kShadeInnerGround) + "\n#define PBA_BACKGROUND_ONLY " +
-        flag(v == kShadeBackground) + "\n#define PBA_EDGE_AA " + flag(s.edge_antialiasing) + "\n";
+        flag(v == kShadeBackground) + "\n#define PBA_EDGE_AA " + flag(outline) + "\n";
     return gl::make_program(
         dir, {{GL_VERTEX_SHADER, "shade.vert.glsl"}, {GL_FRAGMENT_SHADER, "shade.frag.glsl"}},
         defines);
@@ -204,10 +208,13 @@ void make_programs(Gl& g, const RenderSettings& s) {
     const bool needed = v == kShadeGroundShadowed                     ? s.ground && s.shadows
                         : v == kShadeGround || v == kShadeInnerGround ? s.ground
                         : v == kShadeLit                              ? s.shadows
-                                                                      : true;
+                        : v == kShadeFullOutline                      ? s.edge_antialiasing
+                        : v == kShadeLitOutline ? s.edge_antialiasing && s.shadows
+                                                : true;
     if (needed) g.shade[v] = shade_program(static_cast<Shading>(v));
   }
   if (!s.shadows) g.shade[kShadeLit] = g.shade[kShadeFull];
+  if (!s.shadows) g.shade[kShadeLitOutline] = g.shade[kShadeFullOutline];
 }
 
 // No vertex attributes: the shaders pull splat data from storage buffers by gl_VertexID.
@@ -323,7 +330,9 @@ SplatRenderer::~SplatRenderer() {
     for (GLuint program : {p.visibility, p.attribute, p.point_visibility, p.point_attribute})
       glDeleteProgram(program);  // 0 is ignored
   for (int v = 0; v < kShadings; ++v)
-    if (v != kShadeLit || g.shade[kShadeLit] != g.shade[kShadeFull]) glDeleteProgram(g.shade[v]);
+    if (!(v == kShadeLit && g.shade[kShadeLit] == g.shade[kShadeFull]) &&
+        !(v == kShadeLitOutline && g.shade[kShadeLitOutline] == g.shade[kShadeFullOutline]))
+      glDeleteProgram(g.shade[v]);
   glDeleteProgram(g.sphere);
   glDeleteProgram(g.mesh);
   const GLuint vaos[3] = {g.splat_vao, g.shade_vao, g.region_vao};
@@ -548,7 +557,8 @@ ShadowFootprint shadow_pass(Gl& g, const SplatFrame& frame, const RenderSettings
   const glm::mat4 to_texture =
       glm::translate(glm::mat4(1), glm::vec3(0.5f)) * glm::scale(glm::mat4(1), glm::vec3(0.5f));
   const float texel_world = 2 * r / static_cast<float>(s.shadow_map_size);
-  for (GLuint shade : {g.shade[kShadeFull], g.shade[kShadeGroundShadowed]}) {
+  for (GLuint shade :
+       {g.shade[kShadeFull], g.shade[kShadeFullOutline], g.shade[kShadeGroundShadowed]}) {
     if (shade == 0) continue;
     set(shade, "u_eye_to_shadow", to_texture * light.proj * light.view * glm::inverse(cam.view));
     set(shade, "u_shadow_texel", 1.0f / static_cast<float>(s.shadow_map_size));
@@ -695,12 +705,19 @@ ShadedPixels shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettin
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
   // The splats the camera drew (visibility_pass) bound the pixels they shade, unless the
   // frame has spheres or triangles.
-  ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint,
-                                           splats_only(frame) ? &g.drawn : nullptr);
-  if (!s.shading_regions) regions = {{{0, 0, g.width, g.height}}, {}, {}, {}, {}, {}};
+  ShadingRegions regions =
+      shading_regions(cam, bounds, kPrefilterPx, ground, footprint,
+                      splats_only(frame) ? &g.drawn : nullptr, s.edge_antialiasing);
+  if (!s.shading_regions) {  // the full variant everywhere
+    regions = {};
+    (s.edge_antialiasing ? regions.shadowed_outline
+                         : regions.shadowed) = {{0, 0, g.width, g.height}};
+  }
   // Every region's rectangles as two triangles each, in one buffer; one draw per variant.
   const std::array<std::pair<GLuint, const std::vector<PixelRect>*>, kShadings> variants = {
-      {{g.shade[kShadeFull], &regions.shadowed},
+      {{g.shade[kShadeFullOutline], &regions.shadowed_outline},
+       {g.shade[kShadeLitOutline], &regions.lit_outline},
+       {g.shade[kShadeFull], &regions.shadowed},
        {g.shade[kShadeLit], &regions.lit},
        {g.shade[kShadeGroundShadowed], &regions.ground_shadowed},
        {g.shade[kShadeGround], &regions.ground},
@@ -727,8 +744,13 @@ ShadedPixels shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettin
     glDrawArrays(GL_TRIANGLES, first, count);
     first += count;
   }
-  return {area(regions.shadowed), area(regions.lit),          area(regions.ground_shadowed),
-          area(regions.ground),   area(regions.inner_ground), area(regions.background)};
+  return {area(regions.shadowed) + area(regions.shadowed_outline),
+          area(regions.lit) + area(regions.lit_outline),
+          area(regions.ground_shadowed),
+          area(regions.ground),
+          area(regions.inner_ground),
+          area(regions.background),
+          area(regions.shadowed_outline) + area(regions.lit_outline)};
 }
 
 }  // namespace

@@ -31,6 +31,7 @@ struct PassTimes {
 // disc, the background.
 struct ShadedPixels {
   long shadowed = 0, lit = 0, ground_shadowed = 0, ground = 0, inner_ground = 0, background = 0;
+  long outline = 0;  // of shadowed + lit: with edge anti-aliasing (shading_regions.h)
 };
 
 struct SplatRendererGl;  // GL object names (splat_renderer.cpp); keeps GL headers out of here

@@ -24,13 +24,21 @@ struct Case {
   int width = 160, height = 120;
 };
 
-// A square of splats in the plane z = 0, facing +z, its lower edge above the ground.
+// A square of splats in the plane z = 0, facing +z, its lower edge above the ground. Its
+// border is a sharp edge: the outer splats are clipped half-way out (s along x, t along y),
+// so that the edge anti-aliasing's outline tiles (shading_regions.h) hold it though the
+// splats face the eye.
 SplatFrame square_patch() {
   SplatFrame f;
   for (int i = 0; i < 30; ++i)
-    for (int j = 0; j < 30; ++j)
+    for (int j = 0; j < 30; ++j) {
       test::add_splat(f, {-0.3f + 0.02f * i, 0.2f + 0.02f * j, 0}, {0, 0, 1}, 0.02f,
                       {0.8f, 0.6f, 0.4f});
+      SplatClip clip;
+      if (i == 0 || i == 29) clip.a = {i == 0 ? -1.0f : 1.0f, 0, 0.5f};
+      if (j == 0 || j == 29) clip.b = {0, j == 0 ? -1.0f : 1.0f, 0.5f};
+      f.clips.push_back(clip);
+    }
   return f;
 }
 
@@ -120,8 +128,8 @@ INSTANTIATE_TEST_SUITE_P(
 // Every pixel of the screen is in exactly one rectangle.
 void expect_tiling(const ShadingRegions& r, int w, int h) {
   std::vector<int> count(static_cast<size_t>(w) * h, 0);
-  for (const auto* set :
-       {&r.shadowed, &r.lit, &r.ground_shadowed, &r.ground, &r.inner_ground, &r.background})
+  for (const auto* set : {&r.shadowed_outline, &r.lit_outline, &r.shadowed, &r.lit,
+                          &r.ground_shadowed, &r.ground, &r.inner_ground, &r.background})
     for (const PixelRect& q : *set) {
       ASSERT_FALSE(q.empty());
       ASSERT_GE(q.x0, 0);
@@ -209,6 +217,41 @@ TEST(ShadingRegions, DrawnSplatsBoundTheLitRectangleTighterThanTheBox) {
     for (const glm::vec2& corner :
          {px - 1.0f, px + 1.0f, glm::vec2(px.x - 1, px.y + 1), glm::vec2(px.x + 1, px.y - 1)})
       EXPECT_TRUE(inside(tight.lit, corner));
+  }
+}
+
+// With edge anti-aliasing its variant takes only the tiles that may hold the outline (the
+// culling's outline tiles): a ring round a sphere's image, not its inside.
+TEST(ShadingRegions, EdgeAntialiasingTakesTheOutlineTilesOnly) {
+  SplatFrame frame = test::fibonacci_sphere(20000, {0, 0.5f, 0}, 0.4f, {1, 1, 1});
+  const Bounds bounds = frame_bounds(frame);
+  const glm::vec3 eye(0, 0.7f, 1.4f);
+  Camera camera;
+  camera.position = eye;
+  camera.target = {0, 0.4f, 0};
+  const View cam = camera_view(camera, bounds, 640, 480);
+  SplatSelection sel;
+  select_front_facing_perspective(frame, 0, frame.centers.size(), eye, cam, 1.0f, sel);
+  const ShadingRegions hard = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn);
+  const ShadingRegions smooth =
+      shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn, true);
+  expect_tiling(smooth, 640, 480);
+  EXPECT_TRUE(hard.lit_outline.empty());
+  const long outline = area(smooth.lit_outline), splats = outline + area(smooth.lit);
+  EXPECT_EQ(splats, area(hard.lit));
+  EXPECT_GT(outline, 0);
+  EXPECT_LT(outline, splats / 2);
+  // The sphere's centre (the middle of the image) is inside; its outline's leftmost and
+  // rightmost points are in the outline tiles.
+  EXPECT_TRUE(inside(smooth.lit, {320, 240}));
+  for (float side : {-1.0f, 1.0f}) {
+    float extreme = 320;
+    for (const glm::vec3& c : sel.points.centers) {
+      const glm::vec4 clip = cam.proj * cam.view * glm::vec4(c, 1.0f);
+      const float x = (clip.x / clip.w * 0.5f + 0.5f) * 640;
+      if (side * (x - extreme) > 0) extreme = x;
+    }
+    EXPECT_TRUE(inside(smooth.lit_outline, {extreme, 240}));
   }
 }
 
