@@ -18,7 +18,8 @@
 // the wall time per pass. PBA_SHADER_DIR=DIR loads the shaders from DIR (to time variants),
 // PBA_SHADOW_MAP_SIZE=N overrides the shadow map's size. PBA_SAMPLES=1|4|16 sets the
 // supersampling and PBA_SHADER_DIR the shaders of either form (docs/render-quality.md);
-// PBA_EDGE_AA (set) turns on the shading pass's edge anti-aliasing. Last, the share of the
+// PBA_EDGE_AA=0|1 turns the shading pass's edge anti-aliasing off or on (default: on; in
+// --job the job's [render] edge_antialiasing). Last, the share of the
 // pixels each shading variant drew (render/shading_regions.h).
 #include <benchmark/benchmark.h>
 
@@ -78,7 +79,7 @@ int fixed_frames(int frames, int splats, bool shadows, const char* png) {
   settings.shadows = shadows;
   if (const char* samples = std::getenv("PBA_SAMPLES")) settings.samples = std::atoi(samples);
   if (const char* dir = std::getenv("PBA_SHADER_DIR")) settings.shader_dir = dir;  // experiments
-  settings.edge_antialiasing = std::getenv("PBA_EDGE_AA") != nullptr;
+  if (const char* aa = std::getenv("PBA_EDGE_AA")) settings.edge_antialiasing = std::atoi(aa) != 0;
   pba::SplatRenderer renderer(settings);
   const pba::SplatFrame frame = bumpy_sphere(splats);
   const pba::Camera camera = bench_camera();
@@ -116,6 +117,7 @@ int job_frames(const char* job_path, int frames, int frame_index, int shadows, c
   if (const char* samples = std::getenv("PBA_SAMPLES")) settings.samples = std::atoi(samples);
   if (const char* size = std::getenv("PBA_SHADOW_MAP_SIZE"))
     settings.shadow_map_size = std::atoi(size);
+  if (const char* aa = std::getenv("PBA_EDGE_AA")) settings.edge_antialiasing = std::atoi(aa) != 0;
   pba::Image image;
   {
     pba::SplatRenderer renderer(settings);

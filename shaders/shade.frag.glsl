@@ -156,8 +156,10 @@ void main() {
   }
   float unused_coverage, unused_z;
   if (coverage < 1.0) {
-    vec3 back = far_z < -1e29 ? pixel_color(pixel, false, unused_coverage, unused_z)
-                              : pixel_color(farthest, true, unused_coverage, unused_z);
+    // One call (llvmpipe would run both of two): the ground or background behind this pixel,
+    // or the farthest neighbour's surface.
+    bool empty = far_z < -1e29;
+    vec3 back = pixel_color(empty ? pixel : farthest, !empty, unused_coverage, unused_z);
     rgb = mix(back, rgb, coverage);
   }
   if (overlap > 0.0)

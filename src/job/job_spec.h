@@ -122,7 +122,7 @@ struct RenderSpec {
   bool ground = render_default::ground;
   bool shadows = render_default::shadows;  // shadow map from the first light
   int samples = render_default::samples;   // supersampling: 1, 4 or 16 samples per pixel
-  bool edge_antialiasing = false;          // coverage-based edge smoothing in the shading pass
+  bool edge_antialiasing = true;           // coverage-based edge smoothing in the shading pass
   // Scales the shaded radiance before the filmic tone curve, > 0.
   double exposure = render_default::exposure;
   RenderView view = RenderView::Surfels;

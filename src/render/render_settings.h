@@ -49,9 +49,9 @@ struct RenderSettings {
   // (shading_regions.h); false draws the full variant on every pixel (tests compare the two).
   bool shading_regions = true;
   // Coverage-based edge anti-aliasing in the shading pass (shaders/shade.frag.glsl), the job's
-  // [render] edge_antialiasing. Off by default: measured, not adopted as the default
-  // (docs/render-quality.md, "Edge anti-aliasing").
-  bool edge_antialiasing = false;
+  // [render] edge_antialiasing; drawn only in the tiles that may hold an outline
+  // (shading_regions.h). On by default since the eighth round (docs/render-quality.md).
+  bool edge_antialiasing = true;
 
   // Measure each pass (SplatRenderer::last_pass_ms); costs some overlap between passes.
   bool time_passes = false;

@@ -201,24 +201,29 @@ void mark_ground_shadow(TileMask& tiles, const View& camera, const Bounds& bound
 
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
                                const GroundDisc& ground, const ShadowFootprint& shadow,
-                               const DrawnSplats* drawn, bool outlines) {
+                               const DrawnSplats* drawn, const DrawnSplats* outlines) {
   const PixelRect screen = viewport_rect(camera);
   // Splats: the tiles of the points' squares and of the quads' box. Without `drawn`, the
   // bounding box, grown by half the largest radius (c + s·u + t·v with s² + t² ≤ 1 lies
   // within √2 of the larger axis from c, whatever the angle between u and v).
-  TileMask splats, outline;
+  TileMask splats;
   if (drawn) {
     splats = drawn_tiles(camera, *drawn, prefilter_px);
-    outline = drawn->outline_tiles;
-    if (drawn->quads_lo.x <= drawn->quads_hi.x)
-      mark(outline,
-           box_rect(camera, drawn->quads_lo, drawn->quads_hi, drawn_margin_px(prefilter_px)));
   } else {
     splats.reset(screen.x1, screen.y1);
     if (!bounds.empty)
       mark(splats,
            box_rect(camera, bounds.lo - 0.5f * bounds.max_splat_radius,
                     bounds.hi + 0.5f * bounds.max_splat_radius, drawn_margin_px(prefilter_px)));
+  }
+  // Edge anti-aliasing: the points' outline tiles and the quads' box.
+  TileMask outline;
+  outline.reset(screen.x1, screen.y1);
+  if (outlines) {
+    outline.merge(outlines->outline_tiles);
+    if (outlines->quads_lo.x <= outlines->quads_hi.x)
+      mark(outline,
+           box_rect(camera, outlines->quads_lo, outlines->quads_hi, drawn_margin_px(prefilter_px)));
   }
   // Ground: the square around the disc.
   TileMask ground_tiles;
@@ -249,7 +254,7 @@ ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float p
     for (int c = 0; c < cols; ++c) {
       const GroundShows g = shows[static_cast<size_t>(r) * cols + c];
       classes[static_cast<size_t>(r) * cols + c] =
-          outlines && outline.at(c, r)                           ? kSplatOutline
+          splats.at(c, r) && outline.at(c, r)                    ? kSplatOutline
           : splats.at(c, r)                                      ? kSplats
           : !ground_tiles.at(c, r) || g == GroundShows::kNothing ? kBackground
           : shadow_tiles.at(c, r)                                ? kGroundShadowed

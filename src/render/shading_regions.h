@@ -23,10 +23,10 @@
 
 namespace pba {
 
-// With `outlines` (edge anti-aliasing), `shadowed_outline` and `lit_outline` take the splat
-// tiles that may hold an outline (DrawnSplats::outline_tiles, or all without `drawn`), drawn
-// with the edge anti-aliasing variants; the other splat tiles are inside the surface's image,
-// where the blend would change nothing, and take the plain ones.
+// With edge anti-aliasing, `shadowed_outline` and `lit_outline` take the splat tiles that may
+// hold an outline of the splats (DrawnSplats::outline_tiles and the quads' box), drawn with the
+// edge anti-aliasing variants; the other splat tiles are inside the splat surface's image, or
+// show spheres and triangles only, where the blend changes nothing, and take the plain ones.
 struct ShadingRegions {
   std::vector<PixelRect> shadowed_outline, lit_outline, shadowed, lit, ground_shadowed, ground,
       inner_ground, background;
@@ -52,8 +52,11 @@ struct ShadowFootprint {
 // `bounds` = frame_bounds of the frame (the splats cover no pixel outside its projection,
 // plus the prefilter radius `prefilter_px`). `drawn`, if given, is where the splats the camera
 // draws lie (the frame has no spheres or triangles): their tiles, tighter than the box.
+// `outlines`, given with edge anti-aliasing, is where those splats lie whatever else the frame
+// holds.
 ShadingRegions shading_regions(const View& camera, const Bounds& bounds, float prefilter_px,
                                const GroundDisc& ground, const ShadowFootprint& shadow,
-                               const DrawnSplats* drawn = nullptr, bool outlines = false);
+                               const DrawnSplats* drawn = nullptr,
+                               const DrawnSplats* outlines = nullptr);
 
 }  // namespace pba

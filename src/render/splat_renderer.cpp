@@ -705,9 +705,9 @@ ShadedPixels shade_pass(const Gl& g, const SplatFrame& frame, const RenderSettin
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
   // The splats the camera drew (visibility_pass) bound the pixels they shade, unless the
   // frame has spheres or triangles.
-  ShadingRegions regions =
-      shading_regions(cam, bounds, kPrefilterPx, ground, footprint,
-                      splats_only(frame) ? &g.drawn : nullptr, s.edge_antialiasing);
+  ShadingRegions regions = shading_regions(cam, bounds, kPrefilterPx, ground, footprint,
+                                           splats_only(frame) ? &g.drawn : nullptr,
+                                           s.edge_antialiasing ? &g.drawn : nullptr);
   if (!s.shading_regions) {  // the full variant everywhere
     regions = {};
     (s.edge_antialiasing ? regions.shadowed_outline

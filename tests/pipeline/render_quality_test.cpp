@@ -23,9 +23,10 @@ TEST(RenderQuality, SphereAtRestMatchesTheAnalyticSphere) {
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);  // the sphere fills a good part of the 480×360 frame
   EXPECT_GE(q.inside_psnr_db, 35.0);  // 50.9 dB measured
-  EXPECT_GE(q.psnr_db, 40.5);         // 41.8 (37.1 tangent ellipses, 35.3 round splats)
-  EXPECT_GE(q.ssim, 0.99);            // 0.9937
-  EXPECT_LT(q.silhouette_px, 0.2);    // 0.04 (0.41 tangent ellipses, 0.59 round splats)
+  // 46.1 (41.8 without edge anti-aliasing, 37.1 tangent ellipses, 35.3 round splats)
+  EXPECT_GE(q.psnr_db, 45.0);
+  EXPECT_GE(q.ssim, 0.995);         // 0.9963 (0.9937 without edge anti-aliasing)
+  EXPECT_LT(q.silhouette_px, 0.2);  // 0.04 (0.41 tangent ellipses, 0.59 round splats)
   EXPECT_EQ(q.speckles, 0);
 }
 
@@ -33,11 +34,12 @@ TEST(RenderQuality, BunnyCloseUpAtRestMatchesTheMesh) {
   const QualityReport q = measure_quality(load_job(quality_job("bunny_closeup")), 0);
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.inside_pixels, 30000);
-  EXPECT_GE(q.inside_psnr_db, 40.5);  // 41.7 dB measured (39.8 with the crease rule per point)
-  // 34.0 (33.6 without the face clip lines, 33.1 with neither, 30.4 tangent ellipses, 27.0
-  // round splats)
-  EXPECT_GE(q.psnr_db, 33.7);
-  EXPECT_GE(q.ssim, 0.975);          // 0.9793
+  EXPECT_GE(q.inside_psnr_db, 40.5);  // 41.6 dB measured (39.8 with the crease rule per point)
+  // 35.2 with the default edge anti-aliasing (34.0 without it, 33.6 without the face clip
+  // lines either, 33.1 with neither, 30.4 tangent ellipses, 27.0 round splats): the 35 dB
+  // target
+  EXPECT_GE(q.psnr_db, 35.0);
+  EXPECT_GE(q.ssim, 0.980);          // 0.9817 (0.9793 without edge anti-aliasing)
   EXPECT_LT(q.silhouette_px, 0.34);  // 0.30 (0.35 before, 0.64 tangent ellipses, 1.40 round)
   EXPECT_EQ(q.speckles, 0);          // 94 before the shadow pass pushed the splats back
 }
@@ -65,8 +67,8 @@ TEST(RenderQuality, BoxAtRestKeepsItsEdgesSharp) {
   ASSERT_TRUE(q.has_reference);
   EXPECT_GT(q.edge_pixels, 2000);
   EXPECT_GE(q.inside_psnr_db, 35.0);  // 45.7 dB measured
-  EXPECT_GE(q.psnr_db, 38.0);         // 42.7
-  EXPECT_GE(q.edge_psnr_db, 32.0);    // 34.9
+  EXPECT_GE(q.psnr_db, 44.0);         // 45.7 (42.7 without edge anti-aliasing)
+  EXPECT_GE(q.edge_psnr_db, 37.0);    // 38.5 (34.9)
   EXPECT_LT(q.silhouette_px, 0.5);    // 0.05
   EXPECT_LE(q.speckles, 2);           // 1
   const QualityReport unclipped = measure_quality(job, 0, 0, false);
@@ -74,13 +76,14 @@ TEST(RenderQuality, BoxAtRestKeepsItsEdgesSharp) {
   EXPECT_GT(unclipped.silhouette_px, 2.0);  // 3.80
 }
 
-// Edge anti-aliasing in the shading pass (off by default) blends the outline pixels by the
+// Edge anti-aliasing in the shading pass (on by default) blends the outline pixels by the
 // splats' coverage: the sphere's outline comes close to the 16-sample reference's, the inside
 // and the outline's position (the masks are drawn without it) stay as they are.
 TEST(RenderQuality, EdgeAntialiasingSmoothsTheOutline) {
   const JobSpec job = load_job(quality_job("sphere_rest"));
-  const QualityReport hard = measure_quality(job, 0);
-  const QualityReport smooth = measure_quality(job, 0, 0, true, true);
+  ASSERT_TRUE(job.render.edge_antialiasing);  // the default
+  const QualityReport hard = measure_quality(job, 0, 0, true, false);
+  const QualityReport smooth = measure_quality(job, 0);
   EXPECT_GT(smooth.edge_psnr_db, hard.edge_psnr_db + 4.0);  // 38.0 against 32.6 dB measured
   EXPECT_GT(smooth.psnr_db, hard.psnr_db + 3.0);            // 46.1 against 41.8
   EXPECT_NEAR(smooth.inside_psnr_db, hard.inside_psnr_db, 0.5);

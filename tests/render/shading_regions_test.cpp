@@ -234,7 +234,7 @@ TEST(ShadingRegions, EdgeAntialiasingTakesTheOutlineTilesOnly) {
   select_front_facing_perspective(frame, 0, frame.centers.size(), eye, cam, 1.0f, sel);
   const ShadingRegions hard = shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn);
   const ShadingRegions smooth =
-      shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn, true);
+      shading_regions(cam, bounds, 1.0f, GroundDisc{}, {}, &sel.drawn, &sel.drawn);
   expect_tiling(smooth, 640, 480);
   EXPECT_TRUE(hard.lit_outline.empty());
   const long outline = area(smooth.lit_outline), splats = outline + area(smooth.lit);
