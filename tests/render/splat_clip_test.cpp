@@ -20,6 +20,9 @@ RenderSettings clip_settings() {
   settings.height = 120;
   settings.ground = false;
   settings.shadows = true;
+  // Hard edges: the counts are of the pixels a splat covers. (A lone face-on disc's rim is no
+  // outline the edge anti-aliasing's tiles know, shading_regions.h, while a clipped one is.)
+  settings.edge_antialiasing = false;
   return settings;
 }
 
