@@ -41,35 +41,97 @@ bool BodyContact::skip_same_body(const Phyxels& p, std::size_t i, std::size_t j)
   return holds(i, j) || holds(j, i);
 }
 
+// Which phyxels can be in a pair: every phyxel of a body with self-contact, and those of the
+// other bodies within `margin` of another body's bounding box (a phyxel farther than that is
+// farther than `margin` from each phyxel of the other bodies, and no same-body pair of it counts).
+std::vector<std::uint32_t> BodyContact::participants(const Phyxels& p, double margin) const {
+  const std::size_t n = p.size();
+  std::size_t bodies = 0;
+  for (std::uint16_t b : p.body) bodies = std::max<std::size_t>(bodies, b + 1u);
+  std::vector<Vec3> lo(bodies, Vec3::Constant(INFINITY)), hi(bodies, Vec3::Constant(-INFINITY));
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[p.body[i]] = lo[p.body[i]].cwiseMin(p.position[i]);
+    hi[p.body[i]] = hi[p.body[i]].cwiseMax(p.position[i]);
+  }
+  for (std::size_t b = 0; b < bodies; ++b) lo[b].array() -= margin, hi[b].array() += margin;
+  const auto reaches = [&](std::size_t i) {
+    const std::size_t a = p.body[i];
+    if (a < self_contact_.size() && self_contact_[a]) return true;
+    for (std::size_t b = 0; b < bodies; ++b)
+      if (b != a && (p.position[i].array() >= lo[b].array()).all() &&
+          (p.position[i].array() <= hi[b].array()).all())
+        return true;
+    return false;
+  };
+  std::vector<std::uint32_t> ids;
+  for (std::size_t i = 0; i < n; ++i)
+    if (reaches(i)) ids.push_back(static_cast<std::uint32_t>(i));
+  return ids;
+}
+
 // Candidates: pairs closer than r_i + r_j + skin that may touch (symmetric in i and j). The
-// distance is tested before the (costlier) rest-neighbour test.
+// distance is tested before the (costlier) rest-neighbour test. The hash holds only the
+// phyxels that can be in a pair; their rows keep ascending order (ids ascend).
 void BodyContact::rebuild(const Phyxels& p) {
   double rmax = 0;
   for (double r : radius_) rmax = std::max(rmax, r);
-  hash_.build(p.position, 2 * rmax + skin_);
+  const double cell = 2 * rmax + skin_;
+  const std::vector<std::uint32_t> ids = participants(p, cell + skin_);
+  std::vector<Vec3> points(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) points[k] = p.position[ids[k]];
+  hash_.build(points, cell);
+  NeighborList local;
   hash_.pair_lists(
-      [&](std::size_t i, std::size_t j) {
+      [&](std::size_t a, std::size_t b) {
+        const std::size_t i = ids[a], j = ids[b];
         if (p.body[i] == p.body[j] && self_contact_.empty()) return false;
         const double reach = radius_[i] + radius_[j] + skin_;
         if ((p.position[j] - p.position[i]).squaredNorm() >= reach * reach) return false;
         return p.body[i] != p.body[j] || !skip_same_body(p, i, j);
       },
-      candidates_);
+      local);
+  const std::size_t n = p.size();
+  candidates_.offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    candidates_.offset[ids[k] + 1] = local.offset[k + 1] - local.offset[k];
+  for (std::size_t i = 0; i < n; ++i) candidates_.offset[i + 1] += candidates_.offset[i];
+  candidates_.index.resize(local.index.size());
+  for (std::size_t e = 0; e < local.index.size(); ++e) candidates_.index[e] = ids[local.index[e]];
   built_at_ = p.position;
   stale_ = false;
   ++rebuilds_;
 }
 
+// Whether a pair may have come within reach since the last build without being listed: its
+// distance changed by at most |u_i - u_j| <= 2 max_k |u_k - t| for the displacements u since the
+// build and any common t, here 0 and the middle of the displacements' box (so phyxels that
+// move together, as falling bodies do, keep their lists).
+bool BodyContact::moved_half_skin(const Phyxels& p) const {
+  const Index n = static_cast<Index>(p.size());
+  double lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY,
+         hz = -INFINITY, moved2 = 0;
+#pragma omp parallel for schedule(static) reduction(min                         \
+                                                    : lx, ly, lz) reduction(max \
+                                                                            : hx, hy, hz, moved2)
+  for (Index i = 0; i < n; ++i) {
+    const Vec3 u = p.position[i] - built_at_[i];
+    lx = std::min(lx, u.x()), ly = std::min(ly, u.y()), lz = std::min(lz, u.z());
+    hx = std::max(hx, u.x()), hy = std::max(hy, u.y()), hz = std::max(hz, u.z());
+    moved2 = std::max(moved2, u.squaredNorm());
+  }
+  if (4 * moved2 < skin_ * skin_) return false;
+
+  const Vec3 t(0.5 * (lx + hx), 0.5 * (ly + hy), 0.5 * (lz + hz));
+  double spread2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : spread2)
+  for (Index i = 0; i < n; ++i)
+    spread2 = std::max(spread2, (p.position[i] - built_at_[i] - t).squaredNorm());
+  return 4 * spread2 >= skin_ * skin_;
+}
+
 void BodyContact::add_forces(const Phyxels& p, double dt, std::span<Vec3> force) {
   const Index n = static_cast<Index>(p.size());
-  if (!stale_) {
-    double moved2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved2)
-    for (Index i = 0; i < n; ++i)
-      moved2 = std::max(moved2, (p.position[i] - built_at_[i]).squaredNorm());
-    stale_ = 4 * moved2 >= skin_ * skin_;
-  }
-  if (stale_) rebuild(p);
+  if (stale_ || moved_half_skin(p)) rebuild(p);
   const NeighborList& c = candidates_;
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {

@@ -1,10 +1,12 @@
 // Contact between different bodies at phyxel level: pairs of phyxels of different objects closer
 // than the sum of their contact radii (half their spacing) repel with a damped penalty spring and
 // Coulomb friction. Candidate pairs are kept as Verlet lists: built from a spatial hash with a
-// skin of half the largest contact distance, and rebuilt only once some phyxel has moved half
-// the skin since (or the radii or rest neighbours changed), so a body at rest costs one
-// distance per candidate, and a plastic body's candidate list, which skips rest neighbours, is
-// almost empty until it folds onto itself. Each phyxel sums
+// skin of half the largest contact distance, and rebuilt only once two phyxels may have moved
+// half the skin towards each other since (a common motion, as of falling bodies, does not
+// count; or once the radii or rest neighbours changed), so a body at rest costs one distance per
+// candidate, and a plastic body's candidate list, which skips rest neighbours, is almost empty
+// until it folds onto itself. Only the phyxels near another body's bounding box (and those of
+// bodies with self-contact) go into the hash. Each phyxel sums
 // its own pairs in a fixed order (gathered, not scattered), and f_ij = -f_ji to the bit, so
 // momentum is conserved exactly. The spring is as stiff as the time step allows
 // (omega dt = 0.5), so contact never limits the step.
@@ -53,6 +55,8 @@ class BodyContact {
 
  private:
   void rebuild(const Phyxels& p);
+  std::vector<std::uint32_t> participants(const Phyxels& p, double margin) const;
+  bool moved_half_skin(const Phyxels& p) const;
   // Same-body pair that the contact skips: no self-contact for the body, or rest neighbours.
   bool skip_same_body(const Phyxels& p, std::size_t i, std::size_t j) const;
 

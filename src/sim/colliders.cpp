@@ -59,6 +59,7 @@ std::size_t resolve_collisions(const std::vector<Collider>& colliders,
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (pinned[i]) continue;
     for (const Collider& c : colliders) {
+      if (c.clear_of(position[i], radius[i])) continue;
       Vec3 nrm;
       const double d = c.distance(position[i], &nrm) - radius[i];
       if (d >= 0) continue;
@@ -82,8 +83,10 @@ std::size_t constrain_contact_velocities(const std::vector<Collider>& colliders,
     normal[i].setZero();
     if (pinned[i]) continue;
     for (const Collider& c : colliders) {
+      const Vec3 next = position[i] + dt * velocity[i];
+      if (c.clear_of(next, radius[i])) continue;
       Vec3 nrm;
-      if (c.distance(position[i] + dt * velocity[i], &nrm) - radius[i] >= 0) continue;
+      if (c.distance(next, &nrm) - radius[i] >= 0) continue;
       ++contacts;
       respond(c, nrm, velocity[i]);
       normal[i] = nrm;  // the last collider's, where a phyxel touches two

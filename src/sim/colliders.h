@@ -29,6 +29,15 @@ struct Collider {
 
   // Signed distance (negative inside) and outward normal at p.
   double distance(const Vec3& p, Vec3* outward) const;
+  // Whether distance(p) - r >= 0 certainly holds without computing it: a box's largest outside
+  // offset is at most its distance (sqrt(fl(m^2)) == m, and adding squares only grows the sum).
+  // A cheap test for the many phyxels far from a box.
+  bool clear_of(const Vec3& p, double r) const {
+    if (shape != Shape::Box) return false;
+    const Vec3 c = 0.5 * (min + max), half = 0.5 * (max - min);
+    const double q = ((p - c).cwiseAbs() - half).maxCoeff();
+    return q > 0 && q >= r;
+  }
 };
 
 // Resolves contacts of all phyxels, each a sphere of `radius` (about half its spacing, so the

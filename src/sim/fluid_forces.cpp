@@ -42,21 +42,23 @@ FluidForces::FluidForces(const Phyxels& p, const SphNeighbors& nb, const Simulat
   pressure_.assign(n, 0.0);
 }
 
+double FluidForces::row_density(const Phyxels& p, const SphNeighbors& nb, std::size_t i) {
+  const NeighborList& l = nb.list();
+  double rho = p.mass[i] * poly6_kernel(0.0, nb.support(i));
+  for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+    const std::size_t j = l.index[e];
+    rho += p.mass[j] *
+           poly6_kernel((p.position[j] - p.position[i]).squaredNorm(), nb.pair_support(i, j));
+  }
+  return rho;
+}
+
 void FluidForces::compute_density(const Phyxels& p, const SphNeighbors& nb,
                                   std::vector<double>& out) {
-  const NeighborList& l = nb.list();
   const Index n = static_cast<Index>(p.size());
   out.resize(n);
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    double rho = p.mass[i] * poly6_kernel(0.0, nb.support(i));
-    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
-      const std::size_t j = l.index[e];
-      rho += p.mass[j] *
-             poly6_kernel((p.position[j] - p.position[i]).squaredNorm(), nb.pair_support(i, j));
-    }
-    out[i] = rho;
-  }
+  for (Index i = 0; i < n; ++i) out[i] = row_density(p, nb, i);
 }
 
 double FluidForces::pressure_energy(const Phyxels& p) const {
@@ -71,12 +73,28 @@ double FluidForces::pressure_energy(const Phyxels& p) const {
 void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span<Vec3> force) {
   const NeighborList& l = nb.list();
   const Index n = static_cast<Index>(p.size());
-  compute_density(p, nb, density_);
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i)
-    pressure_[i] = bulk_[i] * std::max(0.0, density_[i] / rest_density_[i] - 1.0);
+  // Only a pair with some liquid has a force (phi_ij > 0), so only a phyxel that is liquid or
+  // has a liquid neighbour needs its density and pressure; the others keep their last ones.
+  wet_.resize(n);
+  std::size_t wet = 0;
+#pragma omp parallel for schedule(static) reduction(+ : wet)
+  for (Index i = 0; i < n; ++i) {
+    bool w = p.liquid_fraction[i] > 0;
+    for (std::uint32_t e = l.offset[i]; !w && e < l.offset[i + 1]; ++e)
+      w = p.liquid_fraction[l.index[e]] > 0;
+    wet_[i] = w;
+    wet += w;
+  }
+  if (wet == 0) return;
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
+    if (!wet_[i]) continue;
+    density_[i] = row_density(p, nb, i);
+    pressure_[i] = bulk_[i] * std::max(0.0, density_[i] / rest_density_[i] - 1.0);
+  }
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (!wet_[i]) continue;
     Vec3 f = Vec3::Zero();
     const double pi_term = pressure_[i] / (density_[i] * density_[i]);
     const double vi = p.mass[i] / density_[i];

@@ -11,6 +11,8 @@
 #include <span>
 #include <vector>
 
+#include <omp.h>
+
 #include "sim/phyxels.h"
 
 namespace pba {
@@ -51,7 +53,7 @@ class PointHash {
   template <typename Support>
   void neighbor_lists(Support&& support, NeighborList& out) const;
   // Rows of the points j != i within one cell size of point i for which keep(i, j) holds,
-  // ascending. Two passes (count, then fill) so each point writes only its own row.
+  // ascending.
   template <typename Keep>
   void pair_lists(Keep&& keep, NeighborList& out) const;
 
@@ -138,29 +140,35 @@ template <typename Keep>
 void PointHash::pair_lists(Keep&& keep, NeighborList& out) const {
   using Index = std::ptrdiff_t;
   const Index n = static_cast<Index>(points_.size());
-  std::vector<std::uint32_t> count(n);
-  auto rows = [&](bool fill) {
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      std::uint32_t c = 0;
-      std::uint32_t* row = fill ? out.index.data() + out.offset[i] : nullptr;
-      for_each_within(points_[i], cell_, [&](std::uint32_t j, double) {
-        if (static_cast<Index>(j) == i || !keep(static_cast<std::size_t>(i), std::size_t{j}))
-          return;
-        if (fill) row[c] = j;
-        ++c;
-      });
-      if (fill)
-        std::sort(row, row + c);
-      else
-        count[i] = c;
-    }
-  };
-  rows(false);
   out.offset.assign(n + 1, 0);
-  for (Index i = 0; i < n; ++i) out.offset[i + 1] = out.offset[i] + count[i];
-  out.index.resize(out.offset[n]);
-  rows(true);
+  // One pass: each thread writes the rows of its (static, contiguous) share of the points to a
+  // buffer of its own, then the buffers are copied into place in point order.
+  std::vector<std::vector<std::uint32_t>> buffers;
+#pragma omp parallel
+  {
+#pragma omp single
+    buffers.resize(omp_get_num_threads());
+    std::vector<std::uint32_t>& buffer = buffers[omp_get_thread_num()];
+    Index first = n;
+#pragma omp for schedule(static) nowait
+    for (Index i = 0; i < n; ++i) {
+      first = std::min(first, i);
+      const std::size_t start = buffer.size();
+      for_each_within(points_[i], cell_, [&](std::uint32_t j, double) {
+        if (static_cast<Index>(j) != i && keep(static_cast<std::size_t>(i), std::size_t{j}))
+          buffer.push_back(j);
+      });
+      std::sort(buffer.begin() + start, buffer.end());
+      out.offset[i + 1] = static_cast<std::uint32_t>(buffer.size() - start);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (Index i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+      out.index.resize(out.offset[n]);
+    }
+    if (first < n) std::copy(buffer.begin(), buffer.end(), out.index.begin() + out.offset[first]);
+  }
 }
 
 }  // namespace pba

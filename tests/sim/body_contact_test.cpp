@@ -168,3 +168,55 @@ TEST(SelfContact, VerletListsMissNoPairAndDoNotDependOnThreads) {
 
 }  // namespace
 }  // namespace pba
+
+namespace pba {
+namespace {
+
+// Two cubes of different bodies (no self-contact) drift together at 2 m/s, so every phyxel
+// moves several skins between lists, while one closes on the other at 1 m/s: the persistent
+// stage, whose lists ignore the common motion and hold only the phyxels near the other cube's
+// box, gives bit for bit the forces of a fresh stage built at that instant from every phyxel
+// (self-contact on: every phyxel goes into its hash, and the cubes' same-body pairs within reach
+// are rest neighbours, which it skips), and rebuilds far less often than once per substep (the
+// common motion alone would need a rebuild every other substep).
+TEST(BodyContact, ListsOfDriftingBodiesMissNoPair) {
+  const double a = 0.02;
+  BodySetup left = test::lattice_box(4, 4, 4, a, 0.1, 1);
+  BodySetup right = test::lattice_box(4, 4, 4, a, 0.1, 2);
+  left.name = "left";
+  right.name = "right";
+  for (auto* b : {&left, &right}) {
+    b->material.young = 5e4;
+    b->material.damping = 0.0;
+  }
+  for (Vec3& x : right.rest) x += Vec3(0.09, 0.02, 0.0);  // 1 cm gap
+  for (std::size_t i = 0; i < left.rest.size(); ++i) left.velocity.emplace_back(3.0, 2.0, 0);
+  for (std::size_t i = 0; i < right.rest.size(); ++i) right.velocity.emplace_back(2.0, 2.0, 0);
+  SimulationSetup s;
+  s.gravity = Vec3::Zero();
+  s.bodies = {left, right};
+  Simulator sim(s);
+  const Phyxels& p = sim.phyxels();
+  BodyContact persistent(p, sim.neighborhoods(), 0.5);
+  const double dt = sim.time_step();
+  std::size_t steps = 0, touching = 0;
+  for (; sim.time() < 0.06; ++steps) {
+    std::vector<Vec3> f(p.size(), Vec3::Zero()), g(p.size(), Vec3::Zero());
+    persistent.add_forces(p, dt, f);
+    BodyContact fresh(p, sim.neighborhoods(), 0.5, {1, 1});
+    fresh.add_forces(p, dt, g);
+    bool touch = false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      touch |= f[i] != Vec3::Zero();
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(f[i][c], g[i][c]) << "phyxel " << i << " step " << steps;
+    }
+    touching += touch;
+    sim.step(dt);
+  }
+  EXPECT_GT(touching, steps / 4) << "the cubes touched";
+  EXPECT_LT(persistent.rebuilds(), steps / 4) << persistent.rebuilds() << " in " << steps;
+}
+
+}  // namespace
+}  // namespace pba
