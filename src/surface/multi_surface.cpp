@@ -4,9 +4,9 @@
 #include <chrono>
 
 #include "sim/kernel.h"
-#include "util/point_index.h"
 #include "surface/surfel_binding.h"
 #include "util/error.h"
+#include "util/point_index.h"
 
 namespace pba {
 

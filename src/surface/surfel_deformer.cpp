@@ -4,8 +4,8 @@
 #include <span>
 
 #include "sim/kernel.h"
-#include "util/point_index.h"
 #include "util/error.h"
+#include "util/point_index.h"
 
 namespace pba {
 

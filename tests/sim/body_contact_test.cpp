@@ -11,17 +11,24 @@
 namespace pba {
 namespace {
 
-TEST(BodyContact, CollidingCubesDoNotInterpenetrateAndConserveMomentum) {
-  const double a = 0.02;
-  BodySetup left = test::lattice_box(5, 5, 5, a, 0.1, 1);
-  BodySetup right = test::lattice_box(5, 5, 5, a, 0.1, 2);
+// Two n-cubed lattice cubes of 2 cm spacing, bodies "left" and "right", of a soft undamped
+// material, the right one moved by `offset`.
+void two_cubes(int n, const Vec3& offset, BodySetup& left, BodySetup& right) {
+  left = test::lattice_box(n, n, n, 0.02, 0.1, 1);
+  right = test::lattice_box(n, n, n, 0.02, 0.1, 2);
   left.name = "left";
   right.name = "right";
   for (auto* b : {&left, &right}) {
     b->material.young = 5e4;
     b->material.damping = 0.0;
   }
-  for (Vec3& x : right.rest) x += Vec3(0.12, 0.03, 0.0);  // 2 cm gap, offset in y
+  for (Vec3& x : right.rest) x += offset;
+}
+
+TEST(BodyContact, CollidingCubesDoNotInterpenetrateAndConserveMomentum) {
+  const double a = 0.02;
+  BodySetup left, right;
+  two_cubes(5, Vec3(0.12, 0.03, 0.0), left, right);  // 2 cm gap, offset in y
   for (std::size_t i = 0; i < left.rest.size(); ++i) left.velocity.emplace_back(1.0, 0, 0);
   for (std::size_t i = 0; i < right.rest.size(); ++i) right.velocity.emplace_back(-0.5, 0, 0);
   SimulationSetup s;
@@ -180,16 +187,8 @@ namespace {
 // are rest neighbours, which it skips), and rebuilds far less often than once per substep (the
 // common motion alone would need a rebuild every other substep).
 TEST(BodyContact, ListsOfDriftingBodiesMissNoPair) {
-  const double a = 0.02;
-  BodySetup left = test::lattice_box(4, 4, 4, a, 0.1, 1);
-  BodySetup right = test::lattice_box(4, 4, 4, a, 0.1, 2);
-  left.name = "left";
-  right.name = "right";
-  for (auto* b : {&left, &right}) {
-    b->material.young = 5e4;
-    b->material.damping = 0.0;
-  }
-  for (Vec3& x : right.rest) x += Vec3(0.09, 0.02, 0.0);  // 1 cm gap
+  BodySetup left, right;
+  two_cubes(4, Vec3(0.09, 0.02, 0.0), left, right);  // 1 cm gap
   for (std::size_t i = 0; i < left.rest.size(); ++i) left.velocity.emplace_back(3.0, 2.0, 0);
   for (std::size_t i = 0; i < right.rest.size(); ++i) right.velocity.emplace_back(2.0, 2.0, 0);
   SimulationSetup s;
