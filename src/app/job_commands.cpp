@@ -68,7 +68,7 @@ void add_resume_options(CLI::App* sub, Command& c) {
 void define_simulate_cli(CLI::App& app, Command& c) {
   auto* sim = c.sim =
       app.add_subcommand("simulate", "Simulate a job; optionally export phyxel PLY frames");
-  add_job_options(sim, c.jo, "OpenMP threads (0 = all cores)");
+  add_job_options(sim, c.jo, "OpenMP threads (0 = OMP_NUM_THREADS, or all cores)");
   sim->add_option("--export", c.export_dir,
                   "Write DIR/phyxels_NNNNN.ply for every frame, and phyxels.ply.series");
   sim->add_flag("--surfels", c.export_surfels,
@@ -81,12 +81,27 @@ void define_simulate_cli(CLI::App& app, Command& c) {
 
 void define_validate_cli(CLI::App& app, Command& c) {
   c.validate = app.add_subcommand("validate", "Check a job file and its meshes without running it");
-  add_job_options(c.validate, c.jo, "OpenMP threads for sampling (0 = all cores)");
+  add_job_options(c.validate, c.jo,
+                  "OpenMP threads for sampling (0 = OMP_NUM_THREADS, or all cores)");
+}
+
+// OMP_NUM_THREADS's first entry ("4" or "4,2"), 0 when it is unset or not a count.
+static int omp_env_threads() {
+  const char* env = std::getenv("OMP_NUM_THREADS");
+  if (env == nullptr) return 0;
+  char* end = nullptr;
+  const long n = std::strtol(env, &end, 10);
+  return end != env && (*end == '\0' || *end == ',') && n > 0 && n <= 4096 ? static_cast<int>(n)
+                                                                           : 0;
 }
 
 ThreadPlan apply_threads(const std::string& threads, ThreadUse use) {
-  const ThreadPlan plan = plan_threads(parse_count(threads, "--threads"), use, omp_get_num_procs(),
-                                       std::getenv("LP_NUM_THREADS"));
+  // Automatic (--threads 0 or none) takes OMP_NUM_THREADS where it is set, as OpenMP programs
+  // and batch systems expect; the plan would otherwise override it with every core.
+  int requested = parse_count(threads, "--threads");
+  if (requested == 0) requested = omp_env_threads();
+  const ThreadPlan plan =
+      plan_threads(requested, use, omp_get_num_procs(), std::getenv("LP_NUM_THREADS"));
   apply_thread_plan(plan);
   return plan;
 }

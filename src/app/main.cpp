@@ -157,7 +157,8 @@ void define_cli(CLI::App& app, Command& c) {
 
   auto* fig = c.fig = app.add_subcommand(
       "figure", "Render a filmstrip of chosen times for print (PNG, SVG or PDF)");
-  add_job_options(fig, c.jo, "OpenMP threads for the simulator (0 = all cores)");
+  add_job_options(fig, c.jo,
+                  "OpenMP threads for the simulator (0 = OMP_NUM_THREADS, or all cores)");
   fig->add_option("--at", c.fig_at, "Simulated times in s, e.g. 0,1.0,2.0");
   fig->add_option("--frames", c.fig_frames,
                   "Frames instead: a list of N, A:B, A: or :B, e.g. 0,30,60");

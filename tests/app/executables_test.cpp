@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -136,6 +137,21 @@ std::string wait_policy(const e2e::ProcessResult& r) {
   const std::size_t at = r.out.find(key);
   if (at == std::string::npos) return "(none in the output)\n" + e2e::describe(r);
   return r.out.substr(at + key.size(), r.out.find('\n', at) - at - key.size());
+}
+
+// --threads 0 (automatic) is OMP_NUM_THREADS where it is set, as batch systems expect.
+TEST(Executables, AutomaticThreadsFollowOmpNumThreads) {
+  TempDir tmp;
+  const auto threads = [&](const std::map<std::string, std::string>& env) {
+    const e2e::ProcessResult r = e2e::run_pba({"info"}, tmp.path(), env);
+    const std::size_t at = r.out.find("threads: ");
+    return at == std::string::npos ? "(none)\n" + e2e::describe(r)
+                                   : r.out.substr(at, r.out.find('\n', at) - at);
+  };
+  EXPECT_EQ(threads({{"OMP_NUM_THREADS", "1"}}), "threads: 1 (OpenMP)");
+  EXPECT_EQ(threads({{"OMP_NUM_THREADS", "3,1"}}), "threads: 3 (OpenMP)");
+  EXPECT_EQ(threads({{"OMP_NUM_THREADS", ""}}),
+            "threads: " + std::to_string(std::thread::hardware_concurrency()) + " (OpenMP)");
 }
 
 // libgomp reads the policy when it loads, so the launcher chooses it: passive when the cores are
