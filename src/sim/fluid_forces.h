@@ -31,8 +31,6 @@ class FluidForces {
   // Largest stable step: 0.4 H / c_s for pressure waves (c_s = sqrt(K / rho0)) and
   // 0.125 rho0 H^2 / mu for viscosity, over the melting bodies.
   double stable_step() const { return stable_step_; }
-  // rho_i of the last add_forces where phyxel i or a neighbour was liquid (else an earlier one)
-  const std::vector<double>& density() const { return density_; }
   const std::vector<double>& rest_density() const { return rest_density_; }
 
   // Energy stored in the compressed liquid for the densities of the last add_forces: per unit
@@ -53,6 +51,7 @@ class FluidForces {
  private:
   std::vector<double> bulk_;       // K_i, Pa (0 for bodies that never melt)
   std::vector<double> viscosity_;  // mu_i, Pa s
+  // density_ and pressure_ are of the last add_forces where the phyxel or a neighbour was liquid.
   std::vector<double> rest_density_, density_, pressure_;
   std::vector<std::uint8_t> wet_;  // phyxel or a neighbour liquid, at the last add_forces
   double stable_step_ = 0;
