@@ -2,13 +2,17 @@
 // Markdown table with, per case, PSNR and SSIM of the splats against the reference, the
 // silhouette error and the speckle count. Usage:
 //   render_quality_bench [--samples N] [--no-clip] [--[no-]edge-aa] [--breakdown]
-//                        [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
+//                        [--probe] [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...
 // FRAME (default 0) is the output frame the job is simulated to. --samples overrides the
 // jobs' [render] samples. --no-clip draws the splats without their clip lines (sharp edges).
 // --edge-aa / --no-edge-aa draw them with or without the shading pass's edge anti-aliasing
 // (default: the job's [render] edge_antialiasing, on unless the job says otherwise).
 // --state DIR keeps the simulator's state at each later frame in DIR/<job>_<frame>.state and
 // reads it on the next run instead of simulating (delete DIR when the simulator changes).
+// --probe lists, per case, every speckle pixel (in the crops' coordinates) and the splats that
+// cover it: blended, hidden behind the front surface or clipped there, with their eye depth,
+// |(s, t)|, weight, edge anti-aliasing reach, view cosine, radius, the cosine of their normal
+// with each light and whether they carry clip lines (render/splat_probe.h).
 // --breakdown adds, per case, the share of the squared error inside and in the edge band, and
 // the outline pixels on the splats only and on the reference only.
 // --out writes, per case, crops of the objects' box:
@@ -25,6 +29,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <glm/glm.hpp>
 
 #include "job/job_parser.h"
 #include "pipeline/render_quality.h"
@@ -55,9 +61,27 @@ pba::Image zoom(const std::vector<const pba::Image*>& images, const pba::PixelBo
   return out;
 }
 
+void print_probes(const pba::QualityReport& q) {
+  static const char* const kRole[] = {"blended", "hidden ", "clipped"};
+  for (const pba::PixelProbe& p : q.probes) {
+    std::printf("  speckle at crop (%d, %d): luma %.0f", p.x - q.box.x0, p.y - q.box.y0, p.luma);
+    if (q.has_reference) std::printf(", reference %.0f", p.reference_luma);
+    std::printf("\n");
+    for (const pba::ProbedSplat& s : p.splats) {
+      std::printf("    splat %zu %s z %.4f |st| %.2f w %.2f reach %.2f cos(view) %.2f r %.4f",
+                  s.index, kRole[static_cast<int>(s.role)], s.eye_depth, s.r, s.weight, s.reach,
+                  s.view_cosine, s.radius);
+      std::printf(" cos(lights)");
+      for (const glm::vec3& d : q.light_directions)
+        std::printf(" %.2f", glm::dot(s.normal, -glm::normalize(d)));
+      std::printf("%s\n", s.has_clip_lines ? " clip lines" : "");
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   int samples = 0;
-  bool clip = true, breakdown = false;
+  bool clip = true, breakdown = false, probe = false;
   std::optional<bool> edge_aa;  // the job's [render] edge_antialiasing unless given
   std::string out, state_dir;
   pba::PixelBox zoom_box;
@@ -71,6 +95,8 @@ int run(int argc, char** argv) {
       edge_aa = a == "--edge-aa";
     } else if (a == "--breakdown") {
       breakdown = true;
+    } else if (a == "--probe") {
+      probe = true;
     } else if (a == "--no-clip") {
       clip = false;
     } else if (a == "--state" && i + 1 < argc) {
@@ -94,7 +120,8 @@ int run(int argc, char** argv) {
   if (cases.empty()) {
     std::fprintf(stderr,
                  "usage: render_quality_bench [--samples N] [--no-clip] [--[no-]edge-aa] "
-                 "[--breakdown] [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] JOB[@FRAME]...\n");
+                 "[--breakdown] [--probe] [--state DIR] [--out DIR [--zoom X,Y,W,H,K]] "
+                 "JOB[@FRAME]...\n");
     return 2;
   }
   if (!out.empty()) std::filesystem::create_directories(out);
@@ -112,7 +139,8 @@ int run(int argc, char** argv) {
     const std::string state = state_dir.empty() || frame == 0
                                   ? ""
                                   : state_dir + "/" + name + "_" + std::to_string(frame) + ".state";
-    const pba::QualityReport q = pba::measure_quality(job, frame, samples, clip, edge_aa, state);
+    const pba::QualityReport q =
+        pba::measure_quality(job, frame, samples, clip, edge_aa, state, probe);
     const int n = samples > 0 ? samples : job.render.samples;
     const std::string drawn = std::string(clip ? "yes" : "no") +
                               (edge_aa.value_or(job.render.edge_antialiasing) ? ", edge AA" : "");
@@ -137,6 +165,7 @@ int run(int argc, char** argv) {
       std::printf("  outline: %d pixels on the splats only, %d on the reference only\n",
                   q.splat_only_pixels, q.reference_only_pixels);
     }
+    print_probes(q);
     std::fflush(stdout);
     if (out.empty()) continue;
     const std::string stem = out + "/" + name + "_" + std::to_string(frame) + "_" +

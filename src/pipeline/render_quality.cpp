@@ -14,6 +14,7 @@
 #include "pipeline/scene_builder.h"
 #include "pipeline/sim_cache.h"
 #include "render/splat_renderer.h"
+#include "render/view_setup.h"
 #include "sim/simulator.h"
 #include "sim/state_archive.h"
 #include "surface/surfel_deformer.h"
@@ -266,7 +267,8 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed) {
 }
 
 QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool clip,
-                              std::optional<bool> edge_aa, const std::string& state_file) {
+                              std::optional<bool> edge_aa, const std::string& state_file,
+                              bool probe) {
   const Scene scene = build_scene(job);
   Simulator sim(scene.sim);
   const Surfels no_colliders;
@@ -326,6 +328,18 @@ QualityReport measure_quality(const JobSpec& job, int frame, int samples, bool c
       p[0] = 255;
       p[1] = p[2] = 0;
     }
+  if (probe) {
+    const View view = camera_view(scene.camera, frame_bounds(splats), w, h);
+    const std::vector<float> l = luma(q.splats);
+    const std::vector<float> ref = q.has_reference ? luma(q.reference) : std::vector<float>();
+    for (size_t i = 0; i < marks.size(); ++i) {
+      if (!marks[i]) continue;
+      const int x = static_cast<int>(i) % w, y = static_cast<int>(i) / w;
+      q.probes.push_back({x, y, l[i], ref.empty() ? 0 : ref[i], probe_pixel(splats, view, x, y)});
+    }
+    for (const DirectionalLight& light : scene.render.lights)
+      q.light_directions.push_back(light.direction);
+  }
   return q;
 }
 

@@ -11,6 +11,7 @@
 
 #include "job/job_spec.h"
 #include "render/splat_frame.h"
+#include "render/splat_probe.h"
 #include "util/image.h"
 #include "video/image_quality.h"
 
@@ -20,6 +21,13 @@ class Simulator;
 
 // Speckle: more than this many luma levels (of 255) darker than the 5×5 median.
 constexpr float kSpeckleThreshold = 40.0f;
+
+// A speckle pixel (image coordinates, rows top-down) and the splats that cover it.
+struct PixelProbe {
+  int x = 0, y = 0;
+  float luma = 0, reference_luma = 0;  // 0..255; the reference's only where there is one
+  std::vector<ProbedSplat> splats;
+};
 
 struct QualityReport {
   // Frame 0 of a job whose objects all have one (sphere, box, mesh), or a later frame of a job
@@ -43,6 +51,9 @@ struct QualityReport {
   Image splats, reference, speckle_map;  // speckle_map: the splat image, speckles in red
   // The reference with the pixels only the splats show in red, only the reference in blue.
   Image outline_map;
+  // With `probe`: every speckle pixel, and the lights' travel directions (the scene's).
+  std::vector<PixelProbe> probes;
+  std::vector<glm::vec3> light_directions;
 };
 
 // The exact scene of the job's objects at rest; InputError for a shape without one (cylinder,
@@ -59,9 +70,10 @@ SplatFrame reference_frame(const JobSpec& job, const Simulator* deformed = nullp
 // splats when set (RenderSettings::edge_antialiasing; the reference and the masks never use it).
 // A non-empty `state_file` keeps the simulator's state at `frame` there: read when its header
 // names the same frame and physics keys, else simulated and written (the bench's shortcut for
-// re-rendering a late frame; delete it when the simulator's code changes).
+// re-rendering a late frame; delete it when the simulator's code changes). `probe` fills
+// QualityReport::probes.
 QualityReport measure_quality(const JobSpec& job, int frame, int samples = 0, bool clip = true,
                               std::optional<bool> edge_aa = std::nullopt,
-                              const std::string& state_file = "");
+                              const std::string& state_file = "", bool probe = false);
 
 }  // namespace pba
