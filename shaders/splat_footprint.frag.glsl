@@ -56,12 +56,15 @@ float clip_distance_px(vec3 line, vec2 st, mat2 j) {
 // 0.5 + the distance in pixels from the pixel centre to the nearest point of the footprint's
 // boundary (the ellipse, the prefilter disc where that reaches farther, the clip lines), up to
 // 1.5: how much of this pixel (min(·, 1)) and of the next one out (· − 1) the splat would cover
-// if its boundary were a straight edge there. j holds d(s, t)/dx and d(s, t)/dy.
+// if its boundary were a straight edge there. j holds d(s, t)/dx and d(s, t)/dy. The prefilter
+// disc is a filter, not coverage: a splat seen edge-on is thinner than it, so it counts half
+// (measured: the sphere's outline gains 0.5 dB, a beam's grazing top face is a fainter line;
+// at 0 the demo's landing loses 0.2 dB).
 float pixel_coverage(vec2 st, mat2 j) {
   float r = length(st);
   float slope = length(vec2(dot(st, j[0]), dot(st, j[1]))) / max(r, 1e-6);
   float inside_px = max((1.0 - r) / max(slope, 1e-6),
-                        kPrefilterPx - length(gl_FragCoord.xy - v_center_px));
+                        0.5 * (kPrefilterPx - length(gl_FragCoord.xy - v_center_px)));
   inside_px = min(inside_px,
                   min(clip_distance_px(v_clip0, st, j), clip_distance_px(v_clip1, st, j)));
   return clamp(0.5 + inside_px, 0.0, 1.5);

@@ -68,7 +68,8 @@ std::vector<ProbedSplat> probe_pixel(const SplatFrame& f, const View& view, int 
     const glm::vec2 jx = s.st(ray_x) - st, jy = s.st(ray_y) - st;
     const float slope =
         glm::length(glm::vec2(glm::dot(st, jx), glm::dot(st, jy))) / std::max(probe.r, 1e-6f);
-    float inside_px = std::max((1 - probe.r) / std::max(slope, 1e-6f), kPrefilterPx - to_center);
+    float inside_px =
+        std::max((1 - probe.r) / std::max(slope, 1e-6f), 0.5f * (kPrefilterPx - to_center));
     bool clipped = false;
     if (!f.clips.empty())
       for (const glm::vec3& line : {f.clips[i].a, f.clips[i].b}) {
