@@ -4,6 +4,7 @@
 #include <cmath>
 #include <glm/glm.hpp>
 
+#include "render/render_settings.h"
 #include "render/splat_frame.h"
 #include "util/image.h"
 
@@ -13,6 +14,16 @@ namespace pba::test {
 inline double srgb255(double c) {
   const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
   return 255.0 * s;
+}
+
+// A w×h frame of the objects alone: no ground, no shadow map.
+inline RenderSettings bare_settings(int w, int h) {
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.ground = false;
+  s.shadows = false;
+  return s;
 }
 
 inline bool is_white(const Image& im, int x, int y) {

@@ -11,11 +11,7 @@ namespace pba {
 namespace {
 
 TEST(SplatBlending, OverlappingSplatsWithinEpsilonBlend) {
-  RenderSettings settings;
-  settings.width = 128;
-  settings.height = 64;
-  settings.ground = false;
-  settings.shadows = false;
+  RenderSettings settings = test::bare_settings(128, 64);
   settings.specular = 0;
   settings.lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}, 0.8f}};
   SplatRenderer renderer(settings);

@@ -11,11 +11,7 @@ namespace pba {
 namespace {
 
 TEST(SplatCoverage, HeadOnEllipseCoversPiAB) {
-  RenderSettings settings;
-  settings.width = 160;
-  settings.height = 120;
-  settings.ground = false;
-  settings.shadows = false;
+  RenderSettings settings = test::bare_settings(160, 120);
   SplatRenderer renderer(settings);
 
   Camera camera;
@@ -55,11 +51,7 @@ TEST(SplatCoverage, HeadOnEllipseCoversPiAB) {
 // A splat far smaller than a pixel still covers about the prefilter disc (no aliasing to
 // nothing), and not a huge area.
 TEST(SplatCoverage, MinifiedSplatCoversAboutOnePixelDisc) {
-  RenderSettings settings;
-  settings.width = 64;
-  settings.height = 64;
-  settings.ground = false;
-  settings.shadows = false;
+  RenderSettings settings = test::bare_settings(64, 64);
   SplatRenderer renderer(settings);
   Camera camera;
   camera.position = {0, 0, 10};

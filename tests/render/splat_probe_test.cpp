@@ -14,11 +14,7 @@ namespace pba {
 namespace {
 
 RenderSettings plain_settings() {
-  RenderSettings s;
-  s.width = 160;
-  s.height = 120;
-  s.ground = false;
-  s.shadows = false;
+  RenderSettings s = test::bare_settings(160, 120);
   s.edge_antialiasing = false;  // hard edges: a pixel is drawn or not
   return s;
 }

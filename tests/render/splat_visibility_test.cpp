@@ -9,12 +9,7 @@ namespace pba {
 namespace {
 
 RenderSettings small_settings() {
-  RenderSettings settings;
-  settings.width = 96;
-  settings.height = 96;
-  settings.ground = false;
-  settings.shadows = false;
-  return settings;
+  return test::bare_settings(96, 96);
 }
 
 // Pixels where red clearly dominates blue, and where blue does.

@@ -34,11 +34,7 @@ TEST(Supersample, AveragesInLinearRgbAndFlipsRows) {
 // 16 samples: a sphere's outline gets intermediate values where one sample has none, and the
 // image is the 4×4 block mean of the frame rendered at 4× the size without supersampling.
 TEST(Supersample, SixteenSamplesSmoothTheOutline) {
-  RenderSettings s;
-  s.width = 64;
-  s.height = 48;
-  s.ground = false;
-  s.shadows = false;
+  RenderSettings s = test::bare_settings(64, 48);
   s.background = {0, 0, 0};
   s.ambient = 1;  // a flat white disc on black: only the outline has levels in between
   s.specular = 0;
