@@ -76,6 +76,8 @@ void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span
   // Only a pair with some liquid has a force (phi_ij > 0), so only a phyxel that is liquid or
   // has a liquid neighbour needs its density and pressure; the others keep their last ones.
   wet_.resize(n);
+  pressure_term_.resize(n);
+  fluid_volume_.resize(n);
   std::size_t wet = 0;
 #pragma omp parallel for schedule(static) reduction(+ : wet)
   for (Index i = 0; i < n; ++i) {
@@ -86,34 +88,84 @@ void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span
     wet += w;
   }
   if (wet == 0) return;
+  // Each pair's terms are the same bits from either end (the squared distance, H_ij, phi_ij,
+  // m_i m_j, p_i / rho_i^2 + p_j / rho_j^2 and V_i V_j are symmetric, x_ij and v_ij change sign
+  // exactly), so they are computed once, by the row of the lower index, and written to both
+  // rows' edges (nb.mirror()); each row then sums its own edges in its own order, as before.
+  const std::vector<std::uint32_t>& mirror = nb.mirror();
+  const std::size_t edges = l.edge_count();
+  weight_.resize(edges);
+  dist2_.resize(edges);
+  pair_p_.resize(edges);
+  pair_v_.resize(edges);
+  near_.resize(edges);
+  if (constants_of_ != nb.rebuilds()) {  // H_ij and the kernels' constants, per pair of a build
+    constants_of_ = nb.rebuilds();
+    pair_h_.resize(edges);
+    pair_poly6_.resize(edges);
+    pair_spiky_.resize(edges);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+        const double h = nb.pair_support(i, l.index[e]);
+        pair_h_[e] = h;
+        pair_poly6_[e] = poly6_constant(h);
+        pair_spiky_[e] = kernel_factor(h);
+      }
+  }
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i)
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      const std::size_t j = l.index[e];
+      if (j < static_cast<std::size_t>(i) || !(wet_[i] || wet_[j])) continue;
+      const double r2 = (p.position[j] - p.position[i]).squaredNorm();
+      dist2_[e] = r2;
+      weight_[e] = weight_[mirror[e]] = poly6_kernel(r2, pair_h_[e], pair_poly6_[e]);
+    }
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     if (!wet_[i]) continue;
-    density_[i] = row_density(p, nb, i);
+    double rho = p.mass[i] * poly6_kernel(0.0, nb.support(i));
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e)
+      rho += p.mass[l.index[e]] * weight_[e];
+    density_[i] = rho;
     pressure_[i] = bulk_[i] * std::max(0.0, density_[i] / rest_density_[i] - 1.0);
+    pressure_term_[i] = pressure_[i] / (density_[i] * density_[i]);
+    fluid_volume_[i] = p.mass[i] / density_[i];
+  }
+  // A pair with liquid (phi_ij > 0) has both ends wet, so their densities and pressures are
+  // current.
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      const std::size_t j = l.index[e];
+      if (j < static_cast<std::size_t>(i) || !(wet_[i] || wet_[j])) continue;
+      near_[e] = near_[mirror[e]] = false;
+      const double phi = 0.5 * (p.liquid_fraction[i] + p.liquid_fraction[j]);
+      if (phi <= 0) continue;
+      const double r = std::sqrt(dist2_[e]);
+      if (r <= 0) continue;
+      const double h = pair_h_[e];
+      if (r >= h) continue;  // the lists hold a skin beyond the support
+      const double c = pair_spiky_[e], t = h - r;
+      const double mm = p.mass[i] * p.mass[j];
+      pair_p_[e] = pair_p_[mirror[e]] =
+          phi * mm * (pressure_term_[i] + pressure_term_[j]) * (c * t * t) / r;
+      const double mu = 0.5 * (viscosity_[i] + viscosity_[j]);
+      const double vv = fluid_volume_[i] * fluid_volume_[j];
+      pair_v_[e] = pair_v_[mirror[e]] = phi * mu * vv * (c * t);
+      near_[e] = near_[mirror[e]] = true;
+    }
   }
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     if (!wet_[i]) continue;
     Vec3 f = Vec3::Zero();
-    const double pi_term = pressure_[i] / (density_[i] * density_[i]);
-    const double vi = p.mass[i] / density_[i];
     for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+      if (!near_[e]) continue;
       const std::size_t j = l.index[e];
-      const double phi = 0.5 * (p.liquid_fraction[i] + p.liquid_fraction[j]);
-      if (phi <= 0) continue;
-      const Vec3 d = p.position[i] - p.position[j];
-      const double r = d.norm();
-      if (r <= 0) continue;
-      const double h = nb.pair_support(i, j);
-      if (r >= h) continue;  // the lists hold a skin beyond the support
-      const double c = kernel_factor(h), t = h - r;
-      const double pj_term = pressure_[j] / (density_[j] * density_[j]);
-      const double mm = p.mass[i] * p.mass[j];
-      f += (phi * mm * (pi_term + pj_term) * (c * t * t) / r) * d;
-      const double mu = 0.5 * (viscosity_[i] + viscosity_[j]);
-      const double vv = vi * (p.mass[j] / density_[j]);
-      f += (phi * mu * vv * (c * t)) * Vec3(p.velocity[j] - p.velocity[i]);
+      f += pair_p_[e] * Vec3(p.position[i] - p.position[j]);
+      f += pair_v_[e] * Vec3(p.velocity[j] - p.velocity[i]);
     }
     force[i] += f;
   }

@@ -12,6 +12,7 @@
 // equilibrium; pressure is clamped at zero (no tensile instability, no artificial cohesion).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -54,6 +55,15 @@ class FluidForces {
   // density_ and pressure_ are of the last add_forces where the phyxel or a neighbour was liquid.
   std::vector<double> rest_density_, density_, pressure_;
   std::vector<std::uint8_t> wet_;  // phyxel or a neighbour liquid, at the last add_forces
+  // Scratch of add_forces: p_i / rho_i^2 and m_i / rho_i per phyxel; per edge the pair's kernel
+  // weight, squared distance, pressure and viscosity factors, and whether it has a force.
+  std::vector<double> pressure_term_, fluid_volume_;
+  std::vector<double> weight_, dist2_, pair_p_, pair_v_;
+  std::vector<std::uint8_t> near_;
+  // Per edge of the lists' build number constants_of_: H_ij, poly6_constant(H_ij) and the
+  // spiky/viscosity factor 45 / (pi H_ij^6), which would otherwise cost two divisions per pair.
+  std::vector<double> pair_h_, pair_poly6_, pair_spiky_;
+  std::size_t constants_of_ = SIZE_MAX;
   double stable_step_ = 0;
 };
 

@@ -18,10 +18,15 @@ inline double poly6_constant(double h) {
   return 315.0 / (64.0 * std::numbers::pi * (h2 * h2 * h2 * h2 * h));
 }
 
-inline double poly6_kernel(double r2, double h) {
+// With the constant poly6_constant(h) computed once by the caller (the same bits).
+inline double poly6_kernel(double r2, double h, double constant) {
   const double h2 = h * h;
   if (r2 >= h2) return 0.0;
-  return poly6_constant(h) * poly6_falloff(h2 - r2);
+  return constant * poly6_falloff(h2 - r2);
+}
+
+inline double poly6_kernel(double r2, double h) {
+  return poly6_kernel(r2, h, poly6_constant(h));
 }
 
 }  // namespace pba

@@ -34,6 +34,22 @@ void SphNeighbors::rebuild(const Phyxels& p) {
                        list_);
   built_at_ = p.position;
   ++rebuilds_;
+  build_mirror();
+}
+
+void SphNeighbors::build_mirror() {
+  // Rows are ascending, so visiting the pairs (i, j) by ascending i meets the entries of row j
+  // in order: next[j] is where i must sit in row j.
+  const std::size_t n = list_.size();
+  std::vector<std::uint32_t> next(list_.offset.begin(), list_.offset.end() - (n > 0));
+  mirror_.resize(list_.edge_count());
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
+      const std::uint32_t j = list_.index[e], m = next[j]++;
+      if (m >= list_.offset[j + 1] || list_.index[m] != i)
+        throw InternalError("SPH neighbours: the lists are not symmetric");
+      mirror_[e] = m;
+    }
 }
 
 }  // namespace pba

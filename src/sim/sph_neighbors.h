@@ -23,6 +23,10 @@ class SphNeighbors {
   std::size_t rebuilds() const { return rebuilds_; }
 
   const NeighborList& list() const { return list_; }
+  // mirror()[e] is the edge of the same pair in the other phyxel's row: the lists are symmetric
+  // (a pair is kept on its squared distance and H_ij, both the same bits from either end), so a
+  // pair's terms can be computed once and written to both rows.
+  const std::vector<std::uint32_t>& mirror() const { return mirror_; }
   double support(std::size_t i) const { return support_[i]; }
   // Symmetric in i and j, bit for bit (a + b == b + a in IEEE arithmetic).
   double pair_support(std::size_t i, std::size_t j) const {
@@ -34,17 +38,20 @@ class SphNeighbors {
   template <class A>
   void state(A& a) {
     a(support_, min_support_, max_support_, skin_, built_at_, rebuilds_, hash_, list_);
+    if constexpr (A::reading) build_mirror();
   }
 
  private:
   std::vector<double> support_;
   void rebuild(const Phyxels& p);
+  void build_mirror();
 
   double min_support_ = 0, max_support_ = 0, skin_ = 0;
   std::vector<Vec3> built_at_;  // positions at the last build
   std::size_t rebuilds_ = 0;
   PointHash hash_;
   NeighborList list_;
+  std::vector<std::uint32_t> mirror_;
 };
 
 }  // namespace pba
