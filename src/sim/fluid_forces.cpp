@@ -115,9 +115,9 @@ void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span
   }
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i)
-    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+    for (std::uint32_t e = nb.upper(i); e < l.offset[i + 1]; ++e) {
       const std::size_t j = l.index[e];
-      if (j < static_cast<std::size_t>(i) || !(wet_[i] || wet_[j])) continue;
+      if (!(wet_[i] || wet_[j])) continue;
       const double r2 = (p.position[j] - p.position[i]).squaredNorm();
       dist2_[e] = r2;
       weight_[e] = weight_[mirror[e]] = poly6_kernel(r2, pair_h_[e], pair_poly6_[e]);
@@ -137,9 +137,9 @@ void FluidForces::add_forces(const Phyxels& p, const SphNeighbors& nb, std::span
   // current.
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
-    for (std::uint32_t e = l.offset[i]; e < l.offset[i + 1]; ++e) {
+    for (std::uint32_t e = nb.upper(i); e < l.offset[i + 1]; ++e) {
       const std::size_t j = l.index[e];
-      if (j < static_cast<std::size_t>(i) || !(wet_[i] || wet_[j])) continue;
+      if (!(wet_[i] || wet_[j])) continue;
       near_[e] = near_[mirror[e]] = false;
       const double phi = 0.5 * (p.liquid_fraction[i] + p.liquid_fraction[j]);
       if (phi <= 0) continue;

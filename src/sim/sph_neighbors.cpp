@@ -43,13 +43,17 @@ void SphNeighbors::build_mirror() {
   const std::size_t n = list_.size();
   std::vector<std::uint32_t> next(list_.offset.begin(), list_.offset.end() - (n > 0));
   mirror_.resize(list_.edge_count());
-  for (std::uint32_t i = 0; i < n; ++i)
+  upper_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    // The entries below i were placed by the lower rows: next[i] has passed them.
+    upper_[i] = next[i];
     for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
       const std::uint32_t j = list_.index[e], m = next[j]++;
       if (m >= list_.offset[j + 1] || list_.index[m] != i)
         throw InternalError("SPH neighbours: the lists are not symmetric");
       mirror_[e] = m;
     }
+  }
 }
 
 }  // namespace pba

@@ -27,6 +27,8 @@ class SphNeighbors {
   // (a pair is kept on its squared distance and H_ij, both the same bits from either end), so a
   // pair's terms can be computed once and written to both rows.
   const std::vector<std::uint32_t>& mirror() const { return mirror_; }
+  // The first edge of row i whose neighbour has a higher index (rows are ascending).
+  std::uint32_t upper(std::size_t i) const { return upper_[i]; }
   double support(std::size_t i) const { return support_[i]; }
   // Symmetric in i and j, bit for bit (a + b == b + a in IEEE arithmetic).
   double pair_support(std::size_t i, std::size_t j) const {
@@ -51,7 +53,7 @@ class SphNeighbors {
   std::size_t rebuilds_ = 0;
   PointHash hash_;
   NeighborList list_;
-  std::vector<std::uint32_t> mirror_;
+  std::vector<std::uint32_t> mirror_, upper_;
 };
 
 }  // namespace pba
