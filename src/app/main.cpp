@@ -224,7 +224,6 @@ void run_render(Command& c, const pba::ThreadPlan& plan, const Summary& summary)
   o.resume = c.resume;
   o.stats_path = c.stats;
   o.sim_threads = plan.sim;
-  o.sim_threads_renderer_idle = plan.sim_renderer_idle;
   o.quiet = c.jo.quiet;
   const pba::RunStats s = pba::render_job(job, o);
   summary("rendered " + std::to_string(s.frames) + " frames",

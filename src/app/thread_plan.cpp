@@ -20,7 +20,6 @@ ThreadPlan plan_threads(int requested, ThreadUse use, int cores, const char* lp_
     plan.sim = std::max(1, cores - plan.raster);
   else
     plan.sim = cores;
-  plan.sim_renderer_idle = requested <= 0 && use == ThreadUse::SimAndRender ? cores : plan.sim;
   return plan;
 }
 

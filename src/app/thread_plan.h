@@ -16,19 +16,15 @@ enum class ThreadUse {
 };
 
 struct ThreadPlan {
-  int sim = 1;     // OpenMP threads of the simulator (in render: while the renderer draws)
+  int sim = 1;     // OpenMP threads of the simulator
   int raster = 4;  // llvmpipe threads
-  // Render: the simulator's threads while the renderer waits for a frame (its cores idle).
-  int sim_renderer_idle = 1;
 };
 
 // `requested` = --threads (0 = automatic); `lp_env` = LP_NUM_THREADS or null; `cores` > 0.
 // Simulation and rasterisation running at the same time split the cores instead of both taking
 // all of them (oversubscribed OpenMP barriers cost a time slice each: the demo ran 1.7x slower
-// on 2 cores): llvmpipe a quarter, the simulator the rest, and every core while the renderer
-// waits for its next frame (a simulation-bound job's renderer mostly does). Alone, llvmpipe
-// gets 4 threads (more than 2 cores measured faster, docs/performance.md). An explicit value
-// always wins, and an explicit --threads is also the count while the renderer waits.
+// on 2 cores): llvmpipe a quarter, the simulator the rest. Alone, llvmpipe gets 4 threads
+// (more than 2 cores measured faster, docs/performance.md). An explicit value always wins.
 ThreadPlan plan_threads(int requested, ThreadUse use, int cores, const char* lp_env);
 
 // OpenMP threads for each of `jobs` pba processes run side by side on `cores` (a sweep's pool):

@@ -13,12 +13,8 @@
  * main: on a machine whose cores are busy with other work it sets OMP_WAIT_POLICY=passive, so
  * that threads waiting at a barrier sleep instead of spinning on a core another thread needs
  * (two spinning threads on a busy 2-core machine ran a job 5-15x slower than one thread; passive,
- * as fast as one thread: docs/performance.md, "OpenMP wait policy"). A render always waits
- * passively: its simulator shares the cores with the renderer and takes the renderer's cores
- * only while it waits for a frame, so a worker that spins when the team shrinks takes a core
- * the renderer needs (measured: docs/performance.md, "The simulator takes the idle renderer's
- * cores"). Otherwise, on an idle machine, and whenever the user set OMP_WAIT_POLICY or
- * GOMP_SPINCOUNT, it leaves libgomp's default. */
+ * as fast as one thread: docs/performance.md, "OpenMP wait policy"). On an idle machine, and
+ * whenever the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT, it leaves libgomp's default. */
 #include <errno.h>
 #include <limits.h>
 #include <signal.h>
@@ -64,15 +60,13 @@ static long requested_threads(int argc, char** argv, long cores) {
   return threads > 0 ? threads : cores;
 }
 
-/* Passive waiting for a render, and when this run's threads and the other work need more cores
- * than there are. */
+/* Passive waiting when this run's threads and the other work need more cores than there are. */
 static void choose_wait_policy(int argc, char** argv) {
   if (getenv("OMP_WAIT_POLICY") != NULL || getenv("GOMP_SPINCOUNT") != NULL) return;
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   if (cores < 1) return;
   const long threads = requested_threads(argc, argv, cores);
-  const int render = argc > 1 && strcmp(argv[1], "render") == 0;
-  if (threads > 1 && (render || (double)threads + other_runnable() > (double)cores + 0.5))
+  if (threads > 1 && (double)threads + other_runnable() > (double)cores + 0.5)
     setenv("OMP_WAIT_POLICY", "passive", 1);
 }
 

@@ -2,7 +2,6 @@
 
 #include <omp.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -85,7 +84,6 @@ class RenderPipeline {
     // OpenMP's thread count is per thread: the simulation thread must set its own, or it runs
     // with the default team (all cores, spinning against llvmpipe) whatever the plan says.
     sim_team_ = opt_.sim_threads > 0 ? opt_.sim_threads : omp_get_max_threads();
-    idle_team_ = opt_.sim_threads_renderer_idle > 0 ? opt_.sim_threads_renderer_idle : sim_team_;
     std::thread simulate([this] { simulate_stage(); });
     std::thread render([this] { render_stage(); });
     std::thread encode([this] { encode_stage(); });
@@ -120,17 +118,6 @@ class RenderPipeline {
 
   void simulate_stage() {
     omp_set_num_threads(sim_team_);
-    // Each substep with the renderer's cores too while it waits for a frame (same results).
-    if (live_ && idle_team_ != sim_team_)
-      live_->sim.set_before_substep([this] {
-        omp_set_num_threads(rendering_.load(std::memory_order_relaxed) ? sim_team_ : idle_team_);
-      });
-    struct Unhook {
-      LiveSim* live;
-      ~Unhook() {
-        if (live) live->sim.set_before_substep(nullptr);
-      }
-    } unhook{live_};
     try {
       for (int k = from_cache_ ? plan_.first : 0; k < plan_.last; ++k) {
         if (live_) live_->checkpoint_if_interrupted(k, start_);
@@ -179,9 +166,7 @@ class RenderPipeline {
       while (std::optional<FramePacket> f = frames_.pop()) {
         throw_if_interrupted();
         const auto tr = Clock::now();
-        rendering_ = true;
         ImagePacket packet{f->frame, f->time, renderer.render(f->splats, scene_.camera)};
-        rendering_ = false;
         render_busy_ += since(tr);
         if (!images_.push(std::move(packet))) return;
       }
@@ -233,10 +218,8 @@ class RenderPipeline {
   const Scene& scene_;
   const CacheReader* from_cache_;
   LiveSim* live_;
-  const int start_;    // frames before it are in the cache (--resume)
-  int sim_team_ = 0;   // the simulator's OpenMP threads while the renderer draws
-  int idle_team_ = 0;  // and while it waits for a frame
-  std::atomic<bool> rendering_{false};
+  const int start_;  // frames before it are in the cache (--resume)
+  int sim_team_ = 0;
   BoundedQueue<FramePacket> frames_;
   BoundedQueue<ImagePacket> images_;
   FirstError error_;

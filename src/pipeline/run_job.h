@@ -40,8 +40,6 @@ struct RenderOptions {
   std::size_t queue_capacity = 3;
   // OpenMP threads of the simulation thread (app/thread_plan.h); 0 = the caller's count.
   int sim_threads = 0;
-  // Its threads while the renderer waits for a frame; 0 = sim_threads.
-  int sim_threads_renderer_idle = 0;
   std::string cache_dir;   // also keep the rendered frames' splats as a simulation cache
   std::string from_cache;  // render from this cache instead of simulating
   int checkpoint_every = kDefaultCheckpointEvery;  // with cache_dir, as in SimulateOptions

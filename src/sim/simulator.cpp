@@ -332,7 +332,6 @@ void Simulator::advance_to(double t) {
   double h = span / steps;
   for (long k = 0; k < steps; ++k) {
     if (abort_check_) abort_check_();
-    if (before_substep_) before_substep_();
     step(h);
     if (rebased_) {
       rebased_ = false;

@@ -49,9 +49,6 @@ class Simulator {
   Phyxels& mutable_phyxels() { return p_; }  // tests and test hooks (NaN injection)
   // Called between substeps of advance_to; may throw to abandon the run (SIGINT/SIGTERM).
   void set_abort_check(std::function<void()> check) { abort_check_ = std::move(check); }
-  // Also called between substeps, to adjust the caller's thread count (render: the simulator
-  // takes the renderer's core while it is idle). Results do not depend on it.
-  void set_before_substep(std::function<void()> hook) { before_substep_ = std::move(hook); }
   const Neighborhoods& neighborhoods() const { return nb_; }
   const RestStateReport& rest_report() const { return rest_report_; }
   const std::vector<std::size_t>& body_begin() const { return body_begin_; }
@@ -161,7 +158,7 @@ class Simulator {
   std::size_t substeps_ = 0, damping_iterations_ = 0;
   std::vector<Stage> stages_;     // a substep, in order (order_stages)
   std::ptrdiff_t first_bad_ = 0;  // first non-finite phyxel of the last drift (size = none)
-  std::function<void()> abort_check_, before_substep_;
+  std::function<void()> abort_check_;
   std::map<std::string, double> stage_seconds_;
 };
 

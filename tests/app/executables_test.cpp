@@ -7,7 +7,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <map>
 #include <string>
@@ -167,32 +166,6 @@ TEST(Executables, LauncherMakesOpenMPWaitPassiveWhenTheCoresAreBusy) {
             "active");
   EXPECT_EQ(wait_policy(e2e::run_pba({"info"}, tmp.path(), {{"GOMP_SPINCOUNT", "1000000"}})),
             "libgomp's default (spin, then sleep)");
-}
-
-// The environment pba-core runs with, once its main has started (a render of the slow job).
-std::string render_environment(const TempDir& tmp, const std::map<std::string, std::string>& env) {
-  const std::string job = tmp.file("slow.toml");
-  e2e::write_text(job, kSlowSceneJob);
-  e2e::Child child({"render", job, "-o", tmp.file("out.mp4")}, tmp.path(), env);
-  child.wait_until([&] { return child.catches(SIGTERM); }, 120, 0.01);
-  std::string environ = e2e::read_text("/proc/" + std::to_string(child.pid()) + "/environ");
-  std::replace(environ.begin(), environ.end(), '\0', '\n');
-  child.signal(SIGTERM);
-  child.wait(300);
-  return "\n" + environ;
-}
-
-// A render's simulator takes the renderer's cores only while it waits, so its workers must not
-// spin when the team shrinks: a render waits passively, also on an idle machine.
-TEST(Executables, LauncherMakesARenderWaitPassively) {
-  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: no team to shrink";
-  TempDir tmp;
-  EXPECT_NE(render_environment(tmp, {}).find("\nOMP_WAIT_POLICY=passive\n"), std::string::npos);
-  EXPECT_NE(
-      render_environment(tmp, {{"OMP_WAIT_POLICY", "active"}}).find("\nOMP_WAIT_POLICY=active\n"),
-      std::string::npos);
-  EXPECT_EQ(render_environment(tmp, {{"GOMP_SPINCOUNT", "1000"}}).find("OMP_WAIT_POLICY="),
-            std::string::npos);
 }
 
 }  // namespace

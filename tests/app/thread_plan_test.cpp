@@ -15,14 +15,6 @@ TEST(ThreadPlan, SplitsTheCoresWhenBothRun) {
   EXPECT_EQ(p.sim, 1);
 }
 
-// While the renderer waits for its next frame, its cores are idle: the simulator takes them all.
-TEST(ThreadPlan, TheSimulatorTakesEveryCoreWhileTheRendererWaits) {
-  EXPECT_EQ(plan_threads(0, ThreadUse::SimAndRender, 2, nullptr).sim_renderer_idle, 2);
-  EXPECT_EQ(plan_threads(0, ThreadUse::SimAndRender, 16, "8").sim_renderer_idle, 16);
-  EXPECT_EQ(plan_threads(3, ThreadUse::SimAndRender, 16, nullptr).sim_renderer_idle, 3);
-  EXPECT_EQ(plan_threads(0, ThreadUse::Simulate, 8, nullptr).sim_renderer_idle, 8);
-}
-
 TEST(ThreadPlan, ExplicitValuesWin) {
   ThreadPlan p = plan_threads(3, ThreadUse::SimAndRender, 16, "2");
   EXPECT_EQ(p.sim, 3);

@@ -1,7 +1,6 @@
 // Self-consistency (exact): the same job renders byte-identical PNG frames whatever the number
-// of simulator threads (--threads, or automatic, which changes between substeps) and of llvmpipe
-// threads (LP_NUM_THREADS in the child's environment). Runs the binary, so the whole program is
-// covered.
+// of simulator threads (--threads) and of llvmpipe threads (LP_NUM_THREADS in the child's
+// environment). Runs the binary, so the whole program is covered.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -40,16 +39,11 @@ TEST(SelfConsistency, ThreadCountsGiveIdenticalFrames) {
   const auto t1 = render_pngs(tmp, "omp1_lp2", "1", "2");
   const auto t2 = render_pngs(tmp, "omp2_lp2", "2", "2");
   const auto lp1 = render_pngs(tmp, "omp2_lp1", "2", "1");
-  // Automatic: on 2 or more cores the simulator changes its thread count between substeps,
-  // taking the renderer's cores while it waits for a frame (app/thread_plan.h).
-  const auto automatic = render_pngs(tmp, "auto_lp2", "0", "2");
   ASSERT_EQ(t1.size(), 5u) << e2e::join(t1);
   ASSERT_EQ(e2e::join(t1), e2e::join(t2));
   ASSERT_EQ(e2e::join(t1), e2e::join(lp1));
-  ASSERT_EQ(e2e::join(t1), e2e::join(automatic));
   expect_identical(tmp, "omp1_lp2", "omp2_lp2", t1);  // simulator: --threads 1 vs 2
   expect_identical(tmp, "omp2_lp2", "omp2_lp1", t1);  // llvmpipe: LP_NUM_THREADS 2 vs 1
-  expect_identical(tmp, "omp1_lp2", "auto_lp2", t1);  // the simulator's count changing
   // The frames differ from each other (the ball moves), so equality above is not vacuous.
   EXPECT_NE(e2e::read_text(tmp.file("omp1_lp2/" + t1.front())),
             e2e::read_text(tmp.file("omp1_lp2/" + t1.back())));
