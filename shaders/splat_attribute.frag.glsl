@@ -14,7 +14,8 @@ layout(location = 1) out vec4 o_normal;  // (Σ w·c·n, Σ w·z_eye)
 #define PBA_EDGE_AA 0
 #endif
 
-const float kGaussian = 1.0 / (2.0 * 0.316);  // σ² = 0.316 in units of the splat radius
+// σ² in units of the splat radius (render/splat_constants.h).
+const float kGaussian = 1.0 / (2.0 * float(PBA_GAUSSIAN_SIGMA2));
 
 void main() {
   float r2, z_eye;

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <glm/glm.hpp>
 
+#include "render/splat_constants.h"
+
 namespace pba {
 namespace {
 
-// The renderer's constants (render/splat_renderer.cpp, shaders/splat_attribute.frag.glsl).
-constexpr float kDepthOffset = 1.0f;           // visibility push-back, in splat radii
-constexpr float kPrefilterPx = 1.0f;           // screen-space prefilter radius
-constexpr float kGaussian = 1 / (2 * 0.316f);  // the attribute pass's weight exp(-kGaussian r²)
+constexpr float kGaussian = 1 / (2 * kGaussianSigma2);  // the weight is exp(-kGaussian r²)
 
 // The splat plane (c, u, v, normal n) in eye space, met by rays from the eye.
 struct EyeSplat {

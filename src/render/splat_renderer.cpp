@@ -12,6 +12,7 @@
 #include "render/gl_util.h"
 #include "render/screen_area.h"
 #include "render/shading_regions.h"
+#include "render/splat_constants.h"
 #include "render/splat_culling.h"
 #include "render/supersample.h"
 #include "render/view_setup.h"
@@ -21,14 +22,10 @@
 namespace pba {
 namespace {
 
-// Visibility-pass push-back ε, in splat radii (GlSplat uses 2, Twinklebear 0.5).
-constexpr float kDepthOffset = 1.0f;
 // Shadow pass push-back, in splat radii, away from the light: a receiver within this of the
 // lit surface is not shadowed by its own neighbours, whose tangent discs stand out of the
 // curved surface (self-shadowing acne).
 constexpr float kShadowDepthOffset = 1.0f;
-// Screen-space prefilter radius R_f in pixels (Lipponer's ewa_radius).
-constexpr float kPrefilterPx = 1.0f;
 // The ground disc fades out between 0.5 and 1 times this many scene radii.
 constexpr float kGroundRadiusScale = 4.0f;
 // The frame's splats are culled, uploaded and drawn in chunks of this many, each followed by a
@@ -163,12 +160,14 @@ int check_settings(const RenderSettings& s) {
 // The splat passes' programs for frames with clip lines or without.
 SplatPrograms make_splat_programs(const RenderSettings& s, bool clipped) {
   auto program = [&](const char* vertex, const char* fragment, bool points) {
-    char prefilter[32];
+    char prefilter[32], sigma2[32];
     std::snprintf(prefilter, sizeof prefilter, "%.9g", kPrefilterPx);
+    std::snprintf(sigma2, sizeof sigma2, "%.9g", kGaussianSigma2);
     const std::string defines = std::string("#define PBA_POINTS ") + (points ? "1" : "0") +
                                 "\n#define PBA_EDGE_AA " + (s.edge_antialiasing ? "1" : "0") +
                                 "\n#define PBA_CLIPPED " + (clipped ? "1" : "0") +
-                                "\n#define PBA_PREFILTER_PX " + prefilter + "\n";
+                                "\n#define PBA_PREFILTER_PX " + prefilter +
+                                "\n#define PBA_GAUSSIAN_SIGMA2 " + sigma2 + "\n";
     return gl::make_program(s.shader_dir,
                             {{GL_VERTEX_SHADER, vertex}, {GL_FRAGMENT_SHADER, fragment}}, defines);
   };
